@@ -285,6 +285,7 @@ void BM_RawTopic(benchmark::State& state) {
   const int transport = static_cast<int>(state.range(0));
   const int n = static_cast<int>(state.range(1));
   MessageHeader header;
+  header.source = "benchmark";  // as BM_GraphTopic's: the same serialized size
   auto probe = toMsg(benchGraph(n), header);
   const std::size_t bytes = serializedSize(probe);
   RawBytes sample;
@@ -335,8 +336,27 @@ void BM_GraphConversion(benchmark::State& state) {
   cairn_msgs::msg::SupportGraphPubSubType type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&msg)());
   type.serialize(&msg, &payload);
+  // Part 4: the PrimitiveDistribution constructions alone (perception/: its validation of
+  // each Gaussian, including the covariance's positive semi-definiteness), from prepared
+  // arguments: the share of fromMsg that dds/ cannot change.
+  std::vector<std::pair<std::array<double, kPrimitiveTypeCount>,
+                        std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>>>
+      distributions;
+  for (const ObjectDistribution& o : graph.scene.objects) {
+    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g;
+    for (int t = 0; t < kPrimitiveTypeCount; ++t) {
+      g[t] = o.distribution.gaussian(static_cast<PrimitiveType>(t));
+    }
+    distributions.emplace_back(o.distribution.probabilities(), std::move(g));
+  }
   for (auto _ : state) {
     switch (part) {
+      case 4:
+        for (const auto& [p, g] : distributions) {
+          PrimitiveDistribution d(p, g);
+          benchmark::DoNotOptimize(d);
+        }
+        break;
       case 0:
         benchmark::DoNotOptimize(toMsg(graph, header));
         break;
@@ -357,11 +377,12 @@ void BM_GraphConversion(benchmark::State& state) {
     }
   }
   static const char* kPart[] = {"toMsg", "fromMsg (validation)", "CDR serialize",
-                                "CDR deserialize"};
+                                "CDR deserialize",
+                                "of fromMsg: PrimitiveDistribution constructions (perception/)"};
   state.SetLabel(kPart[part]);
 }
 BENCHMARK(BM_GraphConversion)
-    ->ArgsProduct({{0, 1, 2, 3}, {2, 16, 64}})
+    ->ArgsProduct({{0, 1, 4, 2, 3}, {2, 16, 64}})
     ->ArgNames({"part", "objects"})
     ->Unit(benchmark::kMicrosecond);
 

@@ -2,21 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <set>
+#include <vector>
 
 #include "cairn/core/error.h"
 #include "cairn/dds/scene_conversion.h"
+#include "require.h"
 
 namespace cairn::dds {
 namespace {
 
-// throwInputErrorUnless for the per-edge and per-index loops: the message is only built on
-// failure (building it eagerly was most of the conversion's cost: ~12800 strings for a
-// 64-object graph with m = 200).
-template <class Message>
-void require(bool condition, Message&& message) {
-  if (!condition) throw InputError(message());
+using detail::require;
+
+// An edge's (supporter, supported) key and its index in the message's edge list, sorted by key
+// for binary search (toMsg looks up every sample's every edge: 12 800 look-ups for 64 objects
+// with m = 200).
+using EdgeIndex = std::vector<std::pair<std::pair<int, int>, std::uint32_t>>;
+
+bool sortedContains(const std::vector<int>& ids, int id) {
+  return std::binary_search(ids.begin(), ids.end(), id);
 }
 
 }  // namespace
@@ -32,17 +35,33 @@ cairn_msgs::msg::SupportGraph toMsg(const SupportGraph& graph, const MessageHead
   msg.seed(graph.seed);
   msg.failed_samples(static_cast<std::uint32_t>(std::max(graph.failed_samples, 0)));
   msg.lp_failures(static_cast<std::uint32_t>(std::max(graph.lp_failures, 0)));
-  std::map<std::pair<int, int>, std::uint32_t> index;
+  EdgeIndex index;
+  index.reserve(graph.edges.size());
+  msg.edges().reserve(graph.edges.size());
   for (const SupportGraphEdge& e : graph.edges) {
     cairn_msgs::msg::SupportEdge m;
     m.supporter(e.supporter);
     m.supported(e.supported);
     m.probability(e.probability);
     m.count(static_cast<std::uint32_t>(std::max(e.count, 0)));
-    index.emplace(std::make_pair(e.supporter, e.supported),
-                  static_cast<std::uint32_t>(msg.edges().size()));
-    msg.edges().push_back(m);
+    index.emplace_back(std::make_pair(e.supporter, e.supported),
+                       static_cast<std::uint32_t>(msg.edges().size()));
+    msg.edges().push_back(std::move(m));
   }
+  // Keys repeat only in an inconsistent graph; the first index wins, as with the map before.
+  std::stable_sort(index.begin(), index.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  // A sample's edges are sorted, so its next edge is usually the entry after the previous
+  // one's: try that first, then search the rest.
+  auto hint = index.begin();
+  const auto find = [&index, &hint](const std::pair<int, int>& key) {
+    if (hint == index.end() || !(hint->first == key)) {
+      hint = std::lower_bound(index.begin(), index.end(), key,
+                              [](const auto& entry, const auto& k) { return entry.first < k; });
+      if (hint == index.end() || !(hint->first == key)) return index.end();
+    }
+    return hint++;
+  };
   if (!graph.sample_edges.empty()) {
     auto& offsets = msg.sample_edge_offsets();
     auto& indices = msg.sample_edge_indices();
@@ -52,8 +71,9 @@ cairn_msgs::msg::SupportGraph toMsg(const SupportGraph& graph, const MessageHead
     indices.reserve(total);
     offsets.push_back(0);
     for (std::size_t i = 0; i < graph.sample_edges.size(); ++i) {
+      hint = index.begin();
       for (const auto& e : graph.sample_edges[i]) {
-        auto it = index.find(e);
+        const auto it = find(e);
         require(it != index.end(), [&] {
           return "support graph: sample " + std::to_string(i) + " has the edge " +
                  std::to_string(e.first) + " -> " + std::to_string(e.second) +
@@ -76,23 +96,26 @@ GraphMessage fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimi
   g.scene = sceneFromMsg(msg, limits);
   g.scene.source = out.header.source;
 
-  std::set<int> fitted;
+  // The scene's objects are sorted by id (sceneFromMsg checks it), so these are too.
+  std::vector<int> fitted;
+  fitted.reserve(g.scene.objects.size());
   for (const ObjectDistribution& o : g.scene.objects) {
-    if (o.fit) fitted.insert(o.id);
+    if (o.fit) fitted.push_back(o.id);
   }
   throwInputErrorUnless(msg.object_ids().size() <= limits.max_objects,
                         what + "object_ids: more than the object limit");
   int previous = kTableId;
   for (int id : msg.object_ids()) {
-    throwInputErrorUnless(id > previous, what + "object_ids: not ascending at " +
-                                             std::to_string(id));
-    throwInputErrorUnless(fitted.count(id) == 1,
-                          what + "object_ids: unknown id " + std::to_string(id) +
-                              " (not a fitted object of the scene)");
+    require(id > previous,
+            [&] { return what + "object_ids: not ascending at " + std::to_string(id); });
+    require(sortedContains(fitted, id), [&] {
+      return what + "object_ids: unknown id " + std::to_string(id) +
+             " (not a fitted object of the scene)";
+    });
     previous = id;
   }
   g.objects.assign(msg.object_ids().begin(), msg.object_ids().end());
-  const std::set<int> known(g.objects.begin(), g.objects.end());
+  const std::vector<int>& known = g.objects;  // ascending (checked above)
 
   g.probabilistic = msg.probabilistic();
   throwInputErrorUnless(msg.method().size() <= limits.max_string, what + "method: too long");
@@ -114,6 +137,7 @@ GraphMessage fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimi
   throwInputErrorUnless(msg.edges().size() <= limits.max_edges,
                         what + std::to_string(msg.edges().size()) +
                             " edges, more than the limit " + std::to_string(limits.max_edges));
+  g.edges.reserve(msg.edges().size());
   std::pair<int, int> last{-1, -1};
   for (std::size_t k = 0; k < msg.edges().size(); ++k) {
     const auto& m = msg.edges()[k];
@@ -123,9 +147,9 @@ GraphMessage fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimi
                " -> " + std::to_string(m.supported()) + ": " + problem;
       };
     };
-    require(m.supporter() == kTableId || known.count(m.supporter()) == 1,
+    require(m.supporter() == kTableId || sortedContains(known, m.supporter()),
             [&] { return field("unknown supporter id " + std::to_string(m.supporter()))(); });
-    require(known.count(m.supported()) == 1,
+    require(sortedContains(known, m.supported()),
             [&] { return field("unknown supported id " + std::to_string(m.supported()))(); });
     require(m.supporter() != m.supported(), [&] { return field("self edge")(); });
     const std::pair<int, int> key{m.supporter(), m.supported()};

@@ -1,9 +1,11 @@
 #include "cairn/dds/scene_conversion.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "cairn/core/error.h"
 #include "cairn/core/scene.h"
+#include "require.h"
 
 namespace cairn::dds {
 namespace {
@@ -35,13 +37,6 @@ cairn_msgs::msg::Primitive toMsg(const Primitive& p) {
   return m;
 }
 
-PrimitiveType typeFromCode(std::uint8_t code, const std::string& field) {
-  throwInputErrorUnless(code < kPrimitiveTypeCount,
-                        field + ": unknown primitive type " + std::to_string(code) +
-                            " (0 box, 1 cylinder, 2 sphere)");
-  return static_cast<PrimitiveType>(code);
-}
-
 bool allFinite(const std::vector<double>& v) {
   for (double x : v) {
     if (!std::isfinite(x)) return false;
@@ -49,20 +44,51 @@ bool allFinite(const std::vector<double>& v) {
   return true;
 }
 
-Primitive primitiveFromMsg(const cairn_msgs::msg::Primitive& m, const std::string& field) {
-  const PrimitiveType type = typeFromCode(m.type(), field + ".type");
+template <class FieldFn>
+Primitive primitiveFromMsg(const cairn_msgs::msg::Primitive& m, FieldFn&& field) {
+  using detail::require;
+  require(m.type() < kPrimitiveTypeCount, [&] {
+    return field() + ".type: unknown primitive type " + std::to_string(m.type()) +
+           " (0 box, 1 cylinder, 2 sphere)";
+  });
+  const PrimitiveType type = static_cast<PrimitiveType>(m.type());
   const std::size_t dim = static_cast<std::size_t>(stateDimension(type));
-  throwInputErrorUnless(m.state().size() == dim,
-                        field + ".state: " + std::to_string(m.state().size()) + " values, a " +
-                            toString(type) + " has " + std::to_string(dim));
-  throwInputErrorUnless(allFinite(m.state()), field + ".state: a value is not finite");
+  require(m.state().size() == dim, [&] {
+    return field() + ".state: " + std::to_string(m.state().size()) + " values, a " +
+           toString(type) + " has " + std::to_string(dim);
+  });
+  require(allFinite(m.state()), [&] { return field() + ".state: a value is not finite"; });
   const Eigen::VectorXd state =
       Eigen::Map<const Eigen::VectorXd>(m.state().data(), static_cast<Eigen::Index>(dim));
   try {
     return Primitive::fromState(type, state);
   } catch (const InputError& e) {
-    throw InputError(field + ": " + e.what());
+    throw InputError(field() + ": " + e.what());
   }
+}
+
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Cheap necessary conditions for positive semi-definiteness (see sceneFromMsg), relative to the
+// largest magnitude like PrimitiveDistribution's own tolerance (eigenvalues >= -1e-9 scale), and
+// no stricter than it: what it accepts passes here.
+bool covariancePassesQuickChecks(const Eigen::Map<const RowMajorMatrix>& c) {
+  const Eigen::Index n = c.rows();
+  const double scale = std::max(1e-300, c.cwiseAbs().maxCoeff());
+  const double tol = 1e-9 * scale;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (c(i, i) < -tol) return false;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double di = std::max(c(i, i), 0.0);
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      const double dj = std::max(c(j, j), 0.0);
+      const double off = 0.5 * (c(i, j) + c(j, i));
+      // Accepted by the full test => C + tol I is PSD => its 2x2 minors are >= 0.
+      if (off * off > (di + tol) * (dj + tol)) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -114,6 +140,7 @@ void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGra
 
 ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
                                 const MessageLimits& limits) {
+  using detail::require;
   const std::string what = "SupportGraph: ";
   ProbabilisticScene scene;
 
@@ -124,6 +151,7 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
                             std::to_string(limits.max_hull_points));
   scene.table.normal = fromVector3(t.normal());
   scene.table.offset = t.offset();
+  scene.table.hull.reserve(t.hull().size());
   for (const auto& p : t.hull()) scene.table.hull.push_back(fromPoint(p));
   const std::string table_problem = scene.table.problem();
   throwInputErrorUnless(table_problem.empty(), what + "table: " + table_problem);
@@ -135,19 +163,22 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
   throwInputErrorUnless(msg.objects().size() <= limits.max_objects,
                         what + std::to_string(msg.objects().size()) +
                             " objects, more than the limit " + std::to_string(limits.max_objects));
+  scene.objects.reserve(msg.objects().size());
   int previous_id = kTableId;
   for (const cairn_msgs::msg::ObjectDistribution& m : msg.objects()) {
-    const std::string field = what + "object " + std::to_string(m.id());
-    throwInputErrorUnless(m.id() > kTableId, field + ": id must be >= 2");
-    throwInputErrorUnless(m.id() > previous_id,
-                          field + ": ids repeat or are not sorted (after " +
-                              std::to_string(previous_id) + ")");
+    // Error messages are built only on failure (require): this loop runs per object and per
+    // Gaussian on every received graph.
+    const auto field = [&] { return what + "object " + std::to_string(m.id()); };
+    require(m.id() > kTableId, [&] { return field() + ": id must be >= 2"; });
+    require(m.id() > previous_id, [&] {
+      return field() + ": ids repeat or are not sorted (after " + std::to_string(previous_id) +
+             ")";
+    });
     previous_id = m.id();
-    throwInputErrorUnless(m.label().size() <= limits.max_string &&
-                              m.problem().size() <= limits.max_string,
-                          field + ": label or problem longer than the limit");
-    throwInputErrorUnless(m.point_count() <= limits.max_points,
-                          field + ": point_count beyond the cloud limit");
+    require(m.label().size() <= limits.max_string && m.problem().size() <= limits.max_string,
+            [&] { return field() + ": label or problem longer than the limit"; });
+    require(m.point_count() <= limits.max_points,
+            [&] { return field() + ": point_count beyond the cloud limit"; });
     ObjectDistribution o;
     o.id = m.id();
     o.point_count = static_cast<int>(m.point_count());
@@ -156,36 +187,50 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
     std::array<double, kPrimitiveTypeCount> p{};
     for (int k = 0; k < kPrimitiveTypeCount; ++k) {
       p[k] = m.type_probability()[k];
-      throwInputErrorUnless(std::isfinite(p[k]), field + ".type_probability: not finite");
+      require(std::isfinite(p[k]), [&] { return field() + ".type_probability: not finite"; });
     }
     std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians;
     for (const cairn_msgs::msg::TypeGaussian& gm : m.gaussians()) {
-      const PrimitiveType type = typeFromCode(gm.type(), field + ".gaussians.type");
-      const std::string gfield = field + "." + toString(type);
-      throwInputErrorUnless(!gaussians[gm.type()], gfield + ": the type appears twice");
+      require(gm.type() < kPrimitiveTypeCount, [&] {
+        return field() + ".gaussians.type: unknown primitive type " + std::to_string(gm.type()) +
+               " (0 box, 1 cylinder, 2 sphere)";
+      });
+      const PrimitiveType type = static_cast<PrimitiveType>(gm.type());
+      const auto gfield = [&] { return field() + "." + toString(type); };
+      require(!gaussians[gm.type()], [&] { return gfield() + ": the type appears twice"; });
       const std::uint32_t dim = static_cast<std::uint32_t>(stateDimension(type));
-      throwInputErrorUnless(gm.dimension() == dim,
-                            gfield + ".dimension: " + std::to_string(gm.dimension()) + ", a " +
-                                toString(type) + " state has " + std::to_string(dim));
-      throwInputErrorUnless(gm.mean().size() == dim,
-                            gfield + ".mean: " + std::to_string(gm.mean().size()) +
-                                " values for dimension " + std::to_string(dim));
-      throwInputErrorUnless(gm.covariance().size() == static_cast<std::size_t>(dim) * dim,
-                            gfield + ".covariance: " + std::to_string(gm.covariance().size()) +
-                                " values for dimension " + std::to_string(dim) + " (need " +
-                                std::to_string(dim * dim) + ")");
-      throwInputErrorUnless(allFinite(gm.mean()), gfield + ".mean: a value is not finite");
-      throwInputErrorUnless(allFinite(gm.covariance()),
-                            gfield + ".covariance: a value is not finite");
-      throwInputErrorUnless(std::isfinite(gm.effective_samples()) && gm.effective_samples() >= 0,
-                            gfield + ".effective_samples: not a finite non-negative number");
-      throwInputErrorUnless(gm.hypotheses() >= 0, gfield + ".hypotheses: negative");
+      require(gm.dimension() == dim, [&] {
+        return gfield() + ".dimension: " + std::to_string(gm.dimension()) + ", a " +
+               toString(type) + " state has " + std::to_string(dim);
+      });
+      require(gm.mean().size() == dim, [&] {
+        return gfield() + ".mean: " + std::to_string(gm.mean().size()) +
+               " values for dimension " + std::to_string(dim);
+      });
+      require(gm.covariance().size() == static_cast<std::size_t>(dim) * dim, [&] {
+        return gfield() + ".covariance: " + std::to_string(gm.covariance().size()) +
+               " values for dimension " + std::to_string(dim) + " (need " +
+               std::to_string(dim * dim) + ")";
+      });
+      require(allFinite(gm.mean()), [&] { return gfield() + ".mean: a value is not finite"; });
+      require(allFinite(gm.covariance()),
+              [&] { return gfield() + ".covariance: a value is not finite"; });
+      require(std::isfinite(gm.effective_samples()) && gm.effective_samples() >= 0,
+              [&] { return gfield() + ".effective_samples: not a finite non-negative number"; });
+      require(gm.hypotheses() >= 0, [&] { return gfield() + ".hypotheses: negative"; });
+      const Eigen::Map<const RowMajorMatrix> cov(gm.covariance().data(), dim, dim);
+      // O(n^2) necessary conditions for a symmetric positive semi-definite matrix, checked here
+      // before the full test (PrimitiveDistribution's): a non-negative diagonal and
+      // |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0), within the same relative
+      // tolerance. Symmetry itself is PrimitiveDistribution's check (same tolerance).
+      require(covariancePassesQuickChecks(cov), [&] {
+        return gfield() + ": the covariance is not positive semi-definite (a negative diagonal "
+                          "entry or an off-diagonal entry beyond its 2x2 minor)";
+      });
       TypeGaussian g;
       g.type = type;
       g.mean = Eigen::Map<const Eigen::VectorXd>(gm.mean().data(), dim);
-      g.covariance = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                                    Eigen::RowMajor>>(gm.covariance().data(),
-                                                                      dim, dim);
+      g.covariance = cov;
       g.hypotheses = gm.hypotheses();
       g.effective_samples = gm.effective_samples();
       gaussians[gm.type()] = std::move(g);
@@ -195,14 +240,14 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
       try {
         o.distribution = PrimitiveDistribution(p, gaussians);
       } catch (const InputError& e) {
-        throw InputError(field + ": " + e.what());
+        throw InputError(field() + ": " + e.what());
       }
     } else {
-      throwInputErrorUnless(!any_probability && m.gaussians().empty(),
-                            field + ": unfit but has a type distribution");
+      require(!any_probability && m.gaussians().empty(),
+              [&] { return field() + ": unfit but has a type distribution"; });
     }
-    throwInputErrorUnless(m.best().size() <= 1, field + ".best: more than one primitive");
-    if (!m.best().empty()) o.best = primitiveFromMsg(m.best()[0], field + ".best");
+    require(m.best().size() <= 1, [&] { return field() + ".best: more than one primitive"; });
+    if (!m.best().empty()) o.best = primitiveFromMsg(m.best()[0], [&] { return field() + ".best"; });
     scene.objects.push_back(std::move(o));
   }
   return scene;

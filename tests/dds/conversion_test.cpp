@@ -346,6 +346,47 @@ TEST(GraphConversion, RejectsMalformedSamples) {
   expectInputError([&] { fromMsg(good, small); }, "more than the limit");
 }
 
+// Covariances: symmetric and positive semi-definite (within 1e-9 relative) or rejected; the
+// cheap O(n^2) checks (negative diagonal, a 2x2 minor) and the full test (an indefinite matrix
+// whose 2x2 minors are all fine) both name the problem; a rank-deficient PSD one is accepted.
+TEST(GraphConversion, RejectsBadCovariancesAcceptsSemiDefinite) {
+  const auto good = toMsg(exampleGraph(), header(1));
+  const MessageLimits limits;
+  constexpr int n = 10;  // object 2's box Gaussian, variance 1e-5, (0, 1) = 0.3e-5
+  auto at = [](auto& m, int r, int c) -> double& {
+    return m.objects()[0].gaussians()[0].covariance()[r * n + c];
+  };
+  auto reject = [&](auto mutate, const std::string& needle) {
+    auto m = good;
+    mutate(m);
+    expectInputError([&] { fromMsg(m, limits); }, needle);
+  };
+  reject([&](auto& m) { at(m, 0, 1) += 1e-6; }, "not symmetric");
+  reject([&](auto& m) { at(m, 3, 3) = -1e-6; }, "positive semi-definite");
+  reject([&](auto& m) { at(m, 0, 1) = at(m, 1, 0) = 2e-5; }, "positive semi-definite");
+  reject(
+      [&](auto& m) {
+        // [[1, .9, -.9], [.9, 1, .9], [-.9, .9, 1]] * 1e-5 on states 2..4: eigenvalue -0.8e-5
+        // along (1, -1, 1), while every 2x2 minor is positive.
+        const double b[3][3] = {{1, 0.9, -0.9}, {0.9, 1, 0.9}, {-0.9, 0.9, 1}};
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) at(m, 2 + r, 2 + c) = 1e-5 * b[r][c];
+      },
+      "positive semi-definite");
+  reject([&](auto& m) { at(m, 5, 7) = at(m, 7, 5) = std::nan(""); }, "not finite");
+
+  auto m = good;
+  Eigen::VectorXd v(n);
+  v << 1, 2, 3, 4, 5, 6, 7, 8, 9, 10;
+  const Eigen::MatrixXd rank_one = 1e-7 * v * v.transpose();
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) at(m, r, c) = rank_one(r, c);
+  const GraphMessage back = fromMsg(m, limits);
+  const auto& g = back.graph.scene.objects[0].distribution.gaussian(PrimitiveType::kBox);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR((g->covariance - rank_one).cwiseAbs().maxCoeff(), 0.0, 1e-18);
+}
+
 // ---------------------------------------------------------------------------------------- plan
 RemovalPlan examplePlan() {
   RemovalPlan p;
