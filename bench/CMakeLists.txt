@@ -18,3 +18,9 @@ target_compile_definitions(dds_benchmark PRIVATE CAIRN_SOURCE_DIR="${PROJECT_SOU
 add_executable(planner_benchmark planner_benchmark.cpp)
 target_link_libraries(planner_benchmark PRIVATE cairn::planner cairn::reasoning cairn::synthetic benchmark::benchmark)
 target_include_directories(planner_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# The processes' memory policy (core/process_memory.h) in every benchmark.
+foreach(benchmark synth_benchmark support_benchmark fit_benchmark removal_benchmark dds_benchmark
+                  planner_benchmark)
+  target_sources(${benchmark} PRIVATE memory_policy.cpp)
+  target_link_libraries(${benchmark} PRIVATE cairn::core)
+endforeach()

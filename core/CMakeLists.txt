@@ -3,6 +3,7 @@ add_library(cairn_core
   src/table.cpp
   src/scene.cpp
   src/json.cpp
+  src/process_memory.cpp
 )
 add_library(cairn::core ALIAS cairn_core)
 set_target_properties(cairn_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cairn_core)

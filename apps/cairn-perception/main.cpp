@@ -5,12 +5,14 @@
 #include <iostream>
 
 #include "cairn/core/error.h"
+#include "cairn/core/process_memory.h"
 #include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
 #include "cairn/dds/perception_component.h"
 #include "../dds/component_cli.h"
 
 int main(int argc, char** argv) {
+  cairn::keepFreedMemory();
   using namespace cairn;
   CLI::App app{
       "cairn-perception: fits every object of each cloud with a distribution over primitives, "

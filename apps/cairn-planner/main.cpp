@@ -5,12 +5,14 @@
 
 #include "../dds/component_cli.h"
 #include "cairn/core/error.h"
+#include "cairn/core/process_memory.h"
 #include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
 #include "cairn/dds/planner_component.h"
 #include "cairn/planner/motion_planner.h"
 
 int main(int argc, char** argv) {
+  cairn::keepFreedMemory();
   using namespace cairn;
   CLI::App app{
       "cairn-planner: plans the two-hand grasp schedule (OMPL + FCL) of each removal plan in "

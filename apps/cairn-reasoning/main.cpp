@@ -4,12 +4,14 @@
 #include <iostream>
 
 #include "cairn/core/error.h"
+#include "cairn/core/process_memory.h"
 #include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
 #include "cairn/dds/reasoning_component.h"
 #include "../dds/component_cli.h"
 
 int main(int argc, char** argv) {
+  cairn::keepFreedMemory();
   using namespace cairn;
   CLI::App app{
       "cairn-reasoning: plans the removal order (and braces) of each support graph for the "

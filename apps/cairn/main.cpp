@@ -3,9 +3,11 @@
 #include <iostream>
 
 #include "cairn/core/error.h"
+#include "cairn/core/process_memory.h"
 #include "command.h"
 
 int main(int argc, char** argv) {
+  cairn::keepFreedMemory();
   CLI::App app{
       "cairn: probabilistic object primitives and support relations for clearing a table.\n"
       "Exit codes: 0 ok, 1 a check failed, 2 unusable input."};

@@ -1,5 +1,8 @@
 #pragma once
-// Surface normals of an object's points (PCL NormalEstimation behind a PCL-free interface).
+// Surface normals of an object's points: the plane of each query point's neighbourhood (PCA).
+// Radius neighbourhoods come from a uniform cell grid (a kd-tree per object, PCL's
+// NormalEstimation, spent 43% of fitScene's time on mOSD test57 in radius searches); k-nearest
+// neighbourhoods from PCL's NormalEstimation.
 
 #include <Eigen/Core>
 #include <vector>
@@ -15,7 +18,7 @@ struct PointNormal {
 
 /// Normals at points[query[i]] from the neighbours among all `points` (frame C, m): the k nearest
 /// when `neighbors` > 0, else those within `radius`. Normals point towards the camera (origin).
-/// Points with too few neighbours get valid = false.
+/// Points with fewer than 3 neighbours (themselves included) get valid = false.
 std::vector<PointNormal> estimateNormals(const std::vector<Eigen::Vector3f>& points,
                                          const std::vector<int>& query, double radius,
                                          int neighbors);

@@ -1,0 +1,20 @@
+#include "cairn/core/process_memory.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+
+TEST(ProcessMemory, KeepFreedMemoryIsAcceptedByGlibc) {
+#if defined(__GLIBC__)
+  EXPECT_TRUE(cairn::keepFreedMemory());
+  // Allocation still works after the change, small and large.
+  for (std::size_t n : {std::size_t{64}, std::size_t{8} << 20}) {
+    std::unique_ptr<char[]> block(new char[n]);
+    std::memset(block.get(), 1, n);
+    EXPECT_EQ(block[n - 1], 1);
+  }
+#else
+  EXPECT_FALSE(cairn::keepFreedMemory());
+#endif
+}
