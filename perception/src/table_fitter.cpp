@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -37,8 +38,40 @@ double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::V
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
+// Drops the points strictly inside the polygon of the extreme points in eight directions
+// (Akl-Toussaint): they cannot be hull vertices, and on a table most points are such.
+void dropInterior(std::vector<Eigen::Vector2d>& p) {
+  if (p.size() < 64) return;
+  const std::array<Eigen::Vector2d, 8> dirs = {
+      Eigen::Vector2d(1, 0),  Eigen::Vector2d(1, 1),   Eigen::Vector2d(0, 1),
+      Eigen::Vector2d(-1, 1), Eigen::Vector2d(-1, 0),  Eigen::Vector2d(-1, -1),
+      Eigen::Vector2d(0, -1), Eigen::Vector2d(1, -1)};
+  std::array<Eigen::Vector2d, 8> extreme;
+  for (int k = 0; k < 8; ++k) {
+    extreme[k] = p.front();
+    for (const Eigen::Vector2d& q : p)
+      if (q.dot(dirs[k]) > extreme[k].dot(dirs[k])) extreme[k] = q;
+  }
+  // The extremes in angular order of their directions form a convex polygon (counter-clockwise,
+  // possibly with repeated vertices); a point strictly left of every proper edge is inside it.
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> edges;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector2d& a = extreme[k];
+    const Eigen::Vector2d& b = extreme[(k + 1) % 8];
+    if (a != b) edges.emplace_back(a, b);
+  }
+  if (edges.size() < 3) return;
+  auto inside = [&](const Eigen::Vector2d& q) {
+    for (const auto& [a, b] : edges)
+      if (cross2(a, b, q) <= 0) return false;
+    return true;
+  };
+  p.erase(std::remove_if(p.begin(), p.end(), inside), p.end());
+}
+
 // Andrew's monotone chain: counter-clockwise hull without collinear points.
 std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> p) {
+  dropInterior(p);
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -153,15 +186,17 @@ TableFit fitTablePlane(const std::vector<Eigen::Vector3f>& points_C,
   TableFit fit;
   fit.table.normal = normal;
   fit.table.offset = offset;
+  // The inliers in point order (PCL reports them in the shuffled order).
+  std::vector<char> is_inlier(points_C.size(), 0);
+  for (int k : inliers.indices) is_inlier[static_cast<std::size_t>(order[k])] = 1;
   fit.inliers.reserve(inliers.indices.size());
   std::vector<Eigen::Vector3f> inlier_points;
   inlier_points.reserve(inliers.indices.size());
-  for (int k : inliers.indices) {
-    const int i = order[static_cast<std::size_t>(k)];
-    fit.inliers.push_back(i);
+  for (std::size_t i = 0; i < points_C.size(); ++i) {
+    if (!is_inlier[i]) continue;
+    fit.inliers.push_back(static_cast<int>(i));
     inlier_points.push_back(points_C[i]);
   }
-  std::sort(fit.inliers.begin(), fit.inliers.end());
   fit.table.hull = projectedConvexHull(fit.table, inlier_points);
   return fit;
 }
