@@ -152,6 +152,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   const int n = static_cast<int>(m.objects.size());
   EquilibriumResult result;
   result.objects.resize(n);
+  result.contact_force.assign(m.prepared.size(), -1.0);
   std::vector<char> removed(n, 0), fixed(n, 0), wanted(n, 0);
   bool table_removed = false;
   auto mark = [&](const std::vector<int>& ids, std::vector<char>* flags) {
@@ -245,6 +246,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     for (int i : mem) {
       result.objects[i].evaluated = true;
       result.objects[i].grounded = grounded[root] != 0;
+      result.objects[i].component = root;
     }
     if (!grounded[root]) {
       // Nothing fixed holds the component: under gravity it falls.
@@ -345,6 +347,17 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         result.objects[i].residual = 1.0;
       }
       continue;
+    }
+    {
+      int col = 0;
+      for (int ci : component_contacts[root]) {
+        const PreparedContact& c = m.prepared[ci];
+        double force = 0.0;
+        for (const auto& cp : c.points) {
+          for (size_t e = 0; e < cp.edges.size(); ++e) force += std::max(0.0, x[col++]);
+        }
+        result.contact_force[ci] = force * w_ref;
+      }
     }
     for (int j = 0; j < k; ++j) {
       double residual = 0.0;

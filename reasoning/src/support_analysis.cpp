@@ -97,6 +97,7 @@ class Analysis {
     for (int b : bs) {
       if (full_.motionless(b)) wanted.push_back(b);
     }
+    dropImpliedMotionless(a, &wanted);
     if (wanted.empty()) return {};
     EquilibriumQuery q;
     q.removed = {a};
@@ -112,6 +113,48 @@ class Analysis {
       if (!r.motionless(b)) out.push_back(b);
     }
     return out;
+  }
+
+  // Removes from `wanted` (objects motionless in full_) those whose removal LP is implied to
+  // find them motionless once `a` is removed, component by component of full_: when in full_
+  // the contacts of `a` with the component carry no force and the component's total residual
+  // is at most half the tolerance (< 1), the full solution without `a`'s contacts is feasible
+  // for the removal LP of every part of the component (the removal query fixes more objects
+  // and drops a's rows and columns only), with a total slack <= tolerance / 2; so each part is
+  // grounded (an ungrounded part has an object with residual >= 1) and each of its objects
+  // has a residual <= tolerance / 2. A component is dropped only when all its wanted objects
+  // are implied: the removal LPs of the other components do not change (objects of different
+  // components of full_ are not connected through movable objects in the removal query).
+  void dropImpliedMotionless(int a, std::vector<int>* wanted) const {
+    const double tolerance = options_.equilibrium.tolerance;
+    if (!(tolerance < 1.0) || full_.contact_force.size() != contacts_.size()) return;
+    auto componentOf = [&](int id) {
+      if (id == kTableId) return -1;
+      return full_.objects[index_.at(id)].component;
+    };
+    std::map<int, bool> implied;  // component of full_ -> all its wanted objects implied
+    for (int b : *wanted) {
+      const int comp = componentOf(b);
+      if (comp < 0) return;  // not expected: b is motionless in full_
+      if (implied.count(comp)) continue;
+      bool ok = true;
+      double total = 0.0;
+      for (const auto& o : full_.objects) {
+        if (o.component == comp) total += o.residual;
+      }
+      ok = total <= 0.5 * tolerance;
+      for (size_t k = 0; ok && k < contacts_.size(); ++k) {
+        const Contact& c = contacts_[k];
+        if (c.body_a != a && c.body_b != a) continue;
+        const int other = c.body_a == a ? c.body_b : c.body_a;
+        const bool acts = componentOf(a) == comp || componentOf(other) == comp;
+        if (acts && !(full_.contact_force[k] == 0.0)) ok = false;
+      }
+      implied[comp] = ok;
+    }
+    wanted->erase(std::remove_if(wanted->begin(), wanted->end(),
+                                 [&](int b) { return implied.at(componentOf(b)); }),
+                  wanted->end());
   }
 
   void addEdge(int a, int b, SupportEdge::Kind kind) {

@@ -63,6 +63,9 @@ struct ObjectEquilibrium {
   bool motionless = false;  ///< residual <= tolerance (fixed objects count as motionless)
   double residual = 0.0;    ///< sum of the object's slacks, fraction of its weight
   bool grounded = false;    ///< its component touches a fixed body
+  /// The component it was evaluated in (objects solved in one LP share it; a scene index, not
+  /// an id); -1 when not evaluated.
+  int component = -1;
 };
 
 /// Whether the LPs could be solved.
@@ -77,6 +80,11 @@ struct EquilibriumResult {
   EquilibriumStatus status = EquilibriumStatus::kOk;
   std::string message;                     ///< details when status != kOk
   std::vector<ObjectEquilibrium> objects;  ///< one per scene object, in scene order
+  /// Per contact of the checker (EquilibriumCheck::contacts() order): the total force it
+  /// carries in the optimal LP solution of its component, N (the sum of its cone-edge force
+  /// magnitudes); -1 when the contact is in no component solved to optimality (removed,
+  /// between fixed bodies, outside `only`, ungrounded, or LP failed).
+  std::vector<double> contact_force;
   int lp_solved = 0;                       ///< number of LPs solved (for benchmarks)
 
   bool ok() const { return status == EquilibriumStatus::kOk; }
