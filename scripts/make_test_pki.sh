@@ -2,8 +2,7 @@
 # make_test_pki.sh OUT_DIR [IDENTITY ...]
 #
 # Makes a TEST public-key infrastructure for DDS Security (Fast DDS builtin plugins PKI-DH,
-# Access-Permissions, AES-GCM-GMAC) in OUT_DIR. Not for production: the keys are unencrypted and
-# the permissions allow every topic in every domain to each identity.
+# Access-Permissions, AES-GCM-GMAC) in OUT_DIR. Not for production: the keys are unencrypted.
 #
 #   ca_cert.pem, ca_key.pem          one test CA (ECDSA P-256, self-signed), used both as the
 #                                    identity CA and as the permissions CA
@@ -12,13 +11,20 @@
 #   governance.xml / .smime          the domain rules: no unauthenticated participants, join access
 #                                    control, discovery, liveliness, RTPS messages and user data
 #                                    encrypted (AES-GCM)
-#   permissions.xml / .smime         one grant per identity: publish and subscribe to every topic
+#   permissions.xml / .smime         one grant per identity, by its name (any topic prefix):
+#       perception  publishes support_graph; subscribes cloud and */points (camera topics)
+#       reasoning   subscribes support_graph, task_request; publishes removal_plan
+#       planner     subscribes support_graph, removal_plan; publishes grasp_schedule
+#       bringup     all of these (cairn bringup runs every component under one identity)
+#       client      publishes task_request; subscribes removal_plan, grasp_schedule
+#       camera      publishes cloud and */points
+#       observer    and any other name: subscribes support_graph, removal_plan, grasp_schedule
 #   <identity>.json                  the "dds.security" object of a component config for it
 #
 # Needs openssl (Debian base). Exit codes: 0 ok, 1 openssl failed, 2 bad arguments.
 set -euo pipefail
 
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; }
 if [[ $# -lt 1 || "$1" == "-h" || "$1" == "--help" ]]; then
   usage
   [[ $# -lt 1 ]] && exit 2 || exit 0
@@ -85,7 +91,34 @@ cat > governance.xml <<'EOF'
 </dds>
 EOF
 
-# Permissions: one grant per identity.
+# Permissions: one grant per identity, narrowed to its role's topics. Topic expressions are
+# fnmatch patterns ('*' also matches '/'), so "rt/*/support_graph" covers every topic prefix.
+topics() {  # topics NAME... -> <topic> elements for rt/*/NAME
+  local t
+  for t in "$@"; do printf '<topic>rt/*/%s</topic>' "$t"; done
+}
+rule() {  # rule publish|subscribe TOPIC_ELEMENTS
+  [[ -z "$2" ]] && return 0
+  printf '        <%s><topics>%s</topics></%s>\n' "$1" "$2" "$1"
+}
+grants_of() {  # grants_of IDENTITY -> the <publish>/<subscribe> rules of its role
+  local cloud results
+  cloud=$(topics cloud points)
+  results=$(topics support_graph removal_plan grasp_schedule)
+  case "$1" in
+    perception) rule publish "$(topics support_graph)"; rule subscribe "$cloud" ;;
+    reasoning)  rule publish "$(topics removal_plan)"
+                rule subscribe "$(topics support_graph task_request)" ;;
+    planner)    rule publish "$(topics grasp_schedule)"
+                rule subscribe "$(topics support_graph removal_plan)" ;;
+    bringup)    rule publish "$results$cloud"
+                rule subscribe "$results$cloud$(topics task_request)" ;;
+    client)     rule publish "$(topics task_request)"
+                rule subscribe "$(topics removal_plan grasp_schedule)" ;;
+    camera)     rule publish "$cloud" ;;
+    *)          rule subscribe "$results" ;;
+  esac
+}
 {
   cat <<'EOF'
 <?xml version="1.0" encoding="UTF-8"?>
@@ -95,15 +128,14 @@ EOF
 EOF
   for id in "${identities[@]}"; do
     # The subject in RFC 2253 form (last RDN first), as Fast DDS prints the certificate's; its
-    # comparison in 2.9 is attribute by attribute in order.
+    # comparison in 2.9 is attribute by attribute in order. What no rule allows is denied.
     cat <<EOF
     <grant name="${id}_grant">
       <subject_name>CN=${id},O=cairn test,C=XX</subject_name>
       <validity><not_before>2020-01-01T00:00:00</not_before><not_after>2035-01-01T00:00:00</not_after></validity>
       <allow_rule>
         <domains><id_range><min>0</min><max>232</max></id_range></domains>
-        <publish><topics><topic>*</topic></topics></publish>
-        <subscribe><topics><topic>*</topic></topics></subscribe>
+$(grants_of "$id")
       </allow_rule>
       <default>DENY</default>
     </grant>

@@ -34,9 +34,9 @@ cairn_add_test(perception_normals_test SOURCES perception/normal_estimation_test
 target_include_directories(perception_normals_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
 cairn_add_test(perception_segmentation_test SOURCES perception/segmentation_test.cpp LIBS cairn::perception cairn::synthetic)
 cairn_add_test(synthetic_scene_generator_test SOURCES synthetic/scene_generator_test.cpp LIBS cairn::synthetic)
-cairn_add_test(synth_command_test SOURCES apps/synth_command_test.cpp LIBS cairn::reasoning cairn::perception)
+cairn_add_test(synth_command_test SOURCES apps/synth_command_test.cpp LIBS cairn::reasoning cairn::perception cairn_test_support)
 add_dependencies(synth_command_test cairn)
-cairn_add_test(eval_command_test SOURCES apps/eval_command_test.cpp LIBS cairn::perception cairn::synthetic)
+cairn_add_test(eval_command_test SOURCES apps/eval_command_test.cpp LIBS cairn::perception cairn::synthetic cairn_test_support)
 add_dependencies(eval_command_test cairn)
 cairn_add_test(planner_test
   SOURCES planner/grasp_scheduler_test.cpp planner/hand_model_test.cpp planner/grasp_candidate_test.cpp
@@ -58,7 +58,7 @@ add_dependencies(record_replay_test cairn)
 cairn_add_test(perception_fit_mosd_test SOURCES perception/fit_mosd_test.cpp LIBS cairn::perception)
 cairn_add_test(removal_rendered_test SOURCES reasoning/removal_rendered_test.cpp LIBS cairn::reasoning cairn::perception cairn::synthetic cairn_test_support)
 cairn_add_test(perception_degenerate_test SOURCES perception/fitter_degenerate_test.cpp LIBS cairn::perception)
-cairn_add_test(fit_analyze_command_test SOURCES apps/fit_analyze_command_test.cpp LIBS cairn::perception cairn::synthetic)
+cairn_add_test(fit_analyze_command_test SOURCES apps/fit_analyze_command_test.cpp LIBS cairn::perception cairn::synthetic cairn_test_support)
 add_dependencies(fit_analyze_command_test cairn)
 # Issue 7, tests 5 and 7: two hosts (network namespaces) and DDS Security, real processes.
 cairn_add_test(dds_two_hosts_test SOURCES dds/two_hosts_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
