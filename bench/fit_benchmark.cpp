@@ -14,9 +14,15 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_cylinder.h>
+#include <pcl/sample_consensus/sac_model_normal_sphere.h>
+#include <pcl/sample_consensus/sac_model_sphere.h>
 
-#include <chrono>
+#include <ctime>
+#include <cstdint>
+#include <memory>
+#include <type_traits>
 
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
@@ -26,7 +32,13 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// CPU time of the process, s: the machine is shared, and wall time would charge either side with
+// the others' load. (fitObject and PCL's RANSAC are single-threaded.)
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 constexpr double kThreshold = 0.008;  // inlier threshold for both, m
 
 enum class Shape { kCylinder, kSphere };
@@ -88,23 +100,75 @@ PclInput pclInput(const cairn::ObjectPoints& o) {
   return in;
 }
 
-// One PCL RANSAC run of exactly k iterations (probability 1 disables the early stop).
-void pclSegment(const PclInput& in, Shape shape, int k) {
-  pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
-  seg.setOptimizeCoefficients(false);
-  seg.setModelType(shape == Shape::kCylinder ? pcl::SACMODEL_CYLINDER : pcl::SACMODEL_SPHERE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setNormalDistanceWeight(0.1);
-  seg.setMaxIterations(k);
-  seg.setProbability(1.0);
-  seg.setDistanceThreshold(kThreshold);
-  seg.setRadiusLimits(0.005, 0.5);
-  seg.setInputCloud(in.cloud);
-  seg.setInputNormals(in.normals);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  seg.segment(inliers, coefficients);
-  benchmark::DoNotOptimize(inliers.indices.data());
+// PCL's model with counters: fits attempted, fits rejected by computeModelCoefficients (PCL
+// does not count them as iterations, but they cost time) and hypotheses scored
+// (countWithinDistance calls). The overrides only delegate.
+template <typename Base>
+class Counted : public Base {
+ public:
+  using Base::Base;
+  bool computeModelCoefficients(const pcl::Indices& samples,
+                                Eigen::VectorXf& coefficients) const override {
+    ++fits;
+    const bool ok = Base::computeModelCoefficients(samples, coefficients);
+    if (!ok) ++rejected;
+    return ok;
+  }
+  std::size_t countWithinDistance(const Eigen::VectorXf& coefficients,
+                                  const double threshold) const override {
+    ++scored;
+    return Base::countWithinDistance(coefficients, threshold);
+  }
+  mutable long fits = 0, rejected = 0, scored = 0;
+};
+
+struct PclCounts {
+  long fits = 0, rejected = 0, scored = 0;
+};
+
+// What SACSegmentationFromNormals::segment does for these model types, built directly so that the
+// scored hypotheses can be counted: the model (cylinder: normal distance weight 0.1; radius
+// limits as cairn's), RandomSampleConsensus with max k iterations and probability 1 (log(1 - p)
+// = -inf: the adaptive stop never triggers; PCL then scores k + 1 hypotheses), no coefficient
+// optimization, the final inlier selection.
+template <typename Model>
+PclCounts pclRun(const PclInput& in, int k, bool with_normals) {
+  auto model = std::make_shared<Counted<Model>>(in.cloud, false);
+  if constexpr (std::is_base_of_v<pcl::SampleConsensusModelFromNormals<pcl::PointXYZ, pcl::Normal>,
+                                  Model>) {
+    if (with_normals) {
+      model->setInputNormals(in.normals);
+      model->setNormalDistanceWeight(0.1);
+    }
+  }
+  model->setRadiusLimits(0.005, 0.5);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> sac(model, kThreshold);
+  sac.setMaxIterations(k);
+  sac.setProbability(1.0);
+  sac.computeModel();
+  pcl::Indices inliers;
+  sac.getInliers(inliers);
+  benchmark::DoNotOptimize(inliers.data());
+  return {model->fits, model->rejected, model->scored};
+}
+
+// PCL's models: SACMODEL_CYLINDER (with normals), SACMODEL_SPHERE (what
+// SACSegmentationFromNormals uses for SACMODEL_SPHERE: it does not read the normals; its distance
+// loop is PCL's vectorized one) and SACMODEL_NORMAL_SPHERE (the sphere with normals, weight 0.1).
+enum class PclModel { kCylinder, kSphere, kNormalSphere };
+
+PclCounts pclSegment(const PclInput& in, PclModel model, int k) {
+  using P = pcl::PointXYZ;
+  using N = pcl::Normal;
+  switch (model) {
+    case PclModel::kCylinder:
+      return pclRun<pcl::SampleConsensusModelCylinder<P, N>>(in, k, true);
+    case PclModel::kSphere:
+      return pclRun<pcl::SampleConsensusModelSphere<P>>(in, k, false);
+    case PclModel::kNormalSphere:
+      return pclRun<pcl::SampleConsensusModelNormalSphere<P, N>>(in, k, true);
+  }
+  return {};
 }
 
 cairn::FitterOptions fitterOptions(int k, bool score_all) {
@@ -139,47 +203,81 @@ BENCHMARK(BM_CairnFit)
     ->ArgsProduct({{1000, 4000, 16000}, {300}, {1}})
     ->Unit(benchmark::kMillisecond);
 
-/// PCL's RANSAC with normals: range(0) points, range(1) iterations, range(2) 0 cylinder 1 sphere.
+// range(2) of the PCL benchmarks: 0 cylinder cloud / SACMODEL_CYLINDER, 1 sphere cloud /
+// SACMODEL_SPHERE, 2 sphere cloud / SACMODEL_NORMAL_SPHERE.
+PclModel pclModel(std::int64_t arg) {
+  return arg == 0 ? PclModel::kCylinder : (arg == 1 ? PclModel::kSphere : PclModel::kNormalSphere);
+}
+Shape cloudOf(std::int64_t arg) { return arg == 0 ? Shape::kCylinder : Shape::kSphere; }
+
+void setPclCounters(benchmark::State& state, const PclCounts& c, double runs) {
+  state.counters["pcl scored/run"] = static_cast<double>(c.scored) / runs;
+  state.counters["pcl rejected/run"] = static_cast<double>(c.rejected) / runs;
+}
+
+/// PCL's RANSAC: range(0) points, range(1) iterations, range(2) the model (see pclModel). hyp/s
+/// counts the hypotheses PCL really scored (countWithinDistance calls; the time of the rejected
+/// samples is included).
 void BM_PclRansac(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0)), k = static_cast<int>(state.range(1));
-  const Shape shape = state.range(2) == 0 ? Shape::kCylinder : Shape::kSphere;
-  const PclInput in = pclInput(objectPoints(shape, n));
-  for (auto _ : state) pclSegment(in, shape, k);
+  const PclInput in = pclInput(objectPoints(cloudOf(state.range(2)), n));
+  PclCounts total;
+  for (auto _ : state) {
+    const PclCounts c = pclSegment(in, pclModel(state.range(2)), k);
+    total.fits += c.fits, total.rejected += c.rejected, total.scored += c.scored;
+  }
   state.counters["points"] = static_cast<double>(in.cloud->size());
   state.counters["hyp/s"] =
-      benchmark::Counter(static_cast<double>(k) * state.iterations(), benchmark::Counter::kIsRate);
+      benchmark::Counter(static_cast<double>(total.scored), benchmark::Counter::kIsRate);
+  setPclCounters(state, total, static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_PclRansac)
-    ->ArgsProduct({{1000, 4000, 16000}, {300}, {0, 1}})
+    ->ArgsProduct({{1000, 4000, 16000}, {300}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 
-/// Both on the same cloud and k: range(0) points, range(1) iterations, range(2) 0 cylinder 1
-/// sphere cloud (PCL fits that model). cairn scores every point here, as PCL does. Counters:
-/// cairn's hypotheses per type per second, PCL's, and their ratio.
+/// Both on the same cloud and k: range(0) points, range(1) iterations, range(2) the PCL model
+/// (see pclModel; cairn fits the cylinder or sphere cloud). cairn scores every point here, as
+/// PCL does. Counters: cairn's hypotheses per type per second (k / fit time: cairn's iterations
+/// that produced a fit are counted, see "cairn iterations/run"), PCL's (hypotheses it really
+/// scored / its time), and their ratio.
 void BM_RateRatio(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0)), k = static_cast<int>(state.range(1));
-  const Shape shape = state.range(2) == 0 ? Shape::kCylinder : Shape::kSphere;
+  const Shape shape = cloudOf(state.range(2));
   const cairn::ObjectPoints o = objectPoints(shape, n);
   const PclInput in = pclInput(o);
   const cairn::FitterOptions options = fitterOptions(k, true);
+  const Rendered& r = rendered(shape);
   double t_cairn = 0.0, t_pcl = 0.0;
+  long cairn_iterations = 0;
+  PclCounts total;
   for (auto _ : state) {
-    const Clock::time_point a = Clock::now();
-    cairnFit(o, shape, options);
-    const Clock::time_point b = Clock::now();
-    pclSegment(in, shape, k);
-    const Clock::time_point c = Clock::now();
-    t_cairn += std::chrono::duration<double>(b - a).count();
-    t_pcl += std::chrono::duration<double>(c - b).count();
+    const double a = cpuSeconds();
+    cairn::Rng rng(5);
+    cairn::ObjectFitSummary summary;
+    const cairn::ObjectDistribution d =
+        cairn::fitObject(o, r.scene.table, r.scene.gravity, options, rng, &r.depth, &summary);
+    benchmark::DoNotOptimize(d.point_count);
+    const double b = cpuSeconds();
+    const PclCounts c = pclSegment(in, pclModel(state.range(2)), k);
+    const double e = cpuSeconds();
+    t_cairn += b - a;
+    t_pcl += e - b;
+    cairn_iterations += summary.iterations;
+    total.fits += c.fits, total.rejected += c.rejected, total.scored += c.scored;
   }
   const double runs = static_cast<double>(state.iterations());
   state.counters["points"] = static_cast<double>(o.points.size());
-  state.counters["cairn hyp/s per type"] = k * runs / t_cairn;
-  state.counters["pcl hyp/s"] = k * runs / t_pcl;
-  state.counters["ratio"] = t_pcl / t_cairn;
+  state.counters["cairn iterations/run"] = static_cast<double>(cairn_iterations) / runs;
+  state.counters["cairn ms"] = 1e3 * t_cairn / runs;
+  state.counters["pcl ms"] = 1e3 * t_pcl / runs;
+  state.counters["cairn hyp/s per type"] = static_cast<double>(cairn_iterations) / t_cairn;
+  state.counters["pcl hyp/s"] = static_cast<double>(total.scored) / t_pcl;
+  setPclCounters(state, total, runs);
+  state.counters["ratio"] = (static_cast<double>(cairn_iterations) / t_cairn) /
+                            (static_cast<double>(total.scored) / t_pcl);
 }
 BENCHMARK(BM_RateRatio)
-    ->ArgsProduct({{1000, 4000, 16000}, {300}, {0, 1}})
+    ->ArgsProduct({{1000, 4000, 16000}, {300}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -5,6 +5,7 @@ add_library(cairn_perception
   src/depth_image.cpp
   src/normal_estimation.cpp
   src/minimal_fits.cpp
+  src/fit_kernels.cpp
   src/primitive_scoring.cpp
   src/extent_completion.cpp
   src/state_alignment.cpp
@@ -22,3 +23,6 @@ target_include_directories(cairn_perception PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(cairn_perception PUBLIC cairn::core PRIVATE cairn_pcl Threads::Threads)
 install(TARGETS cairn_perception EXPORT cairnTargets)
+# The scoring and fit kernels vectorize only without errno on sqrt and with non-trapping compares (both
+# leave every computed value unchanged; no reassociation).
+set_source_files_properties(src/primitive_scoring.cpp src/fit_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

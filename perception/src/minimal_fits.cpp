@@ -1,5 +1,7 @@
 #include "minimal_fits.h"
 
+#include "fit_kernels.h"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -17,6 +19,9 @@ double quantile(std::vector<double>& v, double f) {
 
 double median(std::vector<double>& v) { return quantile(v, 0.5); }
 
+// Largest trim count k handled without allocation by trimmedRange.
+constexpr std::size_t kSmallTrim = 32;
+
 // The values at fractions `trim` and 1 - `trim` of v (the k-th smallest and largest, k =
 // floor(trim (n - 1))) without reordering v: one pass with two heaps of k + 1 values.
 void trimmedRange(const std::vector<double>& v, double trim, double* lo, double* hi) {
@@ -26,6 +31,31 @@ void trimmedRange(const std::vector<double>& v, double trim, double* lo, double*
     const auto mm = std::minmax_element(v.begin(), v.end());
     *lo = *mm.first;
     *hi = *mm.second;
+    return;
+  }
+  if (k < kSmallTrim) {
+    // The k + 1 smallest (ascending) and largest (descending) values in two small sorted arrays;
+    // a value enters only when it beats the current (k+1)-th, which is rare after the start.
+    double small[kSmallTrim], large[kSmallTrim];
+    const std::size_t m = k + 1;
+    std::copy(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), small);
+    std::sort(small, small + m);
+    std::reverse_copy(small, small + m, large);
+    for (std::size_t i = m; i < v.size(); ++i) {
+      const double x = v[i];
+      if (x < small[k]) {
+        std::size_t j = k;
+        for (; j > 0 && small[j - 1] > x; --j) small[j] = small[j - 1];
+        small[j] = x;
+      }
+      if (x > large[k]) {
+        std::size_t j = k;
+        for (; j > 0 && large[j - 1] < x; --j) large[j] = large[j - 1];
+        large[j] = x;
+      }
+    }
+    *lo = small[k];
+    *hi = large[k];
     return;
   }
   std::vector<double> small(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k + 1));
@@ -67,10 +97,9 @@ Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& a) {
 // Whether unit-free directions (dx, dy) spread over at least the arc `arc` (rad): the length of
 // their mean unit vector must not exceed that of directions spread evenly over such an arc,
 // sin(arc / 2) / (arc / 2). (Directions concentrated in a narrower arc have a longer mean.)
-bool spansArc(const std::vector<Eigen::Vector2d>& d, double arc) {
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector2d& v : d) sum += v.normalized();
-  const double mean_length = sum.norm() / static_cast<double>(d.size());
+// `sum`: the sum of the `count` directions' unit vectors.
+bool spansArc(const Eigen::Vector2d& sum, double count, double arc) {
+  const double mean_length = sum.norm() / count;
   return mean_length <= std::sin(0.5 * arc) / (0.5 * arc);
 }
 
@@ -79,9 +108,10 @@ bool spansArc(const std::vector<Eigen::Vector2d>& d, double arc) {
 bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
                 const FitContext& ctx, double* lo_out, double* hi_out) {
   const std::vector<Eigen::Vector3d>& pts = *ctx.points;
-  std::vector<double> t, rho;
-  t.reserve(pts.size());
-  rho.reserve(pts.size());
+  // Scratch buffers, reused across calls (no allocation per hypothesis).
+  thread_local std::vector<double> t, rho, cap_lo, cap_hi;
+  t.clear();
+  rho.clear();
   for (const Eigen::Vector3d& p : pts) {
     const Eigen::Vector3d w = p - c0;
     const double ta = w.dot(a);
@@ -95,7 +125,8 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   double lo, hi;
   trimmedRange(t, ctx.trim, &lo, &hi);
   const double t_camera = -a.dot(c0);
-  std::vector<double> cap_lo, cap_hi;
+  cap_lo.clear();
+  cap_hi.clear();
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double to_side = r - rho[i];
     if (t_camera > hi && std::abs(t[i] - hi) < ctx.inlier_threshold &&
@@ -123,7 +154,8 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   const Eigen::Vector3d b2 = a.cross(b1);
   // Axial coordinates measured from the origin (the camera) along a: caps towards the camera are
   // the low end when the points lie at positive t.
-  std::vector<double> t(pts.size());
+  thread_local std::vector<double> t, qx, qy;  // scratch, reused across calls
+  t.resize(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) t[i] = a.dot(pts[i]);
   double lo, hi;
   trimmedRange(t, ctx.trim, &lo, &hi);
@@ -132,23 +164,24 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   const double keep_hi = hi < 0.0 ? hi - ctx.inlier_threshold : 1e300;
   // At most kMaxCirclePoints (evenly spread over the points) are used: plenty for a circle.
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
-  std::vector<Eigen::Vector2d> q;
-  q.reserve(pts.size() / stride + 1);
+  qx.clear();
+  qy.clear();
   for (std::size_t i = 0; i < pts.size(); i += stride)
-    if (t[i] >= keep_lo && t[i] <= keep_hi) q.emplace_back(b1.dot(pts[i]), b2.dot(pts[i]));
-  if (q.size() < 6) return false;
+    if (t[i] >= keep_lo && t[i] <= keep_hi) {
+      qx.push_back(b1.dot(pts[i]));
+      qy.push_back(b2.dot(pts[i]));
+    }
+  const std::size_t nq = qx.size();
+  if (nq < 6) return false;
   // Kasa: x² + y² + D x + E y + F = 0 in least squares (centred for conditioning).
   Eigen::Vector2d m = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector2d& x : q) m += x;
-  m /= static_cast<double>(q.size());
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector2d& x : q) {
-    const Eigen::Vector2d d = x - m;
-    const Eigen::Vector3d row(d.x(), d.y(), 1.0);
-    A += row * row.transpose();
-    rhs -= row * d.squaredNorm();
-  }
+  for (std::size_t i = 0; i < nq; ++i) m += Eigen::Vector2d(qx[i], qy[i]);
+  m /= static_cast<double>(nq);
+  double k[9];
+  kasaSums(qx.data(), qy.data(), nq, m.x(), m.y(), k);
+  Eigen::Matrix3d A;
+  A << k[0], k[1], k[2], k[1], k[3], k[4], k[2], k[4], k[5];
+  const Eigen::Vector3d rhs(-k[6], -k[7], -k[8]);
   const Eigen::Vector3d def = A.ldlt().solve(rhs);
   if (!def.allFinite()) return false;
   Eigen::Vector2d c = m - 0.5 * def.head<2>();
@@ -159,19 +192,12 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   // Gauss-Newton on the points near the circle.
   for (int iter = 0; iter < 3; ++iter) {
     const double band = std::max(ctx.inlier_threshold, 0.2 * radius);
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    int used = 0;
-    for (const Eigen::Vector2d& x : q) {
-      const Eigen::Vector2d d = x - c;
-      const double len = d.norm();
-      if (len < 1e-9 || std::abs(len - radius) > band) continue;
-      const Eigen::Vector3d J(-d.x() / len, -d.y() / len, -1.0);
-      H += J * J.transpose();
-      g += J * (len - radius);
-      ++used;
-    }
-    if (used < 6) return false;
+    double h[9];
+    circleStepSums(qx.data(), qy.data(), nq, c.x(), c.y(), radius, band, h);
+    if (h[5] < 6.0) return false;
+    Eigen::Matrix3d H;
+    H << h[0], h[1], h[2], h[1], h[3], h[4], h[2], h[4], h[5];
+    const Eigen::Vector3d g(h[6], h[7], h[8]);
     const Eigen::Vector3d step = H.ldlt().solve(-g);
     if (!step.allFinite()) return false;
     c += step.head<2>();
@@ -182,12 +208,10 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   // The side must show its curvature: the points near the circle must cover an arc of at least
   // kMinCylinderArc (trimmed), or a flat face would pass for a slice of a huge cylinder.
   const double band = std::max(ctx.inlier_threshold, 0.2 * radius);
-  std::vector<Eigen::Vector2d> near;
-  for (const Eigen::Vector2d& x : q) {
-    const Eigen::Vector2d d = x - c;
-    if (std::abs(d.norm() - radius) <= band) near.push_back(d);
-  }
-  if (near.size() < 6 || !spansArc(near, kMinCylinderArc)) return false;
+  double near[3];
+  nearCircleSums(qx.data(), qy.data(), nq, c.x(), c.y(), radius, band, near);
+  if (near[2] < 6.0 || !spansArc(Eigen::Vector2d(near[0], near[1]), near[2], kMinCylinderArc))
+    return false;
   *c0 = c.x() * b1 + c.y() * b2;
   *r = radius;
   return true;
@@ -221,8 +245,8 @@ bool refineSphere(const std::vector<Eigen::Vector3d>& pts, const FitContext& ctx
   double radius = *r;
   const double band = std::max(ctx.inlier_threshold, 0.2 * radius);
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
-  std::vector<const Eigen::Vector3d*> q;
-  q.reserve(pts.size() / stride + 1);
+  thread_local std::vector<const Eigen::Vector3d*> q;  // scratch, reused across calls
+  q.clear();
   for (std::size_t i = 0; i < pts.size(); i += stride)
     if (std::abs((pts[i] - c).norm() - radius) < band) q.push_back(&pts[i]);
   if (q.size() < 6) return true;
@@ -313,7 +337,7 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
 
   // Extents: trimmed ranges along the axes.
   const std::size_t n = pts.size();
-  std::vector<double> proj[3];
+  thread_local std::vector<double> proj[3], face[3];  // scratch, reused across calls
   for (int k = 0; k < 3; ++k) proj[k].resize(n);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) proj[k][i] = R.col(k).dot(pts[i]);
@@ -325,7 +349,7 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
   // farthest out.
   int front[3];  // 0: low face, 1: high face, -1: none
   for (int k = 0; k < 3; ++k) front[k] = lo[k] > 0.0 ? 0 : (hi[k] < 0.0 ? 1 : -1);
-  std::vector<double> face[3];
+  for (int k = 0; k < 3; ++k) face[k].clear();
   for (std::size_t i = 0; i < n; ++i) {
     int best_k = 0;
     double best_d = -1e300;

@@ -74,7 +74,8 @@ ExtentOptions extentOptions(const FitterOptions& o) {
 
 // Everything one object's RANSAC works with.
 struct ObjectRun {
-  std::vector<Eigen::Vector3d> scoring;  // the scoring points
+  std::vector<Eigen::Vector3d> scoring;     // the scoring points
+  std::vector<Eigen::Vector3d> completion;  // the first completion_points of them (random)
   std::vector<OrientedPoint> pool;       // sample candidates with normals
   FitContext context;
   double min_separation = 0.003;
@@ -108,6 +109,10 @@ void prepare(const ObjectPoints& object, const Table& table, const Eigen::Vector
   const int n = run->point_count;
   const int n_score = options.scoring_points > 0 ? std::min(options.scoring_points, n) : n;
   for (int i : randomSubset(n, n_score, rng)) run->scoring.push_back(finite[i].cast<double>());
+  // The scoring points are in random order: their first ones are a random subsample.
+  const int n_complete =
+      options.completion_points > 0 ? std::min(options.completion_points, n_score) : n_score;
+  run->completion.assign(run->scoring.begin(), run->scoring.begin() + n_complete);
 
   const std::vector<int> pool = randomSubset(n, std::min(options.sample_pool, n), rng);
   const std::vector<internal::PointNormal> normals =
@@ -155,7 +160,7 @@ void prepare(const ObjectPoints& object, const Table& table, const Eigen::Vector
   if (major.norm() < 1e-6) major = flat * Eigen::Vector3d::UnitY();
   major.normalize();
 
-  run->context.points = &run->scoring;
+  run->context.points = &run->completion;
   run->context.up = run->up;
   run->context.major_horizontal = major;
   run->context.inlier_threshold = options.inlier_threshold;
@@ -292,6 +297,7 @@ bool FitterOptions::isValid(std::string* why) const {
   if (!positive(beta)) return fail("beta must be positive and finite");
   if (!positive(inlier_threshold)) return fail("inlier_threshold must be positive");
   if (scoring_points < 0) return fail("scoring_points must be >= 0");
+  if (completion_points < 0) return fail("completion_points must be >= 0");
   if (sample_pool < 3) return fail("sample_pool must be >= 3");
   if (!positive(normal_radius)) return fail("normal_radius must be positive");
   if (normal_neighbors < 0) return fail("normal_neighbors must be >= 0");
@@ -342,7 +348,7 @@ std::array<std::vector<Hypothesis>, kPrimitiveTypeCount> generateHypotheses(
   const ExtentOptions eo = extentOptions(options);
   for (auto& hyps : run.hypotheses)
     for (Hypothesis& h : hyps)
-      h.hidden = internal::hiddenExtents(h.primitive, run.scoring, table, *run.depth, eo);
+      h.hidden = internal::hiddenExtents(h.primitive, run.completion, table, *run.depth, eo);
   if (wins) *wins = run.wins;
   return run.hypotheses;
 }
@@ -384,7 +390,7 @@ ObjectDistribution finishObject(const ObjectPoints& object, ObjectRun& run, cons
         if (w[j] < kWeightCutoff) continue;
         Hypothesis h = hyps[j];
         h.hidden =
-            internal::hiddenExtents(h.primitive, run.scoring, table, *run.depth, eo, obstacles);
+            internal::hiddenExtents(h.primitive, run.completion, table, *run.depth, eo, obstacles);
         kept.push_back(std::move(h));
         kept_w.push_back(w[j]);
       }

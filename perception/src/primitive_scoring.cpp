@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 namespace cairn::internal {
 
 // Distances are computed in single precision on coordinates relative to the points' centroid
-// (nothing is lost at table-top scales), in fixed-size blocks of Eigen arrays that Eigen
-// vectorizes; sums are accumulated in double.
+// (nothing is lost at table-top scales) in plain loops that GCC vectorizes (SSE2, and AVX2 where
+// the CPU has it); sums are accumulated in float lanes and flushed to double every 1024 points.
 
 ScoringPoints::ScoringPoints(const std::vector<Eigen::Vector3d>& points) {
   origin_ = Eigen::Vector3d::Zero();
@@ -26,76 +25,157 @@ ScoringPoints::ScoringPoints(const std::vector<Eigen::Vector3d>& points) {
 
 namespace {
 
-constexpr int kChunk = 64;
-using Chunk = Eigen::Array<float, kChunk, 1>;
-using ChunkMap = Eigen::Map<const Chunk>;
-using TailMap = Eigen::Map<const Eigen::ArrayXf>;
+// The kernels: plain loops over the coordinate arrays, written so that GCC vectorizes them (no
+// Eigen types inside: they are also compiled for AVX2, see kScoringClones, and Eigen's layout
+// must not depend on the target). Lanes of kLanes partial sums in float, flushed to double every
+// kBlock points; the point's squared distance is min'ed with τ² (truncated SSE) and counted as
+// an inlier below τ².
+constexpr std::size_t kLanes = 16;
+constexpr std::size_t kBlock = 1024;  // a multiple of kLanes
 
-// Runs `d2` (squared distances of a block of points) over all points in chunks and sums the
-// score: inliers below tau², SSE truncated at tau².
-template <typename SquaredDistance>
-Score accumulate(const ScoringPoints& pts, double tau, SquaredDistance d2) {
-  const float tau2 = static_cast<float>(tau * tau);
-  const std::size_t n = pts.size();
-  Score s;
-  double sse = 0.0;
-  std::size_t i = 0;
-  for (; i + kChunk <= n; i += kChunk) {
-    const Chunk d = d2(ChunkMap(pts.x() + i), ChunkMap(pts.y() + i), ChunkMap(pts.z() + i));
-    s.inliers += static_cast<int>((d < tau2).count());
-    sse += d.min(tau2).sum();
-  }
-  if (i < n) {
-    const Eigen::Index m = static_cast<Eigen::Index>(n - i);
-    const Eigen::ArrayXf d =
-        d2(TailMap(pts.x() + i, m), TailMap(pts.y() + i, m), TailMap(pts.z() + i, m));
-    s.inliers += static_cast<int>((d < tau2).count());
-    sse += d.min(tau2).sum();
-  }
-  s.sse = sse;
-  return s;
+// Runs the statements given (statements that set `float d2`, the squared distance of point p) over [0, n).
+#define CAIRN_SCORE_LOOP(...)                                              \
+  double total = 0.0;                                                     \
+  int count = 0;                                                          \
+  std::size_t i = 0;                                                      \
+  while (i < n) {                                                         \
+    const std::size_t end = n - i < kBlock ? n : i + kBlock;              \
+    float acc[kLanes] = {};                                               \
+    int cnt[kLanes] = {};                                                 \
+    for (; i + kLanes <= end; i += kLanes) {                              \
+      for (std::size_t j = 0; j < kLanes; ++j) {                          \
+        const std::size_t p = i + j;                                      \
+        float d2;                                                         \
+        __VA_ARGS__                                                              \
+        cnt[j] += d2 < tau2 ? 1 : 0;                                      \
+        acc[j] += d2 < tau2 ? d2 : tau2;                                  \
+      }                                                                   \
+    }                                                                     \
+    for (; i < end; ++i) {                                                \
+      const std::size_t p = i;                                            \
+      float d2;                                                           \
+      __VA_ARGS__                                                                \
+      cnt[0] += d2 < tau2 ? 1 : 0;                                        \
+      acc[0] += d2 < tau2 ? d2 : tau2;                                    \
+    }                                                                     \
+    for (std::size_t j = 0; j < kLanes; ++j) {                            \
+      total += static_cast<double>(acc[j]);                               \
+      count += cnt[j];                                                    \
+    }                                                                     \
+  }                                                                       \
+  out->sse = total;                                                       \
+  out->inliers = count;
+
+struct Sums {
+  double sse;
+  int inliers;
+};
+
+// Small helpers (macros: usable unchanged in every target clone).
+#define CAIRN_SQ(v) ((v) * (v))
+#define CAIRN_POS(v) ((v) > 0.0f ? (v) : 0.0f)
+#define CAIRN_NEG(v) ((v) < 0.0f ? (v) : 0.0f)
+#define CAIRN_MAX(a, b) ((a) > (b) ? (a) : (b))
+
+// Box: rotation R (row-major, columns are the box axes in C), centre c, half sizes h.
+// Outside: distance to the nearest point of the box; inside: to the nearest face.
+__attribute__((target_clones("avx2", "default"))) void boxKernel(
+    const float* x, const float* y, const float* z, std::size_t n, const float* R, const float* c,
+    const float* h, float tau2, Sums* out) {
+  const float r00 = R[0], r01 = R[1], r02 = R[2], r10 = R[3], r11 = R[4], r12 = R[5],
+              r20 = R[6], r21 = R[7], r22 = R[8];
+  const float cx = c[0], cy = c[1], cz = c[2], hx = h[0], hy = h[1], hz = h[2];
+  CAIRN_SCORE_LOOP({
+    const float wx = x[p] - cx, wy = y[p] - cy, wz = z[p] - cz;
+    const float dx = __builtin_fabsf(r00 * wx + r10 * wy + r20 * wz) - hx;
+    const float dy = __builtin_fabsf(r01 * wx + r11 * wy + r21 * wz) - hy;
+    const float dz = __builtin_fabsf(r02 * wx + r12 * wy + r22 * wz) - hz;
+    const float mxy = CAIRN_MAX(dx, dy);
+    const float m = CAIRN_MAX(mxy, dz);
+    const float in = CAIRN_NEG(m);
+    const float px = CAIRN_POS(dx), py = CAIRN_POS(dy), pz = CAIRN_POS(dz);
+    d2 = px * px + py * py + pz * pz + in * in;
+  })
+}
+
+// Cylinder: unit axis a, centre c, radius r, half height h.
+__attribute__((target_clones("avx2", "default"))) void cylinderKernel(
+    const float* x, const float* y, const float* z, std::size_t n, const float* a, const float* c,
+    float r, float h, float tau2, Sums* out) {
+  const float ax = a[0], ay = a[1], az = a[2], cx = c[0], cy = c[1], cz = c[2];
+  CAIRN_SCORE_LOOP({
+    const float wx = x[p] - cx, wy = y[p] - cy, wz = z[p] - cz;
+    const float t = ax * wx + ay * wy + az * wz;
+    const float rho2 = wx * wx + wy * wy + wz * wz - t * t;
+    const float dr = __builtin_sqrtf(CAIRN_POS(rho2)) - r;
+    const float da = __builtin_fabsf(t) - h;
+    const float m = CAIRN_MAX(dr, da);
+    const float in = CAIRN_NEG(m);
+    const float pr = CAIRN_POS(dr), pa = CAIRN_POS(da);
+    d2 = pr * pr + pa * pa + in * in;
+  })
+}
+
+// Sphere: centre c, radius r.
+__attribute__((target_clones("avx2", "default"))) void sphereKernel(
+    const float* x, const float* y, const float* z, std::size_t n, const float* c, float r,
+    float tau2, Sums* out) {
+  const float cx = c[0], cy = c[1], cz = c[2];
+  CAIRN_SCORE_LOOP({
+    const float dx = x[p] - cx, dy = y[p] - cy, dz = z[p] - cz;
+    const float d = __builtin_sqrtf(dx * dx + dy * dy + dz * dz) - r;
+    d2 = d * d;
+  })
+}
+
+#undef CAIRN_SCORE_LOOP
+#undef CAIRN_SQ
+#undef CAIRN_POS
+#undef CAIRN_NEG
+#undef CAIRN_MAX
+
+Score toScore(const Sums& s) {
+  Score out;
+  out.inliers = s.inliers;
+  out.sse = s.sse;
+  return out;
 }
 
 Score scoreBox(const Box& b, const ScoringPoints& pts, double tau) {
-  const Eigen::Matrix3f R = b.R_CB.toRotationMatrix().cast<float>();
-  const Eigen::Vector3f c = (b.center - pts.origin()).cast<float>();
-  const Eigen::Vector3f h = (0.5 * b.size).cast<float>();
-  return accumulate(pts, tau, [&](const auto& x, const auto& y, const auto& z) {
-    using A = typename std::decay_t<decltype(x)>::PlainObject;
-    const A wx = x - c.x(), wy = y - c.y(), wz = z - c.z();
-    const A dx = (R(0, 0) * wx + R(1, 0) * wy + R(2, 0) * wz).abs() - h.x();
-    const A dy = (R(0, 1) * wx + R(1, 1) * wy + R(2, 1) * wz).abs() - h.y();
-    const A dz = (R(0, 2) * wx + R(1, 2) * wy + R(2, 2) * wz).abs() - h.z();
-    // Outside: distance to the nearest point of the box; inside: to the nearest face. One of
-    // the two terms is zero.
-    const A in = dx.max(dy).max(dz).min(0.0f);
-    return A(dx.max(0.0f).square() + dy.max(0.0f).square() + dz.max(0.0f).square() + in.square());
-  });
+  const Eigen::Matrix3d R = b.R_CB.toRotationMatrix();
+  const Eigen::Vector3d c = b.center - pts.origin();
+  float Rf[9], cf[3], hf[3];
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) Rf[3 * r + k] = static_cast<float>(R(r, k));
+  for (int k = 0; k < 3; ++k) {
+    cf[k] = static_cast<float>(c[k]);
+    hf[k] = static_cast<float>(0.5 * b.size[k]);
+  }
+  Sums s{};
+  boxKernel(pts.x(), pts.y(), pts.z(), pts.size(), Rf, cf, hf, static_cast<float>(tau * tau), &s);
+  return toScore(s);
 }
 
 Score scoreCylinder(const Cylinder& cyl, const ScoringPoints& pts, double tau) {
-  const Eigen::Vector3f a = cyl.axis.cast<float>();
-  const Eigen::Vector3f c = (cyl.center - pts.origin()).cast<float>();
-  const float r = static_cast<float>(cyl.radius), h = 0.5f * static_cast<float>(cyl.height);
-  return accumulate(pts, tau, [&](const auto& x, const auto& y, const auto& z) {
-    using A = typename std::decay_t<decltype(x)>::PlainObject;
-    const A wx = x - c.x(), wy = y - c.y(), wz = z - c.z();
-    const A t = a.x() * wx + a.y() * wy + a.z() * wz;
-    const A dr = (wx.square() + wy.square() + wz.square() - t.square()).max(0.0f).sqrt() - r;
-    const A da = t.abs() - h;
-    const A in = dr.max(da).min(0.0f);
-    return A(dr.max(0.0f).square() + da.max(0.0f).square() + in.square());
-  });
+  const Eigen::Vector3d c = cyl.center - pts.origin();
+  const float af[3] = {static_cast<float>(cyl.axis.x()), static_cast<float>(cyl.axis.y()),
+                       static_cast<float>(cyl.axis.z())};
+  const float cf[3] = {static_cast<float>(c.x()), static_cast<float>(c.y()),
+                       static_cast<float>(c.z())};
+  Sums s{};
+  cylinderKernel(pts.x(), pts.y(), pts.z(), pts.size(), af, cf, static_cast<float>(cyl.radius),
+                 0.5f * static_cast<float>(cyl.height), static_cast<float>(tau * tau), &s);
+  return toScore(s);
 }
 
 Score scoreSphere(const Sphere& sp, const ScoringPoints& pts, double tau) {
-  const Eigen::Vector3f c = (sp.center - pts.origin()).cast<float>();
-  const float r = static_cast<float>(sp.radius);
-  return accumulate(pts, tau, [&](const auto& x, const auto& y, const auto& z) {
-    using A = typename std::decay_t<decltype(x)>::PlainObject;
-    const A d = ((x - c.x()).square() + (y - c.y()).square() + (z - c.z()).square()).sqrt() - r;
-    return A(d.square());
-  });
+  const Eigen::Vector3d c = sp.center - pts.origin();
+  const float cf[3] = {static_cast<float>(c.x()), static_cast<float>(c.y()),
+                       static_cast<float>(c.z())};
+  Sums s{};
+  sphereKernel(pts.x(), pts.y(), pts.z(), pts.size(), cf, static_cast<float>(sp.radius),
+               static_cast<float>(tau * tau), &s);
+  return toScore(s);
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 /// from the sample's normals, extents from the points; cylinder: axis, centre line and radius from
 /// the normals, height from the points; sphere: centre and radius from the normals), and score
 /// each fit on a subsample of the object's points: inliers within τ and the truncated sum of
-/// squared surface distances ε = Σ min(d², τ²). The iteration's type is the one with the lowest
+/// squared surface distances ε = Σ min(d², τ²). The parameters the sample does not determine
+/// (extents, circle, height) come from a fixed random subsample of those points (at most
+/// `completion_points`): the completion's cost does not grow with the scoring points. The iteration's type is the one with the lowest
 /// ε. P(type) = (iterations won by the type) / (iterations that produced a fit).
 ///
 /// Per type, every hypothesis of that type gets the Boltzmann weight
@@ -55,6 +57,10 @@ struct FitterOptions {
   double beta = 0.05;               ///< relative Boltzmann temperature (> 0), see the file comment
   double inlier_threshold = 0.008;  ///< τ: inlier distance and SSE truncation, m (> 0)
   int scoring_points = 500;         ///< points each hypothesis is scored on (0: all points)
+  /// Points a hypothesis is completed from (box extents, cylinder circle and height, sphere
+  /// refinement, hidden extents): a fixed random subsample of the scoring points (0: all of
+  /// them). With the defaults both are the same 500 points.
+  int completion_points = 500;
   int sample_pool = 1000;           ///< points with normals that minimal samples are drawn from
   double normal_radius = 0.015;     ///< neighbourhood radius of the normal estimation, m (> 0)
   int normal_neighbors = 0;         ///< > 0: k nearest neighbours instead of the radius

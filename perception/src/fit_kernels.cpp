@@ -1,0 +1,124 @@
+#include "fit_kernels.h"
+
+// Compiled with -fno-math-errno -fno-trapping-math (perception/CMakeLists.txt): square roots and
+// selects vectorize; no reassociation beyond the explicit lanes.
+
+namespace cairn::internal {
+namespace {
+constexpr std::size_t kLanes = 8;
+}  // namespace
+
+__attribute__((target_clones("avx2", "default"))) void kasaSums(const double* x, const double* y,
+                                                               std::size_t n, double mx,
+                                                               double my, double out[9]) {
+  double acc[9][kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t j = 0; j < kLanes; ++j) {
+      const double dx = x[i + j] - mx, dy = y[i + j] - my, s = dx * dx + dy * dy;
+      acc[0][j] += dx * dx;
+      acc[1][j] += dx * dy;
+      acc[2][j] += dx;
+      acc[3][j] += dy * dy;
+      acc[4][j] += dy;
+      acc[5][j] += 1.0;
+      acc[6][j] += dx * s;
+      acc[7][j] += dy * s;
+      acc[8][j] += s;
+    }
+  for (; i < n; ++i) {
+    const double dx = x[i] - mx, dy = y[i] - my, s = dx * dx + dy * dy;
+    acc[0][0] += dx * dx;
+    acc[1][0] += dx * dy;
+    acc[2][0] += dx;
+    acc[3][0] += dy * dy;
+    acc[4][0] += dy;
+    acc[5][0] += 1.0;
+    acc[6][0] += dx * s;
+    acc[7][0] += dy * s;
+    acc[8][0] += s;
+  }
+  for (int k = 0; k < 9; ++k) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < kLanes; ++j) sum += acc[k][j];
+    out[k] = sum;
+  }
+}
+
+#define CAIRN_CIRCLE_STEP(J)                                          \
+  {                                                                   \
+    const double dx = x[p] - cx, dy = y[p] - cy;                      \
+    const double len = __builtin_sqrt(dx * dx + dy * dy);             \
+    const double dev = len - r;                                       \
+    const bool ok = len >= 1e-9 && dev <= band && -dev <= band;       \
+    const double inv = ok ? 1.0 / len : 0.0;                          \
+    const double jx = -dx * inv, jy = -dy * inv, j1 = ok ? -1.0 : 0.0; \
+    const double e = ok ? dev : 0.0;                                  \
+    acc[0][J] += jx * jx;                                             \
+    acc[1][J] += jx * jy;                                             \
+    acc[2][J] += jx * j1;                                             \
+    acc[3][J] += jy * jy;                                             \
+    acc[4][J] += jy * j1;                                             \
+    acc[5][J] += j1 * j1;                                             \
+    acc[6][J] += jx * e;                                              \
+    acc[7][J] += jy * e;                                              \
+    acc[8][J] += j1 * e;                                              \
+  }
+
+__attribute__((target_clones("avx2", "default"))) void circleStepSums(
+    const double* x, const double* y, std::size_t n, double cx, double cy, double r, double band,
+    double out[9]) {
+  double acc[9][kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t j = 0; j < kLanes; ++j) {
+      const std::size_t p = i + j;
+      CAIRN_CIRCLE_STEP(j)
+    }
+  for (; i < n; ++i) {
+    const std::size_t p = i;
+    CAIRN_CIRCLE_STEP(0)
+  }
+  for (int k = 0; k < 9; ++k) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < kLanes; ++j) sum += acc[k][j];
+    out[k] = sum;
+  }
+}
+#undef CAIRN_CIRCLE_STEP
+
+#define CAIRN_NEAR(J)                                           \
+  {                                                             \
+    const double dx = x[p] - cx, dy = y[p] - cy;                \
+    const double len = __builtin_sqrt(dx * dx + dy * dy);       \
+    const double dev = len - r;                                 \
+    const bool ok = dev <= band && -dev <= band;                \
+    const double inv = ok && len > 0.0 ? 1.0 / len : 0.0;       \
+    acc[0][J] += dx * inv;                                      \
+    acc[1][J] += dy * inv;                                      \
+    acc[2][J] += ok ? 1.0 : 0.0;                                \
+  }
+
+__attribute__((target_clones("avx2", "default"))) void nearCircleSums(
+    const double* x, const double* y, std::size_t n, double cx, double cy, double r, double band,
+    double out[3]) {
+  double acc[3][kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t j = 0; j < kLanes; ++j) {
+      const std::size_t p = i + j;
+      CAIRN_NEAR(j)
+    }
+  for (; i < n; ++i) {
+    const std::size_t p = i;
+    CAIRN_NEAR(0)
+  }
+  for (int k = 0; k < 3; ++k) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < kLanes; ++j) sum += acc[k][j];
+    out[k] = sum;
+  }
+}
+#undef CAIRN_NEAR
+
+}  // namespace cairn::internal
