@@ -4,12 +4,16 @@
 //    (--peer). They discover each other and complete a run: the graph published in one namespace
 //    is planned in the other. Needs root (CAP_SYS_ADMIN / CAP_NET_ADMIN) and iproute2; skipped
 //    with a message otherwise.
+//    The same with DDS Security on (make_test_pki.sh's PKI, each component its own identity and
+//    grants; authentication handshakes and encrypted discovery and data over the veth pair);
+//    skipped also when openssl is not installed.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "process_harness.h"
@@ -97,34 +101,40 @@ std::vector<std::string> inNamespace(const std::string& ns, const std::string& b
   return a;
 }
 
-TEST(TwoHostsTest, ComponentsInTwoNetworkNamespacesCompleteARun) {
-  if (testing::binDir().empty()) GTEST_SKIP() << "CAIRN_BIN_DIR is not set (run through ctest)";
+// Why the two-host tests cannot run here (empty when they can).
+std::string whyNoTwoHosts() {
+  if (testing::binDir().empty()) return "CAIRN_BIN_DIR is not set (run through ctest)";
   if (::geteuid() != 0) {
-    GTEST_SKIP() << "two-host test skipped: network namespaces need root (running as uid "
-                 << ::geteuid() << ")";
+    return "two-host test skipped: network namespaces need root (running as uid " +
+           std::to_string(::geteuid()) + ")";
   }
-  NamespacePair hosts;
-  if (!hosts.ok()) GTEST_SKIP() << "two-host test skipped: " << hosts.why();
+  return {};
+}
 
-  const std::string dir = testing::tempDir("two_hosts");
+// Reasoning in namespace A, perception in B (each with `config_a` / `config_b` as --config when
+// not empty); the graph published in B must be planned in A. `dir` holds the logs.
+void completeARunAcross(const NamespacePair& hosts, const std::string& dir,
+                        const std::string& domain, const std::string& config_a,
+                        const std::string& config_b, bool secure) {
   const std::string scene = testing::exampleOrTestScene(dir);
-  constexpr const char* kDomain = "106";
-  const std::vector<std::string> dds = {"--domain", kDomain, "--profile", "cairn_lan_udp",
+  const std::vector<std::string> dds = {"--domain", domain, "--profile", "cairn_lan_udp",
                                         "--prefix", testing::testPrefix()};
-  auto with = [&](std::vector<std::string> extra) {
+  auto with = [&](const std::string& config, std::vector<std::string> extra) {
     std::vector<std::string> a = dds;
+    if (!config.empty()) a.insert(a.begin(), {"--config", config});
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
   // Host A runs reasoning and knows host B's address; host B runs perception and knows A's.
   Process reasoning(ipBinary(),
                     inNamespace(hosts.a(), testing::binDir() + "/cairn-reasoning",
-                                with({"--peer", NamespacePair::kAddressB})),
+                                with(config_a, {"--peer", NamespacePair::kAddressB})),
                     dir + "/reasoning.log");
   Process perception(ipBinary(),
                      inNamespace(hosts.b(), testing::binDir() + "/cairn-perception",
-                                 with({"--peer", NamespacePair::kAddressA, "--pcd", scene,
-                                       "--iterations", "100", "--samples", "40"})),
+                                 with(config_b, {"--peer", NamespacePair::kAddressA, "--pcd",
+                                                 scene, "--iterations", "100", "--samples",
+                                                 "40"})),
                      dir + "/perception.log");
 
   const auto published = perception.waitForLog(isEvent("graph_published"), kLong);
@@ -142,6 +152,10 @@ TEST(TwoHostsTest, ComponentsInTwoNetworkNamespacesCompleteARun) {
   EXPECT_TRUE(planned["complete"].get<bool>());
   // Discovery went both ways: perception saw reasoning's graph reader.
   EXPECT_FALSE(perception.waitForLog(isEvent("graph_subscribers"), 1s).is_null());
+  for (const Process* p : {&perception, &reasoning}) {
+    const auto started = p->waitForLog(isEvent("started"), 1s);
+    EXPECT_EQ(started.value("security", false), secure) << p->logPath();
+  }
 
   perception.signal(SIGTERM);
   reasoning.signal(SIGTERM);
@@ -151,6 +165,39 @@ TEST(TwoHostsTest, ComponentsInTwoNetworkNamespacesCompleteARun) {
   ASSERT_FALSE(stopped.is_null());
   EXPECT_EQ(stopped["plans_published"], 1);
   EXPECT_EQ(stopped["graphs_rejected"], 0);
+}
+
+TEST(TwoHostsTest, ComponentsInTwoNetworkNamespacesCompleteARun) {
+  const std::string why = whyNoTwoHosts();
+  if (!why.empty()) GTEST_SKIP() << why;
+  NamespacePair hosts;
+  if (!hosts.ok()) GTEST_SKIP() << "two-host test skipped: " << hosts.why();
+  completeARunAcross(hosts, testing::tempDir("two_hosts"), "106", "", "", false);
+}
+
+TEST(TwoHostsTest, SecureComponentsInTwoNetworkNamespacesCompleteARun) {
+  const std::string why = whyNoTwoHosts();
+  if (!why.empty()) GTEST_SKIP() << why;
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "secure two-host test skipped: openssl is not installed (needed to make the "
+                    "test PKI)";
+  }
+  NamespacePair hosts;
+  if (!hosts.ok()) GTEST_SKIP() << "two-host test skipped: " << hosts.why();
+  const std::string dir = testing::tempDir("two_hosts_secure");
+  const std::string pki = dir + "/pki";
+  ASSERT_TRUE(run("bash " + std::string(CAIRN_SOURCE_DIR) + "/scripts/make_test_pki.sh " + pki +
+                  " perception reasoning"))
+      << "make_test_pki.sh failed";
+  // A config per identity with only its "dds.security" (the rest comes from the command line).
+  auto configOf = [&](const std::string& identity) {
+    std::ifstream in(pki + "/" + identity + ".json");
+    const nlohmann::json c = {{"dds", {{"security", nlohmann::json::parse(in)}}}};
+    const std::string path = dir + "/" + identity + ".config.json";
+    std::ofstream(path) << c.dump(2);
+    return path;
+  };
+  completeARunAcross(hosts, dir, "109", configOf("reasoning"), configOf("perception"), true);
 }
 
 }  // namespace
