@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
-#include <sstream>
 
 #include "cairn/core/error.h"
 #include "convex_body.h"
@@ -228,14 +226,18 @@ void validateScene(const Scene& scene) {
   const std::string table_problem = scene.table.problem();
   throwInputErrorUnless(table_problem.empty(), "scene table: " + table_problem);
   throwInputErrorUnless(scene.gravity.allFinite(), "scene gravity is not finite");
-  std::set<int> ids;
+  // Runs once per sampled scene (twice per analysis): the messages are built only on failure.
+  auto name = [](int id) { return "scene object " + std::to_string(id); };
+  std::vector<int> ids;
+  ids.reserve(scene.objects.size());
   for (const auto& o : scene.objects) {
-    std::ostringstream name;
-    name << "scene object " << o.id;
-    throwInputErrorUnless(o.id >= 2, name.str() + ": object ids must be >= 2 (1 is the table)");
-    throwInputErrorUnless(ids.insert(o.id).second, name.str() + ": id appears twice");
+    if (o.id < 2) throw InputError(name(o.id) + ": object ids must be >= 2 (1 is the table)");
+    if (std::find(ids.begin(), ids.end(), o.id) != ids.end()) {
+      throw InputError(name(o.id) + ": id appears twice");
+    }
+    ids.push_back(o.id);
     const std::string why = o.primitive.problem();
-    throwInputErrorUnless(why.empty(), name.str() + ": " + why);
+    if (!why.empty()) throw InputError(name(o.id) + ": " + why);
   }
 }
 

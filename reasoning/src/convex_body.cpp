@@ -110,6 +110,13 @@ ConvexBody makeObjectBody(int id, const Primitive& primitive) {
   return body;
 }
 
+double boundingRadius(const Primitive& primitive) {
+  // The same arithmetic as makeObjectBody followed by ConvexBody::boundingRadius.
+  if (const Box* b = primitive.box()) return Eigen::Vector3d(0.5 * b->size).norm();
+  if (const Cylinder* c = primitive.cylinder()) return std::hypot(c->radius, 0.5 * c->height);
+  return primitive.sphere()->radius;
+}
+
 ConvexBody makeTableBody(int id, const Table& table) {
   ConvexBody body;
   body.kind = ConvexBody::Kind::kTable;

@@ -36,6 +36,8 @@ struct ConvexBody {
 };
 
 ConvexBody makeObjectBody(int id, const Primitive& primitive);
+/// makeObjectBody(id, primitive).boundingRadius(), without building the body.
+double boundingRadius(const Primitive& primitive);
 ConvexBody makeTableBody(int id, const Table& table);
 
 /// Separation of b from a along unit u (from a to b): min over b of u·y − max over a of u·x.

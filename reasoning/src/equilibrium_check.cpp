@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <sstream>
+#include <string>
 #include <unordered_map>
 
 #include "cairn/core/error.h"
@@ -20,16 +20,23 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
-// One contact point with its friction-cone edges (unit force directions on body_b).
-struct ConePoint {
-  Eigen::Vector3d p;
-  std::vector<Eigen::Vector3d> edges;
-};
-
+// One contact: its points and the edges of its friction cone (unit force directions on
+// body_b), the same at every point.
 struct PreparedContact {
   int a = -1;  // object index of body_a, or -1 for the table
   int b = -1;  // object index of body_b
-  std::vector<ConePoint> points;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3d> edges;
+};
+
+// Per-thread work space of check(): the LPs are tiny and many (one analysis per Monte Carlo
+// sample asks several), so their buffers are reused instead of allocated per LP.
+struct Scratch {
+  std::vector<std::vector<int>> members, component_contacts;
+  std::vector<int> local;
+  std::vector<CoinBigIndex> start;
+  std::vector<int> index;
+  std::vector<double> value, col_lb, col_ub, obj, rhs;
 };
 
 struct ObjectData {
@@ -99,18 +106,24 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
   m.g_unit = scene.gravity / g;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const auto& o = scene.objects[i];
-    const detail::ConvexBody body = detail::makeObjectBody(o.id, o.primitive);
     ObjectData d;
     d.id = o.id;
     d.center = o.primitive.center();
     d.weight = o.primitive.volume() * options.density * g;
-    d.length = std::max(body.boundingRadius(), 1e-6);
+    d.length = std::max(detail::boundingRadius(o.primitive), 1e-6);
     throwInputErrorUnless(std::isfinite(d.weight) && d.weight > 0.0,
                           "scene object " + std::to_string(o.id) + " has no positive mass");
     m.index_of[o.id] = static_cast<int>(i);
     m.objects.push_back(d);
   }
   const int k = options.cone_edges;
+  std::vector<double> cos_phi(k), sin_phi(k);
+  for (int j = 0; j < k; ++j) {
+    const double phi = 2.0 * M_PI * j / k;
+    cos_phi[j] = std::cos(phi);
+    sin_phi[j] = std::sin(phi);
+  }
+  m.prepared.reserve(contacts.size());
   for (const auto& c : contacts) {
     PreparedContact pc;
     auto indexOf = [&](int id) {
@@ -129,13 +142,11 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     // depend on the scene frame.
     Eigen::Vector3d t1, t2;
     detail::planeBasis(n, m.g_unit, &t1, &t2);
-    std::vector<Eigen::Vector3d> edges;
+    pc.edges.reserve(k);
     for (int j = 0; j < k; ++j) {
-      const double phi = 2.0 * M_PI * j / k;
-      edges.push_back(
-          (n + options.friction * (std::cos(phi) * t1 + std::sin(phi) * t2)).normalized());
+      pc.edges.push_back((n + options.friction * (cos_phi[j] * t1 + sin_phi[j] * t2)).normalized());
     }
-    for (const auto& p : c.points) pc.points.push_back({p, edges});
+    pc.points = c.points;
     m.prepared.push_back(std::move(pc));
   }
   m.contacts = std::move(contacts);
@@ -227,11 +238,20 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       if (wanted[i] && movable(i)) selected[findRoot(parent, i)] = 1;
     }
   }
-  std::vector<std::vector<int>> members(n);
+  thread_local Scratch scratch;
+  auto& members = scratch.members;
+  auto& component_contacts = scratch.component_contacts;
+  if (static_cast<int>(members.size()) < n) {
+    members.resize(n);
+    component_contacts.resize(n);
+  }
+  for (int i = 0; i < n; ++i) {
+    members[i].clear();
+    component_contacts[i].clear();
+  }
   for (int i = 0; i < n; ++i) {
     if (movable(i)) members[findRoot(parent, i)].push_back(i);
   }
-  std::vector<std::vector<int>> component_contacts(n);
   for (int ci = 0; ci < static_cast<int>(m.prepared.size()); ++ci) {
     const auto& c = m.prepared[ci];
     if (!active(c)) continue;
@@ -239,7 +259,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     if (i >= 0) component_contacts[findRoot(parent, i)].push_back(ci);
   }
 
-  std::ostringstream failures;
+  std::string failures;
   for (int root = 0; root < n; ++root) {
     const auto& mem = members[root];
     if (mem.empty() || !selected[root]) continue;
@@ -258,7 +278,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     }
     // Build the LP (column-major).
     const int k = static_cast<int>(mem.size());
-    std::unordered_map<int, int> local;
+    std::vector<int>& local = scratch.local;  // scene index -> index in the component
+    local.resize(n);
     double w_ref = 0.0;
     for (int j = 0; j < k; ++j) {
       local[mem[j]] = j;
@@ -266,13 +287,16 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     }
     w_ref /= k;
     const int rows = 6 * k;
-    std::vector<CoinBigIndex> start{0};
-    std::vector<int> index;
-    std::vector<double> value;
+    std::vector<CoinBigIndex>& start = scratch.start;
+    std::vector<int>& index = scratch.index;
+    std::vector<double>& value = scratch.value;
+    start.assign(1, 0);
+    index.clear();
+    value.clear();
     auto addEntries = [&](int obj, double sign, const Eigen::Vector3d& p,
                           const Eigen::Vector3d& e) {
       const ObjectData& o = m.objects[obj];
-      const int r0 = 6 * local.at(obj);
+      const int r0 = 6 * local[obj];
       const Eigen::Vector3d f = sign * e * (w_ref / o.weight);
       const Eigen::Vector3d t = sign * (p - o.center).cross(e) * (w_ref / (o.weight * o.length));
       // Explicit zeros are left out (CLP expects none).
@@ -291,10 +315,10 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     };
     for (int ci : component_contacts[root]) {
       const PreparedContact& c = m.prepared[ci];
-      for (const auto& cp : c.points) {
-        for (const auto& e : cp.edges) {
-          if (movable(c.b)) addEntries(c.b, 1.0, cp.p, e);
-          if (movable(c.a)) addEntries(c.a, -1.0, cp.p, e);
+      for (const auto& p : c.points) {
+        for (const auto& e : c.edges) {
+          if (movable(c.b)) addEntries(c.b, 1.0, p, e);
+          if (movable(c.a)) addEntries(c.a, -1.0, p, e);
           start.push_back(static_cast<CoinBigIndex>(index.size()));
         }
       }
@@ -308,9 +332,15 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       }
     }
     const int cols = static_cast<int>(start.size()) - 1;
-    std::vector<double> col_lb(cols, 0.0), col_ub(cols, COIN_DBL_MAX), obj(cols, 0.0);
+    std::vector<double>& col_lb = scratch.col_lb;
+    std::vector<double>& col_ub = scratch.col_ub;
+    std::vector<double>& obj = scratch.obj;
+    std::vector<double>& rhs = scratch.rhs;
+    col_lb.assign(cols, 0.0);
+    col_ub.assign(cols, COIN_DBL_MAX);
+    obj.assign(cols, 0.0);
     for (int c = force_columns; c < cols; ++c) obj[c] = 1.0;
-    std::vector<double> rhs(rows, 0.0);
+    rhs.assign(rows, 0.0);
     for (int j = 0; j < k; ++j) {
       for (int r = 0; r < 3; ++r) rhs[6 * j + r] = -m.g_unit[r];
     }
@@ -340,8 +370,9 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     const double* x = model.getColSolution();
     if (!optimal || x == nullptr) {
       result.status = EquilibriumStatus::kLpFailed;
-      failures << "CLP status " << model.status() << "/" << model.secondaryStatus()
-               << " for the component of object " << m.objects[mem[0]].id << "; ";
+      failures += "CLP status " + std::to_string(model.status()) + "/" +
+                  std::to_string(model.secondaryStatus()) + " for the component of object " +
+                  std::to_string(m.objects[mem[0]].id) + "; ";
       for (int i : mem) {
         result.objects[i].motionless = false;
         result.objects[i].residual = 1.0;
@@ -353,8 +384,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       for (int ci : component_contacts[root]) {
         const PreparedContact& c = m.prepared[ci];
         double force = 0.0;
-        for (const auto& cp : c.points) {
-          for (size_t e = 0; e < cp.edges.size(); ++e) force += std::max(0.0, x[col++]);
+        for (size_t e = 0; e < c.points.size() * c.edges.size(); ++e) {
+          force += std::max(0.0, x[col++]);
         }
         result.contact_force[ci] = force * w_ref;
       }
@@ -370,7 +401,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       oe.motionless = residual <= m.options.tolerance;
     }
   }
-  result.message = failures.str();
+  result.message = std::move(failures);
   return result;
 }
 
