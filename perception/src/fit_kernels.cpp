@@ -121,4 +121,50 @@ __attribute__((target_clones("avx2", "default"))) void nearCircleSums(
 }
 #undef CAIRN_NEAR
 
+#define CAIRN_SPHERE_STEP(J)                                                \
+  {                                                                         \
+    const double dx = x[p] - cx, dy = y[p] - cy, dz = z[p] - cz;            \
+    const double len = __builtin_sqrt(dx * dx + dy * dy + dz * dz);         \
+    const bool ok = len >= 1e-9;                                            \
+    const double inv = ok ? 1.0 / len : 0.0;                                \
+    const double j0 = -dx * inv, j1 = -dy * inv, j2 = -dz * inv;            \
+    const double j3 = ok ? -1.0 : 0.0, e = ok ? len - r : 0.0;              \
+    acc[0][J] += j0 * j0;                                                   \
+    acc[1][J] += j0 * j1;                                                   \
+    acc[2][J] += j0 * j2;                                                   \
+    acc[3][J] += j0 * j3;                                                   \
+    acc[4][J] += j1 * j1;                                                   \
+    acc[5][J] += j1 * j2;                                                   \
+    acc[6][J] += j1 * j3;                                                   \
+    acc[7][J] += j2 * j2;                                                   \
+    acc[8][J] += j2 * j3;                                                   \
+    acc[9][J] += j3 * j3;                                                   \
+    acc[10][J] += j0 * e;                                                   \
+    acc[11][J] += j1 * e;                                                   \
+    acc[12][J] += j2 * e;                                                   \
+    acc[13][J] += j3 * e;                                                   \
+  }
+
+__attribute__((target_clones("avx2", "default"))) void sphereStepSums(
+    const double* x, const double* y, const double* z, std::size_t n, double cx, double cy,
+    double cz, double r, double out[14]) {
+  double acc[14][kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t j = 0; j < kLanes; ++j) {
+      const std::size_t p = i + j;
+      CAIRN_SPHERE_STEP(j)
+    }
+  for (; i < n; ++i) {
+    const std::size_t p = i;
+    CAIRN_SPHERE_STEP(0)
+  }
+  for (int k = 0; k < 14; ++k) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < kLanes; ++j) sum += acc[k][j];
+    out[k] = sum;
+  }
+}
+#undef CAIRN_SPHERE_STEP
+
 }  // namespace cairn::internal

@@ -25,4 +25,10 @@ void circleStepSums(const double* x, const double* y, std::size_t n, double cx, 
 void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, double cy,
                     double r, double band, double out[3]);
 
+/// One Gauss-Newton step's sums for a sphere (centre (cx, cy, cz), radius r) over the points at
+/// least 1e-9 from the centre. With J = (-d / len, -1), e = len - r: out = {H00, H01, H02, H03,
+/// H11, H12, H13, H22, H23, H33, g0, g1, g2, g3}.
+void sphereStepSums(const double* x, const double* y, const double* z, std::size_t n, double cx,
+                    double cy, double cz, double r, double out[14]);
+
 }  // namespace cairn::internal

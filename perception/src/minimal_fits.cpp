@@ -245,24 +245,24 @@ bool refineSphere(const std::vector<Eigen::Vector3d>& pts, const FitContext& ctx
   double radius = *r;
   const double band = std::max(ctx.inlier_threshold, 0.2 * radius);
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
-  thread_local std::vector<const Eigen::Vector3d*> q;  // scratch, reused across calls
-  q.clear();
+  thread_local std::vector<double> qx, qy, qz;  // scratch, reused across calls
+  qx.clear();
+  qy.clear();
+  qz.clear();
   for (std::size_t i = 0; i < pts.size(); i += stride)
-    if (std::abs((pts[i] - c).norm() - radius) < band) q.push_back(&pts[i]);
-  if (q.size() < 6) return true;
-  for (int iter = 0; iter < 3; ++iter) {
-    Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
-    Eigen::Vector4d g = Eigen::Vector4d::Zero();
-    for (const Eigen::Vector3d* x : q) {
-      const Eigen::Vector3d d = *x - c;
-      const double len = d.norm();
-      if (len < 1e-9) continue;
-      Eigen::Vector4d J;
-      J << -d / len, -1.0;
-      const double e = len - radius;
-      H += J * J.transpose();
-      g += J * e;
+    if (std::abs((pts[i] - c).norm() - radius) < band) {
+      qx.push_back(pts[i].x());
+      qy.push_back(pts[i].y());
+      qz.push_back(pts[i].z());
     }
+  if (qx.size() < 6) return true;
+  for (int iter = 0; iter < 3; ++iter) {
+    double s[14];
+    sphereStepSums(qx.data(), qy.data(), qz.data(), qx.size(), c.x(), c.y(), c.z(), radius, s);
+    Eigen::Matrix4d H;
+    H << s[0], s[1], s[2], s[3], s[1], s[4], s[5], s[6], s[2], s[5], s[7], s[8], s[3], s[6], s[8],
+        s[9];
+    const Eigen::Vector4d g(s[10], s[11], s[12], s[13]);
     const Eigen::Vector4d step = H.ldlt().solve(-g);
     if (!step.allFinite()) return false;
     c += step.head<3>();
