@@ -1,12 +1,25 @@
 // The modified RANSAC's cost: fit time per object against point count and iterations k, and
-// hypotheses scored per second side by side with PCL's SACSegmentationFromNormals (RANSAC,
-// SACMODEL_CYLINDER and SACMODEL_SPHERE with normals) on the same clouds and iteration counts.
+// hypotheses scored per second side by side with PCL's RANSAC with normals on the same clouds
+// and iteration counts.
 //
-// "hyp/s" counts hypotheses of one type scored per second: PCL scores one cylinder (or sphere)
-// hypothesis per iteration on every point; cairn fits and scores a box, a cylinder (the best of up
-// to three readings of the sample) and a sphere per iteration, so its per-type rate is
-// k / (fit time). The fit time includes everything fitObject does (normals, sampling, scoring,
-// table contact, hidden extents, the Gaussians); PCL's excludes its normal estimation.
+// What is counted:
+// - PCL: the pipeline of SACSegmentationFromNormals::segment built directly (model,
+//   RandomSampleConsensus, no coefficient optimization) so that its work can be counted:
+//   "pcl scored/run" is the number of hypotheses PCL really scored (countWithinDistance calls;
+//   with probability 1 the adaptive stop is off and RANSAC scores k + 1 = 301 hypotheses);
+//   "pcl rejected/run" the samples computeModelCoefficients rejected (not iterations for PCL,
+//   but their time is included). PCL's rate = scored / its time. Its normal estimation is
+//   excluded. Models: SACMODEL_CYLINDER (normals, weight 0.1), SACMODEL_SPHERE (what
+//   SACSegmentationFromNormals runs for SACMODEL_SPHERE: it ignores the normals, and PCL's
+//   distance loop for it is the cheap one, ~3 us per hypothesis at 1000 points) and
+//   SACMODEL_NORMAL_SPHERE (the sphere with normals, weight 0.1, ~70 us).
+// - cairn: fitObject with every point scored (scoring_points = 0, as PCL does); each iteration
+//   fits and scores a box, a cylinder (the best of up to two readings of the sample) and a
+//   sphere; its per-type rate is (iterations that produced a fit) / (fit time). The fit time
+//   includes everything fitObject does (normals, sampling, completion on the fixed subsample of
+//   completion_points = 500 points, scoring on all points, table contact, hidden extents, the
+//   Gaussians).
+// - Time: CPU time of the process for both (the machine is shared; both are single-threaded).
 // BM_RateRatio reports cairn's per-type rate over PCL's (> 1: cairn is faster per type while
 // fitting three types).
 #include <benchmark/benchmark.h>

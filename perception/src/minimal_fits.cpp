@@ -79,6 +79,20 @@ void trimmedRange(const std::vector<double>& v, double trim, double* lo, double*
   *hi = large.front();
 }
 
+// Buffers of the fits, one set per thread, reused across calls (no allocation per hypothesis).
+// Each function takes references once (a thread_local in a shared library costs a call per
+// access).
+struct Scratch {
+  std::vector<double> axial_t, rho, cap_lo, cap_hi;  // axialRange
+  std::vector<double> circle_t, qx, qy, qz;          // fitCircle, refineSphere
+  std::vector<double> proj[3], face[3];              // fitBox
+};
+
+Scratch& threadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
 // Most points a circle / sphere refinement uses.
 constexpr std::size_t kMaxCirclePoints = 256;
 
@@ -108,8 +122,9 @@ bool spansArc(const Eigen::Vector2d& sum, double count, double arc) {
 bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
                 const FitContext& ctx, double* lo_out, double* hi_out) {
   const std::vector<Eigen::Vector3d>& pts = *ctx.points;
-  // Scratch buffers, reused across calls (no allocation per hypothesis).
-  thread_local std::vector<double> t, rho, cap_lo, cap_hi;
+  Scratch& scratch = threadScratch();
+  std::vector<double>&t = scratch.axial_t, &rho = scratch.rho, &cap_lo = scratch.cap_lo,
+                     &cap_hi = scratch.cap_hi;
   t.clear();
   rho.clear();
   for (const Eigen::Vector3d& p : pts) {
@@ -154,7 +169,8 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   const Eigen::Vector3d b2 = a.cross(b1);
   // Axial coordinates measured from the origin (the camera) along a: caps towards the camera are
   // the low end when the points lie at positive t.
-  thread_local std::vector<double> t, qx, qy;  // scratch, reused across calls
+  Scratch& scratch = threadScratch();
+  std::vector<double>&t = scratch.circle_t, &qx = scratch.qx, &qy = scratch.qy;
   t.resize(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) t[i] = a.dot(pts[i]);
   double lo, hi;
@@ -245,7 +261,8 @@ bool refineSphere(const std::vector<Eigen::Vector3d>& pts, const FitContext& ctx
   double radius = *r;
   const double band = std::max(ctx.inlier_threshold, 0.2 * radius);
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
-  thread_local std::vector<double> qx, qy, qz;  // scratch, reused across calls
+  Scratch& scratch = threadScratch();
+  std::vector<double>&qx = scratch.qx, &qy = scratch.qy, &qz = scratch.qz;
   qx.clear();
   qy.clear();
   qz.clear();
@@ -337,7 +354,9 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
 
   // Extents: trimmed ranges along the axes.
   const std::size_t n = pts.size();
-  thread_local std::vector<double> proj[3], face[3];  // scratch, reused across calls
+  Scratch& scratch = threadScratch();
+  std::vector<double>* proj = scratch.proj;
+  std::vector<double>* face = scratch.face;
   for (int k = 0; k < 3; ++k) proj[k].resize(n);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) proj[k][i] = R.col(k).dot(pts[i]);
