@@ -121,6 +121,25 @@ __attribute__((target_clones("avx2", "default"))) void nearCircleSums(
 }
 #undef CAIRN_NEAR
 
+__attribute__((target_clones("avx2", "default"))) void projectPoints(
+    const double* x, const double* y, const double* z, std::size_t n, double ax, double ay,
+    double az, double* out) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = ax * x[i] + ay * y[i] + az * z[i];
+}
+
+__attribute__((target_clones("avx2", "default"))) void axialCoordinates(
+    const double* x, const double* y, const double* z, std::size_t n, const double a[3],
+    const double c[3], double* t, double* rho) {
+  const double ax = a[0], ay = a[1], az = a[2], cx = c[0], cy = c[1], cz = c[2];
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wx = x[i] - cx, wy = y[i] - cy, wz = z[i] - cz;
+    const double ta = wx * ax + wy * ay + wz * az;
+    const double s = wx * wx + wy * wy + wz * wz - ta * ta;
+    t[i] = ta;
+    rho[i] = __builtin_sqrt(s > 0.0 ? s : 0.0);
+  }
+}
+
 #define CAIRN_SPHERE_STEP(J)                                                \
   {                                                                         \
     const double dx = x[p] - cx, dy = y[p] - cy, dz = z[p] - cz;            \

@@ -25,6 +25,15 @@ void circleStepSums(const double* x, const double* y, std::size_t n, double cx, 
 void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, double cy,
                     double r, double band, double out[3]);
 
+/// out[i] = ax x[i] + ay y[i] + az z[i].
+void projectPoints(const double* x, const double* y, const double* z, std::size_t n, double ax,
+                   double ay, double az, double* out);
+
+/// Coordinates relative to the line through c along the unit axis a: t[i] = (p_i - c)·a and
+/// rho[i] = sqrt(max(|p_i - c|² - t[i]², 0)).
+void axialCoordinates(const double* x, const double* y, const double* z, std::size_t n,
+                      const double a[3], const double c[3], double* t, double* rho);
+
 /// One Gauss-Newton step's sums for a sphere (centre (cx, cy, cz), radius r) over the points at
 /// least 1e-9 from the centre. With J = (-d / len, -1), e = len - r: out = {H00, H01, H02, H03,
 /// H11, H12, H13, H22, H23, H33, g0, g1, g2, g3}.

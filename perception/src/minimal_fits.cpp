@@ -83,14 +83,35 @@ void trimmedRange(const std::vector<double>& v, double trim, double* lo, double*
 // Each function takes references once (a thread_local in a shared library costs a call per
 // access).
 struct Scratch {
+  std::vector<double> x, y, z;                       // the points by coordinate (see coordinates)
+  std::vector<double> all_t, all_rho;                // axialRange, all points
   std::vector<double> axial_t, rho, cap_lo, cap_hi;  // axialRange
   std::vector<double> circle_t, qx, qy, qz;          // fitCircle, refineSphere
   std::vector<double> proj[3], face[3];              // fitBox
 };
 
-Scratch& threadScratch() {
+// Not inlined: a thread_local with a constructor costs a call each time its address is taken.
+__attribute__((noinline)) Scratch& threadScratch() {
   thread_local Scratch scratch;
   return scratch;
+}
+
+// The context's points by coordinate: its arrays, or a copy in `s`.
+struct Coordinates {
+  const double *x, *y, *z;
+};
+Coordinates coordinates(const FitContext& ctx, Scratch& s) {
+  if (ctx.x && ctx.y && ctx.z) return {ctx.x, ctx.y, ctx.z};
+  const std::vector<Eigen::Vector3d>& pts = *ctx.points;
+  s.x.resize(pts.size());
+  s.y.resize(pts.size());
+  s.z.resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    s.x[i] = pts[i].x();
+    s.y[i] = pts[i].y();
+    s.z[i] = pts[i].z();
+  }
+  return {s.x.data(), s.y.data(), s.z.data()};
 }
 
 // Most points a circle / sphere refinement uses.
@@ -127,13 +148,17 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
                      &cap_hi = scratch.cap_hi;
   t.clear();
   rho.clear();
-  for (const Eigen::Vector3d& p : pts) {
-    const Eigen::Vector3d w = p - c0;
-    const double ta = w.dot(a);
-    const double ra = std::sqrt(std::max(w.squaredNorm() - ta * ta, 0.0));
-    if (ra <= r + ctx.inlier_threshold) {
-      t.push_back(ta);
-      rho.push_back(ra);
+  const std::size_t n = pts.size();
+  const Coordinates xyz = coordinates(ctx, scratch);
+  scratch.all_t.resize(n);
+  scratch.all_rho.resize(n);
+  const double a3[3] = {a.x(), a.y(), a.z()}, c3[3] = {c0.x(), c0.y(), c0.z()};
+  axialCoordinates(xyz.x, xyz.y, xyz.z, n, a3, c3, scratch.all_t.data(), scratch.all_rho.data());
+  const double max_rho = r + ctx.inlier_threshold;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (scratch.all_rho[i] <= max_rho) {
+      t.push_back(scratch.all_t[i]);
+      rho.push_back(scratch.all_rho[i]);
     }
   }
   if (t.size() < 3) return false;
@@ -172,7 +197,10 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   Scratch& scratch = threadScratch();
   std::vector<double>&t = scratch.circle_t, &qx = scratch.qx, &qy = scratch.qy;
   t.resize(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) t[i] = a.dot(pts[i]);
+  {
+    const Coordinates xyz = coordinates(ctx, scratch);
+    projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), a.x(), a.y(), a.z(), t.data());
+  }
   double lo, hi;
   trimmedRange(t, ctx.trim, &lo, &hi);
   // The camera is at t = 0: the cap at lo faces it when lo > 0, the one at hi when hi < 0.
@@ -358,8 +386,11 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
   std::vector<double>* proj = scratch.proj;
   std::vector<double>* face = scratch.face;
   for (int k = 0; k < 3; ++k) proj[k].resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) proj[k][i] = R.col(k).dot(pts[i]);
+  {
+    const Coordinates xyz = coordinates(ctx, scratch);
+    for (int k = 0; k < 3; ++k)
+      projectPoints(xyz.x, xyz.y, xyz.z, n, R(0, k), R(1, k), R(2, k), proj[k].data());
+  }
   double lo[3], hi[3];
   for (int k = 0; k < 3; ++k) trimmedRange(proj[k], ctx.trim, &lo[k], &hi[k]);
   // Faces with points on them are placed at the median of their points. Only faces towards the

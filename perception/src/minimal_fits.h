@@ -23,7 +23,12 @@ using MinimalSample = std::array<OrientedPoint, 3>;
 
 /// What the fits need besides the sample.
 struct FitContext {
-  const std::vector<Eigen::Vector3d>* points = nullptr;  ///< the object's scoring points
+  const std::vector<Eigen::Vector3d>* points = nullptr;  ///< the points the fits complete from
+  /// The same points by coordinate (arrays of points->size()), for vectorized loops; null: the
+  /// fits copy them from `points` when needed.
+  const double* x = nullptr;
+  const double* y = nullptr;
+  const double* z = nullptr;
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();         ///< unit, against gravity
   /// Unit horizontal (⊥ up) principal direction of the points: the in-plane orientation of a box
   /// seen only from its top face.

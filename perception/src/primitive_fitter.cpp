@@ -76,6 +76,7 @@ ExtentOptions extentOptions(const FitterOptions& o) {
 struct ObjectRun {
   std::vector<Eigen::Vector3d> scoring;     // the scoring points
   std::vector<Eigen::Vector3d> completion;  // the first completion_points of them (random)
+  std::vector<double> completion_x, completion_y, completion_z;  // the same by coordinate
   std::vector<OrientedPoint> pool;       // sample candidates with normals
   FitContext context;
   double min_separation = 0.003;
@@ -161,6 +162,14 @@ void prepare(const ObjectPoints& object, const Table& table, const Eigen::Vector
   major.normalize();
 
   run->context.points = &run->completion;
+  for (const Eigen::Vector3d& p : run->completion) {
+    run->completion_x.push_back(p.x());
+    run->completion_y.push_back(p.y());
+    run->completion_z.push_back(p.z());
+  }
+  run->context.x = run->completion_x.data();
+  run->context.y = run->completion_y.data();
+  run->context.z = run->completion_z.data();
   run->context.up = run->up;
   run->context.major_horizontal = major;
   run->context.inlier_threshold = options.inlier_threshold;
