@@ -26,6 +26,8 @@ add_library(cairn_dds
   src/component_config.cpp
   src/schedule_conversion.cpp
   src/planner_component.cpp
+  src/endpoint_logging.cpp
+  src/upstream_liveliness.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cpp
 )
 add_library(cairn::dds ALIAS cairn_dds)

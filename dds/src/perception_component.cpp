@@ -15,6 +15,8 @@
 #include "cairn/dds/cloud_conversion.h"
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/participant.h"
+#include "endpoint_logging.h"
+#include "stats_period.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 
@@ -107,21 +109,14 @@ class PerceptionComponent::Impl {
                                              std::chrono::system_clock::now().time_since_epoch())
                                              .count());
     participant_ = std::make_unique<Participant>(options_.dds, "cairn-perception");
-    EndpointEvents writer_events;
-    writer_events.matched = [this](int n) { log_.info("graph_subscribers", {{"matched", n}}); };
-    writer_events.incompatible_qos = [this](const std::string& p) {
-      log_.warn("graph_incompatible_qos", {{"policy", p}});
-    };
+    EndpointEvents writer_events = detail::loggedEndpointEvents(log_, "graph", "graph_subscribers");
     graph_writer_ = std::make_unique<Writer<cairn_msgs::msg::SupportGraphPubSubType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultWriterProfile, writer_events);
     if (options_.input.kind == PerceptionInput::Kind::kTopic) {
       cloud_topic_ = options_.input.topic.empty() ? options_.dds.topic(kCloudTopic)
                                                   : options_.input.topic;
-      EndpointEvents reader_events;
-      reader_events.matched = [this](int n) { log_.info("cloud_publishers", {{"matched", n}}); };
-      reader_events.incompatible_qos = [this](const std::string& p) {
-        log_.warn("cloud_incompatible_qos", {{"policy", p}});
-      };
+      EndpointEvents reader_events =
+          detail::loggedEndpointEvents(log_, "cloud", "cloud_publishers");
       reader_events.sample_lost = [this](int total) {
         log_.warn("cloud_samples_lost", {{"total", total}});
       };
@@ -285,11 +280,7 @@ class PerceptionComponent::Impl {
     }
   }
 
-  Clock::duration statsPeriod() const {
-    if (options_.stats_period_s <= 0) return Clock::duration::max() / 2;
-    return std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(options_.stats_period_s));
-  }
+  Clock::duration statsPeriod() const { return detail::statsPeriod(options_.stats_period_s); }
 
   void processFile(const std::string& path) {
     PointCloudScene scene;

@@ -15,6 +15,9 @@
 #include "cairn/dds/participant.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/dds/schedule_conversion.h"
+#include "endpoint_logging.h"
+#include "stats_period.h"
+#include "upstream_liveliness.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
@@ -112,29 +115,17 @@ class PlannerComponent::Impl {
     std::string why;
     if (!options_.isValid(&why)) throw InputError(why);
     participant_ = std::make_unique<Participant>(options_.dds, "cairn-planner");
-    EndpointEvents schedule_events;
-    schedule_events.matched = [this](int n) { log_.info("schedule_subscribers", {{"matched", n}}); };
-    schedule_events.incompatible_qos = [this](const std::string& p) {
-      log_.warn("schedule_incompatible_qos", {{"policy", p}});
-    };
+    EndpointEvents schedule_events = detail::loggedEndpointEvents(log_, "schedule", "schedule_subscribers");
     schedule_writer_ = std::make_unique<Writer<cairn_msgs::msg::GraspSchedulePubSubType>>(
         *participant_, options_.dds.topic(kScheduleTopic), kResultWriterProfile, schedule_events);
 
-    EndpointEvents graph_events;
-    graph_events.matched = [this](int n) { log_.info("graph_publishers", {{"matched", n}}); };
-    graph_events.incompatible_qos = [this](const std::string& p) {
-      log_.warn("graph_incompatible_qos", {{"policy", p}});
-    };
+    EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
     graph_reader_ = std::make_unique<Reader<cairn_msgs::msg::SupportGraphPubSubType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
         [this](cairn_msgs::msg::SupportGraph&& msg, const SampleMeta&) { onGraph(msg); },
         graph_events);
-    EndpointEvents plan_events;
-    plan_events.matched = [this](int n) { log_.info("plan_publishers", {{"matched", n}}); };
+    EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_publishers");
     plan_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
-    plan_events.incompatible_qos = [this](const std::string& p) {
-      log_.warn("plan_incompatible_qos", {{"policy", p}});
-    };
     plan_reader_ = std::make_unique<Reader<cairn_msgs::msg::RemovalPlanPubSubType>>(
         *participant_, options_.dds.topic(kPlanTopic), kResultReaderProfile,
         [this](cairn_msgs::msg::RemovalPlan&& msg, const SampleMeta&) { onPlan(msg); },
@@ -297,19 +288,7 @@ class PlannerComponent::Impl {
 
   void onLiveliness(int alive, int not_alive) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const nlohmann::json fields = {{"topic", options_.dds.topic(kPlanTopic)},
-                                   {"alive_writers", alive},
-                                   {"not_alive_writers", not_alive}};
-    if (not_alive > not_alive_) {
-      ++counters_.upstream_lost;
-      log_.warn("upstream_lost", fields);
-    } else if (alive < alive_) {
-      log_.info("upstream_left", fields);
-    } else if (alive > alive_) {
-      log_.info("upstream_alive", fields);
-    }
-    alive_ = alive;
-    not_alive_ = not_alive;
+    if (upstream_.update(alive, not_alive)) ++counters_.upstream_lost;
   }
 
   // ---- worker thread
@@ -334,11 +313,7 @@ class PlannerComponent::Impl {
     }
   }
 
-  Clock::duration statsPeriod() const {
-    if (options_.stats_period_s <= 0) return std::chrono::hours(24 * 365);
-    return std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(options_.stats_period_s));
-  }
+  Clock::duration statsPeriod() const { return detail::statsPeriod(options_.stats_period_s); }
 
   void schedule(const Job& job) {
     const std::uint64_t seq = job.scene->header.scene_seq;
@@ -414,8 +389,7 @@ class PlannerComponent::Impl {
   std::map<std::uint64_t, std::vector<PlanMessage>> pending_;  // plans of graphs not yet here
   std::deque<Job> jobs_;
   PlannerCounters counters_;
-  int alive_ = 0;
-  int not_alive_ = 0;
+  detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kPlanTopic)};
   bool stopping_ = false;
   bool stopped_ = false;
   std::thread worker_;

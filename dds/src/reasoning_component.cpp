@@ -13,6 +13,9 @@
 #include "cairn/dds/participant.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/reasoning/equilibrium_model.h"
+#include "endpoint_logging.h"
+#include "stats_period.h"
+#include "upstream_liveliness.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
@@ -80,29 +83,18 @@ class ReasoningComponent::Impl {
       standing_ = standing;
     }
     participant_ = std::make_unique<Participant>(options_.dds, "cairn-reasoning");
-    EndpointEvents plan_events;
-    plan_events.matched = [this](int n) { log_.info("plan_subscribers", {{"matched", n}}); };
-    plan_events.incompatible_qos = [this](const std::string& p) {
-      log_.warn("plan_incompatible_qos", {{"policy", p}});
-    };
+    EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_subscribers");
     plan_writer_ = std::make_unique<Writer<cairn_msgs::msg::RemovalPlanPubSubType>>(
         *participant_, options_.dds.topic(kPlanTopic), kResultWriterProfile, plan_events);
 
-    EndpointEvents graph_events;
-    graph_events.matched = [this](int n) { log_.info("graph_publishers", {{"matched", n}}); };
+    EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
     graph_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
     graph_events.deadline_missed = [this](int total) { onDeadlineMissed(total); };
-    graph_events.incompatible_qos = [this](const std::string& p) {
-      log_.warn("graph_incompatible_qos", {{"policy", p}});
-    };
     graph_reader_ = std::make_unique<Reader<cairn_msgs::msg::SupportGraphPubSubType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
         [this](cairn_msgs::msg::SupportGraph&& msg, const SampleMeta&) { onGraph(msg); },
         graph_events);
-    EndpointEvents request_events;
-    request_events.incompatible_qos = [this](const std::string& p) {
-      log_.warn("request_incompatible_qos", {{"policy", p}});
-    };
+    EndpointEvents request_events = detail::loggedEndpointEvents(log_, "request", "");
     request_reader_ = std::make_unique<Reader<cairn_msgs::msg::TaskRequestPubSubType>>(
         *participant_, options_.dds.topic(kRequestTopic), kRequestReaderProfile,
         [this](cairn_msgs::msg::TaskRequest&& msg, const SampleMeta&) { onRequest(msg); },
@@ -236,23 +228,9 @@ class ReasoningComponent::Impl {
     cv_.notify_all();
   }
 
-  // A writer whose lease expired (process killed, network gone) counts as not alive; one that
-  // left cleanly is simply no longer alive.
   void onLiveliness(int alive, int not_alive) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const nlohmann::json fields = {{"topic", options_.dds.topic(kGraphTopic)},
-                                   {"alive_writers", alive},
-                                   {"not_alive_writers", not_alive}};
-    if (not_alive > not_alive_) {
-      ++counters_.upstream_lost;
-      log_.warn("upstream_lost", fields);
-    } else if (alive < alive_) {
-      log_.info("upstream_left", fields);
-    } else if (alive > alive_) {
-      log_.info("upstream_alive", fields);
-    }
-    alive_ = alive;
-    not_alive_ = not_alive;
+    if (upstream_.update(alive, not_alive)) ++counters_.upstream_lost;
   }
 
   void onDeadlineMissed(int total) {
@@ -288,11 +266,7 @@ class ReasoningComponent::Impl {
     }
   }
 
-  Clock::duration statsPeriod() const {
-    if (options_.stats_period_s <= 0) return std::chrono::hours(24 * 365);
-    return std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(options_.stats_period_s));
-  }
+  Clock::duration statsPeriod() const { return detail::statsPeriod(options_.stats_period_s); }
 
   RemovalPlan makePlan(const SupportGraph& graph, const RemovalTask& task) const {
     if (graph.objects.empty()) {
@@ -376,8 +350,7 @@ class ReasoningComponent::Impl {
   std::map<std::uint64_t, std::vector<TaskRequest>> pending_;
   std::deque<Job> jobs_;
   ReasoningCounters counters_;
-  int alive_ = 0;
-  int not_alive_ = 0;
+  detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kGraphTopic)};
   bool silent_ = false;
   bool stopping_ = false;
   bool stopped_ = false;
