@@ -146,8 +146,6 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   Scratch& scratch = threadScratch();
   std::vector<double>&t = scratch.axial_t, &rho = scratch.rho, &cap_lo = scratch.cap_lo,
                      &cap_hi = scratch.cap_hi;
-  t.clear();
-  rho.clear();
   const std::size_t n = pts.size();
   const Coordinates xyz = coordinates(ctx, scratch);
   scratch.all_t.resize(n);
@@ -155,12 +153,18 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   const double a3[3] = {a.x(), a.y(), a.z()}, c3[3] = {c0.x(), c0.y(), c0.z()};
   axialCoordinates(xyz.x, xyz.y, xyz.z, n, a3, c3, scratch.all_t.data(), scratch.all_rho.data());
   const double max_rho = r + ctx.inlier_threshold;
+  t.resize(n);
+  rho.resize(n);
+  std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (scratch.all_rho[i] <= max_rho) {
-      t.push_back(scratch.all_t[i]);
-      rho.push_back(scratch.all_rho[i]);
+      t[m] = scratch.all_t[i];
+      rho[m] = scratch.all_rho[i];
+      ++m;
     }
   }
+  t.resize(m);
+  rho.resize(m);
   if (t.size() < 3) return false;
   double lo, hi;
   trimmedRange(t, ctx.trim, &lo, &hi);
@@ -208,14 +212,15 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   const double keep_hi = hi < 0.0 ? hi - ctx.inlier_threshold : 1e300;
   // At most kMaxCirclePoints (evenly spread over the points) are used: plenty for a circle.
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
-  qx.clear();
-  qy.clear();
+  qx.resize(pts.size() / stride + 1);
+  qy.resize(pts.size() / stride + 1);
+  std::size_t nq = 0;
   for (std::size_t i = 0; i < pts.size(); i += stride)
     if (t[i] >= keep_lo && t[i] <= keep_hi) {
-      qx.push_back(b1.dot(pts[i]));
-      qy.push_back(b2.dot(pts[i]));
+      qx[nq] = b1.dot(pts[i]);
+      qy[nq] = b2.dot(pts[i]);
+      ++nq;
     }
-  const std::size_t nq = qx.size();
   if (nq < 6) return false;
   // Kasa: x² + y² + D x + E y + F = 0 in least squares (centred for conditioning).
   Eigen::Vector2d m = Eigen::Vector2d::Zero();
@@ -291,19 +296,21 @@ bool refineSphere(const std::vector<Eigen::Vector3d>& pts, const FitContext& ctx
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
   Scratch& scratch = threadScratch();
   std::vector<double>&qx = scratch.qx, &qy = scratch.qy, &qz = scratch.qz;
-  qx.clear();
-  qy.clear();
-  qz.clear();
+  qx.resize(pts.size() / stride + 1);
+  qy.resize(pts.size() / stride + 1);
+  qz.resize(pts.size() / stride + 1);
+  std::size_t nq = 0;
   for (std::size_t i = 0; i < pts.size(); i += stride)
     if (std::abs((pts[i] - c).norm() - radius) < band) {
-      qx.push_back(pts[i].x());
-      qy.push_back(pts[i].y());
-      qz.push_back(pts[i].z());
+      qx[nq] = pts[i].x();
+      qy[nq] = pts[i].y();
+      qz[nq] = pts[i].z();
+      ++nq;
     }
-  if (qx.size() < 6) return true;
+  if (nq < 6) return true;
   for (int iter = 0; iter < 3; ++iter) {
     double s[14];
-    sphereStepSums(qx.data(), qy.data(), qz.data(), qx.size(), c.x(), c.y(), c.z(), radius, s);
+    sphereStepSums(qx.data(), qy.data(), qz.data(), nq, c.x(), c.y(), c.z(), radius, s);
     Eigen::Matrix4d H;
     H << s[0], s[1], s[2], s[3], s[1], s[4], s[5], s[6], s[2], s[5], s[7], s[8], s[3], s[6], s[8],
         s[9];
