@@ -376,8 +376,7 @@ void BM_GraphConversion(benchmark::State& state) {
       }
     }
   }
-  static const char* kPart[] = {"toMsg", "fromMsg (validation)", "CDR serialize",
-                                "CDR deserialize",
+  static const char* kPart[] = {"toMsg", "fromMsg (validation)", "CDR serialize", "CDR deserialize",
                                 "of fromMsg: PrimitiveDistribution constructions (perception/)"};
   state.SetLabel(kPart[part]);
 }

@@ -15,10 +15,10 @@
 #include "cairn/dds/cloud_conversion.h"
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/participant.h"
-#include "endpoint_logging.h"
-#include "stats_period.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
+#include "endpoint_logging.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
+#include "stats_period.h"
 
 namespace cairn::dds {
 

@@ -15,12 +15,12 @@
 #include "cairn/dds/participant.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/dds/schedule_conversion.h"
-#include "endpoint_logging.h"
-#include "stats_period.h"
-#include "upstream_liveliness.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
+#include "endpoint_logging.h"
+#include "stats_period.h"
+#include "upstream_liveliness.h"
 
 namespace cairn::dds {
 
@@ -115,7 +115,8 @@ class PlannerComponent::Impl {
     std::string why;
     if (!options_.isValid(&why)) throw InputError(why);
     participant_ = std::make_unique<Participant>(options_.dds, "cairn-planner");
-    EndpointEvents schedule_events = detail::loggedEndpointEvents(log_, "schedule", "schedule_subscribers");
+    EndpointEvents schedule_events =
+        detail::loggedEndpointEvents(log_, "schedule", "schedule_subscribers");
     schedule_writer_ = std::make_unique<Writer<cairn_msgs::msg::GraspSchedulePubSubType>>(
         *participant_, options_.dds.topic(kScheduleTopic), kResultWriterProfile, schedule_events);
 

@@ -13,12 +13,12 @@
 #include "cairn/dds/participant.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/reasoning/equilibrium_model.h"
-#include "endpoint_logging.h"
-#include "stats_period.h"
-#include "upstream_liveliness.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
+#include "endpoint_logging.h"
+#include "stats_period.h"
+#include "upstream_liveliness.h"
 
 namespace cairn::dds {
 

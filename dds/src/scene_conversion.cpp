@@ -171,8 +171,7 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
     const auto field = [&] { return what + "object " + std::to_string(m.id()); };
     require(m.id() > kTableId, [&] { return field() + ": id must be >= 2"; });
     require(m.id() > previous_id, [&] {
-      return field() + ": ids repeat or are not sorted (after " + std::to_string(previous_id) +
-             ")";
+      return field() + ": ids repeat or are not sorted (after " + std::to_string(previous_id) + ")";
     });
     previous_id = m.id();
     require(m.label().size() <= limits.max_string && m.problem().size() <= limits.max_string,
@@ -204,8 +203,8 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
                toString(type) + " state has " + std::to_string(dim);
       });
       require(gm.mean().size() == dim, [&] {
-        return gfield() + ".mean: " + std::to_string(gm.mean().size()) +
-               " values for dimension " + std::to_string(dim);
+        return gfield() + ".mean: " + std::to_string(gm.mean().size()) + " values for dimension " +
+               std::to_string(dim);
       });
       require(gm.covariance().size() == static_cast<std::size_t>(dim) * dim, [&] {
         return gfield() + ".covariance: " + std::to_string(gm.covariance().size()) +
@@ -224,8 +223,9 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
       // |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0), within the same relative
       // tolerance. Symmetry itself is PrimitiveDistribution's check (same tolerance).
       require(covariancePassesQuickChecks(cov), [&] {
-        return gfield() + ": the covariance is not positive semi-definite (a negative diagonal "
-                          "entry or an off-diagonal entry beyond its 2x2 minor)";
+        return gfield() +
+               ": the covariance is not positive semi-definite (a negative diagonal "
+               "entry or an off-diagonal entry beyond its 2x2 minor)";
       });
       TypeGaussian g;
       g.type = type;
@@ -247,7 +247,8 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
               [&] { return field() + ": unfit but has a type distribution"; });
     }
     require(m.best().size() <= 1, [&] { return field() + ".best: more than one primitive"; });
-    if (!m.best().empty()) o.best = primitiveFromMsg(m.best()[0], [&] { return field() + ".best"; });
+    if (!m.best().empty())
+      o.best = primitiveFromMsg(m.best()[0], [&] { return field() + ".best"; });
     scene.objects.push_back(std::move(o));
   }
   return scene;

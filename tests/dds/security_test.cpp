@@ -191,8 +191,8 @@ TEST(SecurityTest, AnIdentityNotGrantedThePlanTopicCannotInjectAPlan) {
   const std::string script = std::string(CAIRN_SOURCE_DIR) + "/scripts/make_test_pki.sh";
   // rogue: a valid certificate of the real CA, granted only to subscribe to the results.
   ASSERT_EQ(std::system(("bash " + script + " " + pki + " reasoning planner observer rogue >" +
-                         dir + "/pki.log 2>&1 && bash " + script + " " + forged_ca +
-                         " rogue >>" + dir + "/pki.log 2>&1")
+                         dir + "/pki.log 2>&1 && bash " + script + " " + forged_ca + " rogue >>" +
+                         dir + "/pki.log 2>&1")
                             .c_str()),
             0)
       << "make_test_pki.sh failed; see " << dir << "/pki.log";
@@ -216,7 +216,8 @@ TEST(SecurityTest, AnIdentityNotGrantedThePlanTopicCannotInjectAPlan) {
     <subscribe><topics><topic>*</topic></topics></subscribe></allow_rule>
   <default>DENY</default>
 </grant></permissions></dds>
-)", "forged_permissions");
+)",
+                                      "forged_permissions");
   ASSERT_FALSE(forged.empty()) << "openssl could not sign the forged permissions";
 
   constexpr int kPermissionsDomain = kDomain + 1;
@@ -270,8 +271,8 @@ TEST(SecurityTest, AnIdentityNotGrantedThePlanTopicCannotInjectAPlan) {
   forged_settings.security.permissions = forged;
   forged_settings.security.governance = forged_ca + "/governance.smime";  // same rules, its CA
   Participant forger(forged_settings, "test-forged-rogue");
-  Writer<cairn_msgs::msg::RemovalPlanPubSubType> inject(
-      forger, forger.settings().topic(kPlanTopic), kResultWriterProfile);
+  Writer<cairn_msgs::msg::RemovalPlanPubSubType> inject(forger, forger.settings().topic(kPlanTopic),
+                                                        kResultWriterProfile);
   plan.header().scene_seq(kInjectedSeq);
   plan.request_id(kInjectedRequest);
   for (int i = 0; i < 20; ++i) {

@@ -117,8 +117,8 @@ void completeARunAcross(const NamespacePair& hosts, const std::string& dir,
                         const std::string& domain, const std::string& config_a,
                         const std::string& config_b, bool secure) {
   const std::string scene = testing::exampleOrTestScene(dir);
-  const std::vector<std::string> dds = {"--domain", domain, "--profile", "cairn_lan_udp",
-                                        "--prefix", testing::testPrefix()};
+  const std::vector<std::string> dds = {"--domain",      domain,     "--profile",
+                                        "cairn_lan_udp", "--prefix", testing::testPrefix()};
   auto with = [&](const std::string& config, std::vector<std::string> extra) {
     std::vector<std::string> a = dds;
     if (!config.empty()) a.insert(a.begin(), {"--config", config});
@@ -132,9 +132,8 @@ void completeARunAcross(const NamespacePair& hosts, const std::string& dir,
                     dir + "/reasoning.log");
   Process perception(ipBinary(),
                      inNamespace(hosts.b(), testing::binDir() + "/cairn-perception",
-                                 with(config_b, {"--peer", NamespacePair::kAddressA, "--pcd",
-                                                 scene, "--iterations", "100", "--samples",
-                                                 "40"})),
+                                 with(config_b, {"--peer", NamespacePair::kAddressA, "--pcd", scene,
+                                                 "--iterations", "100", "--samples", "40"})),
                      dir + "/perception.log");
 
   const auto published = perception.waitForLog(isEvent("graph_published"), kLong);
