@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace cairn::detail {
 namespace {
@@ -183,13 +184,16 @@ Polygon2 intersectConvex(const Polygon2& a, const Polygon2& b, double eps) {
     if (!exact.empty()) return exact;
   }
   if (a.size() >= 3 && b.size() >= 3) {
-    // Sutherland-Hodgman: clip a by every edge of b (grown by eps).
-    Polygon2 out = a;
+    // Sutherland-Hodgman: clip a by every edge of b (grown by eps). Two buffers alternate.
+    Polygon2 out, in;
+    out.reserve(a.size() + b.size());
+    in.reserve(a.size() + b.size());
+    out = a;
     for (size_t i = 0; i < b.size() && !out.empty(); ++i) {
       const Point2& p = b[i];
       const Point2& q = b[(i + 1) % b.size()];
-      Polygon2 in;
       in.swap(out);
+      out.clear();
       for (size_t k = 0; k < in.size(); ++k) {
         const Point2& s = in[k];
         const Point2& e = in[(k + 1) % in.size()];
@@ -199,7 +203,7 @@ Polygon2 intersectConvex(const Polygon2& a, const Polygon2& b, double eps) {
         if ((fs >= 0.0) != (fe >= 0.0)) out.push_back(s + (fs / (fs - fe)) * (e - s));
       }
     }
-    return convexHull(out, 1e-9);
+    return convexHull(std::move(out), 1e-9);
   }
   if (a.size() >= 3) return clipSmallByPolygon(b, a, eps);
   if (b.size() >= 3) return clipSmallByPolygon(a, b, eps);

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
-#include <sstream>
+#include <string>
 
 #include "cairn/core/error.h"
 #include "convex_body.h"
@@ -260,15 +261,16 @@ class Analysis {
         rel_.warnings.push_back("object " + std::to_string(s.id) +
                                 " touches nothing (floating): unsupported");
       } else if (s.unsupported) {
-        std::ostringstream w;
-        w << "object " << s.id << " has no supporter";
+        std::string w = "object " + std::to_string(s.id) + " has no supporter";
         if (s.motionless_known && !s.motionless) {
-          w << " (not motionless: residual " << s.residual << ")";
+          char residual[32];  // as an ostream prints it (%g)
+          std::snprintf(residual, sizeof residual, "%g", s.residual);
+          w += std::string(" (not motionless: residual ") + residual + ")";
         }
-        rel_.warnings.push_back(w.str());
+        rel_.warnings.push_back(std::move(w));
       }
     }
-    rel_.contacts = contacts_;
+    rel_.contacts = std::move(contacts_);  // the last use
   }
 
   const Scene& scene_;
