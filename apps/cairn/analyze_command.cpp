@@ -28,6 +28,7 @@ struct AnalyzeArgs {
   int iterations = FitterOptions{}.iterations;
   double delta = ContactOptions{}.delta;
   double friction = EquilibriumOptions{}.friction;
+  int lp_iterations = EquilibriumOptions{}.max_iterations;
   std::string json;
   std::string dot;
   bool with_samples = false;
@@ -37,6 +38,7 @@ SupportAnalysisOptions analysisOptions(const AnalyzeArgs& args) {
   SupportAnalysisOptions options;
   options.contact.delta = args.delta;
   options.equilibrium.friction = args.friction;
+  options.equilibrium.max_iterations = args.lp_iterations;
   std::string why;
   if (!options.isValid(&why)) throw InputError("support analysis options: " + why);
   return options;
@@ -153,6 +155,10 @@ void addAnalyzeCommand(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   cmd->add_option("--delta", args->delta, "contact distance threshold, m")->capture_default_str();
   cmd->add_option("--friction", args->friction, "friction coefficient")->capture_default_str();
+  cmd->add_option("--lp-iterations", args->lp_iterations,
+                  "iteration limit of each equilibrium LP (0: CLP's default; 1 makes the LPs "
+                  "fail, to see how failures are reported)")
+      ->capture_default_str();
   cmd->add_option("--json", args->json, "write the graph (cairn-support-graph/1 JSON; - stdout)");
   cmd->add_flag("--with-samples", args->with_samples, "--json: include every sample's edges");
   cmd->add_option("--dot", args->dot, "write the graph as Graphviz DOT (- stdout)");

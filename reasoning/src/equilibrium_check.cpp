@@ -78,6 +78,7 @@ bool EquilibriumOptions::isValid(std::string* why) const {
   if (!(std::isfinite(tolerance) && tolerance > 0.0)) {
     return fail(why, "equilibrium tolerance must be > 0");
   }
+  if (max_iterations < 0) return fail(why, "equilibrium max_iterations must be >= 0");
   return true;
 }
 
@@ -353,8 +354,11 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       m.messageHandler()->setLogLevel(0);
       return m;
     }();
+    thread_local const int default_iterations = model.maximumIterations();
     model.loadProblem(cols, rows, start.data(), index.data(), value.data(), col_lb.data(),
                       col_ub.data(), obj.data(), rhs.data(), rhs.data());
+    model.setMaximumIterations(m.options.max_iterations > 0 ? m.options.max_iterations
+                                                            : default_iterations);
     model.scaling(0);
     // For these tiny LPs the simple factorization and Dantzig pricing are about 40 % faster
     // than CLP's defaults (measured on mOSD samples).

@@ -37,6 +37,11 @@ struct EquilibriumOptions {
   double density = kDefaultDensity;  ///< kg/m^3, uniform (masses = volume · density)
   double tolerance = 1e-3;           ///< residual (fraction of the weight) below which an object is
                                      ///< motionless
+  /// Iteration limit of each LP (CLP's maximum number of iterations, for the dual simplex and
+  /// the primal one that follows it when the dual did not end at an optimum); 0: CLP's default
+  /// (effectively none: these LPs need a few tens at most). A small limit (1) makes every LP
+  /// stop before its optimum, i.e. status kLpFailed: meant for tests of that path.
+  int max_iterations = 0;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
