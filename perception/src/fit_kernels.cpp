@@ -121,6 +121,13 @@ __attribute__((target_clones("avx2", "default"))) void nearCircleSums(
 }
 #undef CAIRN_NEAR
 
+__attribute__((target_clones("avx2", "default"))) bool anyOutside(const double* v, std::size_t n,
+                                                                 double lo, double hi) {
+  long any = 0;
+  for (std::size_t i = 0; i < n; ++i) any |= (v[i] < lo ? 1L : 0L) | (v[i] > hi ? 1L : 0L);
+  return any != 0;
+}
+
 __attribute__((target_clones("avx2", "default"))) void projectPoints(
     const double* x, const double* y, const double* z, std::size_t n, double ax, double ay,
     double az, double* out) {

@@ -25,6 +25,9 @@ void circleStepSums(const double* x, const double* y, std::size_t n, double cx, 
 void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, double cy,
                     double r, double band, double out[3]);
 
+/// Whether some v[i] < lo or v[i] > hi.
+bool anyOutside(const double* v, std::size_t n, double lo, double hi);
+
 /// out[i] = ax x[i] + ay y[i] + az z[i].
 void projectPoints(const double* x, const double* y, const double* z, std::size_t n, double ax,
                    double ay, double az, double* out);

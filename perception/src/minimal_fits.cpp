@@ -41,17 +41,24 @@ void trimmedRange(const std::vector<double>& v, double trim, double* lo, double*
     std::copy(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), small);
     std::sort(small, small + m);
     std::reverse_copy(small, small + m, large);
-    for (std::size_t i = m; i < v.size(); ++i) {
-      const double x = v[i];
-      if (x < small[k]) {
-        std::size_t j = k;
-        for (; j > 0 && small[j - 1] > x; --j) small[j] = small[j - 1];
-        small[j] = x;
-      }
-      if (x > large[k]) {
-        std::size_t j = k;
-        for (; j > 0 && large[j - 1] < x; --j) large[j] = large[j - 1];
-        large[j] = x;
+    // In blocks: a vectorized test skips the blocks in which no value enters (the same result
+    // as visiting every value).
+    constexpr std::size_t kBlock = 64;
+    for (std::size_t b = m; b < v.size(); b += kBlock) {
+      const std::size_t end = std::min(v.size(), b + kBlock);
+      if (!anyOutside(v.data() + b, end - b, small[k], large[k])) continue;
+      for (std::size_t i = b; i < end; ++i) {
+        const double x = v[i];
+        if (x < small[k]) {
+          std::size_t j = k;
+          for (; j > 0 && small[j - 1] > x; --j) small[j] = small[j - 1];
+          small[j] = x;
+        }
+        if (x > large[k]) {
+          std::size_t j = k;
+          for (; j > 0 && large[j - 1] < x; --j) large[j] = large[j - 1];
+          large[j] = x;
+        }
       }
     }
     *lo = small[k];
