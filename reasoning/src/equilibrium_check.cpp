@@ -39,6 +39,13 @@ struct Scratch {
   std::vector<double> value, col_lb, col_ub, obj, rhs;
 };
 
+// This thread's Scratch. Out of line: references into a thread_local object that the compiler
+// can see through cost a TLS address lookup at every use in the LP-building loops.
+[[gnu::noinline]] Scratch& threadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
 struct ObjectData {
   int id = 0;
   Eigen::Vector3d center;
@@ -239,7 +246,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       if (wanted[i] && movable(i)) selected[findRoot(parent, i)] = 1;
     }
   }
-  thread_local Scratch scratch;
+  Scratch& scratch = threadScratch();
   auto& members = scratch.members;
   auto& component_contacts = scratch.component_contacts;
   if (static_cast<int>(members.size()) < n) {
