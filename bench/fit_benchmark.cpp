@@ -26,14 +26,14 @@
 #include <pcl/features/normal_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_cylinder.h>
 #include <pcl/sample_consensus/sac_model_normal_sphere.h>
 #include <pcl/sample_consensus/sac_model_sphere.h>
+#include <pcl/search/kdtree.h>
 
-#include <ctime>
 #include <cstdint>
+#include <ctime>
 #include <memory>
 #include <type_traits>
 

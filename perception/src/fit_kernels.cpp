@@ -9,8 +9,8 @@ constexpr std::size_t kLanes = 8;
 }  // namespace
 
 __attribute__((target_clones("avx2", "default"))) void kasaSums(const double* x, const double* y,
-                                                               std::size_t n, double mx,
-                                                               double my, double out[9]) {
+                                                                std::size_t n, double mx, double my,
+                                                                double out[9]) {
   double acc[9][kLanes] = {};
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes)
@@ -45,29 +45,31 @@ __attribute__((target_clones("avx2", "default"))) void kasaSums(const double* x,
   }
 }
 
-#define CAIRN_CIRCLE_STEP(J)                                          \
-  {                                                                   \
-    const double dx = x[p] - cx, dy = y[p] - cy;                      \
-    const double len = __builtin_sqrt(dx * dx + dy * dy);             \
-    const double dev = len - r;                                       \
-    const bool ok = len >= 1e-9 && dev <= band && -dev <= band;       \
-    const double inv = ok ? 1.0 / len : 0.0;                          \
+#define CAIRN_CIRCLE_STEP(J)                                           \
+  {                                                                    \
+    const double dx = x[p] - cx, dy = y[p] - cy;                       \
+    const double len = __builtin_sqrt(dx * dx + dy * dy);              \
+    const double dev = len - r;                                        \
+    const bool ok = len >= 1e-9 && dev <= band && -dev <= band;        \
+    const double inv = ok ? 1.0 / len : 0.0;                           \
     const double jx = -dx * inv, jy = -dy * inv, j1 = ok ? -1.0 : 0.0; \
-    const double e = ok ? dev : 0.0;                                  \
-    acc[0][J] += jx * jx;                                             \
-    acc[1][J] += jx * jy;                                             \
-    acc[2][J] += jx * j1;                                             \
-    acc[3][J] += jy * jy;                                             \
-    acc[4][J] += jy * j1;                                             \
-    acc[5][J] += j1 * j1;                                             \
-    acc[6][J] += jx * e;                                              \
-    acc[7][J] += jy * e;                                              \
-    acc[8][J] += j1 * e;                                              \
+    const double e = ok ? dev : 0.0;                                   \
+    acc[0][J] += jx * jx;                                              \
+    acc[1][J] += jx * jy;                                              \
+    acc[2][J] += jx * j1;                                              \
+    acc[3][J] += jy * jy;                                              \
+    acc[4][J] += jy * j1;                                              \
+    acc[5][J] += j1 * j1;                                              \
+    acc[6][J] += jx * e;                                               \
+    acc[7][J] += jy * e;                                               \
+    acc[8][J] += j1 * e;                                               \
   }
 
-__attribute__((target_clones("avx2", "default"))) void circleStepSums(
-    const double* x, const double* y, std::size_t n, double cx, double cy, double r, double band,
-    double out[9]) {
+__attribute__((target_clones("avx2", "default"))) void circleStepSums(const double* x,
+                                                                      const double* y,
+                                                                      std::size_t n, double cx,
+                                                                      double cy, double r,
+                                                                      double band, double out[9]) {
   double acc[9][kLanes] = {};
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes)
@@ -87,21 +89,23 @@ __attribute__((target_clones("avx2", "default"))) void circleStepSums(
 }
 #undef CAIRN_CIRCLE_STEP
 
-#define CAIRN_NEAR(J)                                           \
-  {                                                             \
-    const double dx = x[p] - cx, dy = y[p] - cy;                \
-    const double len = __builtin_sqrt(dx * dx + dy * dy);       \
-    const double dev = len - r;                                 \
-    const bool ok = dev <= band && -dev <= band;                \
-    const double inv = ok && len > 0.0 ? 1.0 / len : 0.0;       \
-    acc[0][J] += dx * inv;                                      \
-    acc[1][J] += dy * inv;                                      \
-    acc[2][J] += ok ? 1.0 : 0.0;                                \
+#define CAIRN_NEAR(J)                                     \
+  {                                                       \
+    const double dx = x[p] - cx, dy = y[p] - cy;          \
+    const double len = __builtin_sqrt(dx * dx + dy * dy); \
+    const double dev = len - r;                           \
+    const bool ok = dev <= band && -dev <= band;          \
+    const double inv = ok && len > 0.0 ? 1.0 / len : 0.0; \
+    acc[0][J] += dx * inv;                                \
+    acc[1][J] += dy * inv;                                \
+    acc[2][J] += ok ? 1.0 : 0.0;                          \
   }
 
-__attribute__((target_clones("avx2", "default"))) void nearCircleSums(
-    const double* x, const double* y, std::size_t n, double cx, double cy, double r, double band,
-    double out[3]) {
+__attribute__((target_clones("avx2", "default"))) void nearCircleSums(const double* x,
+                                                                      const double* y,
+                                                                      std::size_t n, double cx,
+                                                                      double cy, double r,
+                                                                      double band, double out[3]) {
   double acc[3][kLanes] = {};
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes)
@@ -122,15 +126,17 @@ __attribute__((target_clones("avx2", "default"))) void nearCircleSums(
 #undef CAIRN_NEAR
 
 __attribute__((target_clones("avx2", "default"))) bool anyOutside(const double* v, std::size_t n,
-                                                                 double lo, double hi) {
+                                                                  double lo, double hi) {
   long any = 0;
   for (std::size_t i = 0; i < n; ++i) any |= (v[i] < lo ? 1L : 0L) | (v[i] > hi ? 1L : 0L);
   return any != 0;
 }
 
-__attribute__((target_clones("avx2", "default"))) void projectPoints(
-    const double* x, const double* y, const double* z, std::size_t n, double ax, double ay,
-    double az, double* out) {
+__attribute__((target_clones("avx2", "default"))) void projectPoints(const double* x,
+                                                                     const double* y,
+                                                                     const double* z, std::size_t n,
+                                                                     double ax, double ay,
+                                                                     double az, double* out) {
   for (std::size_t i = 0; i < n; ++i) out[i] = ax * x[i] + ay * y[i] + az * z[i];
 }
 
@@ -147,28 +153,28 @@ __attribute__((target_clones("avx2", "default"))) void axialCoordinates(
   }
 }
 
-#define CAIRN_SPHERE_STEP(J)                                                \
-  {                                                                         \
-    const double dx = x[p] - cx, dy = y[p] - cy, dz = z[p] - cz;            \
-    const double len = __builtin_sqrt(dx * dx + dy * dy + dz * dz);         \
-    const bool ok = len >= 1e-9;                                            \
-    const double inv = ok ? 1.0 / len : 0.0;                                \
-    const double j0 = -dx * inv, j1 = -dy * inv, j2 = -dz * inv;            \
-    const double j3 = ok ? -1.0 : 0.0, e = ok ? len - r : 0.0;              \
-    acc[0][J] += j0 * j0;                                                   \
-    acc[1][J] += j0 * j1;                                                   \
-    acc[2][J] += j0 * j2;                                                   \
-    acc[3][J] += j0 * j3;                                                   \
-    acc[4][J] += j1 * j1;                                                   \
-    acc[5][J] += j1 * j2;                                                   \
-    acc[6][J] += j1 * j3;                                                   \
-    acc[7][J] += j2 * j2;                                                   \
-    acc[8][J] += j2 * j3;                                                   \
-    acc[9][J] += j3 * j3;                                                   \
-    acc[10][J] += j0 * e;                                                   \
-    acc[11][J] += j1 * e;                                                   \
-    acc[12][J] += j2 * e;                                                   \
-    acc[13][J] += j3 * e;                                                   \
+#define CAIRN_SPHERE_STEP(J)                                        \
+  {                                                                 \
+    const double dx = x[p] - cx, dy = y[p] - cy, dz = z[p] - cz;    \
+    const double len = __builtin_sqrt(dx * dx + dy * dy + dz * dz); \
+    const bool ok = len >= 1e-9;                                    \
+    const double inv = ok ? 1.0 / len : 0.0;                        \
+    const double j0 = -dx * inv, j1 = -dy * inv, j2 = -dz * inv;    \
+    const double j3 = ok ? -1.0 : 0.0, e = ok ? len - r : 0.0;      \
+    acc[0][J] += j0 * j0;                                           \
+    acc[1][J] += j0 * j1;                                           \
+    acc[2][J] += j0 * j2;                                           \
+    acc[3][J] += j0 * j3;                                           \
+    acc[4][J] += j1 * j1;                                           \
+    acc[5][J] += j1 * j2;                                           \
+    acc[6][J] += j1 * j3;                                           \
+    acc[7][J] += j2 * j2;                                           \
+    acc[8][J] += j2 * j3;                                           \
+    acc[9][J] += j3 * j3;                                           \
+    acc[10][J] += j0 * e;                                           \
+    acc[11][J] += j1 * e;                                           \
+    acc[12][J] += j2 * e;                                           \
+    acc[13][J] += j3 * e;                                           \
   }
 
 __attribute__((target_clones("avx2", "default"))) void sphereStepSums(

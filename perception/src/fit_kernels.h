@@ -10,20 +10,19 @@ namespace cairn::internal {
 
 /// Sums of the Kasa circle fit over the points (x, y) relative to (mx, my), d = p - m,
 /// s = |d|²: out = {Σdx², Σdx dy, Σdx, Σdy², Σdy, n, Σdx s, Σdy s, Σs}.
-void kasaSums(const double* x, const double* y, std::size_t n, double mx, double my,
-              double out[9]);
+void kasaSums(const double* x, const double* y, std::size_t n, double mx, double my, double out[9]);
 
 /// One Gauss-Newton step's sums for a circle (centre (cx, cy), radius r) over the points whose
 /// distance len from the centre is at least 1e-9 with |len - r| <= band. With
 /// J = (-dx / len, -dy / len, -1) and e = len - r: out = {H00, H01, H02, H11, H12, H22, g0, g1,
 /// g2} (H = Σ J Jᵀ, g = Σ J e); the number of such points is H22.
-void circleStepSums(const double* x, const double* y, std::size_t n, double cx, double cy,
-                    double r, double band, double out[9]);
+void circleStepSums(const double* x, const double* y, std::size_t n, double cx, double cy, double r,
+                    double band, double out[9]);
 
 /// The points with |len - r| <= band (len: distance from (cx, cy)): out = {Σ dx / len,
 /// Σ dy / len, count} (points at the centre itself count, with a zero direction).
-void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, double cy,
-                    double r, double band, double out[3]);
+void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, double cy, double r,
+                    double band, double out[3]);
 
 /// Whether some v[i] < lo or v[i] > hi.
 bool anyOutside(const double* v, std::size_t n, double lo, double hi);

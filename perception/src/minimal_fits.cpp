@@ -1,11 +1,11 @@
 #include "minimal_fits.h"
 
-#include "fit_kernels.h"
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <functional>
+
+#include "fit_kernels.h"
 
 namespace cairn::internal {
 namespace {
@@ -152,7 +152,7 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   const std::vector<Eigen::Vector3d>& pts = *ctx.points;
   Scratch& scratch = threadScratch();
   std::vector<double>&t = scratch.axial_t, &rho = scratch.rho, &cap_lo = scratch.cap_lo,
-                     &cap_hi = scratch.cap_hi;
+  &cap_hi = scratch.cap_hi;
   const std::size_t n = pts.size();
   const Coordinates xyz = coordinates(ctx, scratch);
   scratch.all_t.resize(n);

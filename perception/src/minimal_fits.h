@@ -29,7 +29,7 @@ struct FitContext {
   const double* x = nullptr;
   const double* y = nullptr;
   const double* z = nullptr;
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();         ///< unit, against gravity
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< unit, against gravity
   /// Unit horizontal (⊥ up) principal direction of the points: the in-plane orientation of a box
   /// seen only from its top face.
   Eigen::Vector3d major_horizontal = Eigen::Vector3d::UnitX();

@@ -77,7 +77,7 @@ struct ObjectRun {
   std::vector<Eigen::Vector3d> scoring;     // the scoring points
   std::vector<Eigen::Vector3d> completion;  // the first completion_points of them (random)
   std::vector<double> completion_x, completion_y, completion_z;  // the same by coordinate
-  std::vector<OrientedPoint> pool;       // sample candidates with normals
+  std::vector<OrientedPoint> pool;                               // sample candidates with normals
   FitContext context;
   double min_separation = 0.003;
   DepthImage local_depth;  // used when no depth image is given

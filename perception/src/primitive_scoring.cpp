@@ -26,44 +26,45 @@ ScoringPoints::ScoringPoints(const std::vector<Eigen::Vector3d>& points) {
 namespace {
 
 // The kernels: plain loops over the coordinate arrays, written so that GCC vectorizes them (no
-// Eigen types inside: they are also compiled for AVX2, see kScoringClones, and Eigen's layout
-// must not depend on the target). Lanes of kLanes partial sums in float, flushed to double every
+// Eigen types inside: they are also compiled for AVX2 by target_clones, and Eigen's layout must
+// not depend on the target; the file is compiled with -fno-math-errno -fno-trapping-math, see
+// perception/CMakeLists.txt). Lanes of kLanes partial sums in float, flushed to double every
 // kBlock points; the point's squared distance is min'ed with τ² (truncated SSE) and counted as
 // an inlier below τ².
 constexpr std::size_t kLanes = 16;
 constexpr std::size_t kBlock = 1024;  // a multiple of kLanes
 
-// Runs the statements given (statements that set `float d2`, the squared distance of point p) over [0, n).
-#define CAIRN_SCORE_LOOP(...)                                              \
-  double total = 0.0;                                                     \
-  int count = 0;                                                          \
-  std::size_t i = 0;                                                      \
-  while (i < n) {                                                         \
-    const std::size_t end = n - i < kBlock ? n : i + kBlock;              \
-    float acc[kLanes] = {};                                               \
-    int cnt[kLanes] = {};                                                 \
-    for (; i + kLanes <= end; i += kLanes) {                              \
-      for (std::size_t j = 0; j < kLanes; ++j) {                          \
-        const std::size_t p = i + j;                                      \
-        float d2;                                                         \
-        __VA_ARGS__                                                              \
-        cnt[j] += d2 < tau2 ? 1 : 0;                                      \
-        acc[j] += d2 < tau2 ? d2 : tau2;                                  \
-      }                                                                   \
-    }                                                                     \
-    for (; i < end; ++i) {                                                \
-      const std::size_t p = i;                                            \
-      float d2;                                                           \
-      __VA_ARGS__                                                                \
-      cnt[0] += d2 < tau2 ? 1 : 0;                                        \
-      acc[0] += d2 < tau2 ? d2 : tau2;                                    \
-    }                                                                     \
-    for (std::size_t j = 0; j < kLanes; ++j) {                            \
-      total += static_cast<double>(acc[j]);                               \
-      count += cnt[j];                                                    \
-    }                                                                     \
-  }                                                                       \
-  out->sse = total;                                                       \
+// Runs the statements given (they set `float d2`, the squared distance of point p) over [0, n).
+#define CAIRN_SCORE_LOOP(...)                                \
+  double total = 0.0;                                        \
+  int count = 0;                                             \
+  std::size_t i = 0;                                         \
+  while (i < n) {                                            \
+    const std::size_t end = n - i < kBlock ? n : i + kBlock; \
+    float acc[kLanes] = {};                                  \
+    int cnt[kLanes] = {};                                    \
+    for (; i + kLanes <= end; i += kLanes) {                 \
+      for (std::size_t j = 0; j < kLanes; ++j) {             \
+        const std::size_t p = i + j;                         \
+        float d2;                                            \
+        __VA_ARGS__                                          \
+        cnt[j] += d2 < tau2 ? 1 : 0;                         \
+        acc[j] += d2 < tau2 ? d2 : tau2;                     \
+      }                                                      \
+    }                                                        \
+    for (; i < end; ++i) {                                   \
+      const std::size_t p = i;                               \
+      float d2;                                              \
+      __VA_ARGS__                                            \
+      cnt[0] += d2 < tau2 ? 1 : 0;                           \
+      acc[0] += d2 < tau2 ? d2 : tau2;                       \
+    }                                                        \
+    for (std::size_t j = 0; j < kLanes; ++j) {               \
+      total += static_cast<double>(acc[j]);                  \
+      count += cnt[j];                                       \
+    }                                                        \
+  }                                                          \
+  out->sse = total;                                          \
   out->inliers = count;
 
 struct Sums {
@@ -79,11 +80,13 @@ struct Sums {
 
 // Box: rotation R (row-major, columns are the box axes in C), centre c, half sizes h.
 // Outside: distance to the nearest point of the box; inside: to the nearest face.
-__attribute__((target_clones("avx2", "default"))) void boxKernel(
-    const float* x, const float* y, const float* z, std::size_t n, const float* R, const float* c,
-    const float* h, float tau2, Sums* out) {
-  const float r00 = R[0], r01 = R[1], r02 = R[2], r10 = R[3], r11 = R[4], r12 = R[5],
-              r20 = R[6], r21 = R[7], r22 = R[8];
+__attribute__((target_clones("avx2", "default"))) void boxKernel(const float* x, const float* y,
+                                                                 const float* z, std::size_t n,
+                                                                 const float* R, const float* c,
+                                                                 const float* h, float tau2,
+                                                                 Sums* out) {
+  const float r00 = R[0], r01 = R[1], r02 = R[2], r10 = R[3], r11 = R[4], r12 = R[5], r20 = R[6],
+              r21 = R[7], r22 = R[8];
   const float cx = c[0], cy = c[1], cz = c[2], hx = h[0], hy = h[1], hz = h[2];
   CAIRN_SCORE_LOOP({
     const float wx = x[p] - cx, wy = y[p] - cy, wz = z[p] - cz;
@@ -117,9 +120,10 @@ __attribute__((target_clones("avx2", "default"))) void cylinderKernel(
 }
 
 // Sphere: centre c, radius r.
-__attribute__((target_clones("avx2", "default"))) void sphereKernel(
-    const float* x, const float* y, const float* z, std::size_t n, const float* c, float r,
-    float tau2, Sums* out) {
+__attribute__((target_clones("avx2", "default"))) void sphereKernel(const float* x, const float* y,
+                                                                    const float* z, std::size_t n,
+                                                                    const float* c, float r,
+                                                                    float tau2, Sums* out) {
   const float cx = c[0], cy = c[1], cz = c[2];
   CAIRN_SCORE_LOOP({
     const float dx = x[p] - cx, dy = y[p] - cy, dz = z[p] - cz;
