@@ -24,15 +24,6 @@ std::vector<int> sizeIndices(PrimitiveType type) {
   return {};
 }
 
-// L with L L^T = cov for a symmetric PSD matrix (Cholesky, or the eigen square root when the
-// matrix is only semi-definite).
-Eigen::MatrixXd squareRoot(const Eigen::MatrixXd& cov) {
-  Eigen::LLT<Eigen::MatrixXd> llt(cov);
-  if (llt.info() == Eigen::Success) return llt.matrixL();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
-  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-}
-
 std::string typeName(int t) { return toString(static_cast<PrimitiveType>(t)); }
 
 }  // namespace
@@ -41,61 +32,71 @@ PrimitiveDistribution::PrimitiveDistribution(
     const std::array<double, kPrimitiveTypeCount>& type_probability,
     const std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>& g)
     : p_(type_probability), g_(g) {
+  // Error messages are built only on failure: received graphs construct many distributions.
   double sum = 0.0;
   for (int t = 0; t < kPrimitiveTypeCount; ++t) {
-    throwInputErrorUnless(std::isfinite(p_[t]) && p_[t] >= 0.0,
-                          "P(" + typeName(t) + ") is negative or not finite");
+    if (!(std::isfinite(p_[t]) && p_[t] >= 0.0))
+      throw InputError("P(" + typeName(t) + ") is negative or not finite");
     sum += p_[t];
   }
-  {
+  if (!(std::abs(sum - 1.0) <= 1e-6)) {
     std::ostringstream m;
     m << "type probabilities sum to " << sum << ", not 1";
-    throwInputErrorUnless(std::abs(sum - 1.0) <= 1e-6, m.str());
+    throw InputError(m.str());
   }
   if (sum != 1.0)
     for (double& p : p_) p /= sum;
   for (int t = 0; t < kPrimitiveTypeCount; ++t) {
     const PrimitiveType type = static_cast<PrimitiveType>(t);
-    const std::string name = typeName(t);
+    auto fail = [&](const std::string& what) {
+      throw InputError("the " + typeName(t) + " " + what);
+    };
     if (!g_[t]) {
-      throwInputErrorUnless(p_[t] == 0.0, "P(" + name + ") > 0 but no " + name + " Gaussian");
+      if (p_[t] != 0.0)
+        throw InputError("P(" + typeName(t) + ") > 0 but no " + typeName(t) + " Gaussian");
       continue;
     }
     TypeGaussian& gauss = *g_[t];
-    throwInputErrorUnless(gauss.type == type, "the " + name + " Gaussian has another type");
+    if (gauss.type != type) fail("Gaussian has another type");
     const int n = stateDimension(type);
-    throwInputErrorUnless(gauss.mean.size() == n, "the " + name + " mean has " +
-                                                      std::to_string(gauss.mean.size()) +
-                                                      " values, expected " + std::to_string(n));
-    throwInputErrorUnless(
-        gauss.covariance.rows() == n && gauss.covariance.cols() == n,
-        "the " + name + " covariance is not " + std::to_string(n) + " x " + std::to_string(n));
-    throwInputErrorUnless(gauss.covariance.allFinite(),
-                          "the " + name + " covariance is not finite");
+    if (gauss.mean.size() != n) {
+      fail("mean has " + std::to_string(gauss.mean.size()) + " values, expected " +
+           std::to_string(n));
+    }
+    if (gauss.covariance.rows() != n || gauss.covariance.cols() != n)
+      fail("covariance is not " + std::to_string(n) + " x " + std::to_string(n));
+    if (!gauss.covariance.allFinite()) fail("covariance is not finite");
     // The mean must be a usable primitive with a unit quaternion / axis (kept as given, so
     // that reading a written distribution reproduces it exactly).
     try {
       Primitive::fromState(type, gauss.mean);
     } catch (const InputError& e) {
-      throw InputError("the " + name + " mean is not a usable state: " + e.what());
+      fail(std::string("mean is not a usable state: ") + e.what());
     }
     const double unit = type == PrimitiveType::kBox        ? gauss.mean.segment<4>(3).norm()
                         : type == PrimitiveType::kCylinder ? gauss.mean.segment<3>(3).norm()
                                                            : 1.0;
-    throwInputErrorUnless(std::abs(unit - 1.0) <= 1e-6,
-                          "the " + name + " mean's quaternion / axis is not unit");
+    if (!(std::abs(unit - 1.0) <= 1e-6)) fail("mean's quaternion / axis is not unit");
     const double scale = std::max(1e-300, gauss.covariance.cwiseAbs().maxCoeff());
-    throwInputErrorUnless(
-        (gauss.covariance - gauss.covariance.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale,
-        "the " + name + " covariance is not symmetric");
+    if (!((gauss.covariance - gauss.covariance.transpose()).cwiseAbs().maxCoeff() <=
+          1e-9 * scale))
+      fail("covariance is not symmetric");
     gauss.covariance = 0.5 * (gauss.covariance + gauss.covariance.transpose()).eval();
+    if (gauss.hypotheses < 0 || !std::isfinite(gauss.effective_samples) ||
+        gauss.effective_samples < 0.0)
+      fail("hypothesis counts are negative");
+    // The sampling factor L (L L^T = covariance). A Cholesky factorization that succeeds proves
+    // the matrix positive definite; only a merely semi-definite (or indefinite) one pays for the
+    // eigen decomposition, which both checks it and gives the square root.
+    Eigen::LLT<Eigen::MatrixXd> llt(gauss.covariance);
+    if (llt.info() == Eigen::Success) {
+      chol_[t] = llt.matrixL();
+      continue;
+    }
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gauss.covariance);
-    throwInputErrorUnless(eig.eigenvalues().minCoeff() >= -1e-9 * scale,
-                          "the " + name + " covariance is not positive semi-definite");
-    throwInputErrorUnless(gauss.hypotheses >= 0 && std::isfinite(gauss.effective_samples) &&
-                              gauss.effective_samples >= 0.0,
-                          "the " + name + " hypothesis counts are negative");
-    chol_[t] = squareRoot(gauss.covariance);
+    if (!(eig.eigenvalues().minCoeff() >= -1e-9 * scale))
+      fail("covariance is not positive semi-definite");
+    chol_[t] = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }
 }
 

@@ -3,6 +3,8 @@
 // fails (exit 1) and names the brace; truncated or tampered schedule JSON and recordings are bad
 // input (exit 2); a recording of the live messages gives the same verdict as the files; a
 // schedule written by `cairn schedule --json` checks; `cairn record` / `cairn replay` exit codes.
+#include "apps/cli_fixture.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,12 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using recording::testing::LiveScene;
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::readFile;
 
 /// The scenes and schedules, made once for the whole suite.
 struct Inputs {
@@ -36,7 +33,7 @@ struct Inputs {
   planner::GraspSchedule unbraced = checker::testing::withoutBrace(brace.schedule, 3);
 };
 
-class CheckPlanCommandTest : public ::testing::Test {
+class CheckPlanCommandTest : public testing::CliTest {
  protected:
   static void SetUpTestSuite() { inputs_ = new Inputs(); }
   static void TearDownTestSuite() {
@@ -45,16 +42,8 @@ class CheckPlanCommandTest : public ::testing::Test {
   }
 
   void SetUp() override {
-    const char* dir = std::getenv("CAIRN_BIN_DIR");
-    binary_ = dir == nullptr ? std::string() : std::string(dir) + "/cairn";
-    if (binary_.empty() || !fs::exists(binary_)) {
-      GTEST_SKIP() << "the cairn binary is not built (CAIRN_BIN_DIR=" << binary_ << ")";
-    }
-    root_ = fs::temp_directory_path() /
-            ("cairn_check_plan_test_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+    CliTest::SetUp();
+    if (IsSkipped()) return;
     const Inputs& in = *inputs_;
     ASSERT_TRUE(in.stack.schedule.complete);
     ASSERT_TRUE(in.brace.schedule.complete);
@@ -67,30 +56,8 @@ class CheckPlanCommandTest : public ::testing::Test {
     write("braced.json", toJson(in.brace.schedule));
     write("unbraced.json", toJson(in.unbraced));
   }
-  void TearDown() override {
-    if (!root_.empty()) fs::remove_all(root_);
-  }
 
-  void write(const std::string& name, const nlohmann::json& j) {
-    std::ofstream(root_ / name) << j.dump(1);
-  }
-  void writeText(const std::string& name, const std::string& text) {
-    std::ofstream(root_ / name, std::ios::binary) << text;
-  }
-  std::string path(const std::string& name) const { return "'" + (root_ / name).string() + "'"; }
-  std::string file(const std::string& name) const { return (root_ / name).string(); }
-  int run(const std::string& args) {
-    const std::string command =
-        "'" + binary_ + "' " + args + " > " + path("out.txt") + " 2> " + path("err.txt");
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
   int check(const std::string& args) { return run("check-plan --samples 30 --seed 3 " + args); }
-  std::string out() const { return readFile(root_ / "out.txt"); }
-  std::string err() const { return readFile(root_ / "err.txt"); }
-  nlohmann::json json(const std::string& name) const {
-    return nlohmann::json::parse(readFile(root_ / name));
-  }
   /// The report without what legitimately differs between runs on different inputs.
   nlohmann::json verdict(const std::string& name) const {
     nlohmann::json j = json(name);
@@ -100,8 +67,6 @@ class CheckPlanCommandTest : public ::testing::Test {
   }
 
   static Inputs* inputs_;
-  std::string binary_;
-  fs::path root_;
 };
 
 Inputs* CheckPlanCommandTest::inputs_ = nullptr;

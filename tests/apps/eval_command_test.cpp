@@ -2,9 +2,9 @@
 // `cairn synth` (the project's generator): both evaluations run and score the same candidate
 // pairs; the segmented one reports its segmentation; bad arguments and clouds without a table or
 // without anything above it give a clear message and exit 2.
+#include "apps/cli_fixture.h"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -24,43 +24,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::readFile;
 
-class EvalCommandTest : public ::testing::Test {
+class EvalCommandTest : public testing::CliTest {
  protected:
-  void SetUp() override {
-    const char* dir = std::getenv("CAIRN_BIN_DIR");
-    binary_ = dir == nullptr ? std::string() : std::string(dir) + "/cairn";
-    if (binary_.empty() || !fs::exists(binary_)) {
-      GTEST_SKIP() << "the cairn binary is not built (CAIRN_BIN_DIR=" << binary_ << ")";
-    }
-    root_ = fs::temp_directory_path() /
-            ("cairn_eval_test_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    if (!root_.empty()) fs::remove_all(root_);
-  }
 
-  std::string path(const std::string& name) const { return "'" + (root_ / name).string() + "'"; }
-  int run(const std::string& args) {
-    const std::string command =
-        "'" + binary_ + "' " + args + " > " + path("out.txt") + " 2> " + path("err.txt");
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string out() const { return readFile(root_ / "out.txt"); }
-  std::string err() const { return readFile(root_ / "err.txt"); }
-  nlohmann::json json(const std::string& name) const {
-    return nlohmann::json::parse(readFile(root_ / name));
-  }
 
   // A one-scene dataset DIR/NAME.pcd with DIR/support.json naming `objects` (no edges).
   void writeDataset(const std::string& dir, const PointCloud& cloud,
@@ -74,8 +42,6 @@ class EvalCommandTest : public ::testing::Test {
     std::ofstream(root_ / dir / "support.json") << gt.dump();
   }
 
-  std::string binary_;
-  fs::path root_;
 };
 
 // A table seen from about 1 m, with the objects `builder` holds.

@@ -1,9 +1,9 @@
 // `cairn fit` and `cairn analyze` end to end on crafted files: a rendered scene works (exit 0,
 // the table, the JSON keys the issues name); every unusable input gives a clear message naming
 // the file and the problem and exit 2; one bad object is marked unfit while the others go on.
+#include "apps/cli_fixture.h"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -25,12 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::readFile;
 
 // A box, an upright cylinder and a sphere on a table, rendered as a Kinect would see them.
 PointCloud renderedScene() {
@@ -45,40 +40,16 @@ PointCloud renderedScene() {
                                 synthetic::RenderOptions{}, rng);
 }
 
-class FitAnalyzeCommandTest : public ::testing::Test {
+class FitAnalyzeCommandTest : public testing::CliTest {
  protected:
   void SetUp() override {
-    const char* dir = std::getenv("CAIRN_BIN_DIR");
-    binary_ = dir == nullptr ? std::string() : std::string(dir) + "/cairn";
-    if (binary_.empty() || !fs::exists(binary_)) {
-      GTEST_SKIP() << "the cairn binary is not built (CAIRN_BIN_DIR=" << binary_ << ")";
-    }
-    root_ = fs::temp_directory_path() /
-            ("cairn_fit_analyze_test_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+    CliTest::SetUp();
+    if (IsSkipped()) return;
     cloud_ = renderedScene();
     writePcd((root_ / "scene.pcd").string(), cloud_, PcdEncoding::kBinaryCompressed);
     writePcd((root_ / "scene_binary.pcd").string(), cloud_, PcdEncoding::kBinary);
   }
-  void TearDown() override {
-    if (!root_.empty()) fs::remove_all(root_);
-  }
 
-  std::string file(const std::string& name) const { return (root_ / name).string(); }
-  std::string path(const std::string& name) const { return "'" + file(name) + "'"; }
-  void writeText(const std::string& name, const std::string& text) const {
-    std::ofstream(root_ / name, std::ios::binary) << text;
-  }
-  int run(const std::string& args) {
-    const std::string command =
-        "'" + binary_ + "' " + args + " > " + path("out.txt") + " 2> " + path("err.txt");
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string out() const { return readFile(root_ / "out.txt"); }
-  std::string err() const { return readFile(root_ / "err.txt"); }
 
   // Runs `cairn <command> <file>` and expects exit 2 with `needle` and the file name in stderr.
   void expectUnusable(const std::string& command, const std::string& name,
@@ -90,8 +61,6 @@ class FitAnalyzeCommandTest : public ::testing::Test {
     EXPECT_EQ(err().find("internal error"), std::string::npos) << err();
   }
 
-  std::string binary_;
-  fs::path root_;
   PointCloud cloud_;
 };
 

@@ -1,7 +1,8 @@
 // `cairn plan` end to end on support graphs of the paper's Fig. 5 scene: exit codes (0 complete,
 // 1 no safe plan, 2 bad input), the printed steps and the JSON plan read back.
+#include "apps/cli_fixture.h"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -19,26 +20,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::readFile;
 
-class PlanCommandTest : public ::testing::Test {
+class PlanCommandTest : public testing::CliTest {
  protected:
   void SetUp() override {
-    const char* dir = std::getenv("CAIRN_BIN_DIR");
-    binary_ = dir == nullptr ? std::string() : std::string(dir) + "/cairn";
-    if (binary_.empty() || !fs::exists(binary_)) {
-      GTEST_SKIP() << "the cairn binary is not built (CAIRN_BIN_DIR=" << binary_ << ")";
-    }
-    root_ = fs::temp_directory_path() /
-            ("cairn_plan_test_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+    CliTest::SetUp();
+    if (IsSkipped()) return;
     // The Fig. 5 scene as a probabilistic scene, its support graph with and without samples.
     fig_ = testing::fig5();
     const ProbabilisticScene scene = testing::nearlyCertain(fig_.scene, 1e-4);
@@ -53,28 +41,12 @@ class PlanCommandTest : public ::testing::Test {
     empty.objects.clear();
     write("empty.json", toJson(empty));
   }
-  void TearDown() override {
-    if (!root_.empty()) fs::remove_all(root_);
-  }
 
-  void write(const std::string& name, const nlohmann::json& j) {
-    std::ofstream(root_ / name) << j.dump();
-  }
-  std::string path(const std::string& name) const { return "'" + (root_ / name).string() + "'"; }
-  int run(const std::string& args) {
-    const std::string command = "'" + binary_ + "' plan " + args + " > " + path("out.txt") +
-                                " 2> " + path("err.txt");
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string out() const { return readFile(root_ / "out.txt"); }
-  std::string err() const { return readFile(root_ / "err.txt"); }
+  int run(const std::string& args) { return CliTest::run("plan " + args); }
   RemovalPlan plan(const std::string& name) const {
     return removalPlanFromJson(nlohmann::json::parse(readFile(root_ / name)));
   }
 
-  std::string binary_;
-  fs::path root_;
   testing::Fig5 fig_;
 };
 

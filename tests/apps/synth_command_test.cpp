@@ -1,8 +1,9 @@
 // `cairn synth` end to end: exit codes and messages for bad arguments, the files it writes (PCD,
 // ground truth, true primitives) read back with cairn's own readers, and the same seed giving
 // byte-identical files.
+#include "apps/cli_fixture.h"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -19,50 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string cairnBinary() {
-  const char* dir = std::getenv("CAIRN_BIN_DIR");
-  return dir == nullptr ? std::string() : std::string(dir) + "/cairn";
-}
+using testing::readFile;
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class SynthCommandTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    binary_ = cairnBinary();
-    if (binary_.empty() || !fs::exists(binary_)) {
-      GTEST_SKIP() << "the cairn binary is not built (CAIRN_BIN_DIR=" << binary_ << ")";
-    }
-    root_ =
-        fs::temp_directory_path() /
-        ("cairn_synth_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    if (!root_.empty()) fs::remove_all(root_);
-  }
-
-  /// Runs `cairn ARGS`, stdout and stderr to files; returns the exit code.
-  int run(const std::string& args) {
-    const std::string command = "'" + binary_ + "' " + args + " > '" +
-                                (root_ / "out.txt").string() + "' 2> '" +
-                                (root_ / "err.txt").string() + "'";
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string err() const { return readFile(root_ / "err.txt"); }
-  std::string out() const { return readFile(root_ / "out.txt"); }
-
-  std::string binary_;
-  fs::path root_;
-};
+using SynthCommandTest = testing::CliTest;
 
 TEST_F(SynthCommandTest, BadArgumentsExitWithTwoAndSayWhy) {
   EXPECT_EQ(run("synth --scenes 2 --objects 5..3 --out '" + (root_ / "a").string() + "'"), 2);

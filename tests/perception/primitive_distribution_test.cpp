@@ -70,6 +70,30 @@ TEST(PrimitiveDistribution, Validation) {
   bad.mean.resize(8);
   EXPECT_THROW(PrimitiveDistribution({1.0, 0.0, 0.0}, {bad, std::nullopt, std::nullopt}),
                InputError);
+  // Indefinite although every diagonal entry and 2 x 2 minor is fine (eigenvalue -0.2e-4 of
+  // the position block): the Cholesky factorization fails and the eigen check rejects it.
+  bad = boxGaussian();
+  bad.covariance.topLeftCorner<3, 3>() << 1, -0.6, -0.6, -0.6, 1, -0.6, -0.6, -0.6, 1;
+  bad.covariance.topLeftCorner<3, 3>() *= 1e-4;
+  EXPECT_THROW(PrimitiveDistribution({1.0, 0.0, 0.0}, {bad, std::nullopt, std::nullopt}),
+               InputError);
+}
+
+TEST(PrimitiveDistribution, SemiDefiniteCovarianceSamplesInItsRangeOnly) {
+  // Rank one (no Cholesky factor): accepted, and samples vary along v alone.
+  TypeGaussian g = sphereGaussian();
+  const Eigen::Vector4d v(0.6, 0.0, 0.8, 0.0);
+  g.covariance = 1e-4 * v * v.transpose();
+  const PrimitiveDistribution d({0.0, 0.0, 1.0}, {std::nullopt, std::nullopt, g});
+  Rng rng(4);
+  double spread = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::VectorXd x = d.sample(PrimitiveType::kSphere, rng).state();
+    const Eigen::Vector4d dx = x - g.mean;
+    EXPECT_LT((dx - dx.dot(v) * v).norm(), 1e-9);
+    spread += dx.dot(v) * dx.dot(v);
+  }
+  EXPECT_NEAR(std::sqrt(spread / 200), 1e-2, 2e-3);  // the standard deviation along v
 }
 
 TEST(PrimitiveDistribution, MostLikelyAndMean) {
