@@ -152,6 +152,7 @@ int runFit(const FitArgs& args) {
                    {"beta", f.beta},
                    {"inlier_threshold", f.inlier_threshold},
                    {"scoring_points", f.scoring_points},
+                   {"completion_points", f.completion_points},
                    {"seed", f.seed},
                    {"labels", args.labels}};
     nlohmann::json objects = nlohmann::json::array();

@@ -76,6 +76,7 @@ void readPerception(const nlohmann::json& p, const std::string& base_dir,
   read(f, "beta", wf, &fit.beta);
   read(f, "inlier_threshold", wf, &fit.inlier_threshold);
   read(f, "scoring_points", wf, &fit.scoring_points);
+  read(f, "completion_points", wf, &fit.completion_points);
   read(f, "sample_pool", wf, &fit.sample_pool);
   read(f, "min_points", wf, &fit.min_points);
   read(f, "max_hidden_extension", wf, &fit.max_hidden_extension);

@@ -10,8 +10,9 @@
 /// each fit on a subsample of the object's points: inliers within τ and the truncated sum of
 /// squared surface distances ε = Σ min(d², τ²). The parameters the sample does not determine
 /// (extents, circle, height) come from a fixed random subsample of those points (at most
-/// `completion_points`): the completion's cost does not grow with the scoring points. The iteration's type is the one with the lowest
-/// ε. P(type) = (iterations won by the type) / (iterations that produced a fit).
+/// `completion_points`): the completion's cost does not grow with the scoring points. The
+/// iteration's type is the one with the lowest ε. P(type) = (iterations won by the type) /
+/// (iterations that produced a fit).
 ///
 /// Per type, every hypothesis of that type gets the Boltzmann weight
 ///     w_j = exp(-(ε_j - ε_min) / β) / η,   β = beta · max(ε_min, n · (0.5 mm)²),
