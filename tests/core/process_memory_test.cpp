@@ -7,7 +7,9 @@
 #include <memory>
 
 TEST(ProcessMemory, KeepFreedMemoryIsAcceptedByGlibc) {
-#if defined(__GLIBC__)
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "ASan's allocator replaces glibc's malloc; its mallopt() changes nothing";
+#elif defined(__GLIBC__)
   EXPECT_TRUE(cairn::keepFreedMemory());
   // Allocation still works after the change, small and large.
   for (std::size_t n : {std::size_t{64}, std::size_t{8} << 20}) {

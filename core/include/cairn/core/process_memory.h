@@ -19,7 +19,8 @@ namespace cairn {
 /// Makes the C library's allocator keep freed memory for reuse instead of handing it back to
 /// the kernel: blocks up to 32 MiB come from the heap (not from mmap), and the heap is never
 /// trimmed. The resident size then stays at its high-water mark. Returns false (and changes
-/// nothing) where the allocator does not support it (not glibc). Does not throw.
+/// nothing) where the allocator does not support it (not glibc, or a sanitizer's allocator).
+/// Does not throw.
 bool keepFreedMemory() noexcept;
 
 }  // namespace cairn
