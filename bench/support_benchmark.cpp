@@ -184,7 +184,9 @@ double processCpuMs() {
 }
 
 /// mOSD test57 (16 objects, complex scene) end to end: load, fit, graph (m = 1000), with the
-/// wall time of each stage on 2 threads.
+/// wall and CPU time of each stage on 2 threads. The timed iterations follow one untimed pass,
+/// as in a component that has processed a scene before (the process keeps freed memory,
+/// core/process_memory.h); cold_*_ms are that first pass's wall times.
 void BM_MosdEndToEnd(benchmark::State& state) {
   const std::string path = std::string(CAIRN_SHARED_DIR) + "/datasets/mosd/test/test57.pcd";
   if (!std::filesystem::exists(path)) {
@@ -199,6 +201,17 @@ void BM_MosdEndToEnd(benchmark::State& state) {
   double load_ms = 0, fit_ms = 0, graph_ms = 0;
   double load_cpu = 0, fit_cpu = 0, graph_cpu = 0;
   size_t objects = 0;
+  {
+    auto t0 = std::chrono::steady_clock::now();
+    const cairn::PointCloudScene scene = cairn::loadScene(path, cairn::SceneLoadOptions{});
+    state.counters["cold_load_ms"] = millisecondsSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    const cairn::ProbabilisticScene p = cairn::fitScene(scene, fit);
+    state.counters["cold_fit_ms"] = millisecondsSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, graph).edges.data());
+    state.counters["cold_graph_ms"] = millisecondsSince(t0);
+  }
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     double c0 = processCpuMs();
