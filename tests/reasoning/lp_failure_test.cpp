@@ -3,16 +3,13 @@
 // the objects as not motionless; the support analysis, the probabilistic graph and
 // `cairn analyze` turn it into warnings, never a crash; a negative limit is bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
+#include "apps/cli_fixture.h"
 #include "cairn/core/error.h"
 #include "cairn/perception/probabilistic_scene.h"
 #include "cairn/reasoning/contact_detector.h"
@@ -166,45 +163,23 @@ TEST(LpFailure, SupportGraphCountsFailedSamplesAndWarns) {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class LpFailureCommand : public ::testing::Test {
+class LpFailureCommand : public testing::CliTest {
  protected:
   void SetUp() override {
-    const char* dir = std::getenv("CAIRN_BIN_DIR");
-    binary_ = dir == nullptr ? std::string() : std::string(dir) + "/cairn";
-    if (binary_.empty() || !fs::exists(binary_)) {
-      GTEST_SKIP() << "the cairn binary is not built (CAIRN_BIN_DIR=" << binary_ << ")";
-    }
-    root_ = fs::temp_directory_path() / ("cairn_lp_failure_test_" + std::to_string(::getpid()) +
-                                         "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+    CliTest::SetUp();
+    if (IsSkipped()) return;
+    write("leaning.json", toJson(probabilisticLeaning()));
     scene_ = root_ / "leaning.json";
-    std::ofstream(scene_) << toJson(probabilisticLeaning()).dump();
-  }
-  void TearDown() override {
-    if (!root_.empty()) fs::remove_all(root_);
   }
   // Runs `cairn ARGS`; returns the exit code, stdout and stderr in *out / *err.
-  int run(const std::string& args, std::string* out, std::string* err) const {
-    const fs::path o = root_ / "stdout.txt", e = root_ / "stderr.txt";
-    const std::string cmd =
-        "'" + binary_ + "' " + args + " >'" + o.string() + "' 2>'" + e.string() + "'";
-    const int status = std::system(cmd.c_str());
-    *out = readFile(o);
-    *err = readFile(e);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  int run(const std::string& args, std::string* out, std::string* err) {
+    const int code = CliTest::run(args);
+    *out = this->out();
+    *err = this->err();
+    return code;
   }
 
-  std::string binary_;
-  fs::path root_, scene_;
+  fs::path scene_;
 };
 
 TEST_F(LpFailureCommand, AnalyzeWarnsInsteadOfCrashing) {
@@ -219,7 +194,7 @@ TEST_F(LpFailureCommand, AnalyzeWarnsInsteadOfCrashing) {
   EXPECT_NE(err.find("warning: an equilibrium LP failed in 10 of 10 samples"), std::string::npos)
       << err;
   EXPECT_TRUE(fs::exists(graph));
-  EXPECT_NE(readFile(graph).find("an equilibrium LP failed"), std::string::npos);
+  EXPECT_NE(testing::readFile(graph).find("an equilibrium LP failed"), std::string::npos);
   // Deterministic steq-sp: the failed LP is named, the board reported not motionless.
   EXPECT_EQ(run("analyze '" + scene_.string() + "' --method steq-sp --lp-iterations 1", &out,
                 &err),
