@@ -8,7 +8,11 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 if [ "${1:-}" = "--sanitize" ]; then
   export BUILD_DIR=${BUILD_DIR:-"$ROOT/build-asan"}
   export BUILD_TYPE=RelWithDebInfo
-  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}
+  # alloc_dealloc_mismatch and new_delete_type_mismatch are off for bugs inside Debian's
+  # libraries, not ours: PCL's supervoxels free with operator delete what Eigen's allocator
+  # malloc'ed (libpcl_segmentation / libpcl_io), and Fast DDS 2.9 deletes its statistics
+  # readers through a base of another size (libfastrtps). Every other ASan check stays on.
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:alloc_dealloc_mismatch=0:new_delete_type_mismatch=0}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   "$ROOT/scripts/build.sh" -DCAIRN_SANITIZE=ON -DCAIRN_BUILD_BENCH=OFF
 else

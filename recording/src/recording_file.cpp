@@ -55,7 +55,7 @@ class BodyReader {
   }
   void bytes(std::uint8_t* out, std::size_t len) {
     need(len);
-    std::memcpy(out, p_ + at_, len);
+    if (len > 0) std::memcpy(out, p_ + at_, len);  // out may be null for an empty payload
     at_ += len;
   }
   bool done() const { return at_ == n_; }
