@@ -16,29 +16,19 @@
 #include "cairn/reasoning/equilibrium_check.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_graph.h"
+#include "reasoning/removal_scenes.h"
 #include "scene_builders.h"
 
 namespace cairn {
 namespace {
 
-using Eigen::Vector3d;
 using testing::addObject;
 using testing::makeBox;
 using testing::tableScene;
 
-// A board leaning at 20° against a wall-like box (its centre of mass lies outside its support
-// polygon, so steq-sp needs LPs).
-Scene leaning() {
-  Scene s = tableScene();
-  addObject(&s, 2, makeBox({0, 0, 0.15}, {0.1, 0.3, 0.3}));
-  const double phi = 20.0 * M_PI / 180.0, t = 0.02, L = 0.3;
-  const double cz = 0.5 * L * std::cos(phi) + 0.5 * t * std::sin(phi);
-  const double cx = -0.05 - 0.5 * t * std::cos(phi) - 0.5 * L * std::sin(phi);
-  addObject(&s, 3,
-            makeBox({cx, 0, cz}, {t, 0.2, L},
-                    Eigen::Quaterniond(Eigen::AngleAxisd(phi, Vector3d::UnitY()))));
-  return s;
-}
+// The scene of every test: the board leaning against a box (scene_builders.h); its centre of
+// mass lies outside its support polygon, so steq-sp needs LPs.
+using testing::leaningBoard;
 
 EquilibriumOptions failing() {
   EquilibriumOptions o;
@@ -60,7 +50,7 @@ TEST(LpFailure, OptionIsValidated) {
   o.max_iterations = -1;
   EXPECT_FALSE(o.isValid(&why));
   EXPECT_NE(why.find("max_iterations"), std::string::npos) << why;
-  const Scene s = leaning();
+  const Scene s = leaningBoard();
   EXPECT_THROW(EquilibriumCheck(s, findContacts(s), o), InputError);
   SupportAnalysisOptions a;
   a.equilibrium = o;
@@ -98,7 +88,7 @@ TEST(LpFailure, SupportAnalysisWarnsAndReportsNotMotionless) {
     SupportAnalysisOptions options;
     options.method = method;
     options.equilibrium = failing();
-    const SupportRelation r = analyzeSupport(leaning(), options);
+    const SupportRelation r = analyzeSupport(leaningBoard(), options);
     EXPECT_EQ(r.lp_status, EquilibriumStatus::kLpFailed);
     EXPECT_GT(r.lp_solved, 0);
     EXPECT_TRUE(anyContains(r.warnings, "equilibrium LP failed: CLP status"));
@@ -118,35 +108,7 @@ TEST(LpFailure, SupportAnalysisWarnsAndReportsNotMotionless) {
 }
 
 // The leaning scene as Gaussians of standard deviation 0.5 mm around its primitives.
-ProbabilisticScene probabilisticLeaning() {
-  const Scene scene = leaning();
-  ProbabilisticScene p;
-  p.source = "lp_failure_test";
-  p.table = scene.table;
-  p.gravity = scene.gravity;
-  for (const auto& o : scene.objects) {
-    const PrimitiveType type = o.primitive.type();
-    const int n = stateDimension(type);
-    TypeGaussian g;
-    g.type = type;
-    g.mean = o.primitive.state();
-    g.covariance = Eigen::MatrixXd::Identity(n, n) * 2.5e-7;
-    g.hypotheses = 10;
-    g.effective_samples = 10.0;
-    std::array<double, kPrimitiveTypeCount> prob{0.0, 0.0, 0.0};
-    prob[static_cast<int>(type)] = 1.0;
-    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gs;
-    gs[static_cast<int>(type)] = g;
-    ObjectDistribution od;
-    od.id = o.id;
-    od.point_count = 1000;
-    od.fit = true;
-    od.distribution = PrimitiveDistribution(prob, gs);
-    od.best = o.primitive;
-    p.objects.push_back(od);
-  }
-  return p;
-}
+ProbabilisticScene probabilisticLeaning() { return testing::nearlyCertain(leaningBoard(), 5e-4); }
 
 TEST(LpFailure, SupportGraphCountsFailedSamplesAndWarns) {
   SupportGraphOptions options;

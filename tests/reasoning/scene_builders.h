@@ -2,6 +2,7 @@
 // Test helpers: hand-built primitive scenes in a z-up frame and rigid transforms of whole scenes.
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,21 @@ inline Scene tableScene(double table_z = 0.0, double half_width = 1.0) {
 }
 
 inline void addObject(Scene* s, int id, const Primitive& p) { s->objects.push_back({id, p}); }
+
+/// A board (2 cm x 20 cm x 30 cm, id 3) leaning at 20° against a wall-like box (id 2); its
+/// lower edge on the table, its upper edge on the wall's face x = -0.05. Its centre of mass lies
+/// outside its support polygon.
+inline Scene leaningBoard() {
+  Scene s = tableScene();
+  addObject(&s, 2, makeBox({0, 0, 0.15}, {0.1, 0.3, 0.3}));
+  const double phi = 20.0 * M_PI / 180.0, t = 0.02, L = 0.3;
+  const double cz = 0.5 * L * std::cos(phi) + 0.5 * t * std::sin(phi);
+  const double cx = -0.05 - 0.5 * t * std::cos(phi) - 0.5 * L * std::sin(phi);
+  addObject(&s, 3,
+            makeBox({cx, 0, cz}, {t, 0.2, L},
+                    Eigen::Quaterniond(Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitY()))));
+  return s;
+}
 
 /// The whole scene moved by X (table, hull, gravity, objects).
 inline Scene transformScene(const Scene& s, const Eigen::Isometry3d& X) {

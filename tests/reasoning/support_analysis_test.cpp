@@ -39,20 +39,6 @@ Scene stackOfTwo(double gap) {
   return s;
 }
 
-Scene leaning() {
-  // A board (2 cm x 20 cm x 30 cm) leaning at 20° against a wall-like box; its lower edge on the
-  // table, its upper edge on the wall's face x = -0.05.
-  Scene s = tableScene();
-  addObject(&s, 2, makeBox({0, 0, 0.15}, {0.1, 0.3, 0.3}));
-  const double phi = 20.0 * M_PI / 180.0, t = 0.02, L = 0.3;
-  const double cz = 0.5 * L * std::cos(phi) + 0.5 * t * std::sin(phi);
-  const double cx = -0.05 - 0.5 * t * std::cos(phi) - 0.5 * L * std::sin(phi);
-  addObject(&s, 3,
-            makeBox({cx, 0, cz}, {t, 0.2, L},
-                    Eigen::Quaterniond(Eigen::AngleAxisd(phi, Vector3d::UnitY()))));
-  return s;
-}
-
 std::vector<SceneCase> sceneCases() {
   std::vector<SceneCase> cases;
   cases.push_back({"stack of two boxes",
@@ -91,7 +77,7 @@ std::vector<SceneCase> sceneCases() {
                    {{T, 2}, {T, 3}, {2, 4}, {3, 4}},
                    {}});
   cases.push_back(
-      {"box leaning on a box", leaning, {{T, 2}, {T, 3}, {2, 3}}, {{T, 2}, {T, 3}, {2, 3}}, {}});
+      {"box leaning on a box", testing::leaningBoard, {{T, 2}, {T, 3}, {2, 3}}, {{T, 2}, {T, 3}, {2, 3}}, {}});
   cases.push_back({"cylinder lying on a box",
                    [] {
                      Scene s = tableScene();
@@ -202,7 +188,7 @@ TEST(SupportAnalysis, SupportPolygonSolvesLpsOnlyWhereNeeded) {
   const SupportRelation stack = analyzeSupport(stackOfTwo(0.0), options);
   EXPECT_EQ(stack.lp_solved, 0);
   EXPECT_FALSE(stack.find(3)->motionless_known);
-  const SupportRelation lean = analyzeSupport(leaning(), options);
+  const SupportRelation lean = analyzeSupport(testing::leaningBoard(), options);
   EXPECT_GT(lean.lp_solved, 0);
   EXPECT_TRUE(lean.find(3)->outside_support_polygon);
   EXPECT_TRUE(lean.supports(2, 3));
