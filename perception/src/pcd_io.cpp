@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -479,25 +480,18 @@ class CloudBuilder {
 
   // Appends `n` points located by `loc` (indexed by field index; only needed fields are used).
   void append(const std::vector<Locator>& loc, std::uint64_t n) {
-    const Field& fx = h_.fields[h_.x];
-    const Field& fy = h_.fields[h_.y];
-    const Field& fz = h_.fields[h_.z];
-    for (std::uint64_t i = 0; i < n; ++i) {
-      const auto at = [&](int f) { return loc[f].base + i * loc[f].stride; };
-      Eigen::Vector3f p(static_cast<float>(loadNumber(at(h_.x), fx)),
-                        static_cast<float>(loadNumber(at(h_.y), fy)),
-                        static_cast<float>(loadNumber(at(h_.z), fz)));
-      if (p.allFinite()) ++finite_;
-      cloud_.points.push_back(p);
-      if (h_.color >= 0) cloud_.colors.push_back(load<std::uint32_t>(at(h_.color)) & 0xFFFFFFu);
-      if (h_.label >= 0) {
-        const auto label = loadLabel(at(h_.label), h_.fields[h_.label]);
-        if (!label) {
-          fail(path_, "point " + std::to_string(cloud_.points.size() - 1) +
-                          ": label is negative, fractional or too large");
-        }
-        cloud_.labels.push_back(*label);
-      }
+    const auto isF4 = [&](int f) { return h_.fields[f].type == 'F' && h_.fields[f].size == 4; };
+    const bool float_xyz = isF4(h_.x) && isF4(h_.y) && isF4(h_.z);
+    const bool u4_label =
+        h_.label >= 0 && h_.fields[h_.label].type == 'U' && h_.fields[h_.label].size == 4;
+    // The common layouts (float x y z, uint32 label) read their values directly; every other
+    // layout converts through double.
+    if (float_xyz && u4_label) {
+      appendPoints<true, true>(loc, n);
+    } else if (float_xyz) {
+      appendPoints<true, false>(loc, n);
+    } else {
+      appendPoints<false, false>(loc, n);
     }
   }
 
@@ -511,6 +505,38 @@ class CloudBuilder {
   }
 
  private:
+  template <bool kFloatXyz, bool kU4Label>
+  void appendPoints(const std::vector<Locator>& loc, std::uint64_t n) {
+    const Field& fx = h_.fields[h_.x];
+    const Field& fy = h_.fields[h_.y];
+    const Field& fz = h_.fields[h_.z];
+    const auto coordinate = [](const std::uint8_t* p, const Field& f) {
+      if constexpr (kFloatXyz) {
+        return load<float>(p);
+      } else {
+        return static_cast<float>(loadNumber(p, f));
+      }
+    };
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const auto at = [&](int f) { return loc[f].base + i * loc[f].stride; };
+      const Eigen::Vector3f p(coordinate(at(h_.x), fx), coordinate(at(h_.y), fy),
+                              coordinate(at(h_.z), fz));
+      if (p.allFinite()) ++finite_;
+      cloud_.points.push_back(p);
+      if (h_.color >= 0) cloud_.colors.push_back(load<std::uint32_t>(at(h_.color)) & 0xFFFFFFu);
+      if constexpr (kU4Label) {
+        cloud_.labels.push_back(load<std::uint32_t>(at(h_.label)));
+      } else if (h_.label >= 0) {
+        const auto label = loadLabel(at(h_.label), h_.fields[h_.label]);
+        if (!label) {
+          fail(path_, "point " + std::to_string(cloud_.points.size() - 1) +
+                          ": label is negative, fractional or too large");
+        }
+        cloud_.labels.push_back(*label);
+      }
+    }
+  }
+
   const std::string& path_;
   const Header& h_;
   PointCloud cloud_;
@@ -597,6 +623,66 @@ PointCloud readBinary(const std::string& path, std::ifstream& in, const Header& 
   return builder.finish();
 }
 
+// Decompresses LZF `data` into `out` (expected_size bytes, fully written on success).
+void lzfDecompressInto(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
+                       std::size_t expected_size) {
+  std::size_t ip = 0;
+  std::size_t op = 0;
+  while (ip < size) {
+    const unsigned ctrl = data[ip++];
+    if (ctrl < 32) {
+      const std::size_t n = ctrl + 1;
+      if (n > size - ip) throw InputError("LZF literal run goes past the end of the input");
+      if (n > expected_size - op)
+        throw InputError("LZF data decompresses to more bytes than expected");
+      if (ip + 32 <= size && op + 32 <= expected_size) {
+        std::memcpy(out + op, data + ip, 32);  // fixed size: no call; the excess is rewritten
+      } else {
+        std::memcpy(out + op, data + ip, n);
+      }
+      ip += n;
+      op += n;
+    } else {
+      std::size_t len = ctrl >> 5;
+      std::size_t back = (ctrl & 0x1F) << 8;
+      if (ip >= size) throw InputError("LZF back reference cut off at the end of the input");
+      if (len == 7) {
+        len += data[ip++];
+        if (ip >= size) throw InputError("LZF back reference cut off at the end of the input");
+      }
+      back += data[ip++];
+      len += 2;
+      if (back + 1 > op) throw InputError("LZF back reference before the start of the output");
+      if (len > expected_size - op)
+        throw InputError("LZF data decompresses to more bytes than expected");
+      std::uint8_t* o = out + op;
+      const std::uint8_t* r = o - back - 1;
+      op += len;
+      const std::size_t d = back + 1;  // distance: o[k] = o[k - d]
+      if (op + 8 > expected_size) {
+        for (std::size_t k = 0; k < len; ++k) o[k] = r[k];  // at the very end: byte by byte
+      } else if (d >= 8) {
+        // 8-byte steps: each reads only bytes written before it (d >= 8). The last one may
+        // write up to 7 bytes past this copy, still inside the output; later data overwrites
+        // them.
+        for (std::size_t k = 0; k < len; k += 8) std::memcpy(o + k, r + k, 8);
+      } else {
+        // A short period d (e.g. a repeated 4-byte NaN): the first 8 bytes one by one, then
+        // 8-byte steps from D = the smallest multiple of d that is >= 8 back, which holds the
+        // same bytes because the output has period d from r on.
+        const std::size_t head = std::min<std::size_t>(len, 8);
+        for (std::size_t k = 0; k < head; ++k) o[k] = r[k];
+        const std::size_t D = d * ((8 + d - 1) / d);
+        for (std::size_t k = 8; k < len; k += 8) std::memcpy(o + k, o + k - D, 8);
+      }
+    }
+  }
+  if (op != expected_size) {
+    throw InputError("LZF data decompresses to " + std::to_string(op) + " bytes, expected " +
+                     std::to_string(expected_size));
+  }
+}
+
 PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, const Header& h,
                                 std::uint64_t body_bytes) {
   if (body_bytes < 8) fail(path, "truncated binary_compressed data: no size fields");
@@ -623,9 +709,10 @@ PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, cons
   if (static_cast<std::uint64_t>(in.gcount()) != compressed) {
     fail(path, "cannot read the compressed data");
   }
-  std::vector<std::uint8_t> data;
+  // Not zero-filled: the decompression writes every byte or throws.
+  std::unique_ptr<std::uint8_t[]> data(new std::uint8_t[expected]);
   try {
-    data = lzfDecompress(packed.data(), packed.size(), static_cast<std::size_t>(expected));
+    lzfDecompressInto(packed.data(), packed.size(), data.get(), static_cast<std::size_t>(expected));
   } catch (const InputError& e) {
     fail(path, std::string("corrupt binary_compressed data: ") + e.what());
   }
@@ -634,7 +721,7 @@ PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, cons
   std::vector<Locator> loc(h.fields.size());
   std::uint64_t block = 0;
   for (std::size_t f = 0; f < h.fields.size(); ++f) {
-    loc[f] = {data.data() + block, h.fields[f].bytes()};
+    loc[f] = {data.get() + block, h.fields[f].bytes()};
     block += h.fields[f].bytes() * h.points;
   }
   CloudBuilder builder(path, h);
@@ -737,39 +824,7 @@ std::vector<std::uint8_t> lzfCompress(const std::uint8_t* data, std::size_t size
 std::vector<std::uint8_t> lzfDecompress(const std::uint8_t* data, std::size_t size,
                                         std::size_t expected_size) {
   std::vector<std::uint8_t> out(expected_size);
-  std::size_t ip = 0;
-  std::size_t op = 0;
-  while (ip < size) {
-    const unsigned ctrl = data[ip++];
-    if (ctrl < 32) {
-      const std::size_t n = ctrl + 1;
-      if (n > size - ip) throw InputError("LZF literal run goes past the end of the input");
-      if (n > expected_size - op)
-        throw InputError("LZF data decompresses to more bytes than expected");
-      std::memcpy(out.data() + op, data + ip, n);
-      ip += n;
-      op += n;
-    } else {
-      std::size_t len = ctrl >> 5;
-      std::size_t back = (ctrl & 0x1F) << 8;
-      if (ip >= size) throw InputError("LZF back reference cut off at the end of the input");
-      if (len == 7) {
-        len += data[ip++];
-        if (ip >= size) throw InputError("LZF back reference cut off at the end of the input");
-      }
-      back += data[ip++];
-      len += 2;
-      if (back + 1 > op) throw InputError("LZF back reference before the start of the output");
-      if (len > expected_size - op)
-        throw InputError("LZF data decompresses to more bytes than expected");
-      std::size_t ref = op - back - 1;
-      for (std::size_t k = 0; k < len; ++k) out[op++] = out[ref++];  // may overlap
-    }
-  }
-  if (op != expected_size) {
-    throw InputError("LZF data decompresses to " + std::to_string(op) + " bytes, expected " +
-                     std::to_string(expected_size));
-  }
+  lzfDecompressInto(data, size, out.data(), expected_size);
   return out;
 }
 

@@ -63,12 +63,25 @@ void checkCloud(const PointCloud& cloud, const std::string& source) {
 // Object points keyed by id, in point order.
 using ObjectMap = std::map<int, ObjectPoints>;
 
-void addPoint(ObjectMap& objects, int id, const Eigen::Vector3f& p, std::int64_t pixel) {
-  ObjectPoints& o = objects[id];
-  o.id = id;
-  o.points.push_back(p);
-  o.pixel.push_back(pixel);
-}
+// Adds points to an ObjectMap; consecutive points of one object (the usual case: an object's
+// pixels are runs of a row) skip the map lookup.
+class ObjectCollector {
+ public:
+  explicit ObjectCollector(ObjectMap& objects) : objects_(objects) {}
+
+  void add(int id, const Eigen::Vector3f& p, std::int64_t pixel) {
+    if (last_ == nullptr || last_->id != id) {
+      last_ = &objects_[id];  // std::map: references stay valid as objects are added
+      last_->id = id;
+    }
+    last_->points.push_back(p);
+    last_->pixel.push_back(pixel);
+  }
+
+ private:
+  ObjectMap& objects_;
+  ObjectPoints* last_ = nullptr;
+};
 
 std::vector<Eigen::Vector3f> allObjectPoints(const ObjectMap& objects) {
   std::vector<Eigen::Vector3f> all;
@@ -109,6 +122,7 @@ PointCloudScene makeScene(PointCloud cloud, std::string source, const SceneLoadO
   PointCloudScene scene;
   scene.source = source;
   ObjectMap objects;
+  ObjectCollector collect(objects);
   std::vector<Eigen::Vector3f> unlabelled;  // kPlain: candidate table points
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
@@ -126,7 +140,7 @@ PointCloudScene makeScene(PointCloud cloud, std::string source, const SceneLoadO
       } else if (label < 20) {
         ++report.invalid_label_points;
       } else {
-        addPoint(objects, static_cast<int>(label / 10), p, pixel);
+        collect.add(static_cast<int>(label / 10), p, pixel);
       }
     } else {  // kPlain
       if (label == 0) {
@@ -135,7 +149,7 @@ PointCloudScene makeScene(PointCloud cloud, std::string source, const SceneLoadO
         if (label > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {
           fail(source, "label " + std::to_string(label) + " does not fit an object id");
         }
-        addPoint(objects, static_cast<int>(label), p, pixel);
+        collect.add(static_cast<int>(label), p, pixel);
       }
     }
   }

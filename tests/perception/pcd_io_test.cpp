@@ -180,6 +180,27 @@ TEST(Lzf, RoundTripsRandomAndRepetitiveData) {
   }
 }
 
+TEST(Lzf, RoundTripsPeriodicDataOfEveryShortPeriod) {
+  // Back references at distances 1..16 (repeated NaNs in a column are distance 4), with long
+  // and short matches and a random tail, so every copy path of the decompressor runs, also
+  // within 8 bytes of the end of the output.
+  std::mt19937 rng(3);
+  for (std::size_t period = 1; period <= 16; ++period) {
+    for (std::size_t size : {std::size_t{5}, std::size_t{17}, std::size_t{300}, std::size_t{4099}}) {
+      std::vector<std::uint8_t> data(size);
+      for (std::size_t i = 0; i < size; ++i) {
+        data[i] = i < period ? static_cast<std::uint8_t>(rng()) : data[i - period];
+      }
+      for (std::size_t i = size - std::min<std::size_t>(size, 3); i < size; ++i) {
+        data[i] = static_cast<std::uint8_t>(rng());
+      }
+      const auto packed = lzfCompress(data.data(), data.size());
+      EXPECT_EQ(lzfDecompress(packed.data(), packed.size(), data.size()), data)
+          << "period " << period << ", size " << size;
+    }
+  }
+}
+
 TEST(Lzf, RejectsMalformedStreamsWithoutCrashing) {
   // A back reference before the start of the output.
   const std::vector<std::uint8_t> back_ref = {0x20, 0x05};
