@@ -6,6 +6,7 @@ target_link_libraries(support_benchmark PRIVATE cairn::reasoning cairn::percepti
 target_compile_definitions(support_benchmark PRIVATE CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_executable(fit_benchmark fit_benchmark.cpp)
 target_link_libraries(fit_benchmark PRIVATE cairn::perception cairn::synthetic cairn_pcl benchmark::benchmark)
+target_compile_definitions(fit_benchmark PRIVATE CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_executable(removal_benchmark removal_benchmark.cpp)
 target_link_libraries(removal_benchmark PRIVATE cairn::reasoning cairn::perception cairn::synthetic benchmark::benchmark)
 # The scenes of the removal tests (tests/reasoning/removal_scenes.h).

@@ -32,9 +32,12 @@
 #include <pcl/sample_consensus/sac_model_sphere.h>
 #include <pcl/search/kdtree.h>
 
+#include <chrono>
 #include <cstdint>
 #include <ctime>
+#include <filesystem>
 #include <memory>
+#include <string>
 #include <type_traits>
 
 #include "cairn/perception/primitive_fitter.h"
@@ -292,6 +295,38 @@ void BM_RateRatio(benchmark::State& state) {
 BENCHMARK(BM_RateRatio)
     ->ArgsProduct({{1000, 4000, 16000}, {300}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
+
+/// fitScene on the 16-object mOSD scene test57 (the fit stage of support_benchmark's
+/// BM_MosdEndToEnd) with the default options: range(0) worker threads. Counters: wall and CPU
+/// time per fit (ms; CPU over wall shows how well the objects spread over the threads).
+void BM_MosdSceneFit(benchmark::State& state) {
+#ifdef CAIRN_SHARED_DIR
+  const std::string path = std::string(CAIRN_SHARED_DIR) + "/datasets/mosd/test/test57.pcd";
+#else
+  const std::string path;
+#endif
+  if (path.empty() || !std::filesystem::exists(path)) {
+    state.SkipWithError(("dataset not found: " + path).c_str());
+    return;
+  }
+  const cairn::PointCloudScene scene = cairn::loadScene(path, cairn::SceneLoadOptions{});
+  cairn::FitterOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  double wall = 0.0, cpu = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuSeconds();
+    const cairn::ProbabilisticScene p = cairn::fitScene(scene, options);
+    cpu += cpuSeconds() - c0;
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(p.objects.data());
+  }
+  const double runs = static_cast<double>(state.iterations());
+  state.counters["objects"] = static_cast<double>(scene.objects.size());
+  state.counters["fit_ms"] = 1e3 * wall / runs;
+  state.counters["fit_cpu_ms"] = 1e3 * cpu / runs;
+}
+BENCHMARK(BM_MosdSceneFit)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

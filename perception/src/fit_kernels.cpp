@@ -1,5 +1,7 @@
 #include "fit_kernels.h"
 
+#include <emmintrin.h>
+
 // Compiled with -fno-math-errno -fno-trapping-math (perception/CMakeLists.txt): square roots and
 // selects vectorize; no reassociation beyond the explicit lanes.
 
@@ -124,6 +126,30 @@ __attribute__((target_clones("avx2", "default"))) void nearCircleSums(const doub
   }
 }
 #undef CAIRN_NEAR
+
+// SSE2 (x86-64's baseline): GCC does not vectorize the selects "x < a ? x : a" without
+// -ffinite-math-only, but minpd / maxpd compute exactly them.
+void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double hi[kMinMaxLanes]) {
+  static_assert(kMinMaxLanes == 16, "eight registers of two lanes");
+  __m128d a[8], b[8];
+  for (int j = 0; j < 8; ++j) a[j] = b[j] = _mm_loadu_pd(v + 2 * j);
+  std::size_t i = kMinMaxLanes;
+  for (; i + kMinMaxLanes <= n; i += kMinMaxLanes)
+    for (int j = 0; j < 8; ++j) {
+      const __m128d x = _mm_loadu_pd(v + i + 2 * j);
+      a[j] = _mm_min_pd(x, a[j]);  // x < a ? x : a
+      b[j] = _mm_max_pd(x, b[j]);  // x > b ? x : b
+    }
+  for (int j = 0; j < 8; ++j) {
+    _mm_storeu_pd(lo + 2 * j, a[j]);
+    _mm_storeu_pd(hi + 2 * j, b[j]);
+  }
+  for (std::size_t j = 0; i + j < n; ++j) {
+    const double x = v[i + j];
+    lo[j] = x < lo[j] ? x : lo[j];
+    hi[j] = x > hi[j] ? x : hi[j];
+  }
+}
 
 __attribute__((target_clones("avx2", "default"))) bool anyOutside(const double* v, std::size_t n,
                                                                   double lo, double hi) {

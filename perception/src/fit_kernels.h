@@ -24,6 +24,11 @@ void circleStepSums(const double* x, const double* y, std::size_t n, double cx, 
 void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, double cy, double r,
                     double band, double out[3]);
 
+/// Lanes of the values: lo[j] = min and hi[j] = max of v[i] over i ≡ j (mod kMinMaxLanes), for
+/// n >= kMinMaxLanes.
+inline constexpr std::size_t kMinMaxLanes = 16;
+void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double hi[kMinMaxLanes]);
+
 /// Whether some v[i] < lo or v[i] > hi.
 bool anyOutside(const double* v, std::size_t n, double lo, double hi);
 

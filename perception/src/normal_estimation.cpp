@@ -5,11 +5,14 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 
+#include <immintrin.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <utility>
 
 namespace cairn::internal {
@@ -34,12 +37,76 @@ PointNormal planeOf(const Eigen::Matrix3d& scatter, const Eigen::Vector3d& at) {
   return out;
 }
 
-// Radius neighbourhoods on a uniform grid of cells `radius` wide: the points sorted by cell, a
-// cell key that makes the three cells along z of one (x, y) column consecutive, so a query reads
-// nine key ranges.
+// The positions j in [b, e) with ((x_j - qx)² + (y_j - qy)²) + (z_j - qz)² < r2 (the sum as
+// Eigen's squaredNorm), written to out in ascending order; returns their number. Two or four
+// points per step (SSE2, AVX2); the same result either way.
+using SelectFn = std::size_t (*)(const double*, const double*, const double*, std::size_t,
+                                 std::size_t, const double*, double, int*);
+
+std::size_t selectWithinSse2(const double* x, const double* y, const double* z, std::size_t b,
+                             std::size_t e, const double* q, double r2, int* out) {
+  const __m128d qx = _mm_set1_pd(q[0]), qy = _mm_set1_pd(q[1]), qz = _mm_set1_pd(q[2]);
+  const __m128d rr = _mm_set1_pd(r2);
+  std::size_t k = 0, j = b;
+  for (; j + 2 <= e; j += 2) {
+    const __m128d ex = _mm_sub_pd(_mm_loadu_pd(x + j), qx);
+    const __m128d ey = _mm_sub_pd(_mm_loadu_pd(y + j), qy);
+    const __m128d ez = _mm_sub_pd(_mm_loadu_pd(z + j), qz);
+    const __m128d d2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(ex, ex), _mm_mul_pd(ey, ey)),
+                                  _mm_mul_pd(ez, ez));
+    const int mask = _mm_movemask_pd(_mm_cmplt_pd(d2, rr));
+    out[k] = static_cast<int>(j);
+    k += static_cast<std::size_t>(mask & 1);
+    out[k] = static_cast<int>(j + 1);
+    k += static_cast<std::size_t>(mask >> 1);
+  }
+  for (; j < e; ++j) {
+    const double ex = x[j] - q[0], ey = y[j] - q[1], ez = z[j] - q[2];
+    out[k] = static_cast<int>(j);
+    k += (ex * ex + ey * ey) + ez * ez < r2 ? 1 : 0;
+  }
+  return k;
+}
+
+__attribute__((target("avx2"))) std::size_t selectWithinAvx2(const double* x, const double* y,
+                                                              const double* z, std::size_t b,
+                                                              std::size_t e, const double* q,
+                                                              double r2, int* out) {
+  const __m256d qx = _mm256_set1_pd(q[0]), qy = _mm256_set1_pd(q[1]), qz = _mm256_set1_pd(q[2]);
+  const __m256d rr = _mm256_set1_pd(r2);
+  std::size_t k = 0, j = b;
+  for (; j + 4 <= e; j += 4) {
+    const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(x + j), qx);
+    const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(y + j), qy);
+    const __m256d ez = _mm256_sub_pd(_mm256_loadu_pd(z + j), qz);
+    const __m256d d2 = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)), _mm256_mul_pd(ez, ez));
+    unsigned mask = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rr, _CMP_LT_OQ)));
+    while (mask != 0) {
+      out[k++] = static_cast<int>(j) + __builtin_ctz(mask);
+      mask &= mask - 1;
+    }
+  }
+  for (; j < e; ++j) {
+    const double ex = x[j] - q[0], ey = y[j] - q[1], ez = z[j] - q[2];
+    out[k] = static_cast<int>(j);
+    k += (ex * ex + ey * ey) + ez * ez < r2 ? 1 : 0;
+  }
+  return k;
+}
+
+SelectFn selectWithin() {
+  static const SelectFn fn = __builtin_cpu_supports("avx2") ? selectWithinAvx2 : selectWithinSse2;
+  return fn;
+}
+
+// Radius neighbourhoods on a uniform grid of cells `radius` wide: the points sorted by cell (a
+// stable counting sort: by cell key, then by index), a cell key that makes the three cells along
+// z of one (x, y) column consecutive, so a query reads nine key ranges. The sorted points are
+// kept by coordinate (double) for a vectorized distance test.
 class CellGrid {
  public:
-  CellGrid(const std::vector<Eigen::Vector3f>& points, double radius) : points_(points) {
+  CellGrid(const std::vector<Eigen::Vector3f>& points, double radius) {
     lo_ = points.front().cast<double>();
     Eigen::Vector3d hi = lo_;
     for (const Eigen::Vector3f& p : points) {
@@ -53,28 +120,66 @@ class CellGrid {
     lo_ -= Eigen::Vector3d::Constant(2.0 * cell);
     for (int a = 0; a < 3; ++a)
       dims_[a] = static_cast<std::int64_t>((hi[a] - lo_[a]) * inv_cell_) + 3;
-    order_.reserve(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i)
-      order_.push_back({key(cellOf(points[i].cast<double>())), static_cast<int>(i)});
-    std::sort(order_.begin(), order_.end());
+    const std::size_t n = points.size();
+    std::vector<std::int64_t> keys(n);
+    for (std::size_t i = 0; i < n; ++i) keys[i] = key(cellOf(points[i].cast<double>()));
+    // The order of (key, index) pairs: a counting sort over the cells when there are not too
+    // many of them (the usual case), else a comparison sort; both give the same order.
+    std::vector<int> order(n);
+    const std::int64_t cells = dims_[0] * dims_[1] * dims_[2];
+    if (cells <= static_cast<std::int64_t>(8 * n + 4096)) {
+      std::vector<int> start(static_cast<std::size_t>(cells) + 1, 0);
+      for (std::int64_t k : keys) ++start[static_cast<std::size_t>(k) + 1];
+      for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+      for (std::size_t i = 0; i < n; ++i)
+        order[static_cast<std::size_t>(start[static_cast<std::size_t>(keys[i])]++)] =
+            static_cast<int>(i);
+    } else {
+      std::vector<std::pair<std::int64_t, int>> pairs(n);
+      for (std::size_t i = 0; i < n; ++i) pairs[i] = {keys[i], static_cast<int>(i)};
+      std::sort(pairs.begin(), pairs.end());
+      for (std::size_t i = 0; i < n; ++i) order[i] = pairs[i].second;
+    }
+    key_.resize(n);
+    x_.resize(n);
+    y_.resize(n);
+    z_.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t i = static_cast<std::size_t>(order[j]);
+      key_[j] = keys[i];
+      x_[j] = points[i].x();
+      y_[j] = points[i].y();
+      z_[j] = points[i].z();
+    }
   }
 
-  // Calls f(point index) for every point within `radius` of q (squared distance < r2).
-  template <typename F>
-  void forEachWithin(const Eigen::Vector3d& q, double r2, F&& f) const {
+  // The positions (in the sorted arrays) of the points within `radius` of q (squared distance
+  // < r2), in the order of the sorted arrays, in out[0, count); returns count. `out` has room
+  // for size() values.
+  std::size_t within(const Eigen::Vector3d& q, double r2, int* out) const {
     const std::array<std::int64_t, 3> c = cellOf(q);
+    const double q3[3] = {q.x(), q.y(), q.z()};
+    const SelectFn select = selectWithin();
+    std::size_t count = 0;
     for (std::int64_t dx = -1; dx <= 1; ++dx) {
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const std::int64_t first = key({c[0] + dx, c[1] + dy, c[2] - 1});
         const std::int64_t last = key({c[0] + dx, c[1] + dy, c[2] + 1});
-        auto it = std::lower_bound(order_.begin(), order_.end(), std::make_pair(first, -1));
-        for (; it != order_.end() && it->first <= last; ++it) {
-          const Eigen::Vector3d p = points_[static_cast<std::size_t>(it->second)].cast<double>();
-          if ((p - q).squaredNorm() < r2) f(p);
-        }
+        const std::size_t b = static_cast<std::size_t>(
+            std::lower_bound(key_.begin(), key_.end(), first) - key_.begin());
+        const std::size_t e = static_cast<std::size_t>(
+            std::upper_bound(key_.begin() + static_cast<std::ptrdiff_t>(b), key_.end(), last) -
+            key_.begin());
+        count += select(x_.data(), y_.data(), z_.data(), b, e, q3, r2, out + count);
       }
     }
+    return count;
   }
+
+  std::size_t size() const { return key_.size(); }
+  const double* x() const { return x_.data(); }
+  const double* y() const { return y_.data(); }
+  const double* z() const { return z_.data(); }
 
  private:
   std::array<std::int64_t, 3> cellOf(const Eigen::Vector3d& p) const {
@@ -89,11 +194,11 @@ class CellGrid {
     return (c[0] * dims_[1] + c[1]) * dims_[2] + c[2];
   }
 
-  const std::vector<Eigen::Vector3f>& points_;
   double inv_cell_ = 1.0;
   Eigen::Vector3d lo_;
   std::array<std::int64_t, 3> dims_{};
-  std::vector<std::pair<std::int64_t, int>> order_;  // (cell key, point index), sorted
+  std::vector<std::int64_t> key_;  // cell key of each sorted point, ascending
+  std::vector<double> x_, y_, z_;  // the sorted points by coordinate
 };
 
 std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& points,
@@ -101,20 +206,33 @@ std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& point
   std::vector<PointNormal> out(query.size());
   const CellGrid grid(points, radius);
   const double r2 = radius * radius;
+  const double *gx = grid.x(), *gy = grid.y(), *gz = grid.z();
+  // Room for every point, plus one: the selection writes one position past its count.
+  std::unique_ptr<int[]> near(new int[grid.size() + 1]);
   for (std::size_t i = 0; i < query.size(); ++i) {
     const Eigen::Vector3d q = points[static_cast<std::size_t>(query[i])].cast<double>();
-    // Moments of the offsets from q (centimetres, not metres from the camera: no cancellation).
-    int count = 0;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-    grid.forEachWithin(q, r2, [&](const Eigen::Vector3d& p) {
-      const Eigen::Vector3d d = p - q;
-      ++count;
-      sum += d;
-      second.noalias() += d * d.transpose();
-    });
+    const int count = static_cast<int>(grid.within(q, r2, near.get()));
     if (count < 3) continue;
-    const Eigen::Vector3d mean = sum / count;
+    // Moments of the offsets from q (centimetres, not metres from the camera: no cancellation),
+    // summed in the neighbours' order; the second moments' six distinct entries.
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    double m00 = 0.0, m01 = 0.0, m02 = 0.0, m11 = 0.0, m12 = 0.0, m22 = 0.0;
+    for (int t = 0; t < count; ++t) {
+      const int j = near[static_cast<std::size_t>(t)];
+      const double d0 = gx[j] - q.x(), d1 = gy[j] - q.y(), d2 = gz[j] - q.z();
+      s0 += d0;
+      s1 += d1;
+      s2 += d2;
+      m00 += d0 * d0;
+      m01 += d0 * d1;
+      m02 += d0 * d2;
+      m11 += d1 * d1;
+      m12 += d1 * d2;
+      m22 += d2 * d2;
+    }
+    Eigen::Matrix3d second;
+    second << m00, m01, m02, m01, m11, m12, m02, m12, m22;
+    const Eigen::Vector3d mean = Eigen::Vector3d(s0, s1, s2) / count;
     out[i] = planeOf(second / count - mean * mean.transpose(), q);
   }
   return out;
