@@ -66,6 +66,27 @@ std::vector<Face> facesOf(const Primitive& p) {
   return faces;
 }
 
+// cos / sin of 2 pi k / n, k in [0, n) (the same values as computing them in place).
+template <int N>
+struct UnitCircle {
+  UnitCircle() {
+    for (int k = 0; k < N; ++k) {
+      const double phi = 2.0 * kPi * k / N;
+      c[k] = std::cos(phi);
+      s[k] = std::sin(phi);
+    }
+  }
+  double c[N], s[N];
+};
+const UnitCircle<24>& circle24() {
+  static const UnitCircle<24> t;
+  return t;
+}
+const UnitCircle<12>& circle12() {
+  static const UnitCircle<12> t;
+  return t;
+}
+
 int gridCount(double length, double spacing, int lo, int hi) {
   return std::clamp(static_cast<int>(std::ceil(length / spacing)) + 1, lo, hi);
 }
@@ -121,10 +142,9 @@ void slabTestPoints(const Face& f, const Observed& observed, double d0, double d
               {outer + f.t1 * gridValue(i, n1, f.e1) + f.t2 * gridValue(j, n2, f.e2), false});
     }
   } else {
-    const int na = 24;
-    for (int k = 0; k < na; ++k) {
-      const double phi = 2.0 * kPi * k / na;
-      const Eigen::Vector3d m = std::cos(phi) * f.t1 + std::sin(phi) * f.t2;
+    const UnitCircle<24>& c24 = circle24();
+    for (int k = 0; k < 24; ++k) {
+      const Eigen::Vector3d m = c24.c[k] * f.t1 + c24.s[k] * f.t2;
       for (double t : rows) {
         const Eigen::Vector3d x = f.center + f.n * t + m * f.radius;
         if (m.dot(-x) > 0.0) out->push_back({x, true});  // the side is always observed
@@ -133,27 +153,53 @@ void slabTestPoints(const Face& f, const Observed& observed, double d0, double d
     const Eigen::Vector3d outer = f.center + f.n * d1;
     if (f.n.dot(-outer) > 0.0) {
       out->push_back({outer, false});
+      const UnitCircle<12>& c12 = circle12();
       for (double rho : {0.5 * f.radius, 0.95 * f.radius})
-        for (int k = 0; k < 12; ++k) {
-          const double phi = 2.0 * kPi * k / 12;
-          out->push_back({outer + rho * (std::cos(phi) * f.t1 + std::sin(phi) * f.t2), false});
-        }
+        for (int k = 0; k < 12; ++k)
+          out->push_back({outer + rho * (c12.c[k] * f.t1 + c12.s[k] * f.t2), false});
     }
   }
 }
 
+// DepthImage::project with the intrinsics at hand (inlined: it runs for every test point). The
+// rounding is lround's (half away from zero) without the library call.
+struct Projector {
+  explicit Projector(const DepthImage& depth) : k(depth.intrinsics()) {}
+  bool operator()(const Eigen::Vector3d& p_C, int* u, int* v) const {
+    if (!(p_C.z() > 1e-6)) return false;
+    const double fu = k.fx * p_C.x() / p_C.z() + k.cx;
+    const double fv = k.fy * p_C.y() / p_C.z() + k.cy;
+    if (!(fu > -0.5 && fv > -0.5 && fu < k.width - 0.5 && fv < k.height - 0.5)) return false;
+    *u = std::clamp(roundHalfAway(fu), 0, k.width - 1);
+    *v = std::clamp(roundHalfAway(fv), 0, k.height - 1);
+    return true;
+  }
+  // lround for |x| < 2^31: the fraction x - trunc(x) is exact.
+  static int roundHalfAway(double x) {
+    int r = static_cast<int>(x);
+    const double f = x - r;
+    if (f >= 0.5) ++r;
+    if (f <= -0.5) --r;
+    return r;
+  }
+  const PinholeIntrinsics& k;
+};
+
 bool violatesFreeSpace(const std::vector<TestPoint>& test, const DepthImage& depth, double margin) {
   int known = 0, free = 0;
+  const Projector project(depth);
   for (const TestPoint& t : test) {
     int u, v;
-    if (!depth.project(t.x, &u, &v)) continue;
+    if (!project(t.x, &u, &v)) continue;
     const double d = depth.depth(u, v);
     if (!std::isfinite(d)) {
       if (t.continues_observed) ++known, ++free;
       continue;
     }
     ++known;
-    if (d > t.x.z() + margin + 3.0 * kinectAxialNoise(t.x.z())) ++free;
+    const double z = t.x.z();
+    // kinectAxialNoise(z), inlined.
+    if (d > z + margin + 3.0 * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4))) ++free;
   }
   return free >= 2 && 4 * free >= known;
 }
@@ -172,11 +218,10 @@ void slabInteriorPoints(const Face& f, double d0, double d1, std::vector<Eigen::
                          f.t2 * gridValue(j, n2, 0.95 * f.e2));
     } else {
       out->push_back(c);
+      const UnitCircle<12>& c12 = circle12();
       for (double rho : {0.5 * f.radius, 0.95 * f.radius})
-        for (int k = 0; k < 12; ++k) {
-          const double phi = 2.0 * kPi * k / 12;
-          out->push_back(c + rho * (std::cos(phi) * f.t1 + std::sin(phi) * f.t2));
-        }
+        for (int k = 0; k < 12; ++k)
+          out->push_back(c + rho * (c12.c[k] * f.t1 + c12.s[k] * f.t2));
     }
   }
 }
@@ -203,8 +248,9 @@ enum class Stop { kLimit, kFreeSpace, kObstacle };
 double freeExtension(const Face& f, const Observed& observed, double limit, const DepthImage& depth,
                      const ExtentOptions& o, const std::vector<Primitive>& obstacles = {},
                      const std::vector<Eigen::AlignedBox3d>& bounds = {}, Stop* stop = nullptr) {
-  std::vector<TestPoint> test;
-  std::vector<Eigen::Vector3d> interior;
+  // Buffers reused by the thread's calls (no allocation per extension step or call).
+  thread_local std::vector<TestPoint> test;
+  thread_local std::vector<Eigen::Vector3d> interior;
   double d = 0.0;
   Stop why = Stop::kLimit;
   while (d < limit - 1e-9) {

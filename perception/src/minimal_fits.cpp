@@ -33,6 +33,51 @@ void trimmedRange(const std::vector<double>& v, double trim, double* lo, double*
     *hi = *mm.second;
     return;
   }
+  if (k < kMinMaxLanes / 2 && v.size() >= 4 * kMinMaxLanes) {
+    // The lanes' minima are k + 1 or more distinct values of v, so the (k+1)-th smallest value
+    // is at most the (k+1)-th smallest lane minimum t: it is the (k+1)-th smallest of the values
+    // <= t, which lie only in the lanes whose minimum is <= t (usually k + 1 of the lanes).
+    // Likewise for the largest. The result is the same value as a full selection's.
+    double lane_lo[kMinMaxLanes], lane_hi[kMinMaxLanes];
+    laneMinMax(v.data(), v.size(), lane_lo, lane_hi);
+    double sorted_lo[kMinMaxLanes], sorted_hi[kMinMaxLanes];
+    std::copy(lane_lo, lane_lo + kMinMaxLanes, sorted_lo);
+    std::copy(lane_hi, lane_hi + kMinMaxLanes, sorted_hi);
+    std::nth_element(sorted_lo, sorted_lo + k, sorted_lo + kMinMaxLanes);
+    std::nth_element(sorted_hi, sorted_hi + (kMinMaxLanes - 1 - k), sorted_hi + kMinMaxLanes);
+    const double t_lo = sorted_lo[k], t_hi = sorted_hi[kMinMaxLanes - 1 - k];
+    constexpr std::size_t kMaxCandidates = 256;
+    double small[kMaxCandidates], large[kMaxCandidates];
+    std::size_t ns = 0, nl = 0;
+    bool overflow = false;
+    for (std::size_t j = 0; j < kMinMaxLanes && !overflow; ++j) {
+      if (lane_lo[j] <= t_lo)
+        for (std::size_t i = j; i < v.size(); i += kMinMaxLanes)
+          if (v[i] <= t_lo) {
+            if (ns == kMaxCandidates) {
+              overflow = true;
+              break;
+            }
+            small[ns++] = v[i];
+          }
+      if (lane_hi[j] >= t_hi)
+        for (std::size_t i = j; i < v.size(); i += kMinMaxLanes)
+          if (v[i] >= t_hi) {
+            if (nl == kMaxCandidates) {
+              overflow = true;
+              break;
+            }
+            large[nl++] = v[i];
+          }
+    }
+    if (!overflow) {
+      std::nth_element(small, small + k, small + ns);
+      std::nth_element(large, large + k, large + nl, std::greater<double>());
+      *lo = small[k];
+      *hi = large[k];
+      return;
+    }
+  }
   if (k < kSmallTrim) {
     // The k + 1 smallest (ascending) and largest (descending) values in two small sorted arrays;
     // a value enters only when it beats the current (k+1)-th, which is rare after the start.
@@ -163,11 +208,13 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   t.resize(n);
   rho.resize(n);
   std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (scratch.all_rho[i] <= max_rho) {
-      t[m] = scratch.all_t[i];
-      rho[m] = scratch.all_rho[i];
-      ++m;
+  {
+    const double *all_t = scratch.all_t.data(), *all_rho = scratch.all_rho.data();
+    double *tm = t.data(), *rm = rho.data();
+    for (std::size_t i = 0; i < n; ++i) {  // branch-free compaction
+      tm[m] = all_t[i];
+      rm[m] = all_rho[i];
+      m += all_rho[i] <= max_rho ? 1 : 0;
     }
   }
   t.resize(m);
@@ -178,14 +225,15 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   const double t_camera = -a.dot(c0);
   cap_lo.clear();
   cap_hi.clear();
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const double to_side = r - rho[i];
-    if (t_camera > hi && std::abs(t[i] - hi) < ctx.inlier_threshold &&
-        std::abs(t[i] - hi) < to_side)
-      cap_hi.push_back(t[i]);
-    else if (t_camera < lo && std::abs(t[i] - lo) < ctx.inlier_threshold &&
-             std::abs(t[i] - lo) < to_side)
-      cap_lo.push_back(t[i]);
+  // Points on the cap towards the camera (at most one of the caps faces it: lo <= hi).
+  if (t_camera > hi) {
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (std::abs(t[i] - hi) < ctx.inlier_threshold && std::abs(t[i] - hi) < r - rho[i])
+        cap_hi.push_back(t[i]);
+  } else if (t_camera < lo) {
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (std::abs(t[i] - lo) < ctx.inlier_threshold && std::abs(t[i] - lo) < r - rho[i])
+        cap_lo.push_back(t[i]);
   }
   const std::size_t min_face = facePointThreshold(pts.size());
   if (cap_hi.size() >= min_face) hi = median(cap_hi);
@@ -222,12 +270,28 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   qx.resize(pts.size() / stride + 1);
   qy.resize(pts.size() / stride + 1);
   std::size_t nq = 0;
-  for (std::size_t i = 0; i < pts.size(); i += stride)
-    if (t[i] >= keep_lo && t[i] <= keep_hi) {
-      qx[nq] = b1.dot(pts[i]);
-      qy[nq] = b2.dot(pts[i]);
-      ++nq;
+  if (stride == 1) {
+    // All points: b1·p and b2·p by coordinate (the same sums as Eigen's dot), then a branch-free
+    // compaction.
+    const Coordinates xyz = coordinates(ctx, scratch);
+    std::vector<double>&px = scratch.proj[0], &py = scratch.proj[1];
+    px.resize(pts.size());
+    py.resize(pts.size());
+    projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), b1.x(), b1.y(), b1.z(), px.data());
+    projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), b2.x(), b2.y(), b2.z(), py.data());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      qx[nq] = px[i];
+      qy[nq] = py[i];
+      nq += t[i] >= keep_lo && t[i] <= keep_hi ? 1 : 0;
     }
+  } else {
+    for (std::size_t i = 0; i < pts.size(); i += stride)
+      if (t[i] >= keep_lo && t[i] <= keep_hi) {
+        qx[nq] = b1.dot(pts[i]);
+        qy[nq] = b2.dot(pts[i]);
+        ++nq;
+      }
+  }
   if (nq < 6) return false;
   // Kasa: x² + y² + D x + E y + F = 0 in least squares (centred for conditioning).
   Eigen::Vector2d m = Eigen::Vector2d::Zero();
