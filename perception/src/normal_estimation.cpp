@@ -100,6 +100,62 @@ SelectFn selectWithin() {
   return fn;
 }
 
+// The moments of the offsets d = p_j - q over the points near[0, count), summed in that order:
+// out = {Σd0, Σd1, Σd2, Σd0², Σd0 d1, Σd0 d2, Σd1², Σd1 d2, Σd2²}. xyz1: the points as
+// (x, y, z, 1) quadruples.
+using MomentsFn = void (*)(const double*, const int*, int, const double*, double*);
+
+void momentsScalar(const double* xyz1, const int* near, int count, const double* q,
+                   double* out) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+  double m00 = 0.0, m01 = 0.0, m02 = 0.0, m11 = 0.0, m12 = 0.0, m22 = 0.0;
+  for (int t = 0; t < count; ++t) {
+    const double* p = xyz1 + 4 * static_cast<std::size_t>(near[t]);
+    const double d0 = p[0] - q[0], d1 = p[1] - q[1], d2 = p[2] - q[2];
+    s0 += d0;
+    s1 += d1;
+    s2 += d2;
+    m00 += d0 * d0;
+    m01 += d0 * d1;
+    m02 += d0 * d2;
+    m11 += d1 * d1;
+    m12 += d1 * d2;
+    m22 += d2 * d2;
+  }
+  const double r[9] = {s0, s1, s2, m00, m01, m02, m11, m12, m22};
+  std::copy(r, r + 9, out);
+}
+
+// The same sums, each still sequential over the points, two vectors of four at a time:
+// (m00, m01, m02, s0) += d0 (d0, d1, d2, 1) and (m11, m12, m22, s1) += (d1, d1, d2, d1) (d1, d2,
+// d2, 1); products with 1 are exact, so every sum gets the same terms as momentsScalar's.
+__attribute__((target("avx2"))) void momentsAvx2(const double* xyz1, const int* near, int count,
+                                                 const double* q, double* out) {
+  const __m256d q4 = _mm256_set_pd(0.0, q[2], q[1], q[0]);
+  __m256d a = _mm256_setzero_pd(), b = _mm256_setzero_pd();
+  double s2 = 0.0;
+  for (int t = 0; t < count; ++t) {
+    const __m256d d = _mm256_sub_pd(
+        _mm256_loadu_pd(xyz1 + 4 * static_cast<std::size_t>(near[t])), q4);  // (d0, d1, d2, 1)
+    const __m256d d0 = _mm256_permute4x64_pd(d, 0x00);                       // d0 d0 d0 d0
+    const __m256d u = _mm256_permute4x64_pd(d, 0x65);                        // d1 d1 d2 d1
+    const __m256d v = _mm256_permute4x64_pd(d, 0xE9);                        // d1 d2 d2 1
+    a = _mm256_add_pd(a, _mm256_mul_pd(d0, d));
+    b = _mm256_add_pd(b, _mm256_mul_pd(u, v));
+    s2 += _mm_cvtsd_f64(_mm256_extractf128_pd(d, 1));
+  }
+  double av[4], bv[4];
+  _mm256_storeu_pd(av, a);
+  _mm256_storeu_pd(bv, b);
+  const double r[9] = {av[3], bv[3], s2, av[0], av[1], av[2], bv[0], bv[1], bv[2]};
+  std::copy(r, r + 9, out);
+}
+
+MomentsFn moments() {
+  static const MomentsFn fn = __builtin_cpu_supports("avx2") ? momentsAvx2 : momentsScalar;
+  return fn;
+}
+
 // Radius neighbourhoods on a uniform grid of cells `radius` wide: the points sorted by cell (a
 // stable counting sort: by cell key, then by index), a cell key that makes the three cells along
 // z of one (x, y) column consecutive, so a query reads nine key ranges. The sorted points are
@@ -144,12 +200,17 @@ class CellGrid {
     x_.resize(n);
     y_.resize(n);
     z_.resize(n);
+    xyz1_.resize(4 * n);
     for (std::size_t j = 0; j < n; ++j) {
       const std::size_t i = static_cast<std::size_t>(order[j]);
       key_[j] = keys[i];
       x_[j] = points[i].x();
       y_[j] = points[i].y();
       z_[j] = points[i].z();
+      xyz1_[4 * j] = x_[j];
+      xyz1_[4 * j + 1] = y_[j];
+      xyz1_[4 * j + 2] = z_[j];
+      xyz1_[4 * j + 3] = 1.0;
     }
   }
 
@@ -177,9 +238,7 @@ class CellGrid {
   }
 
   std::size_t size() const { return key_.size(); }
-  const double* x() const { return x_.data(); }
-  const double* y() const { return y_.data(); }
-  const double* z() const { return z_.data(); }
+  const double* xyz1() const { return xyz1_.data(); }
 
  private:
   std::array<std::int64_t, 3> cellOf(const Eigen::Vector3d& p) const {
@@ -199,6 +258,7 @@ class CellGrid {
   std::array<std::int64_t, 3> dims_{};
   std::vector<std::int64_t> key_;  // cell key of each sorted point, ascending
   std::vector<double> x_, y_, z_;  // the sorted points by coordinate
+  std::vector<double> xyz1_;       // the sorted points as (x, y, z, 1)
 };
 
 std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& points,
@@ -206,7 +266,7 @@ std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& point
   std::vector<PointNormal> out(query.size());
   const CellGrid grid(points, radius);
   const double r2 = radius * radius;
-  const double *gx = grid.x(), *gy = grid.y(), *gz = grid.z();
+  const MomentsFn sums = moments();
   // Room for every point, plus one: the selection writes one position past its count.
   std::unique_ptr<int[]> near(new int[grid.size() + 1]);
   for (std::size_t i = 0; i < query.size(); ++i) {
@@ -215,21 +275,11 @@ std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& point
     if (count < 3) continue;
     // Moments of the offsets from q (centimetres, not metres from the camera: no cancellation),
     // summed in the neighbours' order; the second moments' six distinct entries.
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-    double m00 = 0.0, m01 = 0.0, m02 = 0.0, m11 = 0.0, m12 = 0.0, m22 = 0.0;
-    for (int t = 0; t < count; ++t) {
-      const int j = near[static_cast<std::size_t>(t)];
-      const double d0 = gx[j] - q.x(), d1 = gy[j] - q.y(), d2 = gz[j] - q.z();
-      s0 += d0;
-      s1 += d1;
-      s2 += d2;
-      m00 += d0 * d0;
-      m01 += d0 * d1;
-      m02 += d0 * d2;
-      m11 += d1 * d1;
-      m12 += d1 * d2;
-      m22 += d2 * d2;
-    }
+    const double q3[3] = {q.x(), q.y(), q.z()};
+    double m[9];
+    sums(grid.xyz1(), near.get(), count, q3, m);
+    const double s0 = m[0], s1 = m[1], s2 = m[2], m00 = m[3], m01 = m[4], m02 = m[5], m11 = m[6],
+                 m12 = m[7], m22 = m[8];
     Eigen::Matrix3d second;
     second << m00, m01, m02, m01, m11, m12, m02, m12, m22;
     const Eigen::Vector3d mean = Eigen::Vector3d(s0, s1, s2) / count;

@@ -422,16 +422,42 @@ ObjectDistribution finishObject(const ObjectPoints& object, ObjectRun& run, cons
   return result;
 }
 
-// Runs body(i) for i in [0, n) on `threads` workers; the first exception is rethrown after all
+// The indices [0, cost.size()) by decreasing cost (ties: by index): handing out the costly work
+// first keeps the workers' loads even (longest processing time first).
+std::vector<std::size_t> costlyFirst(const std::vector<double>& cost) {
+  std::vector<std::size_t> order(cost.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  return order;
+}
+
+// The number of hypotheses of a run that get weight (the hidden extents of the second stage are
+// computed for them): its estimated cost.
+double weightedCount(const ObjectRun& run, double beta) {
+  if (!run.problem.empty()) return 0.0;
+  double count = 0.0;
+  for (const std::vector<Hypothesis>& hyps : run.hypotheses) {
+    if (hyps.empty()) continue;
+    for (double w : boltzmannWeights(hyps, beta, run.scoring.size()))
+      if (w >= kWeightCutoff) count += 1.0;
+  }
+  return count;
+}
+
+// Runs body(i) for i in [0, n) on `threads` workers, handing out the indices in the order
+// `order` (a permutation of [0, n); empty: ascending); the first exception is rethrown after all
 // workers stopped (the others stop taking work).
-void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
+void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body,
+                 const std::vector<std::size_t>& order = {}) {
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   std::exception_ptr error;
   auto worker = [&] {
     for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
+      const std::size_t slot = next.fetch_add(1);
+      if (slot >= n) return;
+      const std::size_t i = order.empty() ? slot : order[slot];
       {
         std::lock_guard<std::mutex> lock(mutex);
         if (error) return;
@@ -497,12 +523,21 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
   std::vector<ObjectRun> runs(n);
   std::vector<double> stage1_s(n, 0.0);
   std::mutex progress_mutex;
-  parallelFor(n, threads, [&](std::size_t i) {
-    const Clock::time_point t0 = Clock::now();
-    Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(scene.objects[i].id)));
-    runs[i] = runObject(scene.objects[i], scene.table, scene.gravity, options, rng, &depth);
-    stage1_s[i] = std::chrono::duration<double>(Clock::now() - t0).count();
-  });
+  // The work of an object's first stage grows with its points (the normals' neighbourhoods);
+  // the second stage's with its weighted hypotheses. Each stage hands out the costly objects
+  // first.
+  std::vector<double> cost(n);
+  for (std::size_t i = 0; i < n; ++i) cost[i] = static_cast<double>(scene.objects[i].points.size());
+  parallelFor(
+      n, threads,
+      [&](std::size_t i) {
+        const Clock::time_point t0 = Clock::now();
+        Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(scene.objects[i].id)));
+        runs[i] = runObject(scene.objects[i], scene.table, scene.gravity, options, rng, &depth);
+        cost[i] = weightedCount(runs[i], options.beta);
+        stage1_s[i] = std::chrono::duration<double>(Clock::now() - t0).count();
+      },
+      costlyFirst(cost));
   std::vector<std::optional<Primitive>> observed(n);
   for (std::size_t i = 0; i < n; ++i)
     if (runs[i].problem.empty())
@@ -518,7 +553,7 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
       std::lock_guard<std::mutex> lock(progress_mutex);
       progress(sums[i]);
     }
-  });
+  }, costlyFirst(cost));
   std::sort(result.objects.begin(), result.objects.end(),
             [](const ObjectDistribution& a, const ObjectDistribution& b) { return a.id < b.id; });
   if (summary) {
