@@ -7,6 +7,7 @@ add_library(cairn_reasoning
   src/narrow_phase.cpp
   src/contact_detector.cpp
   src/equilibrium_check.cpp
+  src/lp_certificate.cpp
   src/support_analysis.cpp
   src/support_graph.cpp
   src/support_graph_io.cpp

@@ -159,14 +159,16 @@ class Detector {
   }
 
   bool objectContact(const ConvexBody& a, const ConvexBody& b, Contact* out) const {
-    detail::Separation s = detail::objectSeparation(a, b);
+    // Pairs found apart by delta or more need no exact separation.
+    const double d = options_.delta;
+    detail::Separation s = detail::objectSeparation(a, b, /*refine=*/false, /*apart_at=*/d);
     if (!(s.distance < options_.delta)) return false;
     Eigen::Vector3d t1, t2;
     Polygon2 r = region(a, b, s, &t1, &t2);
     if (r.empty() && a.kind == ConvexBody::Kind::kBox && b.kind == ConvexBody::Kind::kBox) {
       // The analytic axis is not where the bodies face each other (box-box apart at a corner):
       // search for the true separating direction.
-      s = detail::objectSeparation(a, b, /*refine=*/true);
+      s = detail::objectSeparation(a, b, /*refine=*/true, /*apart_at=*/d);
       if (!(s.distance < options_.delta)) return false;
       r = region(a, b, s, &t1, &t2);
     }

@@ -5,12 +5,14 @@
 #include <ClpSimplex.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <string>
 #include <unordered_map>
 
 #include "cairn/core/error.h"
 #include "convex_body.h"
+#include "lp_certificate.h"
 
 namespace cairn {
 namespace {
@@ -37,7 +39,64 @@ struct Scratch {
   std::vector<CoinBigIndex> start;
   std::vector<int> index;
   std::vector<double> value, col_lb, col_ub, obj, rhs;
+  std::vector<int> key, basis, contact_column;
+  detail::LpCertificate certificate;
 };
+
+// The optimal bases of earlier LPs (this thread), by the structure of their LP: the component's
+// objects and, per contact in column order, its bodies and which of them move. A basis is kept
+// by what its columns mean (a force column by its contact, cone edge and contact point, a slack
+// or row logical by its row), and mapped onto a later LP of the same structure with the nearest
+// contact point: the point counts and orders of the contacts vary from sample to sample. A
+// mapped basis only proposes a certificate (lp_certificate.h); a poor proposal costs the
+// simplex, never a wrong answer.
+struct BasisItem {
+  enum Kind { kForce, kSlack, kLogical } kind = kForce;
+  int contact = 0;  // kForce: the contact's position in the component's contact list
+  int edge = 0;     // kForce: the cone edge; kSlack: 0 for s+, 1 for s-
+  int row = 0;      // kSlack, kLogical
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // kForce: the contact point
+};
+
+struct BasisCache {
+  static constexpr int kBasesPerKey = 8;  // the most recent first
+  struct Entry {
+    std::vector<int> key;
+    std::vector<std::vector<BasisItem>> bases;
+  };
+  std::unordered_map<std::uint64_t, Entry> entries;
+  static constexpr size_t kMaxEntries = 1 << 14;
+
+  static std::uint64_t hash(const std::vector<int>& key) {
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the 32-bit words
+    for (int v : key) {
+      h ^= static_cast<std::uint32_t>(v);
+      h *= 1099511628211ull;
+    }
+    return h;
+  }
+  std::vector<std::vector<BasisItem>>* find(const std::vector<int>& key) {
+    auto it = entries.find(hash(key));
+    return it != entries.end() && it->second.key == key ? &it->second.bases : nullptr;
+  }
+  // A new front entry of the bases of `key` (the oldest dropped beyond kBasesPerKey).
+  std::vector<BasisItem>* push(const std::vector<int>& key) {
+    if (entries.size() >= kMaxEntries) entries.clear();
+    Entry& e = entries[hash(key)];
+    if (e.key != key) {
+      e.key = key;
+      e.bases.clear();
+    }
+    if (static_cast<int>(e.bases.size()) < kBasesPerKey) e.bases.emplace_back();
+    std::rotate(e.bases.rbegin(), e.bases.rbegin() + 1, e.bases.rend());
+    return &e.bases.front();
+  }
+};
+
+[[gnu::noinline]] BasisCache& threadBasisCache() {
+  thread_local BasisCache cache;
+  return cache;
+}
 
 // This thread's Scratch. Out of line: references into a thread_local object that the compiler
 // can see through cost a TLS address lookup at every use in the LP-building loops.
@@ -267,6 +326,9 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     if (i >= 0) component_contacts[findRoot(parent, i)].push_back(ci);
   }
 
+  // Certificates from earlier bases decide as CLP would (lp_certificate.h); with an iteration
+  // limit every LP goes to CLP, whose failures are then reported as before.
+  const bool reuse_bases = m.options.reuse_bases && m.options.max_iterations == 0;
   std::string failures;
   for (int root = 0; root < n; ++root) {
     const auto& mem = members[root];
@@ -340,18 +402,139 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       }
     }
     const int cols = static_cast<int>(start.size()) - 1;
-    std::vector<double>& col_lb = scratch.col_lb;
-    std::vector<double>& col_ub = scratch.col_ub;
-    std::vector<double>& obj = scratch.obj;
     std::vector<double>& rhs = scratch.rhs;
-    col_lb.assign(cols, 0.0);
-    col_ub.assign(cols, COIN_DBL_MAX);
-    obj.assign(cols, 0.0);
-    for (int c = force_columns; c < cols; ++c) obj[c] = 1.0;
     rhs.assign(rows, 0.0);
     for (int j = 0; j < k; ++j) {
       for (int r = 0; r < 3; ++r) rhs[6 * j + r] = -m.g_unit[r];
     }
+    // The stored solution of a decided LP: contact forces and per-object residuals.
+    auto storeForces = [&](const double* x) {
+      int col = 0;
+      for (int ci : component_contacts[root]) {
+        const PreparedContact& c = m.prepared[ci];
+        double force = 0.0;
+        for (size_t e = 0; e < c.points.size() * c.edges.size(); ++e) {
+          force += std::max(0.0, x[col++]);
+        }
+        result.contact_force[ci] = force * w_ref;
+      }
+    };
+    // Column layout: contact ordinal o starts at contact_column[o]; point p, edge e at
+    // contact_column[o] + p * cone_edges + e; then s+ / s- of row r at force_columns + 2 r (+1).
+    const int edges_per_point = m.options.cone_edges;
+    std::vector<int>& contact_column = scratch.contact_column;
+    contact_column.clear();
+    {
+      int col = 0;
+      for (int ci : component_contacts[root]) {
+        contact_column.push_back(col);
+        col += static_cast<int>(m.prepared[ci].points.size()) * edges_per_point;
+      }
+    }
+    auto mapBasis = [&](const std::vector<BasisItem>& items) {
+      std::vector<int>& out = scratch.basis;
+      out.clear();
+      for (const BasisItem& it : items) {
+        int col = -1;
+        if (it.kind == BasisItem::kLogical) {
+          col = cols + it.row;
+        } else if (it.kind == BasisItem::kSlack) {
+          col = force_columns + 2 * it.row + it.edge;
+        } else {
+          const auto& pts = m.prepared[component_contacts[root][it.contact]].points;
+          int best = -1;
+          double best_d = 1e300;
+          for (int p = 0; p < static_cast<int>(pts.size()); ++p) {
+            const double d = (pts[p] - it.point).squaredNorm();
+            if (d < best_d) {
+              best_d = d;
+              best = p;
+            }
+          }
+          if (best < 0) return false;
+          col = contact_column[it.contact] + best * edges_per_point + it.edge;
+        }
+        if (std::find(out.begin(), out.end(), col) != out.end()) return false;
+        out.push_back(col);
+      }
+      return static_cast<int>(out.size()) == rows;
+    };
+    auto keepBasis = [&](const std::vector<int>& basis, std::vector<BasisItem>* items) {
+      items->clear();
+      if (static_cast<int>(basis.size()) != rows) return;
+      for (int col : basis) {
+        BasisItem it;
+        if (col >= cols) {
+          it.kind = BasisItem::kLogical;
+          it.row = col - cols;
+        } else if (col >= force_columns) {
+          it.kind = BasisItem::kSlack;
+          it.row = (col - force_columns) / 2;
+          it.edge = (col - force_columns) % 2;
+        } else {
+          const int o = static_cast<int>(
+              std::upper_bound(contact_column.begin(), contact_column.end(), col) -
+              contact_column.begin() - 1);
+          const int within = col - contact_column[o];
+          it.contact = o;
+          it.edge = within % edges_per_point;
+          it.point = m.prepared[component_contacts[root][o]].points[within / edges_per_point];
+        }
+        items->push_back(it);
+      }
+    };
+    std::vector<int>& key = scratch.key;
+    if (reuse_bases) {
+      key.clear();
+      key.push_back(rows);
+      key.push_back(m.options.cone_edges);
+      for (int i : mem) key.push_back(m.objects[i].id);
+      for (int ci : component_contacts[root]) {
+        const PreparedContact& c = m.prepared[ci];
+        key.push_back(c.a < 0 ? kTableId : m.objects[c.a].id);
+        key.push_back(m.objects[c.b].id);
+        key.push_back((movable(c.a) ? 2 : 0) + (movable(c.b) ? 1 : 0));
+      }
+      std::vector<std::vector<BasisItem>>* bases = threadBasisCache().find(key);
+      const int tries = bases ? static_cast<int>(bases->size()) : 0;
+      detail::ComponentLp lp;
+      lp.rows = rows;
+      lp.cols = cols;
+      lp.force_columns = force_columns;
+      lp.start = start.data();
+      lp.index = index.data();
+      lp.value = value.data();
+      lp.rhs = rhs.data();
+      detail::LpCertificate& cert = scratch.certificate;
+      cert.verdict = detail::LpVerdict::kUndecided;
+      for (int t = 0; t < tries; ++t) {
+        if (!mapBasis((*bases)[t])) continue;
+        detail::certifyFromBasis(lp, scratch.basis, m.options.tolerance, &cert);
+        if (cert.verdict != detail::LpVerdict::kUndecided) {
+          // The basis that worked is tried first next time.
+          std::rotate(bases->begin(), bases->begin() + t, bases->begin() + t + 1);
+          break;
+        }
+      }
+      if (cert.verdict != detail::LpVerdict::kUndecided) {
+        ++result.lp_solved;
+        ++result.lp_certified;
+        storeForces(cert.force.data());
+        for (int j = 0; j < k; ++j) {
+          ObjectEquilibrium& oe = result.objects[mem[j]];
+          oe.residual = cert.residual[j];
+          oe.motionless = oe.residual <= m.options.tolerance;
+        }
+        continue;
+      }
+    }
+    std::vector<double>& col_lb = scratch.col_lb;
+    std::vector<double>& col_ub = scratch.col_ub;
+    std::vector<double>& obj = scratch.obj;
+    col_lb.assign(cols, 0.0);
+    col_ub.assign(cols, COIN_DBL_MAX);
+    obj.assign(cols, 0.0);
+    for (int c = force_columns; c < cols; ++c) obj[c] = 1.0;
     // One solver object per thread: constructing a ClpSimplex (its message tables) costs more
     // than solving these small LPs. Rows are already normalized by weight, so CLP's scaling is
     // off (it also avoids optima of the scaled problem that are not optimal unscaled).
@@ -390,16 +573,10 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       }
       continue;
     }
-    {
-      int col = 0;
-      for (int ci : component_contacts[root]) {
-        const PreparedContact& c = m.prepared[ci];
-        double force = 0.0;
-        for (size_t e = 0; e < c.points.size() * c.edges.size(); ++e) {
-          force += std::max(0.0, x[col++]);
-        }
-        result.contact_force[ci] = force * w_ref;
-      }
+    storeForces(x);
+    if (reuse_bases) {
+      detail::basisOf(model, rows, cols, &scratch.basis);
+      keepBasis(scratch.basis, threadBasisCache().push(key));
     }
     for (int j = 0; j < k; ++j) {
       double residual = 0.0;

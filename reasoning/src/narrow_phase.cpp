@@ -228,7 +228,8 @@ Separation tableSeparation(const ConvexBody& table, const ConvexBody& b) {
   return s;
 }
 
-Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refine) {
+Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refine,
+                            double apart_at) {
   if (b.kind == Kind::kSphere) return sphereAgainst(a, b);
   if (a.kind == Kind::kSphere) {
     Separation s = sphereAgainst(b, a);
@@ -239,7 +240,7 @@ Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refin
   Separation best;
   if (a.kind == Kind::kBox && b.kind == Kind::kBox) {
     best = boxBox(a, b);
-    if (!refine) return best;
+    if (!refine || best.distance >= apart_at) return best;
   } else {
     // Box-cylinder or cylinder-cylinder: analytic candidate axes.
     best.distance = -1e300;
@@ -279,6 +280,10 @@ Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refin
     };
     if (a.kind == Kind::kCylinder) radial(a, b);
     if (b.kind == Kind::kCylinder) radial(b, a);
+  }
+  if (best.distance >= apart_at) {
+    best.exact = false;
+    return best;
   }
   // FCL's GJK witness direction (only meaningful when apart).
   Eigen::Vector3d p_a, p_b;

@@ -3,6 +3,7 @@
 // the method). FCL is used only in narrow_phase.cpp.
 
 #include <Eigen/Core>
+#include <limits>
 
 #include "convex_body.h"
 
@@ -23,7 +24,10 @@ struct Separation {
 Separation tableSeparation(const ConvexBody& table, const ConvexBody& b);
 
 /// Object a against object b. `refine` forces the local search even for exact pair types
-/// (used when the features along the analytic axis do not face each other).
-Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refine = false);
+/// (used when the features along the analytic axis do not face each other). `apart_at`: once
+/// a separating direction with a gap >= apart_at is found, that lower bound is returned without
+/// the witness and local searches (they can only raise it); the default searches fully.
+Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refine = false,
+                            double apart_at = std::numeric_limits<double>::infinity());
 
 }  // namespace cairn::detail

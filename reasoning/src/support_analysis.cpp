@@ -65,6 +65,7 @@ class Analysis {
 
   void note(const EquilibriumResult& r) {
     rel_.lp_solved += r.lp_solved;
+    rel_.lp_certified += r.lp_certified;
     if (!r.ok()) {
       rel_.lp_status = EquilibriumStatus::kLpFailed;
       rel_.warnings.push_back("equilibrium LP failed: " + r.message);

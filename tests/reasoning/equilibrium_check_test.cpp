@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "cairn/core/error.h"
 #include "cairn/reasoning/contact_detector.h"
@@ -112,6 +113,80 @@ TEST(EquilibriumCheck, ResidualIsRelativeToTheWeight) {
   const double r2 = check(s, heavy).find(3)->residual;
   EXPECT_GT(r1, 1e-2);
   EXPECT_NEAR(r1, r2, 1e-6 * r1 + 1e-9);
+}
+
+// A scene sequence like the Monte Carlo samples: the same objects with jittered poses and sizes.
+// Bases reused from earlier LPs (reuse_bases) must decide exactly as CLP does from scratch, for
+// the full scene and every removal, with single- and multi-object components.
+TEST(EquilibriumCheck, ReusedBasesDecideAsColdLps) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> jitter(0.0, 0.002);
+  auto j3 = [&] { return Vector3d(jitter(rng), jitter(rng), jitter(rng)); };
+  EquilibriumOptions cold, warm;
+  cold.reuse_bases = false;
+  warm.reuse_bases = true;
+  int lps = 0, certified = 0, multi = 0, falls = 0;
+  for (int sample = 0; sample < 60; ++sample) {
+    SCOPED_TRACE(sample);
+    Scene s = tableScene();
+    // A base, a board overhanging it (held by a box on its supported end), a box leaning
+    // against the base's side and a small box on the board's free end.
+    addObject(&s, 2, makeBox(Vector3d(0, 0, 0.05) + j3(), Vector3d(0.1, 0.1, 0.1) + j3()));
+    addObject(&s, 3, makeBox(Vector3d(0.06, 0, 0.11) + j3(), Vector3d(0.2, 0.08, 0.02)));
+    addObject(&s, 4, makeBox(Vector3d(-0.02, 0, 0.15) + j3(), Vector3d(0.06, 0.06, 0.06)));
+    addObject(&s, 5, makeBox(Vector3d(0.1 + jitter(rng), 0, 0.03), Vector3d(0.1, 0.1, 0.06)));
+    addObject(&s, 6, makeBox(Vector3d(0.13, 0, 0.14) + j3(), Vector3d(0.04, 0.04, 0.04)));
+    const auto contacts = findContacts(s);
+    const EquilibriumCheck a(s, contacts, cold), b(s, contacts, warm);
+    std::vector<EquilibriumQuery> queries(1);
+    for (int id = 2; id <= 6; ++id) {
+      EquilibriumQuery q;
+      q.removed = {id};
+      queries.push_back(q);
+      q.only = {id == 6 ? 3 : id + 1};
+      q.neighborhood = 0;
+      queries.push_back(q);
+    }
+    for (const auto& q : queries) {
+      const auto ra = a.check(q), rb = b.check(q);
+      ASSERT_TRUE(ra.ok() && rb.ok());
+      EXPECT_EQ(ra.lp_certified, 0);
+      EXPECT_EQ(ra.lp_solved, rb.lp_solved);
+      lps += rb.lp_solved;
+      certified += rb.lp_certified;
+      for (size_t i = 0; i < ra.objects.size(); ++i) {
+        const auto &oa = ra.objects[i], &ob = rb.objects[i];
+        EXPECT_EQ(oa.evaluated, ob.evaluated) << oa.id;
+        EXPECT_EQ(oa.motionless, ob.motionless) << oa.id;
+        EXPECT_EQ(oa.component, ob.component) << oa.id;
+        if (oa.evaluated && !oa.motionless) {
+          ++falls;
+          // Not motionless: the certified residual is above the tolerance too.
+          EXPECT_GT(ob.residual, warm.tolerance);
+        }
+        if (oa.evaluated && oa.component != static_cast<int>(i)) ++multi;
+      }
+    }
+  }
+  // The sequence exercises the certificates (most LPs) and both outcomes.
+  EXPECT_GT(certified, lps / 2);
+  EXPECT_GT(multi, 0);
+  EXPECT_GT(falls, 0);
+}
+
+TEST(EquilibriumCheck, NoReuseWithAnIterationLimit) {
+  Scene s = tableScene();
+  addObject(&s, 2, makeBox({0, 0, 0.05}, {0.1, 0.1, 0.1}));
+  EquilibriumOptions o;
+  o.max_iterations = 1000;
+  for (int i = 0; i < 3; ++i) {
+    const auto r = check(s, o);
+    EXPECT_TRUE(r.motionless(2));
+    EXPECT_EQ(r.lp_certified, 0);
+  }
+  EquilibriumOptions reuse;
+  check(s, reuse);
+  EXPECT_EQ(check(s, reuse).lp_certified, 1);  // the same LP again: its own basis decides
 }
 
 TEST(EquilibriumCheck, InvalidInput) {

@@ -42,6 +42,14 @@ struct EquilibriumOptions {
   /// (effectively none: these LPs need a few tens at most). A small limit (1) makes every LP
   /// stop before its optimum, i.e. status kLpFailed: meant for tests of that path.
   int max_iterations = 0;
+  /// Decide an LP without the simplex when one of the last optimal bases of earlier LPs of
+  /// the same structure (same component objects and contacts, kept per thread, mapped onto the
+  /// new contact points) proves its answer: a force solution leaving at most tolerance / 2 of
+  /// slack (all motionless), or an optimal basis (for more than one object, the unique one)
+  /// whose residuals are clear of the tolerance. The decisions are CLP's (the certificates are
+  /// checked on the LP's own coefficients); the residuals and contact forces are those of the
+  /// certified solution. Off when max_iterations > 0.
+  bool reuse_bases = true;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
@@ -91,6 +99,7 @@ struct EquilibriumResult {
   /// between fixed bodies, outside `only`, ungrounded, or LP failed).
   std::vector<double> contact_force;
   int lp_solved = 0;                       ///< number of LPs solved (for benchmarks)
+  int lp_certified = 0;  ///< of those, decided by a certificate without CLP (reuse_bases)
 
   bool ok() const { return status == EquilibriumStatus::kOk; }
   /// The entry of object `id`, or nullptr.

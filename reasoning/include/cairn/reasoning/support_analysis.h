@@ -121,6 +121,7 @@ struct SupportRelation {
   std::vector<std::string> warnings;   ///< floating / unsupported objects, LP failures
   EquilibriumStatus lp_status = EquilibriumStatus::kOk;  ///< worst status of all LPs
   int lp_solved = 0;                                     ///< number of LPs solved
+  int lp_certified = 0;  ///< of those, decided without CLP (EquilibriumOptions::reuse_bases)
 
   /// Whether (a, b) is an edge.
   bool supports(int a, int b) const;

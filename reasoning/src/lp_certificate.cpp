@@ -1,0 +1,182 @@
+#include "lp_certificate.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace cairn::detail {
+namespace {
+
+// Work space (per thread): the basis matrix and its factorization keep their storage.
+struct CertificateScratch {
+  Eigen::MatrixXd basis;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::VectorXd b, x, cost, basic_force, y, w;
+  std::vector<char> is_basic;
+};
+
+[[gnu::noinline]] CertificateScratch& certificateScratch() {
+  thread_local CertificateScratch scratch;
+  return scratch;
+}
+
+// Margins of the checks. The computed dot products have at most 12 terms of size <= ~10, so
+// their rounding error is below 1e-13; the checks use margins well above it.
+constexpr double kDualShift = 1e-9;    // y' = y − shift·w makes basic force columns strict
+constexpr double kUnique = 1e-9;       // reduced cost of non-basic columns (relative)
+constexpr double kPrimalFeasible = 1e-9;  // basic values >= −this, basic logicals within it
+constexpr double kStrictDual = 1e-12;  // a_j^T y' must be <= −this (relative to the sizes)
+// CLP reaches its optimum within its primal / dual tolerances (1e-7 per row): a bound this far
+// beyond the threshold decides the same way as CLP's solution.
+constexpr double kClpSlack = 1e-5;
+
+// Whether the basis with basic values s->x and dual s->y is the unique optimum: its basic
+// solution is feasible and every non-basic column has a strictly positive reduced cost.
+bool uniqueOptimum(const ComponentLp& lp, const std::vector<int>& basis, CertificateScratch* sp) {
+  CertificateScratch& s = *sp;
+  const int R = lp.rows;
+  // Primal feasible: basic values >= 0, basic row logicals 0.
+  for (int k = 0; k < R; ++k) {
+    const int col = basis[k];
+    const double v = s.x[k];
+    if (col >= lp.cols ? !(std::abs(v) <= kPrimalFeasible) : !(v >= -kPrimalFeasible)) {
+      return false;
+    }
+  }
+  // Dual y (B^T y = c_B). Strictly positive reduced costs of all non-basic columns make
+  // the optimum unique (every optimal solution has them at 0, so it is the basic solution).
+  s.is_basic.assign(lp.cols, 0);
+  for (int col : basis) {
+    if (col < lp.cols) s.is_basic[col] = 1;
+  }
+  for (int col = 0; col < lp.force_columns; ++col) {
+    if (s.is_basic[col]) continue;
+    double dot = 0.0, size = 0.0;
+    for (CoinBigIndex e = lp.start[col]; e < lp.start[col + 1]; ++e) {
+      const double term = lp.value[e] * s.y[lp.index[e]];
+      dot += term;
+      size += std::abs(term);
+    }
+    if (!(dot <= -kUnique * (1.0 + size))) return false;
+  }
+  for (int r = 0; r < R; ++r) {
+    const int plus = lp.force_columns + 2 * r;
+    if (!s.is_basic[plus] && !(s.y[r] <= 1.0 - kUnique)) return false;
+    if (!s.is_basic[plus + 1] && !(s.y[r] >= -1.0 + kUnique)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void certifyFromBasis(const ComponentLp& lp, const std::vector<int>& basis, double tolerance,
+                      LpCertificate* out) {
+  out->verdict = LpVerdict::kUndecided;
+  const int R = lp.rows;
+  if (R <= 0 || static_cast<int>(basis.size()) != R) return;
+  CertificateScratch& s = certificateScratch();
+  s.basis.setZero(R, R);
+  s.cost.setZero(R);
+  s.basic_force.setZero(R);
+  for (int k = 0; k < R; ++k) {
+    const int col = basis[k];
+    if (col < 0 || col >= lp.cols + R) return;
+    if (col >= lp.cols) {
+      s.basis(col - lp.cols, k) = 1.0;  // row logical (fixed at 0)
+      continue;
+    }
+    for (CoinBigIndex e = lp.start[col]; e < lp.start[col + 1]; ++e) {
+      s.basis(lp.index[e], k) = lp.value[e];
+    }
+    if (col >= lp.force_columns) {
+      s.cost[k] = 1.0;
+    } else {
+      s.basic_force[k] = 1.0;
+    }
+  }
+  s.lu.compute(s.basis);
+  s.b = Eigen::Map<const Eigen::VectorXd>(lp.rhs, R);
+  s.x = s.lu.solve(s.b);
+
+  // Primal: the basic forces (cut to >= 0) and the slack they leave.
+  out->force.assign(lp.force_columns, 0.0);
+  for (int k = 0; k < R; ++k) {
+    const int col = basis[k];
+    if (col < lp.force_columns) {
+      if (!std::isfinite(s.x[k])) return;
+      out->force[col] = std::max(0.0, s.x[k]);
+    }
+  }
+  Eigen::VectorXd& r = s.y;  // reused below as the dual; here the residual b − A f
+  r = s.b;
+  for (int k = 0; k < R; ++k) {
+    const int col = basis[k];
+    if (col >= lp.force_columns) continue;
+    const double f = out->force[col];
+    if (f == 0.0) continue;
+    for (CoinBigIndex e = lp.start[col]; e < lp.start[col + 1]; ++e) {
+      r[lp.index[e]] -= lp.value[e] * f;
+    }
+  }
+  const int objects = R / 6;
+  out->residual.assign(objects, 0.0);
+  double total = 0.0;
+  for (int i = 0; i < R; ++i) {
+    out->residual[i / 6] += std::abs(r[i]);
+    total += std::abs(r[i]);
+  }
+  if (!std::isfinite(total)) return;
+  if (total <= 0.5 * tolerance) {
+    out->verdict = LpVerdict::kMotionless;
+    return;
+  }
+
+  // One object: its residual is the optimum, so a lower bound above the tolerance decides.
+  // More objects: the basis must be the unique optimum.
+  const bool single = objects == 1;
+  if (single && !(total > tolerance + kClpSlack)) return;
+  s.y = s.lu.transpose().solve(s.cost);
+  if (!s.y.allFinite()) return;
+  if (!single && !uniqueOptimum(lp, basis, &s)) return;
+  // Weak duality with y' = y − shift·w (w from B^T w = 1 on basic force columns): a_j^T y' < 0
+  // for every force column, so for feasible (f, s): b^T y' <= max(1, max |y'_r|) sum(s).
+  s.w = s.lu.transpose().solve(s.basic_force);
+  s.w = s.y - kDualShift * s.w;
+  if (!s.w.allFinite()) return;
+  for (int col = 0; col < lp.force_columns; ++col) {
+    double dot = 0.0, size = 0.0;
+    for (CoinBigIndex e = lp.start[col]; e < lp.start[col + 1]; ++e) {
+      const double term = lp.value[e] * s.w[lp.index[e]];
+      dot += term;
+      size += std::abs(term);
+    }
+    if (!(dot <= -kStrictDual * (1.0 + size))) return;
+  }
+  const double M = std::max(1.0, s.w.cwiseAbs().maxCoeff());
+  const double lower =
+      s.b.dot(s.w) / M - kStrictDual * (1.0 + s.b.cwiseAbs().dot(s.w.cwiseAbs()));
+  // T is the optimum (within CLP's own accuracy).
+  if (!(total - lower <= 1e-7 * (1.0 + total))) return;
+  if (single && !(lower > tolerance + kClpSlack)) return;
+  // Each object's residual is that of the unique optimum: decided unless within CLP's
+  // accuracy of the threshold.
+  if (!single) {
+    for (double residual : out->residual) {
+      if (!(std::abs(residual - tolerance) > kClpSlack)) return;
+    }
+  }
+  out->verdict = LpVerdict::kOptimal;
+}
+
+void basisOf(ClpSimplex& model, int rows, int cols, std::vector<int>* basis) {
+  basis->clear();
+  for (int j = 0; j < cols; ++j) {
+    if (model.getColumnStatus(j) == ClpSimplex::basic) basis->push_back(j);
+  }
+  for (int r = 0; r < rows; ++r) {
+    if (model.getRowStatus(r) == ClpSimplex::basic) basis->push_back(cols + r);
+  }
+  if (static_cast<int>(basis->size()) != rows) basis->clear();
+}
+
+}  // namespace cairn::detail
