@@ -1,6 +1,6 @@
 #include "fit_kernels.h"
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 // Compiled with -fno-math-errno -fno-trapping-math (perception/CMakeLists.txt): square roots and
 // selects vectorize; no reassociation beyond the explicit lanes.
@@ -127,14 +127,13 @@ __attribute__((target_clones("avx2", "default"))) void nearCircleSums(const doub
 }
 #undef CAIRN_NEAR
 
-// SSE2 (x86-64's baseline): GCC does not vectorize the selects "x < a ? x : a" without
-// -ffinite-math-only, but minpd / maxpd compute exactly them.
-void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double hi[kMinMaxLanes]) {
-  static_assert(kMinMaxLanes == 16, "eight registers of two lanes");
+// Intrinsics: GCC does not vectorize the selects "x < a ? x : a" without -ffinite-math-only, but
+// minpd / maxpd compute exactly them. SSE2 (x86-64's baseline) or AVX, chosen at run time.
+namespace {
+void laneMinMaxSse2(const double* v, std::size_t n, double* lo, double* hi) {
   __m128d a[8], b[8];
   for (int j = 0; j < 8; ++j) a[j] = b[j] = _mm_loadu_pd(v + 2 * j);
-  std::size_t i = kMinMaxLanes;
-  for (; i + kMinMaxLanes <= n; i += kMinMaxLanes)
+  for (std::size_t i = kMinMaxLanes; i + kMinMaxLanes <= n; i += kMinMaxLanes)
     for (int j = 0; j < 8; ++j) {
       const __m128d x = _mm_loadu_pd(v + i + 2 * j);
       a[j] = _mm_min_pd(x, a[j]);  // x < a ? x : a
@@ -144,6 +143,30 @@ void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double 
     _mm_storeu_pd(lo + 2 * j, a[j]);
     _mm_storeu_pd(hi + 2 * j, b[j]);
   }
+}
+
+__attribute__((target("avx"))) void laneMinMaxAvx(const double* v, std::size_t n, double* lo,
+                                                  double* hi) {
+  __m256d a[4], b[4];
+  for (int j = 0; j < 4; ++j) a[j] = b[j] = _mm256_loadu_pd(v + 4 * j);
+  for (std::size_t i = kMinMaxLanes; i + kMinMaxLanes <= n; i += kMinMaxLanes)
+    for (int j = 0; j < 4; ++j) {
+      const __m256d x = _mm256_loadu_pd(v + i + 4 * j);
+      a[j] = _mm256_min_pd(x, a[j]);
+      b[j] = _mm256_max_pd(x, b[j]);
+    }
+  for (int j = 0; j < 4; ++j) {
+    _mm256_storeu_pd(lo + 4 * j, a[j]);
+    _mm256_storeu_pd(hi + 4 * j, b[j]);
+  }
+}
+}  // namespace
+
+void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double hi[kMinMaxLanes]) {
+  static_assert(kMinMaxLanes == 16, "eight registers of two lanes / four of four");
+  static const auto whole = __builtin_cpu_supports("avx") ? laneMinMaxAvx : laneMinMaxSse2;
+  whole(v, n, lo, hi);
+  std::size_t i = (n / kMinMaxLanes) * kMinMaxLanes;
   for (std::size_t j = 0; i + j < n; ++j) {
     const double x = v[i + j];
     lo[j] = x < lo[j] ? x : lo[j];
