@@ -274,8 +274,12 @@ double freeExtension(const Face& f, const Observed& observed, double limit, cons
 }
 
 // How far face f can move outwards before a part of it goes below the table (infinite when it
-// does not move downwards).
-double tableLimit(const Face& f, const Table& table) {
+// does not move downwards). A face that points down (descending at least cos 60° per unit, like
+// touchTable's bottom face) stops exactly at the table, where it touches it. A face that moves
+// nearly parallel to the table may take the primitive up to `tolerance` below it: a hypothesis
+// resting on the table leans by a fraction of a degree within the noise, and without the
+// tolerance its side faces could not move at all, since their bottom edge lies on the table.
+double tableLimit(const Face& f, const Table& table, double tolerance) {
   const double down = -f.n.dot(table.normal);  // descent per unit of extension
   if (down <= 1e-6) return std::numeric_limits<double>::infinity();
   double lowest;
@@ -287,6 +291,7 @@ double tableLimit(const Face& f, const Table& table) {
   } else {
     lowest = table.height(f.center) - f.radius * std::sqrt(std::max(0.0, 1.0 - down * down));
   }
+  if (down < 0.5) lowest += tolerance;
   return std::max(0.0, lowest / down);
 }
 
@@ -423,7 +428,7 @@ std::vector<HiddenExtent> hiddenExtents(const Primitive& p,
   const Observed observed = observedFaces(p, faces, points, o.inlier_threshold);
   for (std::size_t i = 0; i < faces.size(); ++i) {
     if (observed[i]) continue;
-    const double to_table = tableLimit(faces[i], table);
+    const double to_table = tableLimit(faces[i], table, o.margin);
     const double limit = std::min(o.max_extension, to_table);
     if (limit <= 1e-4) continue;
     Stop stop = Stop::kLimit;

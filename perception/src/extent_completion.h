@@ -44,9 +44,10 @@ Primitive touchTable(const Primitive& primitive, const Table& table, const Depth
                      const ExtentOptions& options);
 
 /// The faces of a box (6) or the caps of a cylinder (2) that are not observed and can move
-/// outwards: how far each can go before violating free space, going below the table, entering
-/// one of `obstacles` or exceeding `max_extension` (searched in steps of `step`). Spheres have
-/// none. `obstacles` are the observed volumes of the other objects of the scene (solid bodies do
+/// outwards: how far each can go before violating free space, going below the table (by more than
+/// `margin` for a face moving nearly parallel to it: the lean of a hypothesis resting on the table
+/// is noise), entering one of `obstacles` or exceeding `max_extension` (searched in steps of
+/// `step`). Spheres have none. `obstacles` are the observed volumes of the other objects of the scene (solid bodies do
 /// not interpenetrate): a slab enters one when at least two of its interior test points lie
 /// deeper than 1 mm inside it. Hidden space behind another object stays open; only the
 /// other object's own volume is closed.

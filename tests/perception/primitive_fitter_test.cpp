@@ -215,6 +215,33 @@ TEST(PrimitiveFitter, HiddenExtentOfABoxSeenFromOneSideHasTheLargestVariance) {
   }
 }
 
+// The base of the paper's Fig. 5 (as in the bundled example): a box standing on the table, seen
+// from the front and above with a board lying on it, so its depth is hidden. Its hypotheses lean
+// by fractions of a degree, which tilts the hidden back face slightly downwards; that must not
+// pin the face because its bottom edge lies on the table (it did: the mean depth was 3 cm of 9).
+TEST(PrimitiveFitter, HiddenDepthOfABoxOnTheTableIsNotPinnedByItsLean) {
+  synthetic::SceneBuilder builder(1.0, 0.7);
+  const int base = builder.addBoxOnTable({0.09, 0.09, 0.15}, -0.05, 0.05);
+  const int board = builder.addBoxOn(base, {0.28, 0.08, 0.02}, 0.09, 0.0);
+  builder.addUprightCylinderOn(board, 0.035, 0.12, -0.10, 0.0);
+  const Eigen::Vector3d eye_W(0.0, -0.75, 0.55), target_W(0.0, 0.0, 0.06);
+  const Rendered r = render(builder, eye_W, target_W);
+  const ProbabilisticScene fit = fitScene(r.scene, FitterOptions{});
+  const ObjectDistribution& o = objectWithId(fit, base);
+  ASSERT_TRUE(o.fit) << o.problem;
+  ASSERT_GE(o.distribution.probability(PrimitiveType::kBox), 0.9);
+  const Box mean = *o.distribution.mean(PrimitiveType::kBox).box();
+  // The horizontal viewing direction (world y) in the camera frame.
+  const Eigen::Isometry3d X_WC = synthetic::lookAt(eye_W, target_W);
+  const Eigen::Vector3d depth_C = X_WC.linear().transpose() * Eigen::Vector3d::UnitY();
+  int hidden;
+  (mean.R_CB.toRotationMatrix().transpose() * depth_C).cwiseAbs().maxCoeff(&hidden);
+  // Hidden: spread uniformly up to the free-space bound, so the mean is well past the 1 cm of
+  // the visible front and near the truth (9 cm).
+  EXPECT_GT(mean.size[hidden], 0.06);
+  EXPECT_LT(mean.size[hidden], 0.12);
+}
+
 TEST(PrimitiveFitter, ObjectsWithTooFewPointsAreUnfitWithTheReason) {
   ObjectPoints few;
   few.id = 5;
