@@ -44,6 +44,9 @@ bool PlanCheckOptions::isValid(std::string* why) const {
       (!std::isfinite(physics_epsilon) || physics_epsilon < 0.0 || physics_epsilon > 1.0)) {
     return fail(why, "physics_epsilon must be -1 (epsilon) or in [0, 1]");
   }
+  if (!std::isfinite(physics_collapse_distance) || physics_collapse_distance <= 0.0) {
+    return fail(why, "physics_collapse_distance must be a positive distance (m)");
+  }
   if (!hands.isValid(why)) return false;
   if (!collision.isValid(why)) return false;
   if (!equilibrium.isValid(why)) return false;

@@ -40,7 +40,7 @@ std::string PlanCheckReport::text() const {
       << " poses";
   if (physics) {
     out << "; physics on " << physics_samples << " samples (" << physics_unsettled
-        << " did not settle)";
+        << " did not settle, " << physics_collapsed << " collapsed before any removal)";
   }
   out << "\n\n";
   out << std::left << std::setw(6) << "step" << std::setw(8) << "remove" << std::setw(7)
@@ -154,6 +154,7 @@ nlohmann::json toJson(const PlanCheckReport& r) {
           {"final_releases", final_releases},
           {"held_at_end", r.held_at_end},
           {"physics_unsettled", r.physics_unsettled},
+          {"physics_collapsed", r.physics_collapsed},
           {"timing",
            {{"collision_s", r.collision_time},
             {"risk_s", r.risk_time},

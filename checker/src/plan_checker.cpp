@@ -194,6 +194,11 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
         progress("physics", i + 1, simulated);
         continue;
       }
+      if (summary.max_displacement > options.physics_collapse_distance) {
+        ++report.physics_collapsed;
+        progress("physics", i + 1, simulated);
+        continue;
+      }
       ++settled_samples;
       const std::vector<std::vector<int>> fell =
           simulateRemovals(settled, events, options.physics_options);

@@ -136,6 +136,9 @@ TEST(PlanChecker, PhysicsAgreesWithTheRisk) {
   const PlanCheckReport r = checkPlan(scene, safe, o);
   SCOPED_TRACE(r.text());
   EXPECT_TRUE(r.safe);
+  // The upright can settles: every sample counts.
+  EXPECT_EQ(r.physics_unsettled, 0);
+  EXPECT_EQ(r.physics_collapsed, 0);
   for (const StepCheck& c : r.steps) {
     ASSERT_TRUE(c.physics.has_value());
     EXPECT_GT(c.physics->samples, 0);
@@ -157,6 +160,66 @@ TEST(PlanChecker, PhysicsAgreesWithTheRisk) {
   const PlanCheckReport dropped = checkPlan(f.scene, testing::withoutBrace(braced, f.board), o);
   SCOPED_TRACE(dropped.text());
   EXPECT_GT(dropped.steps[0].physics->fall_fraction, 0.5);
+}
+
+// A can lying on its side rolls from its first contact impulse unless something resists
+// rolling: samples of a fitted can start slightly tilted or off the table and drop flat. The
+// checker's physics has a small rolling friction, so they settle; without it most do not.
+TEST(PlanChecker, LyingCanSettles) {
+  synthetic::SceneBuilder b;
+  const int can = b.addLyingCylinderOnTable(0.04, 0.16, -0.20, 0.10, 0.4);
+  const ProbabilisticScene scene = cairn::testing::nearlyCertain(b.scene(), 0.012);
+  const GraspSchedule s = testing::schedule(
+      scene, testing::plan(scene, RemovalTask::clear(), {testing::removalStep(can)}));
+  ASSERT_TRUE(s.complete);
+  PlanCheckOptions o = fastOptions(8);
+  o.physics = true;
+  const PlanCheckReport r = checkPlan(scene, s, o);
+  SCOPED_TRACE(r.text());
+  EXPECT_EQ(r.physics_unsettled, 0);
+  ASSERT_TRUE(r.steps.at(0).physics.has_value());
+  EXPECT_EQ(r.steps[0].physics->samples + r.physics_collapsed, 8);
+  o.physics_options.rolling_friction = 0.0;
+  const PlanCheckReport rolling = checkPlan(scene, s, o);
+  SCOPED_TRACE(rolling.text());
+  EXPECT_GE(rolling.physics_unsettled, 3);
+}
+
+// A box whose centre overhangs the box it stands on falls while the sample settles, before any
+// removal: such samples contradict the observed (standing) scene and are reported, not counted.
+TEST(PlanChecker, SamplesThatCollapseBeforeAnyRemovalAreReportedNotCounted) {
+  synthetic::SceneBuilder b;
+  const int base = b.addBoxOnTable({0.10, 0.07, 0.05}, -0.30, 0.0);
+  const int top = b.addBoxOn(base, {0.06, 0.06, 0.06}, 0.08, 0.0);  // centre 3 cm past the edge
+  const ProbabilisticScene scene = cairn::testing::nearlyCertain(b.scene(), testing::kSigma);
+  const GraspSchedule s = testing::schedule(
+      scene, testing::plan(scene, RemovalTask::clear(),
+                           {testing::removalStep(top), testing::removalStep(base)}));
+  ASSERT_TRUE(s.complete);
+  PlanCheckOptions o = fastOptions(3);
+  o.physics = true;
+  const PlanCheckReport r = checkPlan(scene, s, o);
+  SCOPED_TRACE(r.text());
+  EXPECT_EQ(r.physics_collapsed, 3);
+  EXPECT_EQ(toJson(r)["physics_collapsed"], 3);
+  EXPECT_NE(r.text().find("3 collapsed before any removal"), std::string::npos);
+  for (const StepCheck& c : r.steps) {
+    ASSERT_TRUE(c.physics.has_value());
+    EXPECT_EQ(c.physics->samples, 0);
+  }
+}
+
+TEST(PlanChecker, OptionsValidationNamesTheField) {
+  PlanCheckOptions o;
+  std::string why;
+  EXPECT_TRUE(o.isValid(&why)) << why;
+  o.physics_collapse_distance = 0.0;
+  EXPECT_FALSE(o.isValid(&why));
+  EXPECT_NE(why.find("physics_collapse_distance"), std::string::npos);
+  o = PlanCheckOptions{};
+  o.physics_epsilon = 2.0;
+  EXPECT_FALSE(o.isValid(&why));
+  EXPECT_NE(why.find("physics_epsilon"), std::string::npos);
 }
 
 TEST(PlanChecker, SameSeedSameReport) {

@@ -77,8 +77,19 @@ struct PlanCheckOptions {
   /// Sampled scenes simulated (-1: `samples`); the first ones of the same streams.
   int physics_samples = -1;
   /// Bullet settings: settling, removal_time, and what counts as falling (move_threshold,
-  /// turn_threshold).
-  synthetic::PhysicsOptions physics_options;
+  /// turn_threshold). The checker's default adds a rolling friction of 0.5 mm (hard objects on a
+  /// table): with none, a sampled can lying on its side keeps rolling from its first contact
+  /// impulse and the sample never settles.
+  synthetic::PhysicsOptions physics_options = [] {
+    synthetic::PhysicsOptions o;
+    o.rolling_friction = 0.0005;
+    return o;
+  }();
+  /// A simulated sample in which some object moves farther than this (m) while it settles,
+  /// before any removal, has collapsed by itself: the observed scene stands, so the sample
+  /// contradicts the observation and is left out (reported as physics_collapsed). Settling
+  /// moves the objects of a sample by about their position uncertainty (millimetres).
+  double physics_collapse_distance = 0.03;
   /// A step is unsafe when the fraction of simulated samples in which something falls during it
   /// exceeds this ([0, 1]; -1: epsilon).
   double physics_epsilon = -1.0;

@@ -26,7 +26,7 @@
 ///  "final_releases": {"objects": [ID, ...], "risk": P, "at_risk": [...], "collision_free": BOOL,
 ///                     "collision": TEXT, "fall_fraction": P | null},
 ///  "held_at_end": [ID, ...],
-///  "physics_unsettled": N,
+///  "physics_unsettled": N, "physics_collapsed": N,
 ///  "timing": {"collision_s": T, "risk_s": T, "physics_s": T, "total_s": T}}
 /// ```
 
@@ -123,6 +123,10 @@ struct PlanCheckReport {
   /// problem outside every step.
   std::vector<std::string> problems;
   int physics_unsettled = 0;  ///< simulated samples that did not come to rest (not counted)
+  /// Simulated samples in which something moved farther than physics_collapse_distance while
+  /// settling, before any removal (not counted: the observed scene stands, so such a sample
+  /// contradicts the observation rather than tests the schedule).
+  int physics_collapsed = 0;
   long poses_checked = 0;
 
   bool safe = false;
