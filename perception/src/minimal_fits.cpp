@@ -338,10 +338,26 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
 }
 
 // The cylinder with axis a fitted to the object's points: circle, then height.
-std::optional<Cylinder> completeCylinder(const Eigen::Vector3d& a, const FitContext& ctx) {
+// Whether a sample point cannot be explained by any cylinder on the circle (c0 ⊥ a, radius r):
+// it is off the side (| rho - r | >= tol) and outside the caps' discs (rho >= r + tol), tol =
+// 0.25 r + τ as in fitCylinders, with a nanometre to spare for the rounding of rho measured from
+// c0 instead of from the cylinder's centre. fitCylinders would drop such a candidate: it is
+// dropped before its height is computed.
+bool unexplainable(const OrientedPoint& o, const Eigen::Vector3d& a, const Eigen::Vector3d& c0,
+                   double r, double tau) {
+  const double tol = 0.25 * r + tau + 1e-9;
+  const Eigen::Vector3d w = o.p - c0;
+  const double rho = (w - w.dot(a) * a).norm();
+  return std::abs(rho - r) >= tol && rho >= r + tol;
+}
+
+std::optional<Cylinder> completeCylinder(const Eigen::Vector3d& a, const FitContext& ctx,
+                                         const MinimalSample& sample) {
   Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
   double r = 0.0, lo = 0.0, hi = 0.0;
   if (!fitCircle(a, ctx, &c0, &r)) return std::nullopt;
+  for (const OrientedPoint& o : sample)
+    if (unexplainable(o, a, c0, r, ctx.inlier_threshold)) return std::nullopt;
   if (!axialRange(a, c0, r, ctx, &lo, &hi)) return std::nullopt;
   if (hi - lo < ctx.min_size) {
     const double mid = 0.5 * (lo + hi);
@@ -562,7 +578,7 @@ std::vector<Cylinder> fitCylinders(const MinimalSample& s, const FitContext& ctx
       duplicate = duplicate || std::abs(a.dot(cand.axis)) > 0.9986;
     if (duplicate) continue;  // within 3 degrees of a better candidate
     axes.push_back(cand.axis);
-    std::optional<Cylinder> c = completeCylinder(cand.axis, ctx);
+    std::optional<Cylinder> c = completeCylinder(cand.axis, ctx, s);
     if (!c) continue;
     // Every sample point must be explained: on the side (at the radius) or on a cap (within
     // the radius).
