@@ -189,16 +189,26 @@ Polygon2 intersectConvex(const Polygon2& a, const Polygon2& b, double eps) {
     out.reserve(a.size() + b.size());
     in.reserve(a.size() + b.size());
     out = a;
+    std::vector<double> side;  // edgeSide of each input vertex, + eps
+    side.reserve(a.size() + b.size());
     for (size_t i = 0; i < b.size() && !out.empty(); ++i) {
       const Point2& p = b[i];
       const Point2& q = b[(i + 1) % b.size()];
       in.swap(out);
       out.clear();
+      // Each vertex's side once (the same arithmetic as edgeSide, the edge's length hoisted).
+      const Point2 edge = q - p;
+      const double len = edge.norm();
+      side.resize(in.size());
       for (size_t k = 0; k < in.size(); ++k) {
+        side[k] = (len < 1e-15 ? edgeSide(p, q, in[k]) : cross(edge, in[k] - p) / len) + eps;
+      }
+      for (size_t k = 0; k < in.size(); ++k) {
+        const size_t next = k + 1 < in.size() ? k + 1 : 0;
         const Point2& s = in[k];
-        const Point2& e = in[(k + 1) % in.size()];
-        const double fs = edgeSide(p, q, s) + eps;
-        const double fe = edgeSide(p, q, e) + eps;
+        const Point2& e = in[next];
+        const double fs = side[k];
+        const double fe = side[next];
         if (fs >= 0.0) out.push_back(s);
         if ((fs >= 0.0) != (fe >= 0.0)) out.push_back(s + (fs / (fs - fe)) * (e - s));
       }
