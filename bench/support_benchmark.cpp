@@ -128,6 +128,9 @@ void BM_Deterministic(benchmark::State& state) {
   cairn::SupportAnalysisOptions options;
   options.method = state.range(0) == 0 ? cairn::SupportMethod::kStaticEquilibrium
                                        : cairn::SupportMethod::kSupportPolygon;
+  // One analysis as a single run does it: repeating the same scene would let every LP be
+  // decided by its own basis from the previous iteration (EquilibriumOptions::reuse_bases).
+  options.equilibrium.reuse_bases = false;
   int lps = 0;
   size_t edges = 0, contacts = 0;
   for (auto _ : state) {
