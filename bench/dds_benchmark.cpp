@@ -3,13 +3,16 @@
 // 1. Latency of the support-graph topic: a graph of 2, 16 and 64 objects (boxes in stacks of
 //    four, full 10x10 covariances, m = 200 sampled scenes with their per-sample edges) goes
 //    toMsg -> cairn Writer -> Fast DDS -> cairn Reader -> fromMsg (validation), one way, writer
-//    and reader in two participants of this process, with the components' QoS (RELIABLE,
-//    TRANSIENT_LOCAL, KEEP_LAST 1). Transports: shared memory (profile cairn_loopback; Fast DDS
-//    picks SHM between participants of one host) and UDP (profile cairn_udp, loopback UDPv4
-//    only). Intra-process delivery is switched off so the samples really cross the transport.
+//    and reader in two participants of this process (as the components do, the writer's
+//    message is kept and rewritten in place, the reader makes a new graph), with the
+//    components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1). Transports: shared memory
+//    (profile cairn_loopback; Fast DDS picks SHM between participants of one host) and UDP
+//    (profile cairn_udp, loopback UDPv4 only). Intra-process delivery is switched off so the
+//    samples really cross the transport.
 //    The same with the generated message alone (a prepared message written, nothing converted)
 //    separates DDS + IDL serialization from cairn's conversion and validation; BM_GraphConversion
-//    times the four parts (toMsg, fromMsg, CDR serialize, CDR deserialize) without DDS.
+//    times the parts (toMsg and fromMsg, each into new and into kept objects, CDR serialize,
+//    CDR deserialize) without DDS.
 // 2. The same, by a raw Fast DDS writer of an opaque byte payload of the same serialized size
 //    (no cairn conversion, no validation, a memcpy serializer): the floor. The summary prints
 //    cairn / raw per size and transport (goal <= 1.2).
@@ -18,10 +21,13 @@
 //    (each its own participant, default fitter and m = 200), until the plan arrives.
 //
 // All latencies are wall-clock (steady_clock) per iteration (UseManualTime): one sample in
-// flight at a time; the writer waits for the reader's callback before the next write.
+// flight at a time; the writer waits for the reader's callback before the next write. The
+// summary's ratios are of the medians: other work on the machine moves the means.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <condition_variable>
+#include <cstdio>
 #include <cstring>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -32,6 +38,7 @@
 #include <mutex>
 #include <sstream>
 #include <unistd.h>
+#include <vector>
 
 #include "cairn/dds/cloud_conversion.h"
 #include "cairn/dds/graph_conversion.h"
@@ -170,7 +177,7 @@ SupportGraph benchGraph(int n) {
   }
   std::sort(edges.begin(), edges.end());
   for (const auto& [a, b] : edges) g.edges.push_back({a, b, 1.0, g.samples});
-  g.sample_edges.assign(g.samples, edges);
+  g.setSampleEdges(std::vector<std::vector<std::pair<int, int>>>(g.samples, edges));
   return g;
 }
 
@@ -205,8 +212,27 @@ struct Key {
     return std::tie(kind, transport, objects) < std::tie(o.kind, o.transport, o.objects);
   }
 };
-std::map<Key, std::pair<double, std::size_t>>& results() {  // mean s, bytes
-  static std::map<Key, std::pair<double, std::size_t>> r;
+// Per case: the mean and the median one-way latency (s; the median is what the summary's ratios
+// use: on a loaded machine the mean follows the other load) and the sample's bytes.
+struct Result {
+  double mean = 0.0;
+  double median = 0.0;
+  std::size_t bytes = 0;
+};
+std::map<Key, Result>& results() {
+  static std::map<Key, Result> r;
+  return r;
+}
+
+Result summarize(std::vector<double> seconds, std::size_t bytes) {
+  Result r;
+  r.bytes = bytes;
+  if (seconds.empty()) return r;
+  double total = 0.0;
+  for (double t : seconds) total += t;
+  r.mean = total / static_cast<double>(seconds.size());
+  std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
+  r.median = seconds[seconds.size() / 2];
   return r;
 }
 
@@ -233,6 +259,9 @@ void BM_GraphTopic(benchmark::State& state) {
       pub.settings().topic("graph_" + std::to_string(n) + (convert ? "_c" : "_m"));
   Arrivals arrivals;
   std::size_t rejected = 0;
+  // As the components do: the writer's message is kept and rewritten (cairn-perception), the
+  // reader makes a new graph per sample (cairn-reasoning keeps each as the latest graph).
+  cairn_msgs::msg::SupportGraph sent;
   Reader<cairn_msgs::msg::SupportGraphPubSubType> reader(
       sub, topic, kResultReaderProfile,
       [&](cairn_msgs::msg::SupportGraph&& m, const SampleMeta&) {
@@ -253,13 +282,14 @@ void BM_GraphTopic(benchmark::State& state) {
     return;
   }
   std::uint64_t seq = 0;
-  double total = 0.0;
+  std::vector<double> times;
   for (auto _ : state) {
     header.scene_seq = ++seq;
     header.stamp_ns = nowNanoseconds();
     const auto t0 = Clock::now();
     if (convert) {
-      writer.write(toMsg(graph, header));
+      toMsg(graph, header, &sent);
+      writer.write(sent);
     } else {
       probe.header().scene_seq(seq);
       writer.write(probe);
@@ -270,15 +300,14 @@ void BM_GraphTopic(benchmark::State& state) {
       return;
     }
     const double dt = std::chrono::duration<double>(*t1 - t0).count();
-    total += dt;
+    times.push_back(dt);
     state.SetIterationTime(dt);
   }
   if (rejected) state.SkipWithError("the reader rejected samples");
   state.counters["bytes"] = static_cast<double>(bytes);
   state.SetLabel(std::string(kTransportName[transport]) + ", " + std::to_string(n) + " objects" +
                  (convert ? ", with conversion" : ", message only"));
-  results()[{convert ? "cairn" : "message", transport, n}] = {
-      total / static_cast<double>(state.iterations()), bytes};
+  results()[{convert ? "cairn" : "message", transport, n}] = summarize(times, bytes);
 }
 
 void BM_RawTopic(benchmark::State& state) {
@@ -305,7 +334,7 @@ void BM_RawTopic(benchmark::State& state) {
     return;
   }
   std::uint64_t seq = 0;
-  double total = 0.0;
+  std::vector<double> times;
   for (auto _ : state) {
     ++seq;
     sample.bytes[0] = static_cast<unsigned char>(seq);
@@ -317,13 +346,13 @@ void BM_RawTopic(benchmark::State& state) {
       return;
     }
     const double dt = std::chrono::duration<double>(*t1 - t0).count();
-    total += dt;
+    times.push_back(dt);
     state.SetIterationTime(dt);
   }
   state.counters["bytes"] = static_cast<double>(bytes);
   state.SetLabel(std::string(kTransportName[transport]) + ", " + std::to_string(bytes) +
                  " bytes (the " + std::to_string(n) + "-object graph's size)");
-  results()[{"raw", transport, n}] = {total / static_cast<double>(state.iterations()), bytes};
+  results()[{"raw", transport, n}] = summarize(times, bytes);
 }
 
 // Where the time goes, without DDS: cairn's conversion each way and the generated type's CDR
@@ -349,8 +378,18 @@ void BM_GraphConversion(benchmark::State& state) {
     }
     distributions.emplace_back(o.distribution.probabilities(), std::move(g));
   }
+  cairn_msgs::msg::SupportGraph kept_msg = msg;
+  GraphMessage kept_graph = fromMsg(msg, MessageLimits{});
   for (auto _ : state) {
     switch (part) {
+      case 5:
+        toMsg(graph, header, &kept_msg);
+        benchmark::DoNotOptimize(kept_msg);
+        break;
+      case 6:
+        fromMsg(msg, MessageLimits{}, &kept_graph);
+        benchmark::DoNotOptimize(kept_graph);
+        break;
       case 4:
         for (const auto& [p, g] : distributions) {
           PrimitiveDistribution d(p, g);
@@ -376,12 +415,17 @@ void BM_GraphConversion(benchmark::State& state) {
       }
     }
   }
-  static const char* kPart[] = {"toMsg", "fromMsg (validation)", "CDR serialize", "CDR deserialize",
-                                "of fromMsg: PrimitiveDistribution constructions (perception/)"};
+  static const char* kPart[] = {"toMsg, a new message",
+                                "fromMsg (validation), a new graph (the components' path)",
+                                "CDR serialize",
+                                "CDR deserialize",
+                                "of fromMsg: PrimitiveDistribution constructions (perception/)",
+                                "toMsg into a kept message (the components' path)",
+                                "fromMsg (validation) into a kept graph"};
   state.SetLabel(kPart[part]);
 }
 BENCHMARK(BM_GraphConversion)
-    ->ArgsProduct({{0, 1, 4, 2, 3}, {2, 16, 64}})
+    ->ArgsProduct({{0, 5, 1, 6, 4, 2, 3}, {2, 16, 64}})
     ->ArgNames({"part", "objects"})
     ->Unit(benchmark::kMicrosecond);
 
@@ -450,7 +494,7 @@ void BM_ExampleSceneCloudToPlan(benchmark::State& state) {
   MessageHeader header;
   header.source = path;
   std::uint64_t n = 0;
-  double total = 0.0;
+  std::vector<double> times;
   for (auto _ : state) {
     header.stamp_ns = nowNanoseconds();
     const auto t0 = Clock::now();
@@ -461,14 +505,14 @@ void BM_ExampleSceneCloudToPlan(benchmark::State& state) {
       break;
     }
     const double dt = std::chrono::duration<double>(*t1 - t0).count();
-    total += dt;
+    times.push_back(dt);
     state.SetIterationTime(dt);
   }
   perception.stop();
   reasoning.stop();
   state.counters["points"] = static_cast<double>(cloud.points.size());
   state.SetLabel("examples/scene.pcd, shm, default fitter, m = 200");
-  if (n) results()[{"e2e", 0, 0}] = {total / static_cast<double>(n), 0};
+  if (n) results()[{"e2e", 0, 0}] = summarize(times, 0);
 }
 BENCHMARK(BM_ExampleSceneCloudToPlan)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);
 
@@ -478,32 +522,35 @@ void printSummary() {
   std::cout << "\nsummary: one-way latency of the support-graph topic, cairn vs raw Fast DDS "
                "writer of the same size (goal: ratio <= 1.2)\n"
             << "  cairn: toMsg + write + read + fromMsg (validation); message: the generated type "
-               "alone\n"
-            << "  transport  objects     bytes   cairn (us)   raw (us)   ratio   message (us)  "
-               "ratio\n";
+               "alone; median (mean) us, ratios of the medians\n"
+            << "  transport  objects     bytes        cairn (us)          raw (us)   ratio  "
+               "     message (us)  ratio\n";
+  auto cell = [](const Result& x) {
+    char buf[40];
+    std::snprintf(buf, sizeof(buf), "%7.1f (%7.1f)", x.median * 1e6, x.mean * 1e6);
+    return std::string(buf);
+  };
   for (int t : {0, 1}) {
     for (int n : {2, 16, 64}) {
       auto c = r.find({"cairn", t, n});
       auto w = r.find({"raw", t, n});
       if (c == r.end() || w == r.end()) continue;
       std::cout << "  " << std::setw(9) << kTransportName[t] << "  " << std::setw(7) << n << "  "
-                << std::setw(8) << c->second.second << "  " << std::fixed << std::setprecision(1)
-                << std::setw(11) << c->second.first * 1e6 << "  " << std::setw(9)
-                << w->second.first * 1e6 << "  " << std::setprecision(2) << std::setw(6)
-                << c->second.first / w->second.first;
+                << std::setw(8) << c->second.bytes << "  " << std::setw(16) << cell(c->second)
+                << "  " << std::setw(16) << cell(w->second) << "  " << std::fixed
+                << std::setprecision(2) << std::setw(6) << c->second.median / w->second.median;
       auto m = r.find({"message", t, n});
       if (m != r.end()) {
-        std::cout << "  " << std::setprecision(1) << std::setw(13) << m->second.first * 1e6
-                  << "  " << std::setprecision(2) << std::setw(5)
-                  << m->second.first / w->second.first;
+        std::cout << "  " << std::setw(16) << cell(m->second) << "  " << std::setw(5)
+                  << m->second.median / w->second.median;
       }
       std::cout << "\n";
     }
   }
   auto e = r.find({"e2e", 0, 0});
   if (e != r.end()) {
-    std::cout << "  example scene cloud in -> plan out: " << std::setprecision(3)
-              << e->second.first << " s (mean)\n";
+    std::cout << "  example scene cloud in -> plan out: " << std::setprecision(3) << e->second.mean
+              << " s (mean), " << e->second.median << " s (median)\n";
   }
 }
 

@@ -29,14 +29,6 @@ geometry_msgs::msg::Point toPoint(const Eigen::Vector3d& v) {
 Eigen::Vector3d fromVector3(const geometry_msgs::msg::Vector3& m) { return {m.x(), m.y(), m.z()}; }
 Eigen::Vector3d fromPoint(const geometry_msgs::msg::Point& m) { return {m.x(), m.y(), m.z()}; }
 
-cairn_msgs::msg::Primitive toMsg(const Primitive& p) {
-  cairn_msgs::msg::Primitive m;
-  m.type(static_cast<std::uint8_t>(p.type()));
-  const Eigen::VectorXd s = p.state();
-  m.state({s.data(), s.data() + s.size()});
-  return m;
-}
-
 bool allFinite(const std::vector<double>& v) {
   for (double x : v) {
     if (!std::isfinite(x)) return false;
@@ -94,78 +86,106 @@ bool covariancePassesQuickChecks(const Eigen::Map<const RowMajorMatrix>& c) {
 }  // namespace
 
 void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGraph* msg) {
-  cairn_msgs::msg::Table table;
+  // Written in place: every sequence is resized and its elements overwritten, so a message kept
+  // between writes keeps its storage.
+  cairn_msgs::msg::Table& table = msg->table();
   table.normal(toVector3(scene.table.normal));
   table.offset(scene.table.offset);
-  for (const Eigen::Vector3d& p : scene.table.hull) table.hull().push_back(toPoint(p));
-  msg->table(std::move(table));
+  table.hull().resize(scene.table.hull.size());
+  for (std::size_t k = 0; k < scene.table.hull.size(); ++k) {
+    table.hull()[k] = toPoint(scene.table.hull[k]);
+  }
   msg->gravity(toVector3(scene.gravity));
-  msg->objects().clear();
-  msg->objects().reserve(scene.objects.size());
-  for (const ObjectDistribution& o : scene.objects) {
-    cairn_msgs::msg::ObjectDistribution m;
+  auto& objects = msg->objects();
+  objects.resize(scene.objects.size());
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const ObjectDistribution& o = scene.objects[i];
+    cairn_msgs::msg::ObjectDistribution& m = objects[i];
     m.id(o.id);
     m.point_count(static_cast<std::uint32_t>(std::max(o.point_count, 0)));
     m.fit(o.fit);
-    m.problem(o.problem);
+    m.problem() = o.problem;
     const bool has_distribution = o.fit && !o.distribution.empty();
-    m.label(has_distribution ? toString(o.distribution.mostLikelyType()) : "unfit");
+    m.label() = has_distribution ? toString(o.distribution.mostLikelyType()) : "unfit";
+    std::size_t count = 0;
     if (has_distribution) {
       m.type_probability(o.distribution.probabilities());
       for (int t = 0; t < kPrimitiveTypeCount; ++t) {
-        const auto& g = o.distribution.gaussian(static_cast<PrimitiveType>(t));
-        if (!g) continue;
-        cairn_msgs::msg::TypeGaussian gm;
-        gm.type(static_cast<std::uint8_t>(t));
-        gm.dimension(static_cast<std::uint32_t>(g->mean.size()));
-        gm.mean({g->mean.data(), g->mean.data() + g->mean.size()});
-        // Row-major: covariances are symmetric, but the layout is declared, so honour it.
-        std::vector<double> cov;
-        cov.reserve(static_cast<std::size_t>(g->covariance.size()));
-        for (Eigen::Index r = 0; r < g->covariance.rows(); ++r) {
-          for (Eigen::Index c = 0; c < g->covariance.cols(); ++c) cov.push_back(g->covariance(r, c));
-        }
-        gm.covariance(std::move(cov));
-        gm.hypotheses(g->hypotheses);
-        gm.effective_samples(g->effective_samples);
-        m.gaussians().push_back(std::move(gm));
+        if (o.distribution.gaussian(static_cast<PrimitiveType>(t))) ++count;
       }
     } else {
       m.type_probability({0.0, 0.0, 0.0});
     }
-    if (o.best) m.best().push_back(toMsg(*o.best));
-    msg->objects().push_back(std::move(m));
+    m.gaussians().resize(count);
+    std::size_t slot = 0;
+    for (int t = 0; has_distribution && t < kPrimitiveTypeCount; ++t) {
+      const auto& g = o.distribution.gaussian(static_cast<PrimitiveType>(t));
+      if (!g) continue;
+      cairn_msgs::msg::TypeGaussian& gm = m.gaussians()[slot++];
+      gm.type(static_cast<std::uint8_t>(t));
+      gm.dimension(static_cast<std::uint32_t>(g->mean.size()));
+      gm.mean().assign(g->mean.data(), g->mean.data() + g->mean.size());
+      // Row-major: covariances are symmetric, but the layout is declared, so honour it.
+      const Eigen::Index n = g->covariance.rows();
+      std::vector<double>& cov = gm.covariance();
+      cov.resize(static_cast<std::size_t>(g->covariance.size()));
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          cov.data(), n, g->covariance.cols()) = g->covariance;
+      gm.hypotheses(g->hypotheses);
+      gm.effective_samples(g->effective_samples);
+    }
+    if (o.best) {
+      m.best().resize(1);
+      m.best()[0].type(static_cast<std::uint8_t>(o.best->type()));
+      const Eigen::VectorXd state = o.best->state();
+      m.best()[0].state().assign(state.data(), state.data() + state.size());
+    } else {
+      m.best().clear();
+    }
   }
 }
 
 ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
                                 const MessageLimits& limits) {
+  ProbabilisticScene scene;
+  sceneFromMsg(msg, limits, &scene);
+  return scene;
+}
+
+void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limits,
+                  ProbabilisticScene* out) {
   using detail::require;
   const std::string what = "SupportGraph: ";
-  ProbabilisticScene scene;
+  ProbabilisticScene& scene = *out;
+  scene.source.clear();
 
   const auto& t = msg.table();
-  throwInputErrorUnless(t.hull().size() <= limits.max_hull_points,
-                        what + "table.hull: " + std::to_string(t.hull().size()) +
-                            " points, more than the limit " +
-                            std::to_string(limits.max_hull_points));
+  require(t.hull().size() <= limits.max_hull_points, [&] {
+    return what + "table.hull: " + std::to_string(t.hull().size()) +
+           " points, more than the limit " + std::to_string(limits.max_hull_points);
+  });
   scene.table.normal = fromVector3(t.normal());
   scene.table.offset = t.offset();
-  scene.table.hull.reserve(t.hull().size());
-  for (const auto& p : t.hull()) scene.table.hull.push_back(fromPoint(p));
+  scene.table.hull.resize(t.hull().size());
+  for (std::size_t k = 0; k < t.hull().size(); ++k) scene.table.hull[k] = fromPoint(t.hull()[k]);
   const std::string table_problem = scene.table.problem();
   throwInputErrorUnless(table_problem.empty(), what + "table: " + table_problem);
 
   scene.gravity = fromVector3(msg.gravity());
-  throwInputErrorUnless(scene.gravity.allFinite() && scene.gravity.norm() > 0.0,
-                        what + "gravity: not a finite non-zero vector");
+  require(scene.gravity.allFinite() && scene.gravity.norm() > 0.0,
+          [&] { return what + "gravity: not a finite non-zero vector"; });
 
-  throwInputErrorUnless(msg.objects().size() <= limits.max_objects,
-                        what + std::to_string(msg.objects().size()) +
-                            " objects, more than the limit " + std::to_string(limits.max_objects));
-  scene.objects.reserve(msg.objects().size());
+  require(msg.objects().size() <= limits.max_objects, [&] {
+    return what + std::to_string(msg.objects().size()) + " objects, more than the limit " +
+           std::to_string(limits.max_objects);
+  });
+  // The objects are overwritten in place; the Gaussians are read into scratch ones that keep
+  // their Eigen storage from object to object (PrimitiveDistribution copies them).
+  scene.objects.resize(msg.objects().size());
+  std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians;
   int previous_id = kTableId;
-  for (const cairn_msgs::msg::ObjectDistribution& m : msg.objects()) {
+  for (std::size_t index = 0; index < msg.objects().size(); ++index) {
+    const cairn_msgs::msg::ObjectDistribution& m = msg.objects()[index];
     // Error messages are built only on failure (require): this loop runs per object and per
     // Gaussian on every received graph.
     const auto field = [&] { return what + "object " + std::to_string(m.id()); };
@@ -178,7 +198,7 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
             [&] { return field() + ": label or problem longer than the limit"; });
     require(m.point_count() <= limits.max_points,
             [&] { return field() + ": point_count beyond the cloud limit"; });
-    ObjectDistribution o;
+    ObjectDistribution& o = scene.objects[index];
     o.id = m.id();
     o.point_count = static_cast<int>(m.point_count());
     o.fit = m.fit();
@@ -188,7 +208,7 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
       p[k] = m.type_probability()[k];
       require(std::isfinite(p[k]), [&] { return field() + ".type_probability: not finite"; });
     }
-    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians;
+    std::array<bool, kPrimitiveTypeCount> present{};
     for (const cairn_msgs::msg::TypeGaussian& gm : m.gaussians()) {
       require(gm.type() < kPrimitiveTypeCount, [&] {
         return field() + ".gaussians.type: unknown primitive type " + std::to_string(gm.type()) +
@@ -196,7 +216,7 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
       });
       const PrimitiveType type = static_cast<PrimitiveType>(gm.type());
       const auto gfield = [&] { return field() + "." + toString(type); };
-      require(!gaussians[gm.type()], [&] { return gfield() + ": the type appears twice"; });
+      require(!present[gm.type()], [&] { return gfield() + ": the type appears twice"; });
       const std::uint32_t dim = static_cast<std::uint32_t>(stateDimension(type));
       require(gm.dimension() == dim, [&] {
         return gfield() + ".dimension: " + std::to_string(gm.dimension()) + ", a " +
@@ -227,13 +247,17 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
                ": the covariance is not positive semi-definite (a negative diagonal "
                "entry or an off-diagonal entry beyond its 2x2 minor)";
       });
-      TypeGaussian g;
+      present[gm.type()] = true;
+      if (!gaussians[gm.type()]) gaussians[gm.type()].emplace();
+      TypeGaussian& g = *gaussians[gm.type()];
       g.type = type;
       g.mean = Eigen::Map<const Eigen::VectorXd>(gm.mean().data(), dim);
       g.covariance = cov;
       g.hypotheses = gm.hypotheses();
       g.effective_samples = gm.effective_samples();
-      gaussians[gm.type()] = std::move(g);
+    }
+    for (int k = 0; k < kPrimitiveTypeCount; ++k) {
+      if (!present[k]) gaussians[k].reset();
     }
     const bool any_probability = p[0] != 0.0 || p[1] != 0.0 || p[2] != 0.0;
     if (o.fit) {
@@ -245,13 +269,15 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
     } else {
       require(!any_probability && m.gaussians().empty(),
               [&] { return field() + ": unfit but has a type distribution"; });
+      o.distribution = PrimitiveDistribution();
     }
     require(m.best().size() <= 1, [&] { return field() + ".best: more than one primitive"; });
-    if (!m.best().empty())
+    if (m.best().empty()) {
+      o.best.reset();
+    } else {
       o.best = primitiveFromMsg(m.best()[0], [&] { return field() + ".best"; });
-    scene.objects.push_back(std::move(o));
+    }
   }
-  return scene;
 }
 
 }  // namespace cairn::dds

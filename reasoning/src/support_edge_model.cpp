@@ -202,10 +202,13 @@ SupportEdgeModel supportEdgeModelOf(const SupportGraph& graph) {
     }
   }
   std::vector<SampleSupport> samples;
-  for (const auto& edges : graph.sample_edges) {
-    if (edges.empty()) continue;  // a failed sample
+  throwInputErrorUnless(graph.sample_edges.edgeBound() <= graph.edges.size(),
+                        what + ": a sample's edge is outside the edge list");
+  for (std::size_t i = 0; i < graph.sample_edges.size(); ++i) {
+    if (graph.sample_edges[i].empty()) continue;  // a failed sample
     SampleSupport s;
-    s.edges = edges;
+    s.edges = graph.sampleEdgePairs(i);
+    const auto& edges = s.edges;
     for (int id : graph.objects) {
       const bool supported = std::any_of(edges.begin(), edges.end(),
                                          [id](const auto& e) { return e.second == id; });

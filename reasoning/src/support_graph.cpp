@@ -31,6 +31,48 @@ std::vector<std::pair<int, int>> edgePairs(const SupportRelation& r) {
   return out;  // already sorted
 }
 
+// The edge of `key` in graph.edges (sorted by key); edges.size() when absent.
+std::size_t edgeIndex(const std::vector<SupportGraphEdge>& edges, const std::pair<int, int>& key) {
+  const auto it = std::lower_bound(edges.begin(), edges.end(), key,
+                                   [](const SupportGraphEdge& e, const std::pair<int, int>& k) {
+                                     return std::make_pair(e.supporter, e.supported) < k;
+                                   });
+  if (it == edges.end() || it->supporter != key.first || it->supported != key.second) {
+    return edges.size();
+  }
+  return static_cast<std::size_t>(it - edges.begin());
+}
+
+// graph->sample_edges from per-sample pair lists (each a set), mapped onto graph->edges.
+template <class PairsOf, class Count>
+void setSampleEdgesFrom(Count samples, PairsOf&& pairs_of, SupportGraph* graph) {
+  std::size_t total = 0;
+  for (Count i = 0; i < samples; ++i) total += pairs_of(i).size();
+  graph->sample_edges.clear();
+  graph->sample_edges.reserve(static_cast<std::size_t>(samples), total);
+  std::vector<std::uint32_t> one;
+  for (Count i = 0; i < samples; ++i) {
+    one.clear();
+    for (const auto& e : pairs_of(i)) {
+      const std::size_t k = edgeIndex(graph->edges, e);
+      throwInputErrorUnless(k < graph->edges.size(),
+                            "support graph: sample " + std::to_string(i) + " has the edge " +
+                                std::to_string(e.first) + " -> " + std::to_string(e.second) +
+                                ", which is not among the graph's edges");
+      one.push_back(static_cast<std::uint32_t>(k));
+    }
+    std::sort(one.begin(), one.end());
+    throwInputErrorUnless(std::adjacent_find(one.begin(), one.end()) == one.end(),
+                          "support graph: sample " + std::to_string(i) + ": an edge repeats");
+    graph->sample_edges.append(one.data(), one.data() + one.size());
+  }
+}
+
+void recordSampleEdges(const std::vector<SampleOutcome>& outcomes, SupportGraph* graph) {
+  setSampleEdgesFrom(
+      outcomes.size(), [&](std::size_t i) -> const auto& { return outcomes[i].edges; }, graph);
+}
+
 void checkSceneFrame(const ProbabilisticScene& scene) {
   const std::string why = scene.table.problem();
   throwInputErrorUnless(why.empty(), "probabilistic scene table: " + why);
@@ -51,6 +93,19 @@ double SupportGraph::probability(int a, int b) const {
     if (e.supporter == a && e.supported == b) return e.probability;
   }
   return 0.0;
+}
+
+std::vector<std::pair<int, int>> SupportGraph::sampleEdgePairs(std::size_t i) const {
+  std::vector<std::pair<int, int>> out;
+  const SampleEdgeSets::Sample s = sample_edges[i];
+  out.reserve(s.size());
+  for (std::uint32_t k : s) out.emplace_back(edges[k].supporter, edges[k].supported);
+  return out;
+}
+
+void SupportGraph::setSampleEdges(const std::vector<std::vector<std::pair<int, int>>>& per_sample) {
+  setSampleEdgesFrom(
+      per_sample.size(), [&](std::size_t i) -> const auto& { return per_sample[i]; }, this);
 }
 
 SupportProbabilities SupportGraph::probabilities() const {
@@ -134,7 +189,6 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
     }
     if (out.lp_failed) ++graph.lp_failures;
     for (const auto& e : out.edges) ++counts[e];
-    graph.sample_edges.push_back(std::move(out.edges));
   }
   const int analysed = m - graph.failed_samples;
   for (const auto& [key, count] : counts) {
@@ -145,6 +199,7 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
     e.probability = analysed > 0 ? static_cast<double>(count) / analysed : 0.0;
     graph.edges.push_back(e);
   }
+  recordSampleEdges(outcomes, &graph);
   if (graph.failed_samples > 0) {
     graph.warnings.push_back(std::to_string(graph.failed_samples) + " of " + std::to_string(m) +
                              " samples could not be analysed (first: " + first_problem + ")");
@@ -172,7 +227,7 @@ SupportGraph deterministicSupportGraph(const ProbabilisticScene& scene,
   for (const auto& o : best.objects) graph.objects.push_back(o.id);
   std::sort(graph.objects.begin(), graph.objects.end());
   for (const auto& e : r.edges) graph.edges.push_back({e.supporter, e.supported, 1.0, 1});
-  graph.sample_edges.push_back(edgePairs(r));
+  graph.setSampleEdges({edgePairs(r)});
   graph.lp_failures = r.lp_status != EquilibriumStatus::kOk ? 1 : 0;
   graph.warnings = r.warnings;
   if (relation) *relation = std::move(r);

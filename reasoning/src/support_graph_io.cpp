@@ -53,9 +53,9 @@ nlohmann::json toJson(const SupportGraph& graph, bool include_samples) {
   j["warnings"] = graph.warnings;
   if (include_samples) {
     nlohmann::json samples = nlohmann::json::array();
-    for (const auto& s : graph.sample_edges) {
+    for (std::size_t i = 0; i < graph.sample_edges.size(); ++i) {
       nlohmann::json one = nlohmann::json::array();
-      for (const auto& [a, b] : s) one.push_back({a, b});
+      for (const auto& [a, b] : graph.sampleEdgePairs(i)) one.push_back({a, b});
       samples.push_back(one);
     }
     j["sample_edges"] = samples;
@@ -153,6 +153,8 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
     const nlohmann::json& samples = j["sample_edges"];
     throwInputErrorUnless(samples.is_array() && static_cast<int>(samples.size()) == g.samples,
                           "support graph sample_edges must have one entry per sample");
+    std::vector<std::vector<std::pair<int, int>>> per_sample;
+    per_sample.reserve(samples.size());
     for (size_t i = 0; i < samples.size(); ++i) {
       const std::string what = "sample_edges[" + std::to_string(i) + "]";
       throwInputErrorUnless(samples[i].is_array(), "support graph " + what + " is not an array");
@@ -165,9 +167,9 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
         checkPair(a, b, what);
         one.emplace_back(a, b);
       }
-      std::sort(one.begin(), one.end());
-      g.sample_edges.push_back(std::move(one));
+      per_sample.push_back(std::move(one));
     }
+    g.setSampleEdges(per_sample);  // each edge must be one of "edges"
   }
   return g;
 }

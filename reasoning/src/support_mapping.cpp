@@ -57,10 +57,11 @@ SupportProbabilities mapSupportToObjects(const SupportGraph& graph,
   const int analysed = static_cast<int>(graph.sample_edges.size()) - graph.failed_samples;
   if (r.merged_pairs > 0 && analysed > 0 && !graph.sample_edges.empty()) {
     std::map<std::pair<int, int>, int> counts;
-    for (const auto& edges : graph.sample_edges) {
+    for (std::size_t i = 0; i < graph.sample_edges.size(); ++i) {
       std::set<std::pair<int, int>> hit;
-      for (const auto& edge : edges) {
-        const auto [fate, pair] = mapEdge(edge, segment_to_object);
+      for (std::uint32_t k : graph.sample_edges[i]) {
+        const SupportGraphEdge& e = graph.edges.at(k);
+        const auto [fate, pair] = mapEdge({e.supporter, e.supported}, segment_to_object);
         if (fate == Fate::kKept) hit.insert(pair);
       }
       for (const auto& pair : hit) ++counts[pair];

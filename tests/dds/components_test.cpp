@@ -243,7 +243,7 @@ SupportGraph smallGraph() {
   g.samples = 2;
   g.seed = 1;
   g.edges = {{kTableId, 2, 1.0, 2}, {2, 3, 1.0, 2}};
-  g.sample_edges = {{{kTableId, 2}, {2, 3}}, {{kTableId, 2}, {2, 3}}};
+  g.setSampleEdges({{{kTableId, 2}, {2, 3}}, {{kTableId, 2}, {2, 3}}});
   return g;
 }
 

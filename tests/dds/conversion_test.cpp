@@ -291,8 +291,10 @@ SupportGraph exampleGraph() {
   g.failed_samples = 1;
   g.lp_failures = 1;
   g.edges = {{kTableId, 2, 1.0, 3}, {kTableId, 3, 2.0 / 3, 2}, {2, 3, 1.0 / 3, 1}};
-  g.sample_edges = {{{kTableId, 2}, {kTableId, 3}}, {{kTableId, 2}, {2, 3}},
-                    {{kTableId, 2}, {kTableId, 3}}, {}};
+  g.setSampleEdges({{{kTableId, 2}, {kTableId, 3}},
+                    {{kTableId, 2}, {2, 3}},
+                    {{kTableId, 2}, {kTableId, 3}},
+                    {}});
   g.warnings = {"sample 3: LP failed"};
   return g;
 }

@@ -160,7 +160,7 @@ TEST(SupportGraph, SampleScenesCanBeRegenerated) {
     const SupportRelation r = analyzeSupport(g.sampleScene(i), analysis);
     std::vector<std::pair<int, int>> edges;
     for (const auto& e : r.edges) edges.emplace_back(e.supporter, e.supported);
-    EXPECT_EQ(edges, g.sample_edges[i]) << "sample " << i;
+    EXPECT_EQ(edges, g.sampleEdgePairs(i)) << "sample " << i;
   }
   EXPECT_THROW(g.sampleScene(g.samples), InputError);
 }

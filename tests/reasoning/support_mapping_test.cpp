@@ -16,7 +16,6 @@ SupportGraph graphFromSamples(const std::vector<std::vector<std::pair<int, int>>
   SupportGraph g;
   g.samples = static_cast<int>(samples.size());
   g.failed_samples = failed;
-  g.sample_edges = samples;
   std::map<std::pair<int, int>, int> counts;
   for (const auto& s : samples)
     for (const auto& e : s) ++counts[e];
@@ -24,6 +23,7 @@ SupportGraph graphFromSamples(const std::vector<std::vector<std::pair<int, int>>
   for (const auto& [e, n] : counts) {
     g.edges.push_back({e.first, e.second, static_cast<double>(n) / analysed, n});
   }
+  g.setSampleEdges(samples);
   return g;
 }
 

@@ -12,6 +12,7 @@ namespace cairn::dds {
 
 /// Sets msg->table(), gravity() and objects() from `scene` (frame C, m, m/s^2). Each object's
 /// label is its most likely type ("box", "cylinder", "sphere"), or "unfit".
+/// The message's existing storage is reused (no allocation once its capacity fits).
 void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGraph* msg);
 
 /// The probabilistic scene of a received graph message (source left empty: it is in the
@@ -26,5 +27,9 @@ void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGra
 ///         object with Gaussians, or a `best` primitive that is not usable.
 ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
                                 const MessageLimits& limits);
+/// The same written into `*scene`, reusing its storage (objects, hull, Gaussian scratch); every
+/// field is overwritten (`source` emptied). On InputError *scene is valid but unspecified.
+void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limits,
+                  ProbabilisticScene* scene);
 
 }  // namespace cairn::dds

@@ -6,7 +6,8 @@
 /// Rng(splitSeed(seed, i)), so the result does not depend on the number of threads and any
 /// sample's scene can be regenerated); each is analysed deterministically (by default with
 /// steq-sp, support_analysis.h); P(SUPP(A, B)) = (samples with the edge) / (samples analysed).
-/// The per-sample edge sets are kept (the removal planner reasons over them).
+/// The per-sample edge sets are kept (the removal planner reasons over them), flat, as indices
+/// into the graph's edge list (sample_edge_sets.h).
 
 #include <cstdint>
 #include <string>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "cairn/perception/probabilistic_scene.h"
+#include "cairn/reasoning/sample_edge_sets.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_metrics.h"
 
@@ -64,15 +66,22 @@ struct SupportGraph {
   int lp_failures = 0;     ///< samples in which some LP failed (still counted)
   /// Edges with count > 0, sorted by (supporter, supported).
   std::vector<SupportGraphEdge> edges;
-  /// Per sample i (0 .. samples-1): its edges (supporter, supported), sorted. Empty for a
-  /// failed sample. May be empty altogether for a graph read from JSON without samples.
-  std::vector<std::vector<std::pair<int, int>>> sample_edges;
+  /// Per sample i (0 .. samples-1): its edges, as ascending indices into `edges` (so in
+  /// (supporter, supported) order). A failed sample has none. Empty altogether (no samples
+  /// recorded) for a graph read from JSON without samples.
+  SampleEdgeSets sample_edges;
   std::vector<std::string> warnings;
 
   /// P(SUPP(a, b)); 0 for absent pairs.
   double probability(int a, int b) const;
   /// The edges as probabilities for support_metrics.h.
   SupportProbabilities probabilities() const;
+  /// Sample i's edges as (supporter, supported) pairs, sorted. @pre i < sample_edges.size()
+  /// and sample_edges.edgeBound() <= edges.size().
+  std::vector<std::pair<int, int>> sampleEdgePairs(std::size_t i) const;
+  /// Sets sample_edges from per-sample (supporter, supported) pairs (any order; each a set).
+  /// @throws InputError when a pair is not among `edges` or repeats within a sample.
+  void setSampleEdges(const std::vector<std::vector<std::pair<int, int>>>& per_sample);
   /// Regenerates sample i's concrete scene (probabilistic graphs only).
   /// @throws InputError if i is out of range or the graph is not probabilistic.
   Scene sampleScene(int i) const;
