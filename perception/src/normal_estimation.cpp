@@ -212,11 +212,29 @@ class CellGrid {
       xyz1_[4 * j + 2] = z_[j];
       xyz1_[4 * j + 3] = 1.0;
     }
+    // The occupied cells: their points' range in the sorted arrays and bounding box.
+    for (std::size_t j = 0; j < n;) {
+      Cell c;
+      c.key = key_[j];
+      c.begin = j;
+      c.lo[0] = c.hi[0] = x_[j];
+      c.lo[1] = c.hi[1] = y_[j];
+      c.lo[2] = c.hi[2] = z_[j];
+      for (; j < n && key_[j] == c.key; ++j) {
+        c.lo[0] = std::min(c.lo[0], x_[j]), c.hi[0] = std::max(c.hi[0], x_[j]);
+        c.lo[1] = std::min(c.lo[1], y_[j]), c.hi[1] = std::max(c.hi[1], y_[j]);
+        c.lo[2] = std::min(c.lo[2], z_[j]), c.hi[2] = std::max(c.hi[2], z_[j]);
+      }
+      c.end = j;
+      cells_.push_back(c);
+    }
   }
 
   // The positions (in the sorted arrays) of the points within `radius` of q (squared distance
   // < r2), in the order of the sorted arrays, in out[0, count); returns count. `out` has room
-  // for size() values.
+  // for size() values. Cells whose points' bounding box is not nearer than the radius are
+  // skipped: every point in them has each coordinate difference at least the box's (rounding is
+  // monotone), so its squared distance, summed in the same order, is at least the box's.
   std::size_t within(const Eigen::Vector3d& q, double r2, int* out) const {
     const std::array<std::int64_t, 3> c = cellOf(q);
     const double q3[3] = {q.x(), q.y(), q.z()};
@@ -226,12 +244,18 @@ class CellGrid {
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const std::int64_t first = key({c[0] + dx, c[1] + dy, c[2] - 1});
         const std::int64_t last = key({c[0] + dx, c[1] + dy, c[2] + 1});
-        const std::size_t b = static_cast<std::size_t>(
-            std::lower_bound(key_.begin(), key_.end(), first) - key_.begin());
-        const std::size_t e = static_cast<std::size_t>(
-            std::upper_bound(key_.begin() + static_cast<std::ptrdiff_t>(b), key_.end(), last) -
-            key_.begin());
-        count += select(x_.data(), y_.data(), z_.data(), b, e, q3, r2, out + count);
+        auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
+                                   [](const Cell& a, std::int64_t k) { return a.key < k; });
+        for (; it != cells_.end() && it->key <= last; ++it) {
+          double g2 = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            const double below = it->lo[a] - q3[a], above = q3[a] - it->hi[a];
+            const double g = below > 0.0 ? below : (above > 0.0 ? -above : 0.0);
+            g2 += g * g;
+          }
+          if (g2 >= r2) continue;
+          count += select(x_.data(), y_.data(), z_.data(), it->begin, it->end, q3, r2, out + count);
+        }
       }
     }
     return count;
@@ -259,6 +283,12 @@ class CellGrid {
   std::vector<std::int64_t> key_;  // cell key of each sorted point, ascending
   std::vector<double> x_, y_, z_;  // the sorted points by coordinate
   std::vector<double> xyz1_;       // the sorted points as (x, y, z, 1)
+  struct Cell {
+    std::int64_t key;
+    std::size_t begin, end;    // the cell's points in the sorted arrays
+    double lo[3], hi[3];       // their bounding box
+  };
+  std::vector<Cell> cells_;  // the occupied cells, by key
 };
 
 std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& points,
