@@ -68,3 +68,5 @@ cairn_add_test(dds_two_hosts_test SOURCES dds/two_hosts_test.cpp dds/process_har
 add_dependencies(dds_two_hosts_test cairn-perception cairn-reasoning)
 cairn_add_test(dds_security_test SOURCES dds/security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
+cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
+add_dependencies(dds_bringup_security_test cairn)
