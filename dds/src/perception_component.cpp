@@ -16,6 +16,7 @@
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/participant.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
+#include "component_worker.h"
 #include "endpoint_logging.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 #include "stats_period.h"
@@ -136,24 +137,16 @@ class PerceptionComponent::Impl {
   ~Impl() { stop(); }
 
   void start() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (worker_.joinable() || stopping_) return;
-    worker_ = std::thread([this] { run(); });
+    worker_.start([this] { run(); });
   }
 
   void stop() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (stopped_) return;
-      stopping_ = true;
-    }
-    cv_.notify_all();
-    if (worker_.joinable()) worker_.join();
-    // Readers first: no callback may run into a half-destroyed component.
-    cloud_reader_.reset();
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopped_ = true;
-    log_.info("stopped", countersJson(counters_));
+    worker_.stop(
+        [this] {
+          // Readers first: no callback may run into a half-destroyed component.
+          cloud_reader_.reset();
+        },
+        [this] { log_.info("stopped", countersJson(counters_)); });
   }
 
   bool inputDone() const { return input_done_.load(); }
@@ -211,7 +204,7 @@ class PerceptionComponent::Impl {
                             ? std::chrono::duration_cast<Clock::duration>(
                                   std::chrono::duration<double>(1.0 / options_.input.rate_hz))
                             : Clock::duration::zero();
-    auto next_stats = Clock::now() + statsPeriod();
+    detail::StatsTimer stats(options_.stats_period_s);
     auto next_file = Clock::now();
     std::vector<std::string> files;
     std::size_t file_index = 0;
@@ -229,17 +222,14 @@ class PerceptionComponent::Impl {
       std::string file;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        auto wake = std::min(next_stats, Clock::now() + std::chrono::milliseconds(250));
+        auto wake = std::min(stats.next(), Clock::now() + std::chrono::milliseconds(250));
         if (options_.input.kind != PerceptionInput::Kind::kTopic && !exhausted) {
           wake = std::min(wake, next_file);
         }
-        cv_.wait_until(lock, wake, [&] { return stopping_ || slot_.has_value(); });
-        if (stopping_) break;
+        cv_.wait_until(lock, wake, [&] { return worker_.stopping() || slot_.has_value(); });
+        if (worker_.stopping()) break;
         const auto now = Clock::now();
-        if (now >= next_stats && statsPeriod() != Clock::duration::max()) {
-          log_.info("stats", countersJson(counters_));
-          next_stats = now + statsPeriod();
-        }
+        if (stats.due(now)) log_.info("stats", countersJson(counters_));
         if (options_.input.kind == PerceptionInput::Kind::kTopic) {
           if (slot_) {
             cloud = std::move(slot_);
@@ -279,8 +269,6 @@ class PerceptionComponent::Impl {
       }
     }
   }
-
-  Clock::duration statsPeriod() const { return detail::statsPeriod(options_.stats_period_s); }
 
   void processFile(const std::string& path) {
     PointCloudScene scene;
@@ -330,8 +318,8 @@ class PerceptionComponent::Impl {
       const auto t1 = Clock::now();
       const SupportGraph graph = estimateSupportGraph(fitted, options_.support);
       const auto t2 = Clock::now();
-      const cairn_msgs::msg::SupportGraph msg = toMsg(graph, header);
-      if (!graph_writer_->write(msg)) {
+      toMsg(graph, header, &graph_msg_);  // rewritten in place: its storage is reused
+      if (!graph_writer_->write(graph_msg_)) {
         log_.error("graph_write_failed", {{"scene_seq", header.scene_seq}});
         return;
       }
@@ -365,17 +353,16 @@ class PerceptionComponent::Impl {
   std::unique_ptr<Reader<sensor_msgs::msg::PointCloud2PubSubType>> cloud_reader_;
   std::string cloud_topic_;
 
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  detail::ComponentWorker worker_;
+  std::mutex& mutex_ = worker_.mutex();         // the component's state
+  std::condition_variable& cv_ = worker_.cv();  // wakes the worker
   std::optional<PendingCloud> slot_;
   PerceptionCounters counters_;
   Clock::time_point last_cloud_ = Clock::now();
   bool silent_ = false;
-  bool stopping_ = false;
-  bool stopped_ = false;
   std::atomic<bool> input_done_{false};
   std::uint64_t next_sequence_ = 1;  // worker thread only
-  std::thread worker_;
+  cairn_msgs::msg::SupportGraph graph_msg_;  // worker thread only: the last graph's message
 };
 
 PerceptionComponent::PerceptionComponent(PerceptionComponentOptions options, const Logger& logger)

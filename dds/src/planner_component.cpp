@@ -18,6 +18,7 @@
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
+#include "component_worker.h"
 #include "endpoint_logging.h"
 #include "stats_period.h"
 #include "upstream_liveliness.h"
@@ -143,24 +144,16 @@ class PlannerComponent::Impl {
   ~Impl() { stop(); }
 
   void start() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (worker_.joinable() || stopping_) return;
-    worker_ = std::thread([this] { run(); });
+    worker_.start([this] { run(); });
   }
 
   void stop() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (stopped_) return;
-      stopping_ = true;
-    }
-    cv_.notify_all();
-    if (worker_.joinable()) worker_.join();
-    graph_reader_.reset();
-    plan_reader_.reset();
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopped_ = true;
-    log_.info("stopped", countersJson(counters_));
+    worker_.stop(
+        [this] {
+          graph_reader_.reset();
+          plan_reader_.reset();
+        },
+        [this] { log_.info("stopped", countersJson(counters_)); });
   }
 
   PlannerCounters counters() const {
@@ -294,18 +287,15 @@ class PlannerComponent::Impl {
 
   // ---- worker thread
   void run() {
-    auto next_stats = Clock::now() + statsPeriod();
+    detail::StatsTimer stats(options_.stats_period_s);
     while (true) {
       Job job;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        cv_.wait_until(lock, std::min(next_stats, Clock::now() + std::chrono::seconds(1)),
-                       [&] { return stopping_ || !jobs_.empty(); });
-        if (stopping_) break;
-        if (Clock::now() >= next_stats) {
-          log_.info("stats", countersJson(counters_));
-          next_stats = Clock::now() + statsPeriod();
-        }
+        cv_.wait_until(lock, std::min(stats.next(), Clock::now() + std::chrono::seconds(1)),
+                       [&] { return worker_.stopping() || !jobs_.empty(); });
+        if (worker_.stopping()) break;
+        if (stats.due(Clock::now())) log_.info("stats", countersJson(counters_));
         if (jobs_.empty()) continue;
         job = std::move(jobs_.front());
         jobs_.pop_front();
@@ -313,8 +303,6 @@ class PlannerComponent::Impl {
       schedule(job);
     }
   }
-
-  Clock::duration statsPeriod() const { return detail::statsPeriod(options_.stats_period_s); }
 
   void schedule(const Job& job) {
     const std::uint64_t seq = job.scene->header.scene_seq;
@@ -384,16 +372,14 @@ class PlannerComponent::Impl {
   std::unique_ptr<Reader<cairn_msgs::msg::SupportGraphPubSubType>> graph_reader_;
   std::unique_ptr<Reader<cairn_msgs::msg::RemovalPlanPubSubType>> plan_reader_;
 
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  detail::ComponentWorker worker_;
+  std::mutex& mutex_ = worker_.mutex();         // the component's state
+  std::condition_variable& cv_ = worker_.cv();  // wakes the worker
   std::shared_ptr<const SceneEntry> latest_;
   std::map<std::uint64_t, std::vector<PlanMessage>> pending_;  // plans of graphs not yet here
   std::deque<Job> jobs_;
   PlannerCounters counters_;
   detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kPlanTopic)};
-  bool stopping_ = false;
-  bool stopped_ = false;
-  std::thread worker_;
 };
 
 PlannerComponent::PlannerComponent(PlannerComponentOptions options, const Logger& logger)

@@ -16,6 +16,7 @@
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
+#include "component_worker.h"
 #include "endpoint_logging.h"
 #include "stats_period.h"
 #include "upstream_liveliness.h"
@@ -112,24 +113,16 @@ class ReasoningComponent::Impl {
   ~Impl() { stop(); }
 
   void start() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (worker_.joinable() || stopping_) return;
-    worker_ = std::thread([this] { run(); });
+    worker_.start([this] { run(); });
   }
 
   void stop() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (stopped_) return;
-      stopping_ = true;
-    }
-    cv_.notify_all();
-    if (worker_.joinable()) worker_.join();
-    graph_reader_.reset();
-    request_reader_.reset();
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopped_ = true;
-    log_.info("stopped", countersJson(counters_));
+    worker_.stop(
+        [this] {
+          graph_reader_.reset();
+          request_reader_.reset();
+        },
+        [this] { log_.info("stopped", countersJson(counters_)); });
   }
 
   ReasoningCounters counters() const {
@@ -246,18 +239,15 @@ class ReasoningComponent::Impl {
 
   // ---- worker thread
   void run() {
-    auto next_stats = Clock::now() + statsPeriod();
+    detail::StatsTimer stats(options_.stats_period_s);
     while (true) {
       Job job;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        cv_.wait_until(lock, std::min(next_stats, Clock::now() + std::chrono::seconds(1)),
-                       [&] { return stopping_ || !jobs_.empty(); });
-        if (stopping_) break;
-        if (Clock::now() >= next_stats) {
-          log_.info("stats", countersJson(counters_));
-          next_stats = Clock::now() + statsPeriod();
-        }
+        cv_.wait_until(lock, std::min(stats.next(), Clock::now() + std::chrono::seconds(1)),
+                       [&] { return worker_.stopping() || !jobs_.empty(); });
+        if (worker_.stopping()) break;
+        if (stats.due(Clock::now())) log_.info("stats", countersJson(counters_));
         if (jobs_.empty()) continue;
         job = std::move(jobs_.front());
         jobs_.pop_front();
@@ -265,8 +255,6 @@ class ReasoningComponent::Impl {
       plan(job);
     }
   }
-
-  Clock::duration statsPeriod() const { return detail::statsPeriod(options_.stats_period_s); }
 
   RemovalPlan makePlan(const SupportGraph& graph, const RemovalTask& task) const {
     if (graph.objects.empty()) {
@@ -343,8 +331,9 @@ class ReasoningComponent::Impl {
   std::unique_ptr<Reader<cairn_msgs::msg::SupportGraphPubSubType>> graph_reader_;
   std::unique_ptr<Reader<cairn_msgs::msg::TaskRequestPubSubType>> request_reader_;
 
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  detail::ComponentWorker worker_;
+  std::mutex& mutex_ = worker_.mutex();         // the component's state
+  std::condition_variable& cv_ = worker_.cv();  // wakes the worker
   std::shared_ptr<const GraphMessage> latest_;
   std::optional<TaskRequest> standing_;
   std::map<std::uint64_t, std::vector<TaskRequest>> pending_;
@@ -352,9 +341,6 @@ class ReasoningComponent::Impl {
   ReasoningCounters counters_;
   detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kGraphTopic)};
   bool silent_ = false;
-  bool stopping_ = false;
-  bool stopped_ = false;
-  std::thread worker_;
 };
 
 ReasoningComponent::ReasoningComponent(ReasoningComponentOptions options, const Logger& logger)
