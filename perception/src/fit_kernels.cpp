@@ -174,6 +174,28 @@ void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double 
   }
 }
 
+__attribute__((target_clones("avx2", "default"))) void boxFaceCodes(
+    const double* p0, const double* p1, const double* p2, std::size_t n, const double mid[3],
+    const double half[3], const double plane[3], const bool front[3], double tau,
+    long long* code) {
+  const double m0 = mid[0], m1 = mid[1], m2 = mid[2], h0 = half[0], h1 = half[1], h2 = half[2];
+  const double l0 = plane[0], l1 = plane[1], l2 = plane[2];
+  const long long f0 = front[0] ? 1 : 0, f1 = front[1] ? 1 : 0, f2 = front[2] ? 1 : 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d0 = __builtin_fabs(p0[i] - m0) - h0;
+    const double d1 = __builtin_fabs(p1[i] - m1) - h1;
+    const double d2 = __builtin_fabs(p2[i] - m2) - h2;
+    const bool g1 = d1 > d0;
+    const double best = g1 ? d1 : d0;
+    const bool g2 = d2 > best;
+    const long long k = g2 ? 2 : (g1 ? 1 : 0);
+    const double x = g2 ? p2[i] : (g1 ? p1[i] : p0[i]);
+    const double pl = g2 ? l2 : (g1 ? l1 : l0);
+    const long long f = g2 ? f2 : (g1 ? f1 : f0);
+    code[i] = f != 0 && __builtin_fabs(x - pl) < tau ? k : 3;
+  }
+}
+
 __attribute__((target_clones("avx2", "default"))) bool anyOutside(const double* v, std::size_t n,
                                                                   double lo, double hi) {
   long any = 0;

@@ -29,6 +29,13 @@ void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, 
 inline constexpr std::size_t kMinMaxLanes = 16;
 void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double hi[kMinMaxLanes]);
 
+/// The face of a box each point (projections p0, p1, p2 on the box axes) belongs to: k, the
+/// first axis of the largest |p_k - mid[k]| - half[k], when front[k] (that axis has a face
+/// towards the camera, at plane[k]) and |p_k - plane[k]| < tau; else 3. code[i] receives it.
+void boxFaceCodes(const double* p0, const double* p1, const double* p2, std::size_t n,
+                  const double mid[3], const double half[3], const double plane[3],
+                  const bool front[3], double tau, long long* code);
+
 /// Whether some v[i] < lo or v[i] > hi.
 bool anyOutside(const double* v, std::size_t n, double lo, double hi);
 

@@ -140,6 +140,7 @@ struct Scratch {
   std::vector<double> axial_t, rho, cap_lo, cap_hi;  // axialRange
   std::vector<double> circle_t, qx, qy, qz;          // fitCircle, refineSphere
   std::vector<double> proj[3], face[3];              // fitBox
+  std::vector<long long> face_code;                  // fitBox
 };
 
 // Not inlined: a thread_local with a constructor costs a call each time its address is taken.
@@ -494,17 +495,21 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
   int front[3];  // 0: low face, 1: high face, -1: none
   for (int k = 0; k < 3; ++k) front[k] = lo[k] > 0.0 ? 0 : (hi[k] < 0.0 ? 1 : -1);
   for (int k = 0; k < 3; ++k) face[k].clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    int best_k = 0;
-    double best_d = -1e300;
+  if (front[0] >= 0 || front[1] >= 0 || front[2] >= 0) {
+    double mid[3], half[3], plane[3];
+    bool has_front[3];
     for (int k = 0; k < 3; ++k) {
-      const double d = std::abs(proj[k][i] - 0.5 * (lo[k] + hi[k])) - 0.5 * (hi[k] - lo[k]);
-      if (d > best_d) best_d = d, best_k = k;
+      mid[k] = 0.5 * (lo[k] + hi[k]);
+      half[k] = 0.5 * (hi[k] - lo[k]);
+      plane[k] = front[k] == 0 ? lo[k] : hi[k];
+      has_front[k] = front[k] >= 0;
     }
-    if (front[best_k] < 0) continue;
-    const double plane = front[best_k] == 0 ? lo[best_k] : hi[best_k];
-    if (std::abs(proj[best_k][i] - plane) < ctx.inlier_threshold)
-      face[best_k].push_back(proj[best_k][i]);
+    scratch.face_code.resize(n);
+    long long* code = scratch.face_code.data();
+    boxFaceCodes(proj[0].data(), proj[1].data(), proj[2].data(), n, mid, half, plane, has_front,
+                 ctx.inlier_threshold, code);
+    for (std::size_t i = 0; i < n; ++i)
+      if (code[i] < 3) face[code[i]].push_back(proj[code[i]][i]);
   }
   const std::size_t min_face = facePointThreshold(n);
   for (int k = 0; k < 3; ++k) {
