@@ -1,5 +1,7 @@
 #include "extent_completion.h"
 
+#include "fit_kernels.h"
+
 #include <algorithm>
 #include <cmath>
 #include <Eigen/Geometry>
@@ -314,14 +316,23 @@ Observed observedFaces(const Primitive& p, const std::vector<Face>& faces,
       for (int s = 0; s < 2; ++s)
         if (frontFacing(faces[static_cast<std::size_t>(2 * k + s)])) front[k] = 2 * k + s;
     }
-    for (const Eigen::Vector3d& x : points) {
-      const Eigen::Vector3d q = Rt * (x - b->center);
-      int k;
-      (q.cwiseAbs() - h).maxCoeff(&k);
-      if (front[k] < 0) continue;
-      const double plane = (front[k] % 2 ? 1.0 : -1.0) * h[k];
-      if (std::abs(q[k] - plane) < tau) ++counts[static_cast<std::size_t>(front[k])];
+    // Per point (a vectorized kernel): q = Rt (x - centre), k the first axis of the largest
+    // |q_k| - h_k, counted on front[k] when |q_k - plane_k| < tau.
+    double rt[9], plane[3];
+    bool has_front[3];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) rt[3 * r + k] = Rt(r, k);
+    for (int k = 0; k < 3; ++k) {
+      has_front[k] = front[k] >= 0;
+      plane[k] = (front[k] % 2 ? 1.0 : -1.0) * h[k];
     }
+    const double c3[3] = {b->center.x(), b->center.y(), b->center.z()};
+    const double h3[3] = {h.x(), h.y(), h.z()};
+    long long axis_counts[3];
+    boxFaceCounts(points.empty() ? nullptr : points.front().data(), points.size(), rt, c3, h3,
+                  plane, has_front, tau, axis_counts);
+    for (int k = 0; k < 3; ++k)
+      if (front[k] >= 0) counts[static_cast<std::size_t>(front[k])] += static_cast<int>(axis_counts[k]);
   } else if (const Cylinder* c = p.cylinder()) {
     const double h = 0.5 * c->height;
     for (const Eigen::Vector3d& x : points) {

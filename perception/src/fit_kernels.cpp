@@ -196,6 +196,35 @@ __attribute__((target_clones("avx2", "default"))) void boxFaceCodes(
   }
 }
 
+__attribute__((target_clones("avx2", "default"))) void boxFaceCounts(
+    const double* xyz, std::size_t n, const double Rt[9], const double c[3], const double h[3],
+    const double plane[3], const bool front[3], double tau, long long counts[3]) {
+  const double r00 = Rt[0], r01 = Rt[1], r02 = Rt[2], r10 = Rt[3], r11 = Rt[4], r12 = Rt[5],
+               r20 = Rt[6], r21 = Rt[7], r22 = Rt[8];
+  const double cx = c[0], cy = c[1], cz = c[2], h0 = h[0], h1 = h[1], h2 = h[2];
+  const double l0 = plane[0], l1 = plane[1], l2 = plane[2];
+  const long long f0 = front[0] ? 1 : 0, f1 = front[1] ? 1 : 0, f2 = front[2] ? 1 : 0;
+  long long n0 = 0, n1 = 0, n2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w0 = xyz[3 * i] - cx, w1 = xyz[3 * i + 1] - cy, w2 = xyz[3 * i + 2] - cz;
+    const double q0 = (r00 * w0 + r01 * w1) + r02 * w2;
+    const double q1 = (r10 * w0 + r11 * w1) + r12 * w2;
+    const double q2 = (r20 * w0 + r21 * w1) + r22 * w2;
+    const double a0 = __builtin_fabs(q0) - h0, a1 = __builtin_fabs(q1) - h1,
+                 a2 = __builtin_fabs(q2) - h2;
+    const bool g1 = a1 > a0;
+    const double best = g1 ? a1 : a0;
+    const bool g2 = a2 > best;
+    const bool k0 = !g1 && !g2, k1 = g1 && !g2;
+    n0 += k0 && f0 != 0 && __builtin_fabs(q0 - l0) < tau ? 1 : 0;
+    n1 += k1 && f1 != 0 && __builtin_fabs(q1 - l1) < tau ? 1 : 0;
+    n2 += g2 && f2 != 0 && __builtin_fabs(q2 - l2) < tau ? 1 : 0;
+  }
+  counts[0] = n0;
+  counts[1] = n1;
+  counts[2] = n2;
+}
+
 __attribute__((target_clones("avx2", "default"))) bool anyOutside(const double* v, std::size_t n,
                                                                   double lo, double hi) {
   long any = 0;
