@@ -32,24 +32,6 @@ void appendPolytopeCap(const Eigen::Vector3d* v, const double* s, int nv, const 
 
 }  // namespace
 
-double ConvexBody::support(const Eigen::Vector3d& u) const {
-  switch (kind) {
-    case Kind::kBox:
-      return center.dot(u) + half.x() * std::abs(R.col(0).dot(u)) +
-             half.y() * std::abs(R.col(1).dot(u)) + half.z() * std::abs(R.col(2).dot(u));
-    case Kind::kCylinder: {
-      const double ua = axis.dot(u);
-      const double perp2 = std::max(0.0, u.squaredNorm() - ua * ua);
-      return center.dot(u) + half_height * std::abs(ua) + radius * std::sqrt(perp2);
-    }
-    case Kind::kSphere:
-      return center.dot(u) + radius * u.norm();
-    case Kind::kTable:
-      break;
-  }
-  return 0.0;
-}
-
 Eigen::Vector3d ConvexBody::supportPoint(const Eigen::Vector3d& u) const {
   switch (kind) {
     case Kind::kBox: {
@@ -126,9 +108,6 @@ ConvexBody makeTableBody(int id, const Table& table) {
   return body;
 }
 
-double separationAlong(const ConvexBody& a, const ConvexBody& b, const Eigen::Vector3d& u) {
-  return -b.support(-u) - a.support(u);
-}
 
 void planeBasis(const Eigen::Vector3d& n, const Eigen::Vector3d& hint, Eigen::Vector3d* t1,
                 Eigen::Vector3d* t2) {

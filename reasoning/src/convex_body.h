@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "cairn/core/primitive.h"
@@ -40,9 +42,31 @@ ConvexBody makeObjectBody(int id, const Primitive& primitive);
 double boundingRadius(const Primitive& primitive);
 ConvexBody makeTableBody(int id, const Table& table);
 
+
+// Inline: the narrow phase's searches evaluate these thousands of times per scene.
+inline double ConvexBody::support(const Eigen::Vector3d& u) const {
+  switch (kind) {
+    case Kind::kBox:
+      return center.dot(u) + half.x() * std::abs(R.col(0).dot(u)) +
+             half.y() * std::abs(R.col(1).dot(u)) + half.z() * std::abs(R.col(2).dot(u));
+    case Kind::kCylinder: {
+      const double ua = axis.dot(u);
+      const double perp2 = std::max(0.0, u.squaredNorm() - ua * ua);
+      return center.dot(u) + half_height * std::abs(ua) + radius * std::sqrt(perp2);
+    }
+    case Kind::kSphere:
+      return center.dot(u) + radius * u.norm();
+    case Kind::kTable:
+      break;
+  }
+  return 0.0;
+}
+
 /// Separation of b from a along unit u (from a to b): min over b of u·y − max over a of u·x.
 /// Positive: a plane perpendicular to u separates them by that gap. Objects only.
-double separationAlong(const ConvexBody& a, const ConvexBody& b, const Eigen::Vector3d& u);
+inline double separationAlong(const ConvexBody& a, const ConvexBody& b, const Eigen::Vector3d& u) {
+  return -b.support(-u) - a.support(u);
+}
 
 /// An orthonormal basis (t1, t2) of the plane perpendicular to unit n. t1 follows the
 /// projection of `hint` onto the plane when it is long enough (frame-independent bases),

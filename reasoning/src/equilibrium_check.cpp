@@ -360,9 +360,17 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     std::vector<CoinBigIndex>& start = scratch.start;
     std::vector<int>& index = scratch.index;
     std::vector<double>& value = scratch.value;
+    // Entries written through a running count into buffers sized for the most there can be
+    // (12 per force column, 1 per slack column).
+    size_t max_entries = 2 * static_cast<size_t>(rows);
+    for (int ci : component_contacts[root]) {
+      const PreparedContact& c = m.prepared[ci];
+      max_entries += 12 * c.points.size() * c.edges.size();
+    }
     start.assign(1, 0);
-    index.clear();
-    value.clear();
+    index.resize(max_entries);
+    value.resize(max_entries);
+    size_t nz = 0;
     auto addEntries = [&](int obj, double sign, const Eigen::Vector3d& p,
                           const Eigen::Vector3d& e) {
       const ObjectData& o = m.objects[obj];
@@ -372,14 +380,14 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       // Explicit zeros are left out (CLP expects none).
       for (int r = 0; r < 3; ++r) {
         if (f[r] != 0.0) {
-          index.push_back(r0 + r);
-          value.push_back(f[r]);
+          index[nz] = r0 + r;
+          value[nz++] = f[r];
         }
       }
       for (int r = 0; r < 3; ++r) {
         if (t[r] != 0.0) {
-          index.push_back(r0 + 3 + r);
-          value.push_back(t[r]);
+          index[nz] = r0 + 3 + r;
+          value[nz++] = t[r];
         }
       }
     };
@@ -389,18 +397,20 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         for (const auto& e : c.edges) {
           if (movable(c.b)) addEntries(c.b, 1.0, p, e);
           if (movable(c.a)) addEntries(c.a, -1.0, p, e);
-          start.push_back(static_cast<CoinBigIndex>(index.size()));
+          start.push_back(static_cast<CoinBigIndex>(nz));
         }
       }
     }
     const int force_columns = static_cast<int>(start.size()) - 1;
     for (int r = 0; r < rows; ++r) {
       for (double sign : {1.0, -1.0}) {
-        index.push_back(r);
-        value.push_back(sign);
-        start.push_back(static_cast<CoinBigIndex>(index.size()));
+        index[nz] = r;
+        value[nz++] = sign;
+        start.push_back(static_cast<CoinBigIndex>(nz));
       }
     }
+    index.resize(nz);
+    value.resize(nz);
     const int cols = static_cast<int>(start.size()) - 1;
     std::vector<double>& rhs = scratch.rhs;
     rhs.assign(rows, 0.0);
