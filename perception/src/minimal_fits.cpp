@@ -167,7 +167,8 @@ Coordinates coordinates(const FitContext& ctx, Scratch& s) {
   return {s.x.data(), s.y.data(), s.z.data()};
 }
 
-// Most points a circle / sphere refinement uses.
+// A circle / sphere refinement uses every ⌊n / kMaxCirclePoints⌋-th of n points: all of them
+// up to 511, then 256 to 511.
 constexpr std::size_t kMaxCirclePoints = 256;
 
 // Minimum number of points that make a face "observed".
@@ -266,7 +267,8 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   // The camera is at t = 0: the cap at lo faces it when lo > 0, the one at hi when hi < 0.
   const double keep_lo = lo > 0.0 ? lo + ctx.inlier_threshold : -1e300;
   const double keep_hi = hi < 0.0 ? hi - ctx.inlier_threshold : 1e300;
-  // At most kMaxCirclePoints (evenly spread over the points) are used: plenty for a circle.
+  // Every ⌊n / kMaxCirclePoints⌋-th point (evenly spread, fewer than 2 kMaxCirclePoints): plenty
+  // for a circle.
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
   qx.resize(pts.size() / stride + 1);
   qy.resize(pts.size() / stride + 1);
@@ -374,8 +376,8 @@ std::optional<Cylinder> completeCylinder(const Eigen::Vector3d& a, const FitCont
   return cyl;
 }
 
-// Gauss-Newton refinement of a sphere on the points near its surface (at most
-// kMaxCirclePoints of them, evenly spread).
+// Gauss-Newton refinement of a sphere on the points near its surface (every
+// ⌊n / kMaxCirclePoints⌋-th point, evenly spread).
 bool refineSphere(const std::vector<Eigen::Vector3d>& pts, const FitContext& ctx,
                   Eigen::Vector3d* center, double* r) {
   Eigen::Vector3d c = *center;

@@ -66,13 +66,12 @@ std::optional<Box> fitBox(const MinimalSample& sample, const FitContext& context
 /// three side points; along one normal: a cap point with a side point; the cross product of two
 /// normals: two side points), ordered by how well all three normals fit each axis (⊥ on the
 /// side, ∥ on a cap). For each of the best kMaxCylinderCandidates distinct axes the circle is
-/// fitted to the object's points (at most 256 of them, evenly spread: algebraic fit in the plane
-/// ⊥ axis, points at a cap towards the camera left out, then Gauss-Newton on the points near the
-/// circle; the points near the
-/// circle must spread over an arc of at least kMinCylinderArc: their mean direction must be no
-/// longer than that of directions spread evenly over such an arc) and the height is the
-/// points' axial range within the radius (trimmed; a cap towards the camera with points on it
-/// at their median). Candidates that do not explain every sample point (on the side at the
+/// fitted to the object's points (every ⌊n / 256⌋-th: 256 to 511 of them when there are more;
+/// algebraic fit in the plane ⊥ axis, points at a cap towards the camera left out, then
+/// Gauss-Newton on the points near the circle; the points near the circle must spread over an
+/// arc of at least kMinCylinderArc: their mean direction must be no longer than that of
+/// directions spread evenly over such an arc) and the height is the points' axial range within
+/// the radius (trimmed; a cap towards the camera with points on it at their median). Candidates that do not explain every sample point (on the side at the
 /// radius, or on a cap) are dropped; the caller scores the rest. Empty when none is valid.
 std::vector<Cylinder> fitCylinders(const MinimalSample& sample, const FitContext& context);
 
@@ -84,8 +83,9 @@ inline constexpr double kMinCylinderArc = 0.7853981633974483;
 inline constexpr std::size_t kMaxCylinderCandidates = 2;
 
 /// Sphere: centre and radius from c = p_i - r n_i in the least-squares sense, refined
-/// (Gauss-Newton) on the points near that sphere (at most 256, evenly spread). nullopt when the
-/// normals are nearly parallel, the sample points disagree or the radius is out of range.
+/// (Gauss-Newton) on the points near that sphere (every ⌊n / 256⌋-th point, as for the circle).
+/// nullopt when the normals are nearly parallel, the sample points disagree or the radius is out
+/// of range.
 std::optional<Sphere> fitSphere(const MinimalSample& sample, const FitContext& context);
 
 }  // namespace cairn::internal
