@@ -62,17 +62,18 @@ Degeneracy sampleDegeneracy(const MinimalSample& sample, double min_separation);
 /// nullopt if the orientation is undetermined.
 std::optional<Box> fitBox(const MinimalSample& sample, const FitContext& context);
 
-/// Cylinders: candidate axes from the sample's normals (perpendicular to all three normals:
-/// three side points; along one normal: a cap point with a side point; the cross product of two
-/// normals: two side points), ordered by how well all three normals fit each axis (⊥ on the
-/// side, ∥ on a cap). For each of the best kMaxCylinderCandidates distinct axes the circle is
-/// fitted to the object's points (every ⌊n / 256⌋-th: 256 to 511 of them when there are more;
-/// algebraic fit in the plane ⊥ axis, points at a cap towards the camera left out, then
-/// Gauss-Newton on the points near the circle; the points near the circle must spread over an
-/// arc of at least kMinCylinderArc: their mean direction must be no longer than that of
-/// directions spread evenly over such an arc) and the height is the points' axial range within
-/// the radius (trimmed; a cap towards the camera with points on it at their median). Candidates that do not explain every sample point (on the side at the
-/// radius, or on a cap) are dropped; the caller scores the rest. Empty when none is valid.
+/// Cylinders: candidate axes from the sample's normals (perpendicular to all three normals: three
+/// side points; along one normal: a cap point with a side point; the cross product of two normals:
+/// two side points), ordered by how well all three normals fit each axis (⊥ on the side, ∥ on a
+/// cap). For each of the best kMaxCylinderCandidates distinct axes the circle is fitted to the
+/// object's points (every ⌊n / 256⌋-th: 256 to 511 of them when there are more; algebraic fit in
+/// the plane ⊥ axis, points at a cap towards the camera left out, then Gauss-Newton on the points
+/// near the circle; the points near the circle must spread over an arc of at least kMinCylinderArc:
+/// their mean direction must be no longer than that of directions spread evenly over such an arc)
+/// and the height is the points' axial range within the radius (trimmed; a cap towards the camera
+/// with points on it at their median). Candidates that do not explain every sample point (on the
+/// side at the radius, or on a cap) are dropped; the caller scores the rest. Empty when none is
+/// valid.
 std::vector<Cylinder> fitCylinders(const MinimalSample& sample, const FitContext& context);
 
 /// Smallest arc (rad) the points near a cylinder's side must cover: a flat face is not taken for
