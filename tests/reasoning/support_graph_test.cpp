@@ -212,6 +212,22 @@ TEST(SupportGraphIo, MalformedJsonThrowsInputError) {
   EXPECT_THROW(supportGraphFromJson(broken([](auto& j) { j.erase("scene"); })), InputError);
   EXPECT_THROW(supportGraphFromJson(broken([](auto& j) { j["method"] = "magic"; })), InputError);
   EXPECT_THROW(supportGraphFromJson(nlohmann::json::array()), InputError);
+  // A sample's edges must be edges of the graph, each once (they are kept as indices).
+  const nlohmann::json with_samples = toJson(estimateSupportGraph(p, options), true);
+  EXPECT_NO_THROW(supportGraphFromJson(with_samples));
+  auto samples_broken = [&](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json j = with_samples;
+    edit(j);
+    return j;
+  };
+  EXPECT_THROW(supportGraphFromJson(samples_broken([](auto& j) {
+                 j["sample_edges"][0].push_back({3, 2});
+               })),
+               InputError);
+  EXPECT_THROW(supportGraphFromJson(samples_broken([](auto& j) {
+                 j["sample_edges"][0].push_back(j["sample_edges"][0][0]);
+               })),
+               InputError);
 }
 
 TEST(SupportGraph, BadOptions) {

@@ -11,7 +11,8 @@
 ///    "scene": <cairn-probabilistic-scene/1: table, gravity and the object distributions>,
 ///    "edges": [{"supporter": A, "supported": B, "p": P, "count": c}, ...],  // table: A = 1
 ///    "warnings": [..],
-///    "sample_edges": [[[A, B], ...], ...]}    // optional: per sample i its edges
+///    "sample_edges": [[[A, B], ...], ...]}    // optional: per sample i its edges (each one
+///                                             // of "edges"; kept as indices into them)
 /// Graphviz DOT: one node per object ("table" for the table, drawn at the bottom), one edge
 /// supporter -> supported per edge with label p and pen width 0.5 + 4.5 p.
 
@@ -26,8 +27,9 @@ namespace cairn {
 nlohmann::json toJson(const SupportGraph& graph, bool include_samples = false);
 
 /// Reads a "cairn-support-graph/1" document.
-/// @throws InputError naming the field when it is malformed, of another format, or names
-///         objects that are not in "objects" (or the table as supported).
+/// @throws InputError naming the field when it is malformed, of another format, names
+///         objects that are not in "objects" (or the table as supported), or a sample has an
+///         edge that is not among "edges" or repeats one.
 SupportGraph supportGraphFromJson(const nlohmann::json& j);
 
 /// The Graphviz DOT text.
