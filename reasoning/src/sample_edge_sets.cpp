@@ -68,18 +68,19 @@ void SampleEdgeSets::assign(const std::vector<std::uint32_t>& offsets,
   // left to the per-sample path; so is an index at or beyond the edge count.
   std::uint32_t bits = 0;
   for (std::size_t k = 0; k < n; ++k) bits |= a[k];
-  if (bits > static_cast<std::uint32_t>(std::numeric_limits<std::int32_t>::max())) {
-    checkSamples(samples, edge_count);  // throws: no edge list has 2^31 edges
+  bool checked = bits <= static_cast<std::uint32_t>(std::numeric_limits<std::int32_t>::max());
+  if (checked) {
+    const std::int32_t* v = reinterpret_cast<const std::int32_t*>(a);
+    std::uint32_t descents = 0;  // n < 2^32: it is the last offset
+    for (std::size_t k = 1; k < n; ++k) descents += v[k - 1] >= v[k] ? 1u : 0u;
+    for (std::size_t i = 1; i < samples && descents > 0; ++i) {
+      const std::uint32_t start = offsets_[i];
+      if (start == 0 || start >= n || start == offsets_[i - 1]) continue;  // not a new boundary
+      if (a[start - 1] >= a[start]) --descents;
+    }
+    checked = descents == 0;
   }
-  const std::int32_t* v = reinterpret_cast<const std::int32_t*>(a);
-  std::uint32_t descents = 0;  // n < 2^32: it is the last offset
-  for (std::size_t k = 1; k < n; ++k) descents += v[k - 1] >= v[k] ? 1u : 0u;
-  for (std::size_t i = 1; i < samples && descents > 0; ++i) {
-    const std::uint32_t start = offsets_[i];
-    if (start == 0 || start >= n || start == offsets_[i - 1]) continue;  // not a new boundary
-    if (a[start - 1] >= a[start]) --descents;
-  }
-  if (descents > 0) checkSamples(samples, edge_count);  // sorts, or throws
+  if (!checked) checkSamples(samples, edge_count);  // sorts, or throws
   // Every sample is ascending now: its largest index is its last.
   std::uint32_t largest = 0;
   for (std::size_t i = 0; i < samples; ++i) {

@@ -70,6 +70,7 @@ TEST(SampleEdgeSets, AssignChecksReceivedArrays) {
       {{0, 1}, {0, 1}, 1, 3, "from 0 to the index count"},
       {{0, 2, 1, 2}, {0, 1}, 3, 3, "decreasing at sample 1"},
       {{0, 1, 2}, {0, 3}, 2, 3, "sample 1: edge index 3 outside the edge list"},
+      {{0, 2}, {0, 0x80000000u}, 1, 3, "edge index 2147483648 outside the edge list"},
       {{0, 3}, {1, 0, 1}, 1, 3, "sample 0: an edge repeats"},
       {{0, 2}, {1, 1}, 1, 3, "an edge repeats"},
   };
