@@ -165,6 +165,7 @@ int runBringup(const BringupArgs& args) {
   // The observer: its own participant, like any other subscriber on the network.
   std::mutex mutex;
   std::condition_variable cv;
+  std::optional<std::uint64_t> graphed;  // scene of the last printed graph
   std::optional<std::uint64_t> planned;  // scene of the last printed plan
   std::optional<std::uint64_t> scheduled;  // scene of the last printed schedule
   dds::Participant observer(c.dds, "cairn-bringup");
@@ -173,14 +174,18 @@ int runBringup(const BringupArgs& args) {
       observer, c.dds.topic(dds::kGraphTopic), dds::kResultReaderProfile,
       [&](cairn_msgs::msg::SupportGraph&& msg, const dds::SampleMeta&) {
         std::string text;
+        std::optional<std::uint64_t> seq;
         try {
           const dds::GraphMessage g = dds::fromMsg(msg, limits);
           text = describeGraph(g);
+          seq = g.header.scene_seq;
         } catch (const InputError& e) {
           text = std::string("support graph rejected: ") + e.what() + "\n";
         }
         std::lock_guard<std::mutex> lock(mutex);
         std::cout << "\n" << text << std::flush;
+        if (seq) graphed = seq;
+        cv.notify_all();
       });
   dds::Reader<cairn_msgs::msg::RemovalPlanPubSubType> plans(
       observer, c.dds.topic(dds::kPlanTopic), dds::kResultReaderProfile,
@@ -223,9 +228,12 @@ int runBringup(const BringupArgs& args) {
     std::unique_lock<std::mutex> lock(mutex);
     cv.wait_for(lock, std::chrono::milliseconds(100));
     if (args.keep_running) continue;
-    // Done when the schedule of the last published scene has arrived (or its plan was refused).
+    // Done when the graph and the schedule of the last published scene have arrived (or its
+    // plan was refused). The observer's readers match the writers at their own pace (slowly
+    // with DDS Security), so the schedule can arrive before the graph.
     const std::uint64_t published = perception.counters().last_sequence;
-    if (perception.inputDone() && published != 0 && planned && *planned == published) {
+    if (perception.inputDone() && published != 0 && graphed && *graphed == published &&
+        planned && *planned == published) {
       if (scheduled && *scheduled == published) break;
       const dds::PlannerCounters k = planner.counters();
       if (k.plans_rejected > 0 && k.schedules_published == 0) {
@@ -235,8 +243,8 @@ int runBringup(const BringupArgs& args) {
       }
     }
     if (std::chrono::steady_clock::now() > deadline) {
-      std::cout << "\ncairn bringup: no " << (planned ? "grasp schedule" : "plan") << " within "
-                << args.timeout_s << " s\n";
+      const char* missing = !graphed ? "support graph" : !planned ? "plan" : "grasp schedule";
+      std::cout << "\ncairn bringup: no " << missing << " within " << args.timeout_s << " s\n";
       code = 1;
       break;
     }
