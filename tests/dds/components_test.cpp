@@ -215,7 +215,11 @@ TEST_F(ComponentsTest, PerceptionKilledAndRestarted) {
   const auto stopped = reasoning.waitForLog(isEvent("stopped"), 1s);
   ASSERT_FALSE(stopped.is_null());
   EXPECT_GE(stopped["upstream_lost"].get<int>(), 1);
-  EXPECT_EQ(stopped["plans_published"].get<std::size_t>(), plans.size());
+  // Every plan reasoning published reached the observer (a plan of perception's last graph can
+  // arrive after the copy checked above was taken).
+  const auto published = stopped["plans_published"].get<std::size_t>();
+  EXPECT_TRUE(observer.waitForPlans(published, 10s)) << "see " << dir_;
+  EXPECT_EQ(observer.plans().size(), published);
 }
 
 // A valid support graph of two boxes (2 under 3) made without perception.
