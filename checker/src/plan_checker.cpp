@@ -189,13 +189,10 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
     for (int i = 0; i < simulated; ++i) {
       synthetic::SettleSummary summary;
       const Scene settled = synthetic::settle(samples[i], options.physics_options, &summary);
-      if (!summary.at_rest) {
-        ++report.physics_unsettled;
-        progress("physics", i + 1, simulated);
-        continue;
-      }
-      if (summary.max_displacement > options.physics_collapse_distance) {
-        ++report.physics_collapsed;
+      // Not counted: a sample that never came to rest, or collapsed by itself while settling.
+      const bool collapsed = summary.max_displacement > options.physics_collapse_distance;
+      if (!summary.at_rest || collapsed) {
+        ++(summary.at_rest ? report.physics_collapsed : report.physics_unsettled);
         progress("physics", i + 1, simulated);
         continue;
       }

@@ -27,6 +27,13 @@ PlanCheckOptions fastOptions(int samples = 40) {
   return o;
 }
 
+// fastOptions with the Bullet simulation on.
+PlanCheckOptions physicsOptions(int samples) {
+  PlanCheckOptions o = fastOptions(samples);
+  o.physics = true;
+  return o;
+}
+
 TEST(PlanChecker, SafeStackSchedulePasses) {
   const ProbabilisticScene scene = testing::stackScene();
   const GraspSchedule s = testing::stackSchedule(scene);
@@ -131,8 +138,7 @@ TEST(PlanChecker, ReleasingTheBoardAtTheEndIsUnsafe) {
 TEST(PlanChecker, PhysicsAgreesWithTheRisk) {
   const ProbabilisticScene scene = testing::stackScene();
   const GraspSchedule safe = testing::stackSchedule(scene);
-  PlanCheckOptions o = fastOptions(6);
-  o.physics = true;
+  PlanCheckOptions o = physicsOptions(6);
   const PlanCheckReport r = checkPlan(scene, safe, o);
   SCOPED_TRACE(r.text());
   EXPECT_TRUE(r.safe);
@@ -172,8 +178,7 @@ TEST(PlanChecker, LyingCanSettles) {
   const GraspSchedule s = testing::schedule(
       scene, testing::plan(scene, RemovalTask::clear(), {testing::removalStep(can)}));
   ASSERT_TRUE(s.complete);
-  PlanCheckOptions o = fastOptions(8);
-  o.physics = true;
+  PlanCheckOptions o = physicsOptions(8);
   const PlanCheckReport r = checkPlan(scene, s, o);
   SCOPED_TRACE(r.text());
   EXPECT_EQ(r.physics_unsettled, 0);
@@ -196,8 +201,7 @@ TEST(PlanChecker, SamplesThatCollapseBeforeAnyRemovalAreReportedNotCounted) {
       scene, testing::plan(scene, RemovalTask::clear(),
                            {testing::removalStep(top), testing::removalStep(base)}));
   ASSERT_TRUE(s.complete);
-  PlanCheckOptions o = fastOptions(3);
-  o.physics = true;
+  PlanCheckOptions o = physicsOptions(3);
   const PlanCheckReport r = checkPlan(scene, s, o);
   SCOPED_TRACE(r.text());
   EXPECT_EQ(r.physics_collapsed, 3);
