@@ -40,17 +40,28 @@ double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::V
 
 // Drops the points strictly inside the polygon of the extreme points in eight directions
 // (Akl-Toussaint): they cannot be hull vertices, and on a table most points are such.
+// Directions, counter-clockwise: +x, +(x+y), +y, +(y-x), -x, -(x+y), -y, -(y-x); the dot
+// products with (±1, 0), (±1, ±1), ... are these sums exactly. Each extreme is the first point
+// of greatest value, found in one pass.
 void dropInterior(std::vector<Eigen::Vector2d>& p) {
   if (p.size() < 64) return;
-  const std::array<Eigen::Vector2d, 8> dirs = {
-      Eigen::Vector2d(1, 0),  Eigen::Vector2d(1, 1),   Eigen::Vector2d(0, 1),
-      Eigen::Vector2d(-1, 1), Eigen::Vector2d(-1, 0),  Eigen::Vector2d(-1, -1),
-      Eigen::Vector2d(0, -1), Eigen::Vector2d(1, -1)};
+  std::array<double, 4> hi, lo;
+  std::array<std::size_t, 4> hi_at{}, lo_at{};
+  auto keys = [](const Eigen::Vector2d& q) {
+    return std::array<double, 4>{q.x(), q.x() + q.y(), q.y(), q.y() - q.x()};
+  };
+  hi = lo = keys(p.front());
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const std::array<double, 4> k = keys(p[i]);
+    for (int d = 0; d < 4; ++d) {
+      if (k[d] > hi[d]) hi[d] = k[d], hi_at[d] = i;
+      if (k[d] < lo[d]) lo[d] = k[d], lo_at[d] = i;
+    }
+  }
   std::array<Eigen::Vector2d, 8> extreme;
-  for (int k = 0; k < 8; ++k) {
-    extreme[k] = p.front();
-    for (const Eigen::Vector2d& q : p)
-      if (q.dot(dirs[k]) > extreme[k].dot(dirs[k])) extreme[k] = q;
+  for (int d = 0; d < 4; ++d) {
+    extreme[d] = p[hi_at[d]];
+    extreme[d + 4] = p[lo_at[d]];
   }
   // The extremes in angular order of their directions form a convex polygon (counter-clockwise,
   // possibly with repeated vertices); a point strictly left of every proper edge is inside it.
