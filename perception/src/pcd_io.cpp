@@ -517,22 +517,44 @@ class CloudBuilder {
         return static_cast<float>(loadNumber(p, f));
       }
     };
+    // The arrays grow by n and are written in place (the fields' bases and strides hoisted).
+    const std::size_t first = cloud_.points.size();
+    cloud_.points.resize(first + n);
+    Eigen::Vector3f* points = cloud_.points.data() + first;
+    const std::uint8_t *x = loc[h_.x].base, *y = loc[h_.y].base, *z = loc[h_.z].base;
+    const std::uint64_t sx = loc[h_.x].stride, sy = loc[h_.y].stride, sz = loc[h_.z].stride;
+    std::uint64_t finite = 0;
     for (std::uint64_t i = 0; i < n; ++i) {
-      const auto at = [&](int f) { return loc[f].base + i * loc[f].stride; };
-      const Eigen::Vector3f p(coordinate(at(h_.x), fx), coordinate(at(h_.y), fy),
-                              coordinate(at(h_.z), fz));
-      if (p.allFinite()) ++finite_;
-      cloud_.points.push_back(p);
-      if (h_.color >= 0) cloud_.colors.push_back(load<std::uint32_t>(at(h_.color)) & 0xFFFFFFu);
-      if constexpr (kU4Label) {
-        cloud_.labels.push_back(load<std::uint32_t>(at(h_.label)));
-      } else if (h_.label >= 0) {
-        const auto label = loadLabel(at(h_.label), h_.fields[h_.label]);
-        if (!label) {
-          fail(path_, "point " + std::to_string(cloud_.points.size() - 1) +
-                          ": label is negative, fractional or too large");
+      const Eigen::Vector3f p(coordinate(x + i * sx, fx), coordinate(y + i * sy, fy),
+                              coordinate(z + i * sz, fz));
+      finite += p.allFinite();
+      points[i] = p;
+    }
+    finite_ += finite;
+    if (h_.color >= 0) {
+      cloud_.colors.resize(first + n);
+      std::uint32_t* colors = cloud_.colors.data() + first;
+      const std::uint8_t* c = loc[h_.color].base;
+      const std::uint64_t sc = loc[h_.color].stride;
+      for (std::uint64_t i = 0; i < n; ++i) colors[i] = load<std::uint32_t>(c + i * sc) & 0xFFFFFFu;
+    }
+    if (h_.label >= 0) {
+      cloud_.labels.resize(first + n);
+      std::uint32_t* labels = cloud_.labels.data() + first;
+      const std::uint8_t* l = loc[h_.label].base;
+      const std::uint64_t sl = loc[h_.label].stride;
+      const Field& fl = h_.fields[h_.label];
+      for (std::uint64_t i = 0; i < n; ++i) {
+        if constexpr (kU4Label) {
+          labels[i] = load<std::uint32_t>(l + i * sl);
+        } else {
+          const auto label = loadLabel(l + i * sl, fl);
+          if (!label) {
+            fail(path_, "point " + std::to_string(first + i) +
+                            ": label is negative, fractional or too large");
+          }
+          labels[i] = *label;
         }
-        cloud_.labels.push_back(*label);
       }
     }
   }
