@@ -10,9 +10,9 @@ namespace {
 constexpr std::size_t kLanes = 8;
 }  // namespace
 
-__attribute__((target_clones("avx2", "default"))) void kasaSums(const double* x, const double* y,
-                                                                std::size_t n, double mx, double my,
-                                                                double out[9]) {
+namespace {
+void kasaSumsPortable(const double* x, const double* y, std::size_t n, double mx, double my,
+                      double out[9]) {
   double acc[9][kLanes] = {};
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes)
@@ -46,6 +46,7 @@ __attribute__((target_clones("avx2", "default"))) void kasaSums(const double* x,
     out[k] = sum;
   }
 }
+}  // namespace
 
 #define CAIRN_CIRCLE_STEP(J)                                           \
   {                                                                    \
@@ -67,11 +68,9 @@ __attribute__((target_clones("avx2", "default"))) void kasaSums(const double* x,
     acc[8][J] += j1 * e;                                               \
   }
 
-__attribute__((target_clones("avx2", "default"))) void circleStepSums(const double* x,
-                                                                      const double* y,
-                                                                      std::size_t n, double cx,
-                                                                      double cy, double r,
-                                                                      double band, double out[9]) {
+namespace {
+void circleStepSumsPortable(const double* x, const double* y, std::size_t n, double cx, double cy,
+                            double r, double band, double out[9]) {
   double acc[9][kLanes] = {};
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes)
@@ -89,6 +88,7 @@ __attribute__((target_clones("avx2", "default"))) void circleStepSums(const doub
     out[k] = sum;
   }
 }
+}  // namespace
 #undef CAIRN_CIRCLE_STEP
 
 #define CAIRN_NEAR(J)                                     \
@@ -103,11 +103,9 @@ __attribute__((target_clones("avx2", "default"))) void circleStepSums(const doub
     acc[2][J] += ok ? 1.0 : 0.0;                          \
   }
 
-__attribute__((target_clones("avx2", "default"))) void nearCircleSums(const double* x,
-                                                                      const double* y,
-                                                                      std::size_t n, double cx,
-                                                                      double cy, double r,
-                                                                      double band, double out[3]) {
+namespace {
+void nearCircleSumsPortable(const double* x, const double* y, std::size_t n, double cx, double cy,
+                            double r, double band, double out[3]) {
   double acc[3][kLanes] = {};
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes)
@@ -125,7 +123,209 @@ __attribute__((target_clones("avx2", "default"))) void nearCircleSums(const doub
     out[k] = sum;
   }
 }
+}  // namespace
 #undef CAIRN_NEAR
+
+// AVX versions of the three circle kernels, the same sums as the portable loops above: lane j of
+// kLanes (point i ≡ j mod kLanes, the tail in lane 0) receives the same terms in the same order,
+// the lanes are added up in the same order. Lanes 0-3 and 4-7 are summed in two passes (nine
+// accumulators each fit in registers). Terms that are zero in the portable loops (points not
+// selected) are left out or added as +0, which does not change a lane's sum (a lane that starts
+// at +0 never becomes -0 in round-to-nearest). Products with the constant Jacobian entry -1 are
+// negations: Σ (-v) = -(Σ v) exactly, so they are summed as v and negated at the end.
+namespace {
+
+struct LaneSums {
+  double v[9][kLanes];
+};
+
+__attribute__((target("avx"))) void kasaSumsAvx(const double* x, const double* y, std::size_t n,
+                                                double mx, double my, double out[9]) {
+  LaneSums acc;
+  const std::size_t full = n / kLanes * kLanes;
+  const __m256d vmx = _mm256_set1_pd(mx), vmy = _mm256_set1_pd(my);
+  for (std::size_t half = 0; half < kLanes; half += 4) {
+    __m256d sxx = _mm256_setzero_pd(), sxy = sxx, sx = sxx, syy = sxx, sy = sxx, sxs = sxx,
+            sys = sxx, ss = sxx;
+    for (std::size_t i = half; i < full; i += kLanes) {
+      const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(x + i), vmx);
+      const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(y + i), vmy);
+      const __m256d xx = _mm256_mul_pd(dx, dx), yy = _mm256_mul_pd(dy, dy);
+      const __m256d s = _mm256_add_pd(xx, yy);
+      sxx = _mm256_add_pd(sxx, xx);
+      sxy = _mm256_add_pd(sxy, _mm256_mul_pd(dx, dy));
+      sx = _mm256_add_pd(sx, dx);
+      syy = _mm256_add_pd(syy, yy);
+      sy = _mm256_add_pd(sy, dy);
+      sxs = _mm256_add_pd(sxs, _mm256_mul_pd(dx, s));
+      sys = _mm256_add_pd(sys, _mm256_mul_pd(dy, s));
+      ss = _mm256_add_pd(ss, s);
+    }
+    _mm256_storeu_pd(acc.v[0] + half, sxx);
+    _mm256_storeu_pd(acc.v[1] + half, sxy);
+    _mm256_storeu_pd(acc.v[2] + half, sx);
+    _mm256_storeu_pd(acc.v[3] + half, syy);
+    _mm256_storeu_pd(acc.v[4] + half, sy);
+    _mm256_storeu_pd(acc.v[6] + half, sxs);
+    _mm256_storeu_pd(acc.v[7] + half, sys);
+    _mm256_storeu_pd(acc.v[8] + half, ss);
+  }
+  for (std::size_t j = 0; j < kLanes; ++j) acc.v[5][j] = static_cast<double>(full / kLanes);
+  for (std::size_t i = full; i < n; ++i) {
+    const double dx = x[i] - mx, dy = y[i] - my, s = dx * dx + dy * dy;
+    acc.v[0][0] += dx * dx;
+    acc.v[1][0] += dx * dy;
+    acc.v[2][0] += dx;
+    acc.v[3][0] += dy * dy;
+    acc.v[4][0] += dy;
+    acc.v[5][0] += 1.0;
+    acc.v[6][0] += dx * s;
+    acc.v[7][0] += dy * s;
+    acc.v[8][0] += s;
+  }
+  for (int k = 0; k < 9; ++k) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < kLanes; ++j) sum += acc.v[k][j];
+    out[k] = sum;
+  }
+}
+
+// Portable: H02 = Σ jx·(-1), H12 = Σ jy·(-1), H22 = Σ 1, g2 = Σ (-1)·e over the selected points.
+__attribute__((target("avx"))) void circleStepSumsAvx(const double* x, const double* y,
+                                                      std::size_t n, double cx, double cy,
+                                                      double r, double band, double out[9]) {
+  LaneSums acc;
+  const std::size_t full = n / kLanes * kLanes;
+  const __m256d vcx = _mm256_set1_pd(cx), vcy = _mm256_set1_pd(cy), vr = _mm256_set1_pd(r);
+  const __m256d vband = _mm256_set1_pd(band), tiny = _mm256_set1_pd(1e-9);
+  const __m256d one = _mm256_set1_pd(1.0), sign = _mm256_set1_pd(-0.0);
+  for (std::size_t half = 0; half < kLanes; half += 4) {
+    __m256d sxx = _mm256_setzero_pd(), sxy = sxx, sx = sxx, syy = sxx, sy = sxx, cnt = sxx,
+            sxe = sxx, sye = sxx, se = sxx;
+    for (std::size_t i = half; i < full; i += kLanes) {
+      const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(x + i), vcx);
+      const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(y + i), vcy);
+      const __m256d len =
+          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
+      const __m256d dev = _mm256_sub_pd(len, vr);
+      // len >= 1e-9 && dev <= band && -dev <= band (|dev| <= band: the same for every value).
+      const __m256d ok =
+          _mm256_and_pd(_mm256_cmp_pd(len, tiny, _CMP_GE_OQ),
+                        _mm256_cmp_pd(_mm256_andnot_pd(sign, dev), vband, _CMP_LE_OQ));
+      const __m256d inv = _mm256_and_pd(_mm256_div_pd(one, len), ok);
+      const __m256d jx = _mm256_mul_pd(_mm256_xor_pd(dx, sign), inv);
+      const __m256d jy = _mm256_mul_pd(_mm256_xor_pd(dy, sign), inv);
+      const __m256d e = _mm256_and_pd(dev, ok);
+      sxx = _mm256_add_pd(sxx, _mm256_mul_pd(jx, jx));
+      sxy = _mm256_add_pd(sxy, _mm256_mul_pd(jx, jy));
+      sx = _mm256_add_pd(sx, jx);
+      syy = _mm256_add_pd(syy, _mm256_mul_pd(jy, jy));
+      sy = _mm256_add_pd(sy, jy);
+      cnt = _mm256_add_pd(cnt, _mm256_and_pd(one, ok));
+      sxe = _mm256_add_pd(sxe, _mm256_mul_pd(jx, e));
+      sye = _mm256_add_pd(sye, _mm256_mul_pd(jy, e));
+      se = _mm256_add_pd(se, e);
+    }
+    _mm256_storeu_pd(acc.v[0] + half, sxx);
+    _mm256_storeu_pd(acc.v[1] + half, sxy);
+    _mm256_storeu_pd(acc.v[2] + half, sx);
+    _mm256_storeu_pd(acc.v[3] + half, syy);
+    _mm256_storeu_pd(acc.v[4] + half, sy);
+    _mm256_storeu_pd(acc.v[5] + half, cnt);
+    _mm256_storeu_pd(acc.v[6] + half, sxe);
+    _mm256_storeu_pd(acc.v[7] + half, sye);
+    _mm256_storeu_pd(acc.v[8] + half, se);
+  }
+  for (std::size_t i = full; i < n; ++i) {
+    const double dx = x[i] - cx, dy = y[i] - cy;
+    const double len = __builtin_sqrt(dx * dx + dy * dy);
+    const double dev = len - r;
+    if (!(len >= 1e-9 && dev <= band && -dev <= band)) continue;
+    const double inv = 1.0 / len;
+    const double jx = -dx * inv, jy = -dy * inv;
+    acc.v[0][0] += jx * jx;
+    acc.v[1][0] += jx * jy;
+    acc.v[2][0] += jx;
+    acc.v[3][0] += jy * jy;
+    acc.v[4][0] += jy;
+    acc.v[5][0] += 1.0;
+    acc.v[6][0] += jx * dev;
+    acc.v[7][0] += jy * dev;
+    acc.v[8][0] += dev;
+  }
+  for (int k = 0; k < 9; ++k) {
+    const bool negate = k == 2 || k == 4 || k == 8;
+    double sum = 0.0;
+    for (std::size_t j = 0; j < kLanes; ++j) sum += negate ? -acc.v[k][j] : acc.v[k][j];
+    out[k] = sum;
+  }
+}
+
+__attribute__((target("avx"))) void nearCircleSumsAvx(const double* x, const double* y,
+                                                      std::size_t n, double cx, double cy,
+                                                      double r, double band, double out[3]) {
+  LaneSums acc;
+  const std::size_t full = n / kLanes * kLanes;
+  const __m256d vcx = _mm256_set1_pd(cx), vcy = _mm256_set1_pd(cy), vr = _mm256_set1_pd(r);
+  const __m256d vband = _mm256_set1_pd(band), zero = _mm256_setzero_pd();
+  const __m256d one = _mm256_set1_pd(1.0), sign = _mm256_set1_pd(-0.0);
+  for (std::size_t half = 0; half < kLanes; half += 4) {
+    __m256d sx = _mm256_setzero_pd(), sy = sx, cnt = sx;
+    for (std::size_t i = half; i < full; i += kLanes) {
+      const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(x + i), vcx);
+      const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(y + i), vcy);
+      const __m256d len =
+          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
+      const __m256d dev = _mm256_sub_pd(len, vr);
+      const __m256d ok = _mm256_cmp_pd(_mm256_andnot_pd(sign, dev), vband, _CMP_LE_OQ);
+      const __m256d inv = _mm256_and_pd(_mm256_div_pd(one, len),
+                                        _mm256_and_pd(ok, _mm256_cmp_pd(len, zero, _CMP_GT_OQ)));
+      sx = _mm256_add_pd(sx, _mm256_mul_pd(dx, inv));
+      sy = _mm256_add_pd(sy, _mm256_mul_pd(dy, inv));
+      cnt = _mm256_add_pd(cnt, _mm256_and_pd(one, ok));
+    }
+    _mm256_storeu_pd(acc.v[0] + half, sx);
+    _mm256_storeu_pd(acc.v[1] + half, sy);
+    _mm256_storeu_pd(acc.v[2] + half, cnt);
+  }
+  for (std::size_t i = full; i < n; ++i) {
+    const double dx = x[i] - cx, dy = y[i] - cy;
+    const double len = __builtin_sqrt(dx * dx + dy * dy);
+    const double dev = len - r;
+    if (!(dev <= band && -dev <= band)) continue;
+    const double inv = len > 0.0 ? 1.0 / len : 0.0;
+    acc.v[0][0] += dx * inv;
+    acc.v[1][0] += dy * inv;
+    acc.v[2][0] += 1.0;
+  }
+  for (int k = 0; k < 3; ++k) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < kLanes; ++j) sum += acc.v[k][j];
+    out[k] = sum;
+  }
+}
+
+bool hasAvx() {
+  static const bool avx = __builtin_cpu_supports("avx");
+  return avx;
+}
+
+}  // namespace
+
+void kasaSums(const double* x, const double* y, std::size_t n, double mx, double my,
+              double out[9]) {
+  (hasAvx() ? kasaSumsAvx : kasaSumsPortable)(x, y, n, mx, my, out);
+}
+
+void circleStepSums(const double* x, const double* y, std::size_t n, double cx, double cy, double r,
+                    double band, double out[9]) {
+  (hasAvx() ? circleStepSumsAvx : circleStepSumsPortable)(x, y, n, cx, cy, r, band, out);
+}
+
+void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, double cy, double r,
+                    double band, double out[3]) {
+  (hasAvx() ? nearCircleSumsAvx : nearCircleSumsPortable)(x, y, n, cx, cy, r, band, out);
+}
 
 // Intrinsics: GCC does not vectorize the selects "x < a ? x : a" without -ffinite-math-only, but
 // minpd / maxpd compute exactly them. SSE2 (x86-64's baseline) or AVX, chosen at run time.
