@@ -374,6 +374,112 @@ void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double 
   }
 }
 
+// Compactions: AVX2 moves the selected doubles of four to the front with one permutation (a table
+// by the mask of the four), stores all four and advances by the number selected; the scalar loop
+// writes every value and advances by the selection. Both give the same values in the same order.
+namespace {
+struct CompactTable {
+  CompactTable() {
+    for (int mask = 0; mask < 16; ++mask) {
+      int k = 0;
+      for (int e = 0; e < 4; ++e)
+        if (mask & (1 << e)) {
+          idx[mask][2 * k] = 2 * e;
+          idx[mask][2 * k + 1] = 2 * e + 1;
+          ++k;
+        }
+      for (; k < 4; ++k) idx[mask][2 * k] = idx[mask][2 * k + 1] = 0;
+    }
+  }
+  alignas(32) int idx[16][8];
+};
+const CompactTable& compactTable() {
+  static const CompactTable t;
+  return t;
+}
+
+bool hasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+
+__attribute__((target("avx2"))) std::size_t compactPairsAvx2(const double* key, double lo,
+                                                             double hi, const double* u,
+                                                             const double* v, std::size_t n,
+                                                             double* ou, double* ov) {
+  const CompactTable& table = compactTable();
+  const __m256d vlo = _mm256_set1_pd(lo), vhi = _mm256_set1_pd(hi);
+  std::size_t m = 0, i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d k = _mm256_loadu_pd(key + i);
+    const int mask = _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(k, vlo, _CMP_GE_OQ),
+                                                      _mm256_cmp_pd(k, vhi, _CMP_LE_OQ)));
+    const __m256i p = _mm256_load_si256(reinterpret_cast<const __m256i*>(table.idx[mask]));
+    _mm256_storeu_pd(ou + m, _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(
+                                 _mm256_castpd_si256(_mm256_loadu_pd(u + i)), p)));
+    _mm256_storeu_pd(ov + m, _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(
+                                 _mm256_castpd_si256(_mm256_loadu_pd(v + i)), p)));
+    m += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
+  }
+  for (; i < n; ++i) {
+    ou[m] = u[i];
+    ov[m] = v[i];
+    m += key[i] >= lo && key[i] <= hi ? 1 : 0;
+  }
+  return m;
+}
+
+__attribute__((target("avx2"))) std::size_t capValuesAvx2(const double* t, const double* rho,
+                                                          std::size_t n, double plane, double tau,
+                                                          double r, double* out) {
+  const CompactTable& table = compactTable();
+  const __m256d vplane = _mm256_set1_pd(plane), vtau = _mm256_set1_pd(tau), vr = _mm256_set1_pd(r);
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  std::size_t m = 0, i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d ti = _mm256_loadu_pd(t + i);
+    const __m256d d = _mm256_andnot_pd(sign, _mm256_sub_pd(ti, vplane));
+    const __m256d room = _mm256_sub_pd(vr, _mm256_loadu_pd(rho + i));
+    const int mask = _mm256_movemask_pd(
+        _mm256_and_pd(_mm256_cmp_pd(d, vtau, _CMP_LT_OQ), _mm256_cmp_pd(d, room, _CMP_LT_OQ)));
+    const __m256i p = _mm256_load_si256(reinterpret_cast<const __m256i*>(table.idx[mask]));
+    _mm256_storeu_pd(out + m, _mm256_castsi256_pd(
+                                  _mm256_permutevar8x32_epi32(_mm256_castpd_si256(ti), p)));
+    m += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
+  }
+  for (; i < n; ++i) {
+    const double d = __builtin_fabs(t[i] - plane);
+    out[m] = t[i];
+    m += d < tau && d < r - rho[i] ? 1 : 0;
+  }
+  return m;
+}
+}  // namespace
+
+std::size_t compactPairs(const double* key, double lo, double hi, const double* u, const double* v,
+                         std::size_t n, double* ou, double* ov) {
+  if (hasAvx2()) return compactPairsAvx2(key, lo, hi, u, v, n, ou, ov);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ou[m] = u[i];
+    ov[m] = v[i];
+    m += key[i] >= lo && key[i] <= hi ? 1 : 0;
+  }
+  return m;
+}
+
+std::size_t capValues(const double* t, const double* rho, std::size_t n, double plane, double tau,
+                      double r, double* out) {
+  if (hasAvx2()) return capValuesAvx2(t, rho, n, plane, tau, r, out);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = __builtin_fabs(t[i] - plane);
+    out[m] = t[i];
+    m += d < tau && d < r - rho[i] ? 1 : 0;
+  }
+  return m;
+}
+
 __attribute__((target_clones("avx2", "default"))) void boxFaceCodes(
     const double* p0, const double* p1, const double* p2, std::size_t n, const double mid[3],
     const double half[3], const double plane[3], const bool front[3], double tau,

@@ -43,6 +43,17 @@ void boxFaceCounts(const double* xyz, std::size_t n, const double Rt[9], const d
                    const double h[3], const double plane[3], const bool front[3], double tau,
                    long long counts[3]);
 
+/// The pairs (u[i], v[i]) with lo <= key[i] <= hi, in order of i, to ou[0, count) and
+/// ov[0, count); returns count. ou and ov have room for n + 4 values (values past count are
+/// scratch).
+std::size_t compactPairs(const double* key, double lo, double hi, const double* u, const double* v,
+                         std::size_t n, double* ou, double* ov);
+
+/// The t[i] with |t[i] - plane| < tau and |t[i] - plane| < r - rho[i] (points on a cylinder's cap
+/// at plane), in order of i, to out[0, count); returns count. out has room for n + 4 values.
+std::size_t capValues(const double* t, const double* rho, std::size_t n, double plane, double tau,
+                      double r, double* out);
+
 /// Whether some v[i] < lo or v[i] > hi.
 bool anyOutside(const double* v, std::size_t n, double lo, double hi);
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "fit_kernels.h"
 
@@ -207,18 +208,12 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   const double a3[3] = {a.x(), a.y(), a.z()}, c3[3] = {c0.x(), c0.y(), c0.z()};
   axialCoordinates(xyz.x, xyz.y, xyz.z, n, a3, c3, scratch.all_t.data(), scratch.all_rho.data());
   const double max_rho = r + ctx.inlier_threshold;
-  t.resize(n);
-  rho.resize(n);
-  std::size_t m = 0;
-  {
-    const double *all_t = scratch.all_t.data(), *all_rho = scratch.all_rho.data();
-    double *tm = t.data(), *rm = rho.data();
-    for (std::size_t i = 0; i < n; ++i) {  // branch-free compaction
-      tm[m] = all_t[i];
-      rm[m] = all_rho[i];
-      m += all_rho[i] <= max_rho ? 1 : 0;
-    }
-  }
+  t.resize(n + 4);
+  rho.resize(n + 4);
+  // rho is never NaN (see axialCoordinates): rho >= -inf && rho <= max_rho is rho <= max_rho.
+  const std::size_t m =
+      compactPairs(scratch.all_rho.data(), -std::numeric_limits<double>::infinity(), max_rho,
+                   scratch.all_t.data(), scratch.all_rho.data(), n, t.data(), rho.data());
   t.resize(m);
   rho.resize(m);
   if (t.size() < 3) return false;
@@ -229,13 +224,11 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   cap_hi.clear();
   // Points on the cap towards the camera (at most one of the caps faces it: lo <= hi).
   if (t_camera > hi) {
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (std::abs(t[i] - hi) < ctx.inlier_threshold && std::abs(t[i] - hi) < r - rho[i])
-        cap_hi.push_back(t[i]);
+    cap_hi.resize(m + 4);
+    cap_hi.resize(capValues(t.data(), rho.data(), m, hi, ctx.inlier_threshold, r, cap_hi.data()));
   } else if (t_camera < lo) {
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (std::abs(t[i] - lo) < ctx.inlier_threshold && std::abs(t[i] - lo) < r - rho[i])
-        cap_lo.push_back(t[i]);
+    cap_lo.resize(m + 4);
+    cap_lo.resize(capValues(t.data(), rho.data(), m, lo, ctx.inlier_threshold, r, cap_lo.data()));
   }
   const std::size_t min_face = facePointThreshold(pts.size());
   if (cap_hi.size() >= min_face) hi = median(cap_hi);
@@ -270,8 +263,8 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   // Every ⌊n / kMaxCirclePoints⌋-th point (evenly spread, fewer than 2 kMaxCirclePoints): plenty
   // for a circle.
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
-  qx.resize(pts.size() / stride + 1);
-  qy.resize(pts.size() / stride + 1);
+  qx.resize(pts.size() / stride + 4);
+  qy.resize(pts.size() / stride + 4);
   std::size_t nq = 0;
   if (stride == 1) {
     // All points: b1·p and b2·p by coordinate (the same sums as Eigen's dot), then a branch-free
@@ -282,11 +275,8 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
     py.resize(pts.size());
     projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), b1.x(), b1.y(), b1.z(), px.data());
     projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), b2.x(), b2.y(), b2.z(), py.data());
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      qx[nq] = px[i];
-      qy[nq] = py[i];
-      nq += t[i] >= keep_lo && t[i] <= keep_hi ? 1 : 0;
-    }
+    nq = compactPairs(t.data(), keep_lo, keep_hi, px.data(), py.data(), pts.size(), qx.data(),
+                      qy.data());
   } else {
     for (std::size_t i = 0; i < pts.size(); i += stride)
       if (t[i] >= keep_lo && t[i] <= keep_hi) {
