@@ -179,8 +179,8 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
     return what + std::to_string(msg.objects().size()) + " objects, more than the limit " +
            std::to_string(limits.max_objects);
   });
-  // The objects are overwritten in place; the Gaussians are read into scratch ones that keep
-  // their Eigen storage from object to object (PrimitiveDistribution copies them).
+  // The objects are overwritten in place; each object's Gaussians are read into scratch ones
+  // that are then moved into its PrimitiveDistribution (no copy).
   scene.objects.resize(msg.objects().size());
   std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians;
   int previous_id = kTableId;
@@ -262,7 +262,7 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
     const bool any_probability = p[0] != 0.0 || p[1] != 0.0 || p[2] != 0.0;
     if (o.fit) {
       try {
-        o.distribution = PrimitiveDistribution(p, gaussians);
+        o.distribution = PrimitiveDistribution(p, std::move(gaussians));
       } catch (const InputError& e) {
         throw InputError(field() + ": " + e.what());
       }

@@ -11,27 +11,115 @@
 namespace cairn {
 namespace {
 
-// Indices of the size components (kept positive) of a state vector.
-std::vector<int> sizeIndices(PrimitiveType type) {
-  switch (type) {
-    case PrimitiveType::kBox:
-      return {7, 8, 9};
-    case PrimitiveType::kCylinder:
-      return {6, 7};
-    case PrimitiveType::kSphere:
-      return {3};
-  }
-  return {};
+// The size components (kept positive) of a state vector are its last ones, from this index on.
+int firstSizeIndex(PrimitiveType type) {
+  return type == PrimitiveType::kBox ? 7 : type == PrimitiveType::kCylinder ? 6 : 3;
 }
 
 std::string typeName(int t) { return toString(static_cast<PrimitiveType>(t)); }
+
+template <int N>
+using Square = Eigen::Matrix<double, N, N>;
+
+// The state dimension of each type at compile time (stateDimension(type) at run time).
+template <int N>
+constexpr bool isStateDimension() {
+  return N == 10 || N == 8 || N == 4;
+}
+
+// A sufficient condition for the mean to pass both Primitive::fromState and the unit check:
+// finite, quaternion / axis norm within 1e-6 of 1 (the same expression as the full check),
+// positive sizes. Cheap (no allocation, no strings); when it does not hold, the full checks run
+// and give their messages.
+template <int N>
+bool meanClearlyUsable(PrimitiveType type, const Eigen::VectorXd& mean) {
+  const Eigen::Map<const Eigen::Matrix<double, N, 1>> m(mean.data());
+  if (!m.allFinite()) return false;
+  double unit = 1.0;
+  if (type == PrimitiveType::kBox) {
+    unit = mean.segment<4>(3).norm();
+    if (!(m[7] > 0.0 && m[8] > 0.0 && m[9] > 0.0)) return false;
+  } else if (type == PrimitiveType::kCylinder) {
+    unit = mean.segment<3>(3).norm();
+    if (!(m[6] > 0.0 && m[7] > 0.0)) return false;
+  } else if (!(m[3] > 0.0)) {
+    return false;
+  }
+  return std::abs(unit - 1.0) <= 1e-6;
+}
+
+// Checks the covariance of `gauss` (N = its state dimension, dimensions already checked),
+// symmetrizes it in place and writes the sampling factor L (L L^T = covariance) into *factor.
+// Fixed-size throughout: no heap temporaries. `fail(what)` throws.
+template <int N, class Fail>
+void checkAndFactor(TypeGaussian& gauss, Square<N>* factor, const Fail& fail) {
+  static_assert(isStateDimension<N>());
+  const PrimitiveType type = gauss.type;
+  Eigen::Map<Square<N>> c(gauss.covariance.data());
+  if (!c.allFinite()) fail("covariance is not finite");
+  // The mean must be a usable primitive with a unit quaternion / axis (kept as given, so
+  // that reading a written distribution reproduces it exactly).
+  if (!meanClearlyUsable<N>(type, gauss.mean)) {
+    try {
+      Primitive::fromState(type, gauss.mean);
+    } catch (const InputError& e) {
+      fail(std::string("mean is not a usable state: ") + e.what());
+    }
+    const double unit = type == PrimitiveType::kBox        ? gauss.mean.segment<4>(3).norm()
+                        : type == PrimitiveType::kCylinder ? gauss.mean.segment<3>(3).norm()
+                                                           : 1.0;
+    if (!(std::abs(unit - 1.0) <= 1e-6)) fail("mean's quaternion / axis is not unit");
+  }
+  // Symmetric within 1e-9 of the largest magnitude, then 0.5 (C + C^T) in place (the same
+  // arithmetic per entry as the expression; the diagonal too, 0.5 (c + c)).
+  double scale = 1e-300;
+  double asymmetry = 0.0;
+  for (int j = 0; j < N; ++j) {
+    for (int i = 0; i < N; ++i) {
+      scale = std::max(scale, std::abs(c(i, j)));
+      asymmetry = std::max(asymmetry, std::abs(c(i, j) - c(j, i)));
+    }
+  }
+  if (!(asymmetry <= 1e-9 * scale)) fail("covariance is not symmetric");
+  for (int j = 0; j < N; ++j) {
+    for (int i = j; i < N; ++i) c(i, j) = c(j, i) = 0.5 * (c(i, j) + c(j, i));
+  }
+  if (gauss.hypotheses < 0 || !std::isfinite(gauss.effective_samples) ||
+      gauss.effective_samples < 0.0)
+    fail("hypothesis counts are negative");
+  // The sampling factor. A Cholesky factorization that succeeds proves the matrix positive
+  // definite; only a merely semi-definite (or indefinite) one pays for the eigen
+  // decomposition, which both checks it and gives the square root. (The fixed-size
+  // factorization does the same arithmetic in the same order as the dynamic-size one: its
+  // factor, and so every sampled scene, is bit-identical.)
+  const Eigen::LLT<Square<N>> llt(c);
+  if (llt.info() == Eigen::Success) {
+    *factor = llt.matrixL();
+    return;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gauss.covariance);
+  if (!(eig.eigenvalues().minCoeff() >= -1e-9 * scale))
+    fail("covariance is not positive semi-definite");
+  *factor = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+}
+
+// Draws mean + L z with z ~ N(0, I) (N values from `rng`, in order), in the dynamic-size
+// arithmetic of the product (Map: the same evaluation as on Eigen::MatrixXd).
+template <int N>
+Eigen::VectorXd drawState(const TypeGaussian& g, const Square<N>& factor, Rng& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Matrix<double, N, 1> z;
+  for (int i = 0; i < N; ++i) z[i] = normal(rng);
+  return g.mean + Eigen::Map<const Eigen::MatrixXd>(factor.data(), N, N) *
+                      Eigen::Map<const Eigen::VectorXd>(z.data(), N);
+}
 
 }  // namespace
 
 PrimitiveDistribution::PrimitiveDistribution(
     const std::array<double, kPrimitiveTypeCount>& type_probability,
-    const std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>& g)
-    : p_(type_probability), g_(g) {
+    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g)
+    : p_(type_probability), g_(std::move(g)) {
   // Error messages are built only on failure: received graphs construct many distributions.
   double sum = 0.0;
   for (int t = 0; t < kPrimitiveTypeCount; ++t) {
@@ -65,38 +153,17 @@ PrimitiveDistribution::PrimitiveDistribution(
     }
     if (gauss.covariance.rows() != n || gauss.covariance.cols() != n)
       fail("covariance is not " + std::to_string(n) + " x " + std::to_string(n));
-    if (!gauss.covariance.allFinite()) fail("covariance is not finite");
-    // The mean must be a usable primitive with a unit quaternion / axis (kept as given, so
-    // that reading a written distribution reproduces it exactly).
-    try {
-      Primitive::fromState(type, gauss.mean);
-    } catch (const InputError& e) {
-      fail(std::string("mean is not a usable state: ") + e.what());
+    switch (type) {
+      case PrimitiveType::kBox:
+        checkAndFactor<10>(gauss, &chol_box_, fail);
+        break;
+      case PrimitiveType::kCylinder:
+        checkAndFactor<8>(gauss, &chol_cylinder_, fail);
+        break;
+      case PrimitiveType::kSphere:
+        checkAndFactor<4>(gauss, &chol_sphere_, fail);
+        break;
     }
-    const double unit = type == PrimitiveType::kBox        ? gauss.mean.segment<4>(3).norm()
-                        : type == PrimitiveType::kCylinder ? gauss.mean.segment<3>(3).norm()
-                                                           : 1.0;
-    if (!(std::abs(unit - 1.0) <= 1e-6)) fail("mean's quaternion / axis is not unit");
-    const double scale = std::max(1e-300, gauss.covariance.cwiseAbs().maxCoeff());
-    if (!((gauss.covariance - gauss.covariance.transpose()).cwiseAbs().maxCoeff() <=
-          1e-9 * scale))
-      fail("covariance is not symmetric");
-    gauss.covariance = 0.5 * (gauss.covariance + gauss.covariance.transpose()).eval();
-    if (gauss.hypotheses < 0 || !std::isfinite(gauss.effective_samples) ||
-        gauss.effective_samples < 0.0)
-      fail("hypothesis counts are negative");
-    // The sampling factor L (L L^T = covariance). A Cholesky factorization that succeeds proves
-    // the matrix positive definite; only a merely semi-definite (or indefinite) one pays for the
-    // eigen decomposition, which both checks it and gives the square root.
-    Eigen::LLT<Eigen::MatrixXd> llt(gauss.covariance);
-    if (llt.info() == Eigen::Success) {
-      chol_[t] = llt.matrixL();
-      continue;
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gauss.covariance);
-    if (!(eig.eigenvalues().minCoeff() >= -1e-9 * scale))
-      fail("covariance is not positive semi-definite");
-    chol_[t] = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }
 }
 
@@ -141,12 +208,11 @@ Primitive PrimitiveDistribution::sample(PrimitiveType type, Rng& rng) const {
   if (!g)
     throw std::logic_error(std::string("PrimitiveDistribution::sample: no ") + toString(type) +
                            " Gaussian");
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const int n = static_cast<int>(g->mean.size());
-  Eigen::VectorXd z(n);
-  for (int i = 0; i < n; ++i) z[i] = normal(rng);
-  Eigen::VectorXd x = g->mean + chol_[t] * z;
-  for (int i : sizeIndices(type)) x[i] = std::max(std::abs(x[i]), kMinimumSampledSize);
+  Eigen::VectorXd x = type == PrimitiveType::kBox        ? drawState<10>(*g, chol_box_, rng)
+                      : type == PrimitiveType::kCylinder ? drawState<8>(*g, chol_cylinder_, rng)
+                                                         : drawState<4>(*g, chol_sphere_, rng);
+  for (Eigen::Index i = firstSizeIndex(type); i < x.size(); ++i)
+    x[i] = std::max(std::abs(x[i]), kMinimumSampledSize);
   // A rotation / axis drawn (improbably) at the origin: fall back to the mean's.
   if (type == PrimitiveType::kBox && x.segment<4>(3).norm() < 1e-9)
     x.segment<4>(3) = g->mean.segment<4>(3);

@@ -33,8 +33,10 @@ class PrimitiveDistribution {
   ///         Gaussian's type or dimensions are wrong, its mean is not a usable state (unit
   ///         quaternion / axis within 1e-6, positive sizes) or its covariance is not
   ///         finite, symmetric and positive semi-definite (within 1e-9 relative).
+  /// The Gaussians are taken by value: pass them with std::move to avoid copying them (the
+  /// covariance is symmetrized in place, 0.5 (C + C^T)). No other heap allocation.
   PrimitiveDistribution(const std::array<double, kPrimitiveTypeCount>& type_probability,
-                        const std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>& g);
+                        std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g);
 
   /// True for a default-constructed distribution.
   bool empty() const { return p_[0] + p_[1] + p_[2] == 0.0; }
@@ -64,8 +66,12 @@ class PrimitiveDistribution {
  private:
   std::array<double, kPrimitiveTypeCount> p_{0.0, 0.0, 0.0};
   std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g_;
-  // Square roots of the covariances (L with L L^T = covariance), cached for sampling.
-  std::array<Eigen::MatrixXd, kPrimitiveTypeCount> chol_;
+  // Square roots of the covariances (L with L L^T = covariance), cached for sampling; one per
+  // type, of that type's fixed state dimension (no heap storage). Zero while a type has no
+  // Gaussian.
+  Eigen::Matrix<double, 10, 10> chol_box_ = Eigen::Matrix<double, 10, 10>::Zero();
+  Eigen::Matrix<double, 8, 8> chol_cylinder_ = Eigen::Matrix<double, 8, 8>::Zero();
+  Eigen::Matrix<double, 4, 4> chol_sphere_ = Eigen::Matrix<double, 4, 4>::Zero();
 };
 
 }  // namespace cairn
