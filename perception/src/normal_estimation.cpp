@@ -151,6 +151,58 @@ __attribute__((target("avx2"))) void momentsAvx2(const double* xyz1, const int* 
   std::copy(r, r + 9, out);
 }
 
+// selectWithinAvx2 and momentsAvx2 in one pass: the moments of the offsets from q of the points
+// of [b, e) within the radius, added to state (a = (m00, m01, m02, s0), b = (m11, m12, m22, s1),
+// s2: the vectors of momentsAvx2 and its scalar, carried over the calls of one query) in the
+// order selectWithin would list them; returns their number. The same operations on the same
+// values in the same order as the two functions one after the other.
+__attribute__((target("avx2"))) std::size_t selectMomentsAvx2(const double* x, const double* y,
+                                                               const double* z, const double* xyz1,
+                                                               std::size_t b, std::size_t e,
+                                                               const double* q, double r2,
+                                                               double* state) {
+  const __m256d qx = _mm256_set1_pd(q[0]), qy = _mm256_set1_pd(q[1]), qz = _mm256_set1_pd(q[2]);
+  const __m256d rr = _mm256_set1_pd(r2);
+  const double q4a[4] = {q[0], q[1], q[2], 0.0};
+  const __m256d q4 = _mm256_loadu_pd(q4a);
+  __m256d a = _mm256_loadu_pd(state), bb = _mm256_loadu_pd(state + 4);
+  __m128d s2 = _mm_load_sd(state + 8);
+  std::size_t count = 0, j = b;
+// The moments' step for point i (a macro: a lambda would not be compiled for AVX2).
+#define CAIRN_ADD_MOMENTS(i)                                                    \
+  {                                                                             \
+    const __m256d d = _mm256_sub_pd(_mm256_loadu_pd(xyz1 + 4 * (i)), q4);       \
+    const __m256d d0 = _mm256_permute4x64_pd(d, 0x00); /* d0 d0 d0 d0 */        \
+    const __m256d u = _mm256_permute4x64_pd(d, 0x65);  /* d1 d1 d2 d1 */        \
+    const __m256d v = _mm256_permute4x64_pd(d, 0xE9);  /* d1 d2 d2 1 */         \
+    a = _mm256_add_pd(a, _mm256_mul_pd(d0, d));                                 \
+    bb = _mm256_add_pd(bb, _mm256_mul_pd(u, v));                                \
+    s2 = _mm_add_sd(s2, _mm256_extractf128_pd(d, 1)); /* the low lane: s2 + d2 */ \
+    ++count;                                                                    \
+  }
+  for (; j + 4 <= e; j += 4) {
+    const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(x + j), qx);
+    const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(y + j), qy);
+    const __m256d ez = _mm256_sub_pd(_mm256_loadu_pd(z + j), qz);
+    const __m256d d2 = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)), _mm256_mul_pd(ez, ez));
+    unsigned mask = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rr, _CMP_LT_OQ)));
+    while (mask != 0) {
+      CAIRN_ADD_MOMENTS(j + static_cast<std::size_t>(__builtin_ctz(mask)))
+      mask &= mask - 1;
+    }
+  }
+  for (; j < e; ++j) {
+    const double ex = x[j] - q[0], ey = y[j] - q[1], ez = z[j] - q[2];
+    if ((ex * ex + ey * ey) + ez * ez < r2) CAIRN_ADD_MOMENTS(j)
+  }
+#undef CAIRN_ADD_MOMENTS
+  _mm256_storeu_pd(state, a);
+  _mm256_storeu_pd(state + 4, bb);
+  _mm_store_sd(state + 8, s2);
+  return count;
+}
+
 MomentsFn moments() {
   static const MomentsFn fn = __builtin_cpu_supports("avx2") ? momentsAvx2 : momentsScalar;
   return fn;
@@ -261,6 +313,40 @@ class CellGrid {
     return count;
   }
 
+  // With AVX2: the moments (momentsAvx2's sums) of the offsets from q of the points within the
+  // radius, in the order within() lists them, without listing them; returns their number and
+  // the sums in m (as momentsAvx2's out).
+  std::size_t withinMoments(const Eigen::Vector3d& q, double r2, double* m) const {
+    const std::array<std::int64_t, 3> c = cellOf(q);
+    const double q3[3] = {q.x(), q.y(), q.z()};
+    double state[9] = {};
+    std::size_t count = 0;
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const std::int64_t first = key({c[0] + dx, c[1] + dy, c[2] - 1});
+        const std::int64_t last = key({c[0] + dx, c[1] + dy, c[2] + 1});
+        auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
+                                   [](const Cell& a, std::int64_t k) { return a.key < k; });
+        for (; it != cells_.end() && it->key <= last; ++it) {
+          double g2 = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            const double below = it->lo[a] - q3[a], above = q3[a] - it->hi[a];
+            const double g = below > 0.0 ? below : (above > 0.0 ? -above : 0.0);
+            g2 += g * g;
+          }
+          if (g2 >= r2) continue;
+          count += selectMomentsAvx2(x_.data(), y_.data(), z_.data(), xyz1_.data(), it->begin,
+                                     it->end, q3, r2, state);
+        }
+      }
+    }
+    // state: a = (m00, m01, m02, s0), b = (m11, m12, m22, s1), s2.
+    const double r[9] = {state[3], state[7], state[8], state[0], state[1],
+                         state[2], state[4], state[5], state[6]};
+    std::copy(r, r + 9, m);
+    return count;
+  }
+
   std::size_t size() const { return key_.size(); }
   const double* xyz1() const { return xyz1_.data(); }
 
@@ -297,17 +383,25 @@ std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& point
   const CellGrid grid(points, radius);
   const double r2 = radius * radius;
   const MomentsFn sums = moments();
+  // AVX2: selection and moments in one pass (selectWithinAvx2 then momentsAvx2, fused).
+  const bool fused = sums == momentsAvx2 && selectWithin() == selectWithinAvx2;
   // Room for every point, plus one: the selection writes one position past its count.
   std::unique_ptr<int[]> near(new int[grid.size() + 1]);
   for (std::size_t i = 0; i < query.size(); ++i) {
     const Eigen::Vector3d q = points[static_cast<std::size_t>(query[i])].cast<double>();
-    const int count = static_cast<int>(grid.within(q, r2, near.get()));
-    if (count < 3) continue;
     // Moments of the offsets from q (centimetres, not metres from the camera: no cancellation),
     // summed in the neighbours' order; the second moments' six distinct entries.
-    const double q3[3] = {q.x(), q.y(), q.z()};
     double m[9];
-    sums(grid.xyz1(), near.get(), count, q3, m);
+    int count;
+    if (fused) {
+      count = static_cast<int>(grid.withinMoments(q, r2, m));
+      if (count < 3) continue;
+    } else {
+      count = static_cast<int>(grid.within(q, r2, near.get()));
+      if (count < 3) continue;
+      const double q3[3] = {q.x(), q.y(), q.z()};
+      sums(grid.xyz1(), near.get(), count, q3, m);
+    }
     const double s0 = m[0], s1 = m[1], s2 = m[2], m00 = m[3], m01 = m[4], m02 = m[5], m11 = m[6],
                  m12 = m[7], m22 = m[8];
     Eigen::Matrix3d second;
