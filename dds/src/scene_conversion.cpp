@@ -83,6 +83,72 @@ bool covariancePassesQuickChecks(const Eigen::Map<const RowMajorMatrix>& c) {
   return true;
 }
 
+// Reads the Gaussians of message object `m` into *gaussians (scratch; a type absent from the
+// message is reset), checking each in the message's order. `quick_psd_checks` adds the O(n^2)
+// necessary conditions for positive semi-definiteness (see covariancePassesQuickChecks): only
+// for the error message, after PrimitiveDistribution (the full test) has rejected the object.
+template <class FieldFn>
+void readGaussians(const cairn_msgs::msg::ObjectDistribution& m, const FieldFn& field,
+                   bool quick_psd_checks,
+                   std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>* gaussians) {
+  using detail::require;
+  std::array<bool, kPrimitiveTypeCount> present{};
+  for (const cairn_msgs::msg::TypeGaussian& gm : m.gaussians()) {
+    require(gm.type() < kPrimitiveTypeCount, [&] {
+      return field() + ".gaussians.type: unknown primitive type " + std::to_string(gm.type()) +
+             " (0 box, 1 cylinder, 2 sphere)";
+    });
+    const PrimitiveType type = static_cast<PrimitiveType>(gm.type());
+    const auto gfield = [&] { return field() + "." + toString(type); };
+    require(!present[gm.type()], [&] { return gfield() + ": the type appears twice"; });
+    const std::uint32_t dim = static_cast<std::uint32_t>(stateDimension(type));
+    require(gm.dimension() == dim, [&] {
+      return gfield() + ".dimension: " + std::to_string(gm.dimension()) + ", a " +
+             toString(type) + " state has " + std::to_string(dim);
+    });
+    require(gm.mean().size() == dim, [&] {
+      return gfield() + ".mean: " + std::to_string(gm.mean().size()) + " values for dimension " +
+             std::to_string(dim);
+    });
+    require(gm.covariance().size() == static_cast<std::size_t>(dim) * dim, [&] {
+      return gfield() + ".covariance: " + std::to_string(gm.covariance().size()) +
+             " values for dimension " + std::to_string(dim) + " (need " +
+             std::to_string(dim * dim) + ")";
+    });
+    require(allFinite(gm.mean()), [&] { return gfield() + ".mean: a value is not finite"; });
+    require(allFinite(gm.covariance()),
+            [&] { return gfield() + ".covariance: a value is not finite"; });
+    require(std::isfinite(gm.effective_samples()) && gm.effective_samples() >= 0,
+            [&] { return gfield() + ".effective_samples: not a finite non-negative number"; });
+    require(gm.hypotheses() >= 0, [&] { return gfield() + ".hypotheses: negative"; });
+    const Eigen::Map<const RowMajorMatrix> cov(gm.covariance().data(), dim, dim);
+    // O(n^2) necessary conditions for a symmetric positive semi-definite matrix: a
+    // non-negative diagonal and |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0),
+    // within the same relative tolerance as the full test (PrimitiveDistribution's), which
+    // rejects whatever fails them; they give the more specific message. Symmetry itself is
+    // PrimitiveDistribution's check (same tolerance).
+    require(!quick_psd_checks || covariancePassesQuickChecks(cov), [&] {
+      return gfield() +
+             ": the covariance is not positive semi-definite (a negative diagonal "
+             "entry or an off-diagonal entry beyond its 2x2 minor)";
+    });
+    present[gm.type()] = true;
+    if (!(*gaussians)[gm.type()]) (*gaussians)[gm.type()].emplace();
+    TypeGaussian& g = *(*gaussians)[gm.type()];
+    g.type = type;
+    g.mean = Eigen::Map<const Eigen::VectorXd>(gm.mean().data(), dim);
+    // Copied as it lies: read column-major it is the transpose, which is the same to
+    // PrimitiveDistribution (its symmetry check is symmetric and it keeps 0.5 (C + C^T)).
+    g.covariance.resize(dim, dim);
+    std::copy(gm.covariance().begin(), gm.covariance().end(), g.covariance.data());
+    g.hypotheses = gm.hypotheses();
+    g.effective_samples = gm.effective_samples();
+  }
+  for (int k = 0; k < kPrimitiveTypeCount; ++k) {
+    if (!present[k]) (*gaussians)[k].reset();
+  }
+}
+
 }  // namespace
 
 void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGraph* msg) {
@@ -208,68 +274,26 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
       p[k] = m.type_probability()[k];
       require(std::isfinite(p[k]), [&] { return field() + ".type_probability: not finite"; });
     }
-    std::array<bool, kPrimitiveTypeCount> present{};
-    for (const cairn_msgs::msg::TypeGaussian& gm : m.gaussians()) {
-      require(gm.type() < kPrimitiveTypeCount, [&] {
-        return field() + ".gaussians.type: unknown primitive type " + std::to_string(gm.type()) +
-               " (0 box, 1 cylinder, 2 sphere)";
-      });
-      const PrimitiveType type = static_cast<PrimitiveType>(gm.type());
-      const auto gfield = [&] { return field() + "." + toString(type); };
-      require(!present[gm.type()], [&] { return gfield() + ": the type appears twice"; });
-      const std::uint32_t dim = static_cast<std::uint32_t>(stateDimension(type));
-      require(gm.dimension() == dim, [&] {
-        return gfield() + ".dimension: " + std::to_string(gm.dimension()) + ", a " +
-               toString(type) + " state has " + std::to_string(dim);
-      });
-      require(gm.mean().size() == dim, [&] {
-        return gfield() + ".mean: " + std::to_string(gm.mean().size()) + " values for dimension " +
-               std::to_string(dim);
-      });
-      require(gm.covariance().size() == static_cast<std::size_t>(dim) * dim, [&] {
-        return gfield() + ".covariance: " + std::to_string(gm.covariance().size()) +
-               " values for dimension " + std::to_string(dim) + " (need " +
-               std::to_string(dim * dim) + ")";
-      });
-      require(allFinite(gm.mean()), [&] { return gfield() + ".mean: a value is not finite"; });
-      require(allFinite(gm.covariance()),
-              [&] { return gfield() + ".covariance: a value is not finite"; });
-      require(std::isfinite(gm.effective_samples()) && gm.effective_samples() >= 0,
-              [&] { return gfield() + ".effective_samples: not a finite non-negative number"; });
-      require(gm.hypotheses() >= 0, [&] { return gfield() + ".hypotheses: negative"; });
-      const Eigen::Map<const RowMajorMatrix> cov(gm.covariance().data(), dim, dim);
-      // O(n^2) necessary conditions for a symmetric positive semi-definite matrix, checked here
-      // before the full test (PrimitiveDistribution's): a non-negative diagonal and
-      // |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0), within the same relative
-      // tolerance. Symmetry itself is PrimitiveDistribution's check (same tolerance).
-      require(covariancePassesQuickChecks(cov), [&] {
-        return gfield() +
-               ": the covariance is not positive semi-definite (a negative diagonal "
-               "entry or an off-diagonal entry beyond its 2x2 minor)";
-      });
-      present[gm.type()] = true;
-      if (!gaussians[gm.type()]) gaussians[gm.type()].emplace();
-      TypeGaussian& g = *gaussians[gm.type()];
-      g.type = type;
-      g.mean = Eigen::Map<const Eigen::VectorXd>(gm.mean().data(), dim);
-      g.covariance = cov;
-      g.hypotheses = gm.hypotheses();
-      g.effective_samples = gm.effective_samples();
-    }
-    for (int k = 0; k < kPrimitiveTypeCount; ++k) {
-      if (!present[k]) gaussians[k].reset();
-    }
     const bool any_probability = p[0] != 0.0 || p[1] != 0.0 || p[2] != 0.0;
-    if (o.fit) {
-      try {
-        o.distribution = PrimitiveDistribution(p, std::move(gaussians));
-      } catch (const InputError& e) {
-        throw InputError(field() + ": " + e.what());
+    try {
+      readGaussians(m, field, false, &gaussians);
+      if (o.fit) {
+        try {
+          o.distribution = PrimitiveDistribution(p, std::move(gaussians));
+        } catch (const InputError& e) {
+          throw InputError(field() + ": " + e.what());
+        }
+      } else {
+        require(!any_probability && m.gaussians().empty(),
+                [&] { return field() + ": unfit but has a type distribution"; });
+        o.distribution = PrimitiveDistribution();
       }
-    } else {
-      require(!any_probability && m.gaussians().empty(),
-              [&] { return field() + ": unfit but has a type distribution"; });
-      o.distribution = PrimitiveDistribution();
+    } catch (const InputError&) {
+      // Rejected: the Gaussians' checks again, now with the quick PSD ones, in the message's
+      // order, so that the first failing check names the problem (as when each Gaussian's
+      // quick checks ran before the next Gaussian's); else the first error stands.
+      readGaussians(m, field, true, &gaussians);
+      throw;
     }
     require(m.best().size() <= 1, [&] { return field() + ".best: more than one primitive"; });
     if (m.best().empty()) {

@@ -70,31 +70,34 @@ void checkAndFactor(TypeGaussian& gauss, Square<N>* factor, const Fail& fail) {
                                                            : 1.0;
     if (!(std::abs(unit - 1.0) <= 1e-6)) fail("mean's quaternion / axis is not unit");
   }
-  // Symmetric within 1e-9 of the largest magnitude, then 0.5 (C + C^T) in place (the same
-  // arithmetic per entry as the expression; the diagonal too, 0.5 (c + c)).
+  // Symmetric within 1e-9 of the largest magnitude, and 0.5 (C + C^T) in place (the same
+  // arithmetic per entry as the expression; the diagonal too, 0.5 (c + c)): one pass over the
+  // pairs; on failure the object is not made, so the overwritten entries do not matter.
   double scale = 1e-300;
   double asymmetry = 0.0;
   for (int j = 0; j < N; ++j) {
-    for (int i = 0; i < N; ++i) {
-      scale = std::max(scale, std::abs(c(i, j)));
-      asymmetry = std::max(asymmetry, std::abs(c(i, j) - c(j, i)));
+    for (int i = j; i < N; ++i) {
+      const double a = c(i, j);
+      const double b = c(j, i);
+      scale = std::max(scale, std::max(std::abs(a), std::abs(b)));
+      asymmetry = std::max(asymmetry, std::abs(a - b));
+      c(i, j) = c(j, i) = 0.5 * (a + b);
     }
   }
   if (!(asymmetry <= 1e-9 * scale)) fail("covariance is not symmetric");
-  for (int j = 0; j < N; ++j) {
-    for (int i = j; i < N; ++i) c(i, j) = c(j, i) = 0.5 * (c(i, j) + c(j, i));
-  }
   if (gauss.hypotheses < 0 || !std::isfinite(gauss.effective_samples) ||
       gauss.effective_samples < 0.0)
     fail("hypothesis counts are negative");
   // The sampling factor. A Cholesky factorization that succeeds proves the matrix positive
   // definite; only a merely semi-definite (or indefinite) one pays for the eigen
-  // decomposition, which both checks it and gives the square root. (The fixed-size
-  // factorization does the same arithmetic in the same order as the dynamic-size one: its
-  // factor, and so every sampled scene, is bit-identical.)
-  const Eigen::LLT<Square<N>> llt(c);
+  // decomposition, which both checks it and gives the square root. Factorized in place in
+  // *factor (its strict upper part then zeroed). The fixed-size factorization does the same
+  // arithmetic in the same order as the dynamic-size one: its factor, and so every sampled
+  // scene, is bit-identical.
+  *factor = c;
+  const Eigen::LLT<Eigen::Ref<Square<N>>> llt(*factor);
   if (llt.info() == Eigen::Success) {
-    *factor = llt.matrixL();
+    factor->template triangularView<Eigen::StrictlyUpper>().setZero();
     return;
   }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gauss.covariance);
