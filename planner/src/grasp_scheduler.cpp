@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -247,9 +248,23 @@ class Scheduler {
     const std::string who = std::string(toString(kind)) + " of object " + std::to_string(object) +
                             " by the " + toString(h) + " hand: ";
     if (candidates == 0) {
-      return failed(h, object, kind, PlanningFailure::kNoCollisionFreeGrasp,
-                    who + "no candidate fits the gripper (opening up to " +
-                        std::to_string(gripper().max_opening) + " m)");
+      // Say which limit it is: the object's narrowest grip against the opening, or the rest.
+      const Primitive& p = scene_.objects[scene_.indexOf(object)].primitive;
+      const double narrowest =
+          p.box() ? p.box()->size.minCoeff()
+                  : 2.0 * (p.cylinder() ? p.cylinder()->radius : p.sphere()->radius);
+      const double grip = narrowest + 2.0 * o_.candidates.finger_clearance;
+      std::ostringstream m;
+      m << std::setprecision(3) << "no candidate fits the gripper: ";
+      if (grip > gripper().max_opening) {
+        m << "the object is " << narrowest << " m across at its narrowest, " << grip
+          << " m with the finger clearance, and the gripper opens up to " << gripper().max_opening
+          << " m";
+      } else {
+        m << "every grip of its " << toString(p.type())
+          << " approaches from below or leaves the fingers too little depth above the table";
+      }
+      return failed(h, object, kind, PlanningFailure::kNoCollisionFreeGrasp, who + m.str());
     }
     if (reachable == 0) {
       return failed(h, object, kind, PlanningFailure::kUnreachable,

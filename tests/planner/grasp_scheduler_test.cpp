@@ -144,6 +144,20 @@ TEST(GraspScheduler, ObjectBeyondBothWorkspacesIsUnreachable) {
   EXPECT_NE(s.actions[0].reason.find("workspace"), std::string::npos) << s.actions[0].reason;
 }
 
+TEST(GraspScheduler, ObjectWiderThanTheOpeningSaysHowWide) {
+  synthetic::SceneBuilder b;
+  b.addBoxOnTable({0.14, 0.22, 0.12}, 0.0, 0.0);  // 12 cm at its narrowest: no grip fits 10 cm
+  const PlanningScene scene = planningSceneFrom(b.scene(), 0.0, "wide");
+  const GraspSchedule s = scheduleGrasps(scene, makePlan(scene, {step(2)}));
+  ASSERT_FALSE(s.complete);
+  ASSERT_EQ(s.actions.size(), 1u);
+  const GraspAction& a = s.actions[0];
+  EXPECT_EQ(a.failure, PlanningFailure::kNoCollisionFreeGrasp);
+  EXPECT_NE(a.reason.find("0.12 m across at its narrowest, 0.136 m with the finger clearance"),
+            std::string::npos)
+      << a.reason;
+  EXPECT_NE(a.reason.find("opens up to 0.1 m"), std::string::npos) << a.reason;
+}
 TEST(GraspScheduler, TinyIterationBudgetIsReportedAsTimeBudget) {
   GraspSchedulerOptions o;
   o.motion.try_straight = false;
