@@ -127,7 +127,8 @@ class Detector {
     const detail::Separation s = detail::tableSeparation(table_, b);
     if (!(s.distance < options_.delta)) return false;
     const Eigen::Vector3d& n = table_.normal;
-    std::vector<Eigen::Vector3d> feature;
+    thread_local std::vector<Eigen::Vector3d> feature;
+    feature.clear();
     detail::appendFeature(b, -n, options_.feature_depth + std::max(0.0, -s.distance), tol_,
                           &feature);
     Polygon2 region = project(feature, table_t1_, table_t2_);
@@ -150,7 +151,10 @@ class Detector {
                   Eigen::Vector3d* t1, Eigen::Vector3d* t2) const {
     const Eigen::Vector3d& n = s.normal;
     const double window = options_.feature_depth + std::max(0.0, -s.distance);
-    std::vector<Eigen::Vector3d> fa, fb;
+    // Per-thread buffers: one pair after another, thousands per analysed scene.
+    thread_local std::vector<Eigen::Vector3d> fa, fb;
+    fa.clear();
+    fb.clear();
     detail::appendFeature(a, n, window, tol_, &fa);
     detail::appendFeature(b, -n, window, tol_, &fb);
     detail::planeBasis(n, hint_, t1, t2);

@@ -30,6 +30,27 @@ void appendPolytopeCap(const Eigen::Vector3d* v, const double* s, int nv, const 
   }
 }
 
+// cos and sin of 2 pi i / n for i < n, n in [8, 64] (the regular polygons of cylinder caps
+// and rims): the same expressions as computed in place, evaluated once.
+struct UnitCircleTable {
+  static constexpr int kMin = 8, kMax = 64;
+  double cos_phi[kMax + 1][kMax], sin_phi[kMax + 1][kMax];
+  UnitCircleTable() {
+    for (int n = kMin; n <= kMax; ++n) {
+      for (int i = 0; i < n; ++i) {
+        const double phi = 2.0 * M_PI * i / n;
+        cos_phi[n][i] = std::cos(phi);
+        sin_phi[n][i] = std::sin(phi);
+      }
+    }
+  }
+};
+
+const UnitCircleTable& unitCircle() {
+  static const UnitCircleTable table;
+  return table;
+}
+
 }  // namespace
 
 Eigen::Vector3d ConvexBody::supportPoint(const Eigen::Vector3d& u) const {
@@ -168,9 +189,18 @@ void appendFeature(const ConvexBody& body, const Eigen::Vector3d& u, double wind
       if (std::abs(ua) >= tol.cos_angle) {
         // The cap facing u, as a regular polygon.
         const Eigen::Vector3d cc = body.center + sgn(ua) * hh * a;
+        if (k > UnitCircleTable::kMax) {
+          for (int i = 0; i < k; ++i) {
+            const double phi = 2.0 * M_PI * i / k;
+            out->push_back(cc + r * (std::cos(phi) * e1 + std::sin(phi) * e2));
+          }
+          return;
+        }
+        const double* cos_phi = unitCircle().cos_phi[k];
+        const double* sin_phi = unitCircle().sin_phi[k];
+        out->reserve(out->size() + k);
         for (int i = 0; i < k; ++i) {
-          const double phi = 2.0 * M_PI * i / k;
-          out->push_back(cc + r * (std::cos(phi) * e1 + std::sin(phi) * e2));
+          out->push_back(cc + r * (cos_phi[i] * e1 + sin_phi[i] * e2));
         }
         return;
       }
@@ -199,9 +229,11 @@ void appendFeature(const ConvexBody& body, const Eigen::Vector3d& u, double wind
       Eigen::Vector3d v[2 * kMax];
       double s[2 * kMax];
       int edges[3 * kMax][2];
+      static_assert(kMax == UnitCircleTable::kMax, "the table covers the rim polygons");
+      const double* cos_phi = unitCircle().cos_phi[kk];
+      const double* sin_phi = unitCircle().sin_phi[kk];
       for (int i = 0; i < kk; ++i) {
-        const double phi = 2.0 * M_PI * i / kk;
-        const Eigen::Vector3d radial = r * (std::cos(phi) * e1 + std::sin(phi) * e2);
+        const Eigen::Vector3d radial = r * (cos_phi[i] * e1 + sin_phi[i] * e2);
         v[i] = body.center - hh * a + radial;
         v[kk + i] = body.center + hh * a + radial;
         s[i] = u.dot(v[i]);

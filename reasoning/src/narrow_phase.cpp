@@ -164,27 +164,61 @@ bool fclWitness(const ConvexBody& a, const ConvexBody& b, Eigen::Vector3d* p_a,
   }
 }
 
-// Local search on the unit sphere for the maximum of the separation (a compass search whose
-// pattern turns between step reductions). For separated convex bodies every local maximum is
-// the global one.
-Separation refineLocally(const ConvexBody& a, const ConvexBody& b, Separation start) {
-  Eigen::Vector3d u = start.normal;
-  double f = separationAlong(a, b, u);
-  // One compass level: the first of 8 directions at angle `step` that improves f.
-  double cs = 0.0, sn = 0.0, dir_c[8], dir_s[8];
-  auto setLevel = [&](double step, double phase) {
+// One level of the compass search below: 8 directions at angle `step` around the current
+// one, the pattern turned by `phase`.
+struct CompassLevel {
+  double cs = 0.0, sn = 0.0, dir_c[8] = {}, dir_s[8] = {};
+  CompassLevel() = default;
+  CompassLevel(double step, double phase) {
     cs = std::cos(step);
     sn = std::sin(step);
     for (int k = 0; k < 8; ++k) {
       dir_c[k] = std::cos(phase + k * M_PI / 4.0);
       dir_s[k] = std::sin(phase + k * M_PI / 4.0);
     }
-  };
+  }
+};
+
+constexpr double kFinestStep = 1e-6;
+constexpr double kFirstStep = 0.05;
+
+// The levels do not depend on the bodies: computed once, in the order the search visits them
+// (the same arithmetic as computing them in place).
+struct CompassLevels {
+  CompassLevel finest{kFinestStep, 0.0};
+  std::vector<CompassLevel> levels;  // levels[l]: the step after l reductions
+  CompassLevels() {
+    double step = kFirstStep, phase = 0.0;
+    levels.emplace_back(step, phase);
+    while (step > kFinestStep) {
+      step *= 0.5;
+      phase += 0.6180339887 * M_PI / 4.0;
+      levels.emplace_back(step, phase);
+    }
+  }
+};
+
+const CompassLevels& compassLevels() {
+  static const CompassLevels table;
+  return table;
+}
+
+// Local search on the unit sphere for the maximum of the separation (a compass search whose
+// pattern turns between step reductions). For separated convex bodies every local maximum is
+// the global one.
+Separation refineLocally(const ConvexBody& a, const ConvexBody& b, Separation start) {
+  Eigen::Vector3d u = start.normal;
+  double f = separationAlong(a, b, u);
+  const CompassLevels& table = compassLevels();
+  // One compass level: the first of 8 directions at angle `step` that improves f.
+  const CompassLevel* level = &table.finest;
   auto tryLevel = [&]() {
     Eigen::Vector3d t1, t2;
     planeBasis(u, Eigen::Vector3d(0.3, 0.5, 0.8), &t1, &t2);
+    const double cs = level->cs, sn = level->sn;
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d v = (cs * u + sn * (dir_c[k] * t1 + dir_s[k] * t2)).normalized();
+      const Eigen::Vector3d v =
+          (cs * u + sn * (level->dir_c[k] * t1 + level->dir_s[k] * t2)).normalized();
       const double fv = separationAlong(a, b, v);
       if (fv > f + 1e-13) {
         u = v;
@@ -196,16 +230,14 @@ Separation refineLocally(const ConvexBody& a, const ConvexBody& b, Separation st
   };
   // A candidate that is already a local maximum (the usual face or witness direction) costs
   // one probe at the finest scale.
-  constexpr double kFinest = 1e-6;
-  setLevel(kFinest, 0.0);
   if (!tryLevel()) return start;
-  double step = 0.05, phase = 0.0;
-  setLevel(step, phase);
-  for (int iter = 0; iter < 400 && step > kFinest; ++iter) {
+  double step = kFirstStep;
+  size_t l = 0;
+  level = &table.levels[l];
+  for (int iter = 0; iter < 400 && step > kFinestStep; ++iter) {
     if (!tryLevel()) {
       step *= 0.5;
-      phase += 0.6180339887 * M_PI / 4.0;
-      setLevel(step, phase);
+      level = &table.levels[++l];
     }
   }
   if (f > start.distance) {
@@ -244,20 +276,23 @@ Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refin
   } else {
     // Box-cylinder or cylinder-cylinder: analytic candidate axes.
     best.distance = -1e300;
-    std::vector<Eigen::Vector3d> axes_a, axes_b;
-    auto axesOf = [](const ConvexBody& body, std::vector<Eigen::Vector3d>* axes) {
+    struct Axes {
+      Eigen::Vector3d u[3];
+      int n = 0;
+    } axes_a, axes_b;
+    auto axesOf = [](const ConvexBody& body, Axes* axes) {
       if (body.kind == Kind::kBox) {
-        for (int i = 0; i < 3; ++i) axes->push_back(body.R.col(i));
+        for (int i = 0; i < 3; ++i) axes->u[axes->n++] = body.R.col(i);
       } else {
-        axes->push_back(body.axis);
+        axes->u[axes->n++] = body.axis;
       }
     };
     axesOf(a, &axes_a);
     axesOf(b, &axes_b);
-    for (const auto& u : axes_a) consider(a, b, u, &best);
-    for (const auto& u : axes_b) consider(a, b, u, &best);
-    for (const auto& u : axes_a) {
-      for (const auto& v : axes_b) consider(a, b, u.cross(v), &best);
+    for (int i = 0; i < axes_a.n; ++i) consider(a, b, axes_a.u[i], &best);
+    for (int j = 0; j < axes_b.n; ++j) consider(a, b, axes_b.u[j], &best);
+    for (int i = 0; i < axes_a.n; ++i) {
+      for (int j = 0; j < axes_b.n; ++j) consider(a, b, axes_a.u[i].cross(axes_b.u[j]), &best);
     }
     consider(a, b, b.center - a.center, &best);
     // Radial directions of each cylinder towards the other body's centre and box corners.

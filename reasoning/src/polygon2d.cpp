@@ -139,26 +139,50 @@ Polygon2 convexHull(Polygon2 points, double eps) {
     }
     hull.resize(k > 1 ? k - 1 : k);
   }
+  // A polygon whose area is large for its perimeter is neither thin nor small, which the
+  // diameter search below (quadratic in the vertices) would only confirm: every vertex lies
+  // within `width` of the diameter's line and any two within half the perimeter P of each other,
+  // so area <= width * P; with twice the area >= 4 eps P1 (P1 >= P the L1 perimeter)
+  // width >= 2 eps and the diameter >= width, by a margin far above the rounding error.
+  bool fat = false;
+  if (hull.size() >= 3) {
+    double area2 = 0.0, perimeter1 = 0.0;
+    for (size_t i = 0; i < hull.size(); ++i) {
+      const Point2& p = hull[i];
+      const Point2& q = hull[i + 1 < hull.size() ? i + 1 : 0];
+      area2 += cross(p - hull[0], q - hull[0]);
+      perimeter1 += std::abs(q.x() - p.x()) + std::abs(q.y() - p.y());
+    }
+    fat = std::isfinite(area2) && std::isfinite(perimeter1) && area2 >= 4.0 * eps * perimeter1 &&
+          area2 > 0.0;
+  }
   // Collapse degenerate sets: a diameter shorter than eps is a point; a width below eps is a
   // segment between the diameter's end points.
+  // The norm (a square root) only where the squared distance exceeds the square of the best so
+  // far: sqrt is monotone, so a pair at or below it cannot beat the best (the same pair wins).
   size_t pi = 0, qi = 0;
-  double diameter = 0.0;
-  for (size_t i = 0; i < hull.size(); ++i) {
+  double diameter = 0.0, diameter_sq = 0.0;
+  for (size_t i = 0; i < hull.size() && !fat; ++i) {
     for (size_t j = i + 1; j < hull.size(); ++j) {
-      const double d = (hull[i] - hull[j]).norm();
+      const double sq = (hull[i] - hull[j]).squaredNorm();
+      if (!(sq > diameter_sq)) continue;
+      const double d = std::sqrt(sq);
       if (d > diameter) {
         diameter = d;
+        diameter_sq = sq;
         pi = i;
         qi = j;
       }
     }
   }
-  if (diameter < eps) return {mean};
-  if (hull.size() <= 2) return hull;
-  const Point2 u = (hull[qi] - hull[pi]) / diameter;
-  double width = 0.0;
-  for (const auto& p : hull) width = std::max(width, std::abs(cross(u, p - hull[pi])));
-  if (width < eps) return {hull[pi], hull[qi]};
+  if (!fat) {
+    if (diameter < eps) return {mean};
+    if (hull.size() <= 2) return hull;
+    const Point2 u = (hull[qi] - hull[pi]) / diameter;
+    double width = 0.0;
+    for (const auto& p : hull) width = std::max(width, std::abs(cross(u, p - hull[pi])));
+    if (width < eps) return {hull[pi], hull[qi]};
+  }
   // Drop vertices within eps of the segment joining their neighbours.
   for (bool changed = true; changed && hull.size() > 3;) {
     changed = false;
@@ -199,6 +223,16 @@ Polygon2 intersectConvex(const Polygon2& a, const Polygon2& b, double eps) {
       // Each vertex's side once (the same arithmetic as edgeSide, the edge's length hoisted).
       const Point2 edge = q - p;
       const double len = edge.norm();
+      if (len >= 1e-15 && eps >= 0.0) {
+        // Every vertex on the inner side (cross >= 0, so side >= eps >= 0): the clip keeps the
+        // polygon as it is.
+        bool inside = true;
+        for (size_t k = 0; k < in.size() && inside; ++k) inside = cross(edge, in[k] - p) >= 0.0;
+        if (inside) {
+          in.swap(out);
+          continue;
+        }
+      }
       side.resize(in.size());
       for (size_t k = 0; k < in.size(); ++k) {
         side[k] = (len < 1e-15 ? edgeSide(p, q, in[k]) : cross(edge, in[k] - p) / len) + eps;
