@@ -48,6 +48,47 @@ bool meanClearlyUsable(PrimitiveType type, const Eigen::VectorXd& mean) {
   return std::abs(unit - 1.0) <= 1e-6;
 }
 
+// The Cholesky factor L (L L^T = m, lower triangular) of a symmetric N x N matrix (N >= 8)
+// in place; false when m is not numerically positive definite (a pivot <= 0). Eigen 3.4's
+// unblocked LLT written out for fixed N, with the same operations in the same order, so the
+// factor is bit-identical to Eigen::LLT's (which spends most of its time on the call overhead
+// of one matrix-vector product per column at this size): pivot k is m(k, k) minus the
+// sequential sum of row k's squares; column k below it loses, per row, the products with row k
+// summed from 0 (Eigen's matrix-vector kernel; for the last row a dot product summed from its
+// first term), then is divided by the pivot. The strict upper part is zeroed.
+template <int N>
+bool choleskyInPlace(Square<N>& m) {
+  static_assert(N >= 8, "below 8 Eigen evaluates the products differently");
+  for (int k = 0; k < N; ++k) {
+    double x = m(k, k);
+    if (k > 0) {
+      double s = m(k, 0) * m(k, 0);
+      for (int j = 1; j < k; ++j) s += m(k, j) * m(k, j);
+      x -= s;
+    }
+    if (x <= 0.0) return false;
+    m(k, k) = x = std::sqrt(x);
+    if (k > 0) {
+      if (k + 1 == N - 1) {
+        double c = m(N - 1, 0) * m(k, 0);
+        for (int j = 1; j < k; ++j) c += m(N - 1, j) * m(k, j);
+        m(N - 1, k) -= c;
+      } else {
+        for (int i = k + 1; i < N; ++i) {
+          double c = 0.0;
+          for (int j = 0; j < k; ++j) c += m(i, j) * m(k, j);
+          m(i, k) -= c;
+        }
+      }
+    }
+    for (int i = k + 1; i < N; ++i) m(i, k) /= x;
+  }
+  for (int j = 1; j < N; ++j) {
+    for (int i = 0; i < j; ++i) m(i, j) = 0.0;
+  }
+  return true;
+}
+
 // Checks the covariance of `gauss` (N = its state dimension, dimensions already checked),
 // symmetrizes it in place and writes the sampling factor L (L L^T = covariance) into *factor.
 // Fixed-size throughout: no heap temporaries. `fail(what)` throws.
@@ -91,14 +132,18 @@ void checkAndFactor(TypeGaussian& gauss, Square<N>* factor, const Fail& fail) {
   // The sampling factor. A Cholesky factorization that succeeds proves the matrix positive
   // definite; only a merely semi-definite (or indefinite) one pays for the eigen
   // decomposition, which both checks it and gives the square root. Factorized in place in
-  // *factor (its strict upper part then zeroed). The fixed-size factorization does the same
-  // arithmetic in the same order as the dynamic-size one: its factor, and so every sampled
-  // scene, is bit-identical.
+  // *factor, with the same arithmetic in the same order as Eigen::LLT<Eigen::MatrixXd>: the
+  // factor, and so every sampled scene, is bit-identical (box and cylinder: choleskyInPlace;
+  // the sphere's 4 x 4: Eigen's fixed-size LLT, which Eigen evaluates like the dynamic one).
   *factor = c;
-  const Eigen::LLT<Eigen::Ref<Square<N>>> llt(*factor);
-  if (llt.info() == Eigen::Success) {
-    factor->template triangularView<Eigen::StrictlyUpper>().setZero();
-    return;
+  if constexpr (N >= 8) {
+    if (choleskyInPlace<N>(*factor)) return;
+  } else {
+    const Eigen::LLT<Eigen::Ref<Square<N>>> llt(*factor);
+    if (llt.info() == Eigen::Success) {
+      factor->template triangularView<Eigen::StrictlyUpper>().setZero();
+      return;
+    }
   }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gauss.covariance);
   if (!(eig.eigenvalues().minCoeff() >= -1e-9 * scale))
