@@ -230,8 +230,8 @@ bool ContactOptions::isValid(std::string* why) const {
 
 void validateScene(const Scene& scene) {
   const std::string table_problem = scene.table.problem();
-  throwInputErrorUnless(table_problem.empty(), "scene table: " + table_problem);
-  throwInputErrorUnless(scene.gravity.allFinite(), "scene gravity is not finite");
+  if (!table_problem.empty()) throw InputError("scene table: " + table_problem);
+  if (!scene.gravity.allFinite()) throw InputError("scene gravity is not finite");
   // Runs once per sampled scene (twice per analysis): the messages are built only on failure.
   auto name = [](int id) { return "scene object " + std::to_string(id); };
   std::vector<int> ids;

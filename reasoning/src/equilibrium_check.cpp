@@ -166,8 +166,10 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
   std::string why;
   if (!options.isValid(&why)) throw InputError("equilibrium options: " + why);
   const double g = scene.gravity.norm();
-  throwInputErrorUnless(scene.gravity.allFinite() && g > 1e-9,
-                        "scene gravity must be a finite non-zero vector");
+  // The checks below run for every sampled scene: their messages are built only on failure.
+  if (!(scene.gravity.allFinite() && g > 1e-9)) {
+    throw InputError("scene gravity must be a finite non-zero vector");
+  }
   Impl& m = *impl_;
   m.options = options;
   m.g_unit = scene.gravity / g;
@@ -178,8 +180,9 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     d.center = o.primitive.center();
     d.weight = o.primitive.volume() * options.density * g;
     d.length = std::max(detail::boundingRadius(o.primitive), 1e-6);
-    throwInputErrorUnless(std::isfinite(d.weight) && d.weight > 0.0,
-                          "scene object " + std::to_string(o.id) + " has no positive mass");
+    if (!(std::isfinite(d.weight) && d.weight > 0.0)) {
+      throw InputError("scene object " + std::to_string(o.id) + " has no positive mass");
+    }
     m.index_of[o.id] = static_cast<int>(i);
     m.objects.push_back(d);
   }
@@ -196,15 +199,16 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     auto indexOf = [&](int id) {
       if (id == kTableId) return -1;
       auto it = m.index_of.find(id);
-      throwInputErrorUnless(it != m.index_of.end(),
-                            "contact names unknown body " + std::to_string(id));
+      if (it == m.index_of.end()) {
+        throw InputError("contact names unknown body " + std::to_string(id));
+      }
       return it->second;
     };
     pc.a = indexOf(c.body_a);
     pc.b = indexOf(c.body_b);
-    throwInputErrorUnless(pc.b >= 0, "contact body_b must be an object");
+    if (pc.b < 0) throw InputError("contact body_b must be an object");
     const Eigen::Vector3d n = c.normal.normalized();
-    throwInputErrorUnless(n.allFinite(), "contact normal is not finite");
+    if (!n.allFinite()) throw InputError("contact normal is not finite");
     // Cone edges start at the direction of gravity along the plane, so the cone does not
     // depend on the scene frame.
     Eigen::Vector3d t1, t2;

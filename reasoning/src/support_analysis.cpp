@@ -334,7 +334,7 @@ SupportRelation analyzeSupport(const Scene& scene, const SupportAnalysisOptions&
   std::string why;
   if (!options.isValid(&why)) throw InputError("support analysis options: " + why);
   validateScene(scene);
-  throwInputErrorUnless(scene.gravity.norm() > 1e-9, "scene gravity must be non-zero");
+  if (!(scene.gravity.norm() > 1e-9)) throw InputError("scene gravity must be non-zero");
   return Analysis(scene, options).run();
 }
 

@@ -55,15 +55,18 @@ void setSampleEdgesFrom(Count samples, PairsOf&& pairs_of, SupportGraph* graph) 
     one.clear();
     for (const auto& e : pairs_of(i)) {
       const std::size_t k = edgeIndex(graph->edges, e);
-      throwInputErrorUnless(k < graph->edges.size(),
-                            "support graph: sample " + std::to_string(i) + " has the edge " +
-                                std::to_string(e.first) + " -> " + std::to_string(e.second) +
-                                ", which is not among the graph's edges");
+      // Per sample and edge: the message is built only on failure.
+      if (k >= graph->edges.size()) {
+        throw InputError("support graph: sample " + std::to_string(i) + " has the edge " +
+                         std::to_string(e.first) + " -> " + std::to_string(e.second) +
+                         ", which is not among the graph's edges");
+      }
       one.push_back(static_cast<std::uint32_t>(k));
     }
     std::sort(one.begin(), one.end());
-    throwInputErrorUnless(std::adjacent_find(one.begin(), one.end()) == one.end(),
-                          "support graph: sample " + std::to_string(i) + ": an edge repeats");
+    if (std::adjacent_find(one.begin(), one.end()) != one.end()) {
+      throw InputError("support graph: sample " + std::to_string(i) + ": an edge repeats");
+    }
     graph->sample_edges.append(one.data(), one.data() + one.size());
   }
 }
