@@ -502,6 +502,92 @@ __attribute__((target_clones("avx2", "default"))) void boxFaceCodes(
   }
 }
 
+namespace {
+// F0, F1, F2: front[0..2] (the faces to fill), fixed per instantiation.
+template <bool F0, bool F1, bool F2>
+__attribute__((target("avx2"))) void boxFaceValuesAvx2(const double* p0, const double* p1,
+                                                       const double* p2, std::size_t n,
+                                                       const double mid[3], const double half[3],
+                                                       const double plane[3], const bool front[3],
+                                                       double tau, double* const face[3],
+                                                       std::size_t count[3]) {
+  const CompactTable& table = compactTable();
+  const __m256d sign = _mm256_set1_pd(-0.0), vtau = _mm256_set1_pd(tau);
+  const __m256d m0 = _mm256_set1_pd(mid[0]), m1 = _mm256_set1_pd(mid[1]),
+                m2 = _mm256_set1_pd(mid[2]);
+  const __m256d h0 = _mm256_set1_pd(half[0]), h1 = _mm256_set1_pd(half[1]),
+                h2 = _mm256_set1_pd(half[2]);
+  const __m256d l0 = _mm256_set1_pd(plane[0]), l1 = _mm256_set1_pd(plane[1]),
+                l2 = _mm256_set1_pd(plane[2]);
+  double *f0 = face[0], *f1 = face[1], *f2 = face[2];
+  std::size_t c0 = 0, c1 = 0, c2 = 0;
+  auto put = [&table](double* out, std::size_t* c, __m256d a, __m256d sel)
+      __attribute__((target("avx2"))) {
+    const int mask = _mm256_movemask_pd(sel);
+    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(table.idx[mask]));
+    _mm256_storeu_pd(out + *c, _mm256_castsi256_pd(
+                                   _mm256_permutevar8x32_epi32(_mm256_castpd_si256(a), perm)));
+    *c += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
+  };
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d a0 = _mm256_loadu_pd(p0 + i), a1 = _mm256_loadu_pd(p1 + i),
+                  a2 = _mm256_loadu_pd(p2 + i);
+    const __m256d d0 = _mm256_sub_pd(_mm256_andnot_pd(sign, _mm256_sub_pd(a0, m0)), h0);
+    const __m256d d1 = _mm256_sub_pd(_mm256_andnot_pd(sign, _mm256_sub_pd(a1, m1)), h1);
+    const __m256d d2 = _mm256_sub_pd(_mm256_andnot_pd(sign, _mm256_sub_pd(a2, m2)), h2);
+    const __m256d g1 = _mm256_cmp_pd(d1, d0, _CMP_GT_OQ);
+    const __m256d best = _mm256_blendv_pd(d0, d1, g1);
+    const __m256d g2 = _mm256_cmp_pd(d2, best, _CMP_GT_OQ);
+    if (F0) {
+      const __m256d in = _mm256_cmp_pd(_mm256_andnot_pd(sign, _mm256_sub_pd(a0, l0)), vtau, _CMP_LT_OQ);
+      put(f0, &c0, a0, _mm256_andnot_pd(g1, _mm256_andnot_pd(g2, in)));
+    }
+    if (F1) {
+      const __m256d in = _mm256_cmp_pd(_mm256_andnot_pd(sign, _mm256_sub_pd(a1, l1)), vtau, _CMP_LT_OQ);
+      put(f1, &c1, a1, _mm256_and_pd(g1, _mm256_andnot_pd(g2, in)));
+    }
+    if (F2) {
+      const __m256d in = _mm256_cmp_pd(_mm256_andnot_pd(sign, _mm256_sub_pd(a2, l2)), vtau, _CMP_LT_OQ);
+      put(f2, &c2, a2, _mm256_and_pd(g2, in));
+    }
+  }
+  std::size_t c[3] = {c0, c1, c2};
+  const double* p[3] = {p0, p1, p2};
+  for (; i < n; ++i) {
+    long long code;
+    boxFaceCodes(p0 + i, p1 + i, p2 + i, 1, mid, half, plane, front, tau, &code);
+    if (code < 3) face[code][c[code]++] = p[code][i];
+  }
+  for (int k = 0; k < 3; ++k) count[k] = c[k];
+}
+}  // namespace
+
+void boxFaceValues(const double* p0, const double* p1, const double* p2, std::size_t n,
+                   const double mid[3], const double half[3], const double plane[3],
+                   const bool front[3], double tau, double* const face[3], std::size_t count[3]) {
+  if (hasAvx2()) {
+    using Fn = void (*)(const double*, const double*, const double*, std::size_t, const double*,
+                        const double*, const double*, const bool*, double, double* const*,
+                        std::size_t*);
+    static const Fn by_front[8] = {
+        boxFaceValuesAvx2<false, false, false>, boxFaceValuesAvx2<true, false, false>,
+        boxFaceValuesAvx2<false, true, false>,  boxFaceValuesAvx2<true, true, false>,
+        boxFaceValuesAvx2<false, false, true>,  boxFaceValuesAvx2<true, false, true>,
+        boxFaceValuesAvx2<false, true, true>,   boxFaceValuesAvx2<true, true, true>};
+    const int which = (front[0] ? 1 : 0) | (front[1] ? 2 : 0) | (front[2] ? 4 : 0);
+    return by_front[which](p0, p1, p2, n, mid, half, plane, front, tau, face, count);
+  }
+  const double* p[3] = {p0, p1, p2};
+  std::size_t c[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    long long code;
+    boxFaceCodes(p0 + i, p1 + i, p2 + i, 1, mid, half, plane, front, tau, &code);
+    if (code < 3) face[code][c[code]++] = p[code][i];
+  }
+  for (int k = 0; k < 3; ++k) count[k] = c[k];
+}
+
 __attribute__((target_clones("avx2", "default"))) void boxFaceCounts(
     const double* xyz, std::size_t n, const double Rt[9], const double c[3], const double h[3],
     const double plane[3], const bool front[3], double tau, long long counts[3]) {
@@ -544,6 +630,43 @@ __attribute__((target_clones("avx2", "default"))) void projectPoints(const doubl
                                                                      double ax, double ay,
                                                                      double az, double* out) {
   for (std::size_t i = 0; i < n; ++i) out[i] = ax * x[i] + ay * y[i] + az * z[i];
+}
+
+namespace {
+__attribute__((target("avx"))) void projectPoints3Avx(const double* x, const double* y,
+                                                      const double* z, std::size_t n,
+                                                      const double a[3][3], double* const out[3]) {
+  __m256d ax[3], ay[3], az[3];
+  for (int k = 0; k < 3; ++k) {
+    ax[k] = _mm256_set1_pd(a[k][0]);
+    ay[k] = _mm256_set1_pd(a[k][1]);
+    az[k] = _mm256_set1_pd(a[k][2]);
+  }
+  double *o0 = out[0], *o1 = out[1], *o2 = out[2];
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d vx = _mm256_loadu_pd(x + i), vy = _mm256_loadu_pd(y + i),
+                  vz = _mm256_loadu_pd(z + i);
+    // (ax x + ay y) + az z, as projectPoints.
+    _mm256_storeu_pd(o0 + i, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(ax[0], vx),
+                                                         _mm256_mul_pd(ay[0], vy)),
+                                           _mm256_mul_pd(az[0], vz)));
+    _mm256_storeu_pd(o1 + i, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(ax[1], vx),
+                                                         _mm256_mul_pd(ay[1], vy)),
+                                           _mm256_mul_pd(az[1], vz)));
+    _mm256_storeu_pd(o2 + i, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(ax[2], vx),
+                                                         _mm256_mul_pd(ay[2], vy)),
+                                           _mm256_mul_pd(az[2], vz)));
+  }
+  for (; i < n; ++i)
+    for (int k = 0; k < 3; ++k) out[k][i] = a[k][0] * x[i] + a[k][1] * y[i] + a[k][2] * z[i];
+}
+}  // namespace
+
+void projectPoints3(const double* x, const double* y, const double* z, std::size_t n,
+                    const double a[3][3], double* const out[3]) {
+  if (hasAvx()) return projectPoints3Avx(x, y, z, n, a, out);
+  for (int k = 0; k < 3; ++k) projectPoints(x, y, z, n, a[k][0], a[k][1], a[k][2], out[k]);
 }
 
 __attribute__((target_clones("avx2", "default"))) void axialCoordinates(

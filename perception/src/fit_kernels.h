@@ -36,6 +36,12 @@ void boxFaceCodes(const double* p0, const double* p1, const double* p2, std::siz
                   const double mid[3], const double half[3], const double plane[3],
                   const bool front[3], double tau, long long* code);
 
+/// The same faces as boxFaceCodes, as values: face[k] receives the p_k[i] of the points with code
+/// k, in order of i (count[k] of them; face[k] has room for n + 4 values).
+void boxFaceValues(const double* p0, const double* p1, const double* p2, std::size_t n,
+                   const double mid[3], const double half[3], const double plane[3],
+                   const bool front[3], double tau, double* const face[3], std::size_t count[3]);
+
 /// Points (xyz: n consecutive x, y, z triples) on the faces of a box towards the camera: with
 /// q = Rt (x - c) (Rt row-major, q_k = (Rt_k0 w0 + Rt_k1 w1) + Rt_k2 w2) and k the first axis of
 /// the largest |q_k| - h[k], a point counts for axis k when front[k] and |q_k - plane[k]| < tau.
@@ -60,6 +66,11 @@ bool anyOutside(const double* v, std::size_t n, double lo, double hi);
 /// out[i] = ax x[i] + ay y[i] + az z[i].
 void projectPoints(const double* x, const double* y, const double* z, std::size_t n, double ax,
                    double ay, double az, double* out);
+
+/// projectPoints along three directions (a[k] = (ax, ay, az) of out[k]), the points read once:
+/// the same values as three calls.
+void projectPoints3(const double* x, const double* y, const double* z, std::size_t n,
+                    const double a[3][3], double* const out[3]);
 
 /// Coordinates relative to the line through c along the unit axis a: t[i] = (p_i - c)·a and
 /// rho[i] = sqrt(max(|p_i - c|² - t[i]², 0)).

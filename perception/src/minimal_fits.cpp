@@ -11,21 +11,40 @@
 namespace cairn::internal {
 namespace {
 
+// The first n values of a buffer (the scratch buffers only grow: no refill of their tails).
+template <typename T>
+struct Span {
+  T* p;
+  std::size_t n;
+  std::size_t size() const { return n; }
+  T* data() const { return p; }
+  T* begin() const { return p; }
+  T* end() const { return p + n; }
+  T& operator[](std::size_t i) const { return p[i]; }
+};
+using Values = Span<double>;
+using ConstValues = Span<const double>;
+
+// Makes v hold at least n values (growing only).
+void reserveValues(std::vector<double>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+}
+
 // Value at fraction f (0..1) of v (reordered).
-double quantile(std::vector<double>& v, double f) {
+double quantile(Values v, double f) {
   const std::size_t k = static_cast<std::size_t>(std::floor(f * static_cast<double>(v.size() - 1)));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
 
-double median(std::vector<double>& v) { return quantile(v, 0.5); }
+double median(Values v) { return quantile(v, 0.5); }
 
 // Largest trim count k handled without allocation by trimmedRange.
 constexpr std::size_t kSmallTrim = 32;
 
 // The values at fractions `trim` and 1 - `trim` of v (the k-th smallest and largest, k =
 // floor(trim (n - 1))) without reordering v: one pass with two heaps of k + 1 values.
-void trimmedRange(const std::vector<double>& v, double trim, double* lo, double* hi) {
+void trimmedRange(ConstValues v, double trim, double* lo, double* hi) {
   const std::size_t k =
       static_cast<std::size_t>(std::floor(trim * static_cast<double>(v.size() - 1)));
   if (k == 0) {
@@ -141,7 +160,6 @@ struct Scratch {
   std::vector<double> axial_t, rho, cap_lo, cap_hi;  // axialRange
   std::vector<double> circle_t, qx, qy, qz;          // fitCircle, refineSphere
   std::vector<double> proj[3], face[3];              // fitBox
-  std::vector<long long> face_code;                  // fitBox
 };
 
 // Not inlined: a thread_local with a constructor costs a call each time its address is taken.
@@ -208,31 +226,28 @@ bool axialRange(const Eigen::Vector3d& a, const Eigen::Vector3d& c0, double r,
   const double a3[3] = {a.x(), a.y(), a.z()}, c3[3] = {c0.x(), c0.y(), c0.z()};
   axialCoordinates(xyz.x, xyz.y, xyz.z, n, a3, c3, scratch.all_t.data(), scratch.all_rho.data());
   const double max_rho = r + ctx.inlier_threshold;
-  t.resize(n + 4);
-  rho.resize(n + 4);
+  reserveValues(t, n + 4);
+  reserveValues(rho, n + 4);
   // rho is never NaN (see axialCoordinates): rho >= -inf && rho <= max_rho is rho <= max_rho.
   const std::size_t m =
       compactPairs(scratch.all_rho.data(), -std::numeric_limits<double>::infinity(), max_rho,
                    scratch.all_t.data(), scratch.all_rho.data(), n, t.data(), rho.data());
-  t.resize(m);
-  rho.resize(m);
-  if (t.size() < 3) return false;
+  if (m < 3) return false;
   double lo, hi;
-  trimmedRange(t, ctx.trim, &lo, &hi);
+  trimmedRange({t.data(), m}, ctx.trim, &lo, &hi);
   const double t_camera = -a.dot(c0);
-  cap_lo.clear();
-  cap_hi.clear();
+  std::size_t n_hi = 0, n_lo = 0;  // cap points in cap_hi, cap_lo
   // Points on the cap towards the camera (at most one of the caps faces it: lo <= hi).
   if (t_camera > hi) {
-    cap_hi.resize(m + 4);
-    cap_hi.resize(capValues(t.data(), rho.data(), m, hi, ctx.inlier_threshold, r, cap_hi.data()));
+    reserveValues(cap_hi, m + 4);
+    n_hi = capValues(t.data(), rho.data(), m, hi, ctx.inlier_threshold, r, cap_hi.data());
   } else if (t_camera < lo) {
-    cap_lo.resize(m + 4);
-    cap_lo.resize(capValues(t.data(), rho.data(), m, lo, ctx.inlier_threshold, r, cap_lo.data()));
+    reserveValues(cap_lo, m + 4);
+    n_lo = capValues(t.data(), rho.data(), m, lo, ctx.inlier_threshold, r, cap_lo.data());
   }
   const std::size_t min_face = facePointThreshold(pts.size());
-  if (cap_hi.size() >= min_face) hi = median(cap_hi);
-  if (cap_lo.size() >= min_face) lo = median(cap_lo);
+  if (n_hi >= min_face) hi = median({cap_hi.data(), n_hi});
+  if (n_lo >= min_face) lo = median({cap_lo.data(), n_lo});
   *lo_out = lo;
   *hi_out = hi;
   return true;
@@ -250,31 +265,33 @@ bool fitCircle(const Eigen::Vector3d& a, const FitContext& ctx, Eigen::Vector3d*
   // the low end when the points lie at positive t.
   Scratch& scratch = threadScratch();
   std::vector<double>&t = scratch.circle_t, &qx = scratch.qx, &qy = scratch.qy;
-  t.resize(pts.size());
-  {
-    const Coordinates xyz = coordinates(ctx, scratch);
-    projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), a.x(), a.y(), a.z(), t.data());
-  }
-  double lo, hi;
-  trimmedRange(t, ctx.trim, &lo, &hi);
-  // The camera is at t = 0: the cap at lo faces it when lo > 0, the one at hi when hi < 0.
-  const double keep_lo = lo > 0.0 ? lo + ctx.inlier_threshold : -1e300;
-  const double keep_hi = hi < 0.0 ? hi - ctx.inlier_threshold : 1e300;
   // Every ⌊n / kMaxCirclePoints⌋-th point (evenly spread, fewer than 2 kMaxCirclePoints): plenty
   // for a circle.
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / kMaxCirclePoints);
+  t.resize(pts.size());
+  std::vector<double>&px = scratch.proj[0], &py = scratch.proj[1];
+  {
+    const Coordinates xyz = coordinates(ctx, scratch);
+    if (stride == 1) {  // all points: b1·p and b2·p too (the same sums as Eigen's dot)
+      px.resize(pts.size());
+      py.resize(pts.size());
+      const double dirs[3][3] = {{a.x(), a.y(), a.z()}, {b1.x(), b1.y(), b1.z()},
+                                 {b2.x(), b2.y(), b2.z()}};
+      double* const out[3] = {t.data(), px.data(), py.data()};
+      projectPoints3(xyz.x, xyz.y, xyz.z, pts.size(), dirs, out);
+    } else {
+      projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), a.x(), a.y(), a.z(), t.data());
+    }
+  }
+  double lo, hi;
+  trimmedRange({t.data(), t.size()}, ctx.trim, &lo, &hi);
+  // The camera is at t = 0: the cap at lo faces it when lo > 0, the one at hi when hi < 0.
+  const double keep_lo = lo > 0.0 ? lo + ctx.inlier_threshold : -1e300;
+  const double keep_hi = hi < 0.0 ? hi - ctx.inlier_threshold : 1e300;
   qx.resize(pts.size() / stride + 4);
   qy.resize(pts.size() / stride + 4);
   std::size_t nq = 0;
   if (stride == 1) {
-    // All points: b1·p and b2·p by coordinate (the same sums as Eigen's dot), then a branch-free
-    // compaction.
-    const Coordinates xyz = coordinates(ctx, scratch);
-    std::vector<double>&px = scratch.proj[0], &py = scratch.proj[1];
-    px.resize(pts.size());
-    py.resize(pts.size());
-    projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), b1.x(), b1.y(), b1.z(), px.data());
-    projectPoints(xyz.x, xyz.y, xyz.z, pts.size(), b2.x(), b2.y(), b2.z(), py.data());
     nq = compactPairs(t.data(), keep_lo, keep_hi, px.data(), py.data(), pts.size(), qx.data(),
                       qy.data());
   } else {
@@ -475,18 +492,21 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
   for (int k = 0; k < 3; ++k) proj[k].resize(n);
   {
     const Coordinates xyz = coordinates(ctx, scratch);
-    for (int k = 0; k < 3; ++k)
-      projectPoints(xyz.x, xyz.y, xyz.z, n, R(0, k), R(1, k), R(2, k), proj[k].data());
+    const double dirs[3][3] = {{R(0, 0), R(1, 0), R(2, 0)},
+                               {R(0, 1), R(1, 1), R(2, 1)},
+                               {R(0, 2), R(1, 2), R(2, 2)}};
+    double* const out[3] = {proj[0].data(), proj[1].data(), proj[2].data()};
+    projectPoints3(xyz.x, xyz.y, xyz.z, n, dirs, out);
   }
   double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) trimmedRange(proj[k], ctx.trim, &lo[k], &hi[k]);
+  for (int k = 0; k < 3; ++k) trimmedRange({proj[k].data(), n}, ctx.trim, &lo[k], &hi[k]);
   // Faces with points on them are placed at the median of their points. Only faces towards the
   // camera (at the origin, projection 0) can hold points: the low face of axis k when
   // lo[k] > 0, the high one when hi[k] < 0. A point belongs to the axis along which it lies
   // farthest out.
   int front[3];  // 0: low face, 1: high face, -1: none
   for (int k = 0; k < 3; ++k) front[k] = lo[k] > 0.0 ? 0 : (hi[k] < 0.0 ? 1 : -1);
-  for (int k = 0; k < 3; ++k) face[k].clear();
+  std::size_t count[3] = {0, 0, 0};  // points on each face, in face[k]
   if (front[0] >= 0 || front[1] >= 0 || front[2] >= 0) {
     double mid[3], half[3], plane[3];
     bool has_front[3];
@@ -496,17 +516,16 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
       plane[k] = front[k] == 0 ? lo[k] : hi[k];
       has_front[k] = front[k] >= 0;
     }
-    scratch.face_code.resize(n);
-    long long* code = scratch.face_code.data();
-    boxFaceCodes(proj[0].data(), proj[1].data(), proj[2].data(), n, mid, half, plane, has_front,
-                 ctx.inlier_threshold, code);
-    for (std::size_t i = 0; i < n; ++i)
-      if (code[i] < 3) face[code[i]].push_back(proj[code[i]][i]);
+    for (int k = 0; k < 3; ++k) reserveValues(face[k], n + 4);
+    double* const values[3] = {face[0].data(), face[1].data(), face[2].data()};
+    boxFaceValues(proj[0].data(), proj[1].data(), proj[2].data(), n, mid, half, plane, has_front,
+                  ctx.inlier_threshold, values, count);
   }
   const std::size_t min_face = facePointThreshold(n);
   for (int k = 0; k < 3; ++k) {
     double l = lo[k], h = hi[k];
-    if (front[k] >= 0 && face[k].size() >= min_face) (front[k] == 0 ? l : h) = median(face[k]);
+    if (front[k] >= 0 && count[k] >= min_face)
+      (front[k] == 0 ? l : h) = median({face[k].data(), count[k]});
     if (h - l < ctx.min_size) {
       const double mid = 0.5 * (l + h);
       l = mid - 0.5 * ctx.min_size;
