@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <cmath>
+#include <cstring>
 
 #include "cairn/core/error.h"
 
@@ -163,6 +165,59 @@ TEST(PrimitiveDistribution, SampledSizesStayPositive) {
   for (int i = 0; i < 5000; ++i) {
     const Primitive p = d.sample(rng);
     ASSERT_GE(p.sphere()->radius, PrimitiveDistribution::kMinimumSampledSize);
+  }
+}
+
+// The sampling factor (fixed-size, partly written out) is bit-identical to the Cholesky factor
+// of Eigen::LLT<Eigen::MatrixXd>: every draw equals mean + L z computed that way, z being the
+// same normal draws. Random dense covariances of each type, some with exact zeros (their signs
+// are where summation orders would show).
+TEST(PrimitiveDistribution, SamplesMatchTheDynamicSizeCholeskyFactorBitForBit) {
+  Rng setup(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_int_distribution<int> digit(0, 9);
+  const Eigen::VectorXd means[] = {boxGaussian().mean,
+                                   (Eigen::VectorXd(8) << 0, 0.1, 1, 0, 0, 1, 0.04, 0.1).finished(),
+                                   sphereGaussian().mean};
+  for (int trial = 0; trial < 300; ++trial) {
+    const PrimitiveType type = static_cast<PrimitiveType>(trial % 3);
+    const int n = stateDimension(type);
+    Eigen::MatrixXd a(n, n);
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      a.data()[i] = 1e-3 * normal(setup);
+      if (trial % 2 == 0 && digit(setup) < 3) a.data()[i] = digit(setup) < 5 ? 0.0 : -0.0;
+    }
+    TypeGaussian g;
+    g.type = type;
+    g.mean = means[trial % 3];
+    const Eigen::MatrixXd c = a * a.transpose() + 1e-8 * Eigen::MatrixXd::Identity(n, n);
+    g.covariance = 0.5 * (c + c.transpose());  // exactly symmetric: kept as it is
+    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians;
+    gaussians[trial % 3] = g;
+    std::array<double, kPrimitiveTypeCount> p{0.0, 0.0, 0.0};
+    p[trial % 3] = 1.0;
+    const PrimitiveDistribution d(p, gaussians);
+    const Eigen::LLT<Eigen::MatrixXd> llt(g.covariance);
+    ASSERT_EQ(llt.info(), Eigen::Success);
+    const Eigen::MatrixXd L = llt.matrixL();
+    Rng rng(trial), replay(trial);
+    for (int k = 0; k < 5; ++k) {
+      const Primitive sampled = d.sample(type, rng);
+      std::normal_distribution<double> z_normal(0.0, 1.0);
+      Eigen::VectorXd z(n);
+      for (int i = 0; i < n; ++i) z[i] = z_normal(replay);
+      Eigen::VectorXd x = g.mean + L * z;
+      const int first_size = type == PrimitiveType::kBox        ? 7
+                             : type == PrimitiveType::kCylinder ? 6
+                                                                : 3;
+      for (int i = first_size; i < n; ++i)
+        x[i] = std::max(std::abs(x[i]), PrimitiveDistribution::kMinimumSampledSize);
+      const Eigen::VectorXd expected = Primitive::fromState(type, x).state();
+      const Eigen::VectorXd got = sampled.state();
+      ASSERT_EQ(got.size(), expected.size());
+      ASSERT_EQ(std::memcmp(got.data(), expected.data(), sizeof(double) * n), 0)
+          << "trial " << trial << " (" << toString(type) << "), draw " << k;
+    }
   }
 }
 
