@@ -108,10 +108,10 @@ struct TestPoint {
 // Which faces of a primitive have points on them (indexed like facesOf).
 using Observed = std::vector<bool>;
 
-// Test points on the camera-facing surfaces of the slab between offsets d0 < d1 beyond face f.
-void slabTestPoints(const Face& f, const Observed& observed, double d0, double d1,
-                    std::vector<TestPoint>* out) {
-  out->clear();
+// Test points on the camera-facing surfaces of the slab between offsets d0 < d1 beyond face f,
+// handed to visit(TestPoint) as they are made (no list of them).
+template <typename Visit>
+void slabTestPoints(const Face& f, const Observed& observed, double d0, double d1, Visit& visit) {
   const double rows[2] = {0.5 * (d0 + d1), d1};
   if (!f.disc) {
     struct Strip {
@@ -133,15 +133,15 @@ void slabTestPoints(const Face& f, const Observed& observed, double d0, double d
       const int nu = gridCount(2 * s.he, 0.006, 3, 24);
       for (double t : rows)
         for (int i = 0; i < nu; ++i)
-          out->push_back({base + f.n * t + s.e * gridValue(i, nu, s.he), cont});
+          visit(TestPoint{base + f.n * t + s.e * gridValue(i, nu, s.he), cont});
     }
     const Eigen::Vector3d outer = f.center + f.n * d1;
     if (f.n.dot(-outer) > 0.0) {
       const int n1 = gridCount(2 * f.e1, 0.008, 2, 16), n2 = gridCount(2 * f.e2, 0.008, 2, 16);
       for (int i = 0; i < n1; ++i)
         for (int j = 0; j < n2; ++j)
-          out->push_back(
-              {outer + f.t1 * gridValue(i, n1, f.e1) + f.t2 * gridValue(j, n2, f.e2), false});
+          visit(TestPoint{outer + f.t1 * gridValue(i, n1, f.e1) + f.t2 * gridValue(j, n2, f.e2),
+                          false});
     }
   } else {
     const UnitCircle<24>& c24 = circle24();
@@ -149,16 +149,16 @@ void slabTestPoints(const Face& f, const Observed& observed, double d0, double d
       const Eigen::Vector3d m = c24.c[k] * f.t1 + c24.s[k] * f.t2;
       for (double t : rows) {
         const Eigen::Vector3d x = f.center + f.n * t + m * f.radius;
-        if (m.dot(-x) > 0.0) out->push_back({x, true});  // the side is always observed
+        if (m.dot(-x) > 0.0) visit(TestPoint{x, true});  // the side is always observed
       }
     }
     const Eigen::Vector3d outer = f.center + f.n * d1;
     if (f.n.dot(-outer) > 0.0) {
-      out->push_back({outer, false});
+      visit(TestPoint{outer, false});
       const UnitCircle<12>& c12 = circle12();
       for (double rho : {0.5 * f.radius, 0.95 * f.radius})
         for (int k = 0; k < 12; ++k)
-          out->push_back({outer + rho * (c12.c[k] * f.t1 + c12.s[k] * f.t2), false});
+          visit(TestPoint{outer + rho * (c12.c[k] * f.t1 + c12.s[k] * f.t2), false});
     }
   }
 }
@@ -187,24 +187,32 @@ struct Projector {
   const PinholeIntrinsics& k;
 };
 
-bool violatesFreeSpace(const std::vector<TestPoint>& test, const DepthImage& depth, double margin) {
-  int known = 0, free = 0;
-  const Projector project(depth);
-  for (const TestPoint& t : test) {
+// The free-space test of a slab, one test point at a time (the counts do not depend on the
+// points' order): violated when at least two of the test points with a known outcome, and at
+// least a quarter of them, are seen through.
+struct FreeSpaceTest {
+  FreeSpaceTest(const DepthImage& image, double free_margin)
+      : depth(image), project(image), margin(free_margin) {}
+  void operator()(const TestPoint& t) {
     int u, v;
-    if (!project(t.x, &u, &v)) continue;
+    if (!project(t.x, &u, &v)) return;
     const double d = depth.depth(u, v);
     if (!std::isfinite(d)) {
       if (t.continues_observed) ++known, ++free;
-      continue;
+      return;
     }
     ++known;
     const double z = t.x.z();
     // kinectAxialNoise(z), inlined.
     if (d > z + margin + 3.0 * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4))) ++free;
   }
-  return free >= 2 && 4 * free >= known;
-}
+  bool violated() const { return free >= 2 && 4 * free >= known; }
+
+  const DepthImage& depth;
+  const Projector project;
+  const double margin;
+  int known = 0, free = 0;
+};
 
 // Interior test points of the slab between offsets d0 < d1 beyond face f: a grid over the face
 // (box) or the centre and two rings (cylinder cap) at the slab's mid-plane and outer plane.
@@ -250,15 +258,15 @@ enum class Stop { kLimit, kFreeSpace, kObstacle };
 double freeExtension(const Face& f, const Observed& observed, double limit, const DepthImage& depth,
                      const ExtentOptions& o, const std::vector<Primitive>& obstacles = {},
                      const std::vector<Eigen::AlignedBox3d>& bounds = {}, Stop* stop = nullptr) {
-  // Buffers reused by the thread's calls (no allocation per extension step or call).
-  thread_local std::vector<TestPoint> test;
+  // A buffer reused by the thread's calls (no allocation per extension step or call).
   thread_local std::vector<Eigen::Vector3d> interior;
   double d = 0.0;
   Stop why = Stop::kLimit;
   while (d < limit - 1e-9) {
     const double d1 = std::min(d + o.step, limit);
-    slabTestPoints(f, observed, d, d1, &test);
-    if (violatesFreeSpace(test, depth, o.margin)) {
+    FreeSpaceTest test(depth, o.margin);
+    slabTestPoints(f, observed, d, d1, test);
+    if (test.violated()) {
       why = Stop::kFreeSpace;
       break;
     }
