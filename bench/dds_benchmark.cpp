@@ -366,8 +366,9 @@ void BM_GraphConversion(benchmark::State& state) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&msg)());
   type.serialize(&msg, &payload);
   // Part 4: the PrimitiveDistribution constructions alone (perception/: its validation of
-  // each Gaussian, including the covariance's positive semi-definiteness), from prepared
-  // arguments: the share of fromMsg that dds/ cannot change.
+  // each Gaussian, including the covariance's positive semi-definiteness, and the sampling
+  // factor), from prepared arguments. The constructor takes the Gaussians by value: here they
+  // are copied into it (two allocations each), fromMsg moves them in.
   std::vector<std::pair<std::array<double, kPrimitiveTypeCount>,
                         std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>>>
       distributions;
@@ -419,7 +420,7 @@ void BM_GraphConversion(benchmark::State& state) {
                                 "fromMsg (validation), a new graph (the components' path)",
                                 "CDR serialize",
                                 "CDR deserialize",
-                                "of fromMsg: PrimitiveDistribution constructions (perception/)",
+                                "PrimitiveDistribution constructions, Gaussians copied in (perception/)",
                                 "toMsg into a kept message (the components' path)",
                                 "fromMsg (validation) into a kept graph"};
   state.SetLabel(kPart[part]);
