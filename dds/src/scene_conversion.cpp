@@ -84,12 +84,13 @@ bool covariancePassesQuickChecks(const Eigen::Map<const RowMajorMatrix>& c) {
 }
 
 // Reads the Gaussians of message object `m` into *gaussians (scratch; a type absent from the
-// message is reset), checking each in the message's order. `quick_psd_checks` adds the O(n^2)
-// necessary conditions for positive semi-definiteness (see covariancePassesQuickChecks): only
-// for the error message, after PrimitiveDistribution (the full test) has rejected the object.
+// message is reset), checking each in the message's order. `full_checks` adds the checks that
+// PrimitiveDistribution repeats (finite mean and covariance) and the O(n^2) necessary
+// conditions for positive semi-definiteness (see covariancePassesQuickChecks): only for the
+// error message, after PrimitiveDistribution (the full test) has rejected the object.
 template <class FieldFn>
 void readGaussians(const cairn_msgs::msg::ObjectDistribution& m, const FieldFn& field,
-                   bool quick_psd_checks,
+                   bool full_checks,
                    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>* gaussians) {
   using detail::require;
   std::array<bool, kPrimitiveTypeCount> present{};
@@ -115,8 +116,9 @@ void readGaussians(const cairn_msgs::msg::ObjectDistribution& m, const FieldFn& 
              " values for dimension " + std::to_string(dim) + " (need " +
              std::to_string(dim * dim) + ")";
     });
-    require(allFinite(gm.mean()), [&] { return gfield() + ".mean: a value is not finite"; });
-    require(allFinite(gm.covariance()),
+    require(!full_checks || allFinite(gm.mean()),
+            [&] { return gfield() + ".mean: a value is not finite"; });
+    require(!full_checks || allFinite(gm.covariance()),
             [&] { return gfield() + ".covariance: a value is not finite"; });
     require(std::isfinite(gm.effective_samples()) && gm.effective_samples() >= 0,
             [&] { return gfield() + ".effective_samples: not a finite non-negative number"; });
@@ -127,7 +129,7 @@ void readGaussians(const cairn_msgs::msg::ObjectDistribution& m, const FieldFn& 
     // within the same relative tolerance as the full test (PrimitiveDistribution's), which
     // rejects whatever fails them; they give the more specific message. Symmetry itself is
     // PrimitiveDistribution's check (same tolerance).
-    require(!quick_psd_checks || covariancePassesQuickChecks(cov), [&] {
+    require(!full_checks || covariancePassesQuickChecks(cov), [&] {
       return gfield() +
              ": the covariance is not positive semi-definite (a negative diagonal "
              "entry or an off-diagonal entry beyond its 2x2 minor)";
@@ -289,9 +291,9 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
         o.distribution = PrimitiveDistribution();
       }
     } catch (const InputError&) {
-      // Rejected: the Gaussians' checks again, now with the quick PSD ones, in the message's
-      // order, so that the first failing check names the problem (as when each Gaussian's
-      // quick checks ran before the next Gaussian's); else the first error stands.
+      // Rejected: the Gaussians' checks again, now all of them, in the message's order, so
+      // that the first failing check names the problem (as when each Gaussian was checked in
+      // full before the next one); else the first error stands.
       readGaussians(m, field, true, &gaussians);
       throw;
     }
