@@ -5,6 +5,7 @@ add_library(cairn_perception
   src/depth_image.cpp
   src/normal_estimation.cpp
   src/minimal_fits.cpp
+  src/cpu_features.cpp
   src/fit_kernels.cpp
   src/primitive_scoring.cpp
   src/extent_completion.cpp

@@ -1,5 +1,7 @@
 #include "fit_kernels.h"
 
+#include "cpu_features.h"
+
 #include <immintrin.h>
 
 // Compiled with -fno-math-errno -fno-trapping-math (perception/CMakeLists.txt): square roots and
@@ -305,26 +307,21 @@ __attribute__((target("avx"))) void nearCircleSumsAvx(const double* x, const dou
   }
 }
 
-bool hasAvx() {
-  static const bool avx = __builtin_cpu_supports("avx");
-  return avx;
-}
-
 }  // namespace
 
 void kasaSums(const double* x, const double* y, std::size_t n, double mx, double my,
               double out[9]) {
-  (hasAvx() ? kasaSumsAvx : kasaSumsPortable)(x, y, n, mx, my, out);
+  (cpuHasAvx() ? kasaSumsAvx : kasaSumsPortable)(x, y, n, mx, my, out);
 }
 
 void circleStepSums(const double* x, const double* y, std::size_t n, double cx, double cy, double r,
                     double band, double out[9]) {
-  (hasAvx() ? circleStepSumsAvx : circleStepSumsPortable)(x, y, n, cx, cy, r, band, out);
+  (cpuHasAvx() ? circleStepSumsAvx : circleStepSumsPortable)(x, y, n, cx, cy, r, band, out);
 }
 
 void nearCircleSums(const double* x, const double* y, std::size_t n, double cx, double cy, double r,
                     double band, double out[3]) {
-  (hasAvx() ? nearCircleSumsAvx : nearCircleSumsPortable)(x, y, n, cx, cy, r, band, out);
+  (cpuHasAvx() ? nearCircleSumsAvx : nearCircleSumsPortable)(x, y, n, cx, cy, r, band, out);
 }
 
 // Intrinsics: GCC does not vectorize the selects "x < a ? x : a" without -ffinite-math-only, but
@@ -364,7 +361,7 @@ __attribute__((target("avx"))) void laneMinMaxAvx(const double* v, std::size_t n
 
 void laneMinMax(const double* v, std::size_t n, double lo[kMinMaxLanes], double hi[kMinMaxLanes]) {
   static_assert(kMinMaxLanes == 16, "eight registers of two lanes / four of four");
-  static const auto whole = __builtin_cpu_supports("avx") ? laneMinMaxAvx : laneMinMaxSse2;
+  static const auto whole = cpuHasAvx() ? laneMinMaxAvx : laneMinMaxSse2;
   whole(v, n, lo, hi);
   std::size_t i = (n / kMinMaxLanes) * kMinMaxLanes;
   for (std::size_t j = 0; i + j < n; ++j) {
@@ -396,11 +393,6 @@ struct CompactTable {
 const CompactTable& compactTable() {
   static const CompactTable t;
   return t;
-}
-
-bool hasAvx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
 }
 
 __attribute__((target("avx2"))) std::size_t compactPairsAvx2(const double* key, double lo,
@@ -458,7 +450,7 @@ __attribute__((target("avx2"))) std::size_t capValuesAvx2(const double* t, const
 
 std::size_t compactPairs(const double* key, double lo, double hi, const double* u, const double* v,
                          std::size_t n, double* ou, double* ov) {
-  if (hasAvx2()) return compactPairsAvx2(key, lo, hi, u, v, n, ou, ov);
+  if (cpuHasAvx2()) return compactPairsAvx2(key, lo, hi, u, v, n, ou, ov);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     ou[m] = u[i];
@@ -470,7 +462,7 @@ std::size_t compactPairs(const double* key, double lo, double hi, const double* 
 
 std::size_t capValues(const double* t, const double* rho, std::size_t n, double plane, double tau,
                       double r, double* out) {
-  if (hasAvx2()) return capValuesAvx2(t, rho, n, plane, tau, r, out);
+  if (cpuHasAvx2()) return capValuesAvx2(t, rho, n, plane, tau, r, out);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double d = __builtin_fabs(t[i] - plane);
@@ -566,7 +558,7 @@ __attribute__((target("avx2"))) void boxFaceValuesAvx2(const double* p0, const d
 void boxFaceValues(const double* p0, const double* p1, const double* p2, std::size_t n,
                    const double mid[3], const double half[3], const double plane[3],
                    const bool front[3], double tau, double* const face[3], std::size_t count[3]) {
-  if (hasAvx2()) {
+  if (cpuHasAvx2()) {
     using Fn = void (*)(const double*, const double*, const double*, std::size_t, const double*,
                         const double*, const double*, const bool*, double, double* const*,
                         std::size_t*);
@@ -665,7 +657,7 @@ __attribute__((target("avx"))) void projectPoints3Avx(const double* x, const dou
 
 void projectPoints3(const double* x, const double* y, const double* z, std::size_t n,
                     const double a[3][3], double* const out[3]) {
-  if (hasAvx()) return projectPoints3Avx(x, y, z, n, a, out);
+  if (cpuHasAvx()) return projectPoints3Avx(x, y, z, n, a, out);
   for (int k = 0; k < 3; ++k) projectPoints(x, y, z, n, a[k][0], a[k][1], a[k][2], out[k]);
 }
 

@@ -1,5 +1,7 @@
 #include "normal_estimation.h"
 
+#include "cpu_features.h"
+
 #include <pcl/features/normal_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -96,7 +98,7 @@ __attribute__((target("avx2"))) std::size_t selectWithinAvx2(const double* x, co
 }
 
 SelectFn selectWithin() {
-  static const SelectFn fn = __builtin_cpu_supports("avx2") ? selectWithinAvx2 : selectWithinSse2;
+  static const SelectFn fn = cpuHasAvx2() ? selectWithinAvx2 : selectWithinSse2;
   return fn;
 }
 
@@ -204,7 +206,7 @@ __attribute__((target("avx2"))) std::size_t selectMomentsAvx2(const double* x, c
 }
 
 MomentsFn moments() {
-  static const MomentsFn fn = __builtin_cpu_supports("avx2") ? momentsAvx2 : momentsScalar;
+  static const MomentsFn fn = cpuHasAvx2() ? momentsAvx2 : momentsScalar;
   return fn;
 }
 

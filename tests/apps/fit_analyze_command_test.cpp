@@ -104,6 +104,32 @@ TEST_F(FitAnalyzeCommandTest, FitPrintsTheTableAndWritesTheProbabilisticScene) {
   }
 }
 
+// The fit kernels' AVX / AVX2 paths and their portable fallbacks compute the same values: the
+// same fit, to the last bit, whichever instruction sets CAIRN_SIMD allows (on a CPU without
+// AVX2 some of these runs take the same path).
+TEST_F(FitAnalyzeCommandTest, VectorAndPortableKernelsGiveTheSameFit) {
+  std::string reference;
+  for (const char* simd : {"", "avx", "portable"}) {
+    SCOPED_TRACE(std::string("CAIRN_SIMD=") + simd);
+    if (*simd) {
+      ASSERT_EQ(::setenv("CAIRN_SIMD", simd, 1), 0);
+    } else {
+      ASSERT_EQ(::unsetenv("CAIRN_SIMD"), 0);
+    }
+    const int rc = run("fit " + path("scene.pcd") + " --iterations 150 --json " + path("simd.json"));
+    ::unsetenv("CAIRN_SIMD");
+    ASSERT_EQ(rc, 0) << err();
+    const std::string fit =
+        toJson(probabilisticSceneFromJson(nlohmann::json::parse(readFile(root_ / "simd.json"))))
+            .dump();
+    if (reference.empty()) {
+      reference = fit;
+    } else {
+      EXPECT_EQ(fit, reference);
+    }
+  }
+}
+
 TEST_F(FitAnalyzeCommandTest, UnusablePcdFilesExitTwoNamingTheFileAndTheProblem) {
   const std::string good = readFile(root_ / "scene_binary.pcd");
   writeText("truncated.pcd", good.substr(0, good.size() / 2));
