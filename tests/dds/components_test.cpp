@@ -199,10 +199,20 @@ TEST_F(ComponentsTest, PerceptionKilledAndRestarted) {
   EXPECT_TRUE(reasoning.running());
 
   // Nothing stale: plan sequence numbers strictly increase, each is a published graph's, and the
-  // plans after the restart are of scenes newer than any before it.
+  // plans after the restart are of scenes newer than any before it. The published graphs: those
+  // the observer received, and those reasoning logged as received (a graph written just before
+  // the SIGKILL can reach reasoning and never the observer: its reliable repair died with the
+  // writer), and those the perception processes logged as published.
   const auto plans = observer.plans();
   std::set<std::uint64_t> graph_seqs;
   for (const auto& g : observer.graphs()) graph_seqs.insert(g.header.scene_seq);
+  for (const Process* p : {first.get(), &second, &reasoning}) {
+    for (const auto& line : p->logLines()) {
+      if (isEvent("graph_received")(line) || isEvent("graph_published")(line)) {
+        graph_seqs.insert(line["scene_seq"].get<std::uint64_t>());
+      }
+    }
+  }
   for (std::size_t i = 0; i < plans.size(); ++i) {
     EXPECT_EQ(graph_seqs.count(plans[i].header.scene_seq), 1u);
     if (i > 0) {
