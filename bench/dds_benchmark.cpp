@@ -1,22 +1,21 @@
 // DDS benchmark (issue 7).
 //
-// 1. Latency of the support-graph topic: a graph of 2, 16 and 64 objects (boxes in stacks of
-//    four, full 10x10 covariances, m = 200 sampled scenes with their per-sample edges) goes
-//    toMsg -> cairn Writer -> Fast DDS -> cairn Reader -> fromMsg (validation), one way, writer
-//    and reader in two participants of this process (as the components do, the writer's
-//    message is kept and rewritten in place, the reader makes a new graph), with the
-//    components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1). Transports: shared memory
-//    (profile cairn_loopback; Fast DDS picks SHM between participants of one host) and UDP
-//    (profile cairn_udp, loopback UDPv4 only). Intra-process delivery is switched off so the
-//    samples really cross the transport.
-//    The same with the generated message alone (a prepared message written, nothing converted)
-//    separates DDS + IDL serialization from cairn's conversion and validation; BM_GraphConversion
-//    times the parts (toMsg and fromMsg, each into new and into kept objects, CDR serialize,
-//    CDR deserialize) without DDS.
-// 2. The same, by a raw Fast DDS writer of an opaque byte payload of the same serialized size
-//    (no cairn conversion, no validation, a memcpy serializer): the floor. The summary prints
-//    cairn / raw per size and transport (goal <= 1.2).
-// 3. Cloud in -> plan out for the example scene (examples/scene.pcd): a PointCloud2 sample
+// 1. Latency of the support-graph topic (BM_GraphLatency): a graph of 2, 16 and 64 objects
+//    (boxes in stacks of four, full 10x10 covariances, m = 200 sampled scenes with their
+//    per-sample edges) goes toMsg -> cairn Writer -> Fast DDS -> cairn Reader -> fromMsg
+//    (validation), one way, writer and reader in two participants of this process (as the
+//    components do, the writer's message is kept and rewritten in place, the reader makes a new
+//    graph), with the components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1). Transports:
+//    shared memory (profile cairn_loopback; Fast DDS picks SHM between participants of one
+//    host) and UDP (profile cairn_udp, loopback UDPv4 only). Intra-process delivery is switched
+//    off so the samples really cross the transport. Interleaved with it, sample by sample: the
+//    generated message alone (a prepared message written, nothing converted), which separates
+//    DDS + IDL serialization from cairn's conversion and validation, and a raw Fast DDS writer
+//    of an opaque byte payload of the same serialized size (no conversion, no validation, a
+//    memcpy serializer): the floor. The summary prints cairn / raw per size and transport
+//    (goal <= 1.2). BM_GraphConversion times the parts (toMsg and fromMsg, each into new and
+//    into kept objects, CDR serialize, CDR deserialize) without DDS.
+// 2. Cloud in -> plan out for the example scene (examples/scene.pcd): a PointCloud2 sample
 //    written on the cloud topic, cairn-perception and cairn-reasoning running in this process
 //    (each its own participant, default fitter and m = 200), until the plan arrives.
 //
@@ -26,16 +25,19 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 #include <vector>
@@ -241,118 +243,122 @@ std::size_t serializedSize(cairn_msgs::msg::SupportGraph& msg) {
   return t.getSerializedSizeProvider(&msg)();
 }
 
-// convert (range 2): 1 = the components' path (toMsg before the write, fromMsg with its
-// validation in the callback); 0 = the generated type alone (a prepared message written, the
-// received one not converted): DDS plus cairn's IDL serialization.
-void BM_GraphTopic(benchmark::State& state) {
+// One topic of the latency benchmark: a writer and a reader of PubSubType's messages on the
+// transport's two participants, one sample in flight at a time.
+template <class PubSubType>
+class Channel {
+ public:
+  using Message = typename PubSubType::type;
+  // `on_sample` runs in the reader's callback before the arrival is recorded.
+  Channel(int transport, const std::string& name, std::function<void(Message&&)> on_sample)
+      : reader_(*participants(transport).sub, participants(transport).pub->settings().topic(name),
+                kResultReaderProfile,
+                [this, on = std::move(on_sample)](Message&& m, const SampleMeta&) {
+                  on(std::move(m));
+                  arrivals_.arrived();
+                }),
+        writer_(*participants(transport).pub, participants(transport).pub->settings().topic(name),
+                kResultWriterProfile) {}
+  bool matched() { return writer_.waitForMatched(1, 60s) && reader_.waitForMatched(1, 60s); }
+  // Times `prepare()` (which returns the message to write), the write and the delivery up to the
+  // end of the reader's callback: the one-way latency in s, or nullopt when the sample is lost.
+  template <class Prepare>
+  std::optional<double> send(Prepare&& prepare) {
+    const auto t0 = Clock::now();
+    writer_.write(prepare());
+    const auto t1 = arrivals_.waitFor(++sent_, 30s);
+    if (!t1) return std::nullopt;
+    return std::chrono::duration<double>(*t1 - t0).count();
+  }
+
+ private:
+  Arrivals arrivals_;
+  Reader<PubSubType> reader_;
+  Writer<PubSubType> writer_;
+  std::uint64_t sent_ = 0;
+};
+
+// The three paths of one graph size over one transport, interleaved: every iteration sends one
+// sample on each, in an order that rotates with the iteration, so that the machine's changing
+// load (other processes, the host) falls on all three alike and their ratios come from the same
+// seconds. Measured one after another, a minute apart, the raw floor alone moved by 0.4x.
+//   cairn:   toMsg into the kept message (as cairn-perception does) + write + CDR into the
+//            generated type + fromMsg with its validation, a new graph (as cairn-reasoning);
+//   message: a prepared generated message written, the received one not converted (DDS plus
+//            cairn's IDL serialization);
+//   raw:     an opaque byte string of the same serialized size (memcpy serializer): the floor.
+// The iteration time is the sum of the three; the summary prints the medians and ratios.
+void BM_GraphLatency(benchmark::State& state) {
   const int transport = static_cast<int>(state.range(0));
   const int n = static_cast<int>(state.range(1));
-  const bool convert = state.range(2) != 0;
   const SupportGraph graph = benchGraph(n);
   MessageHeader header;
   header.source = "benchmark";
-  auto probe = toMsg(graph, header);
+  cairn_msgs::msg::SupportGraph probe = toMsg(graph, header);
   const std::size_t bytes = serializedSize(probe);
-  Participant& pub = *participants(transport).pub;
-  Participant& sub = *participants(transport).sub;
-  const std::string topic =
-      pub.settings().topic("graph_" + std::to_string(n) + (convert ? "_c" : "_m"));
-  Arrivals arrivals;
+  RawBytes raw;
+  raw.bytes.assign(bytes - 4, 0x5a);  // the same payload length with its 4-byte header
   std::size_t rejected = 0;
-  // As the components do: the writer's message is kept and rewritten (cairn-perception), the
-  // reader makes a new graph per sample (cairn-reasoning keeps each as the latest graph).
-  cairn_msgs::msg::SupportGraph sent;
-  Reader<cairn_msgs::msg::SupportGraphPubSubType> reader(
-      sub, topic, kResultReaderProfile,
-      [&](cairn_msgs::msg::SupportGraph&& m, const SampleMeta&) {
-        if (convert) {
-          try {
-            benchmark::DoNotOptimize(fromMsg(m, MessageLimits{}));
-          } catch (const std::exception&) {
-            ++rejected;
-          }
-        } else {
-          benchmark::DoNotOptimize(m.objects().data());
+  const std::string suffix = "_" + std::to_string(n);
+  Channel<cairn_msgs::msg::SupportGraphPubSubType> cairn_path(
+      transport, "graph_c" + suffix, [&](cairn_msgs::msg::SupportGraph&& m) {
+        try {
+          benchmark::DoNotOptimize(fromMsg(m, MessageLimits{}));
+        } catch (const std::exception&) {
+          ++rejected;
         }
-        arrivals.arrived();
       });
-  Writer<cairn_msgs::msg::SupportGraphPubSubType> writer(pub, topic, kResultWriterProfile);
-  if (!writer.waitForMatched(1, 60s) || !reader.waitForMatched(1, 60s)) {
-    state.SkipWithError("writer and reader did not match");
+  Channel<cairn_msgs::msg::SupportGraphPubSubType> message_path(
+      transport, "graph_m" + suffix,
+      [](cairn_msgs::msg::SupportGraph&& m) { benchmark::DoNotOptimize(m.objects().data()); });
+  Channel<RawBytesPubSubType> raw_path(
+      transport, "raw" + suffix, [](RawBytes&& m) { benchmark::DoNotOptimize(m.bytes.data()); });
+  if (!cairn_path.matched() || !message_path.matched() || !raw_path.matched()) {
+    state.SkipWithError("writers and readers did not match");
     return;
   }
+  cairn_msgs::msg::SupportGraph sent;
   std::uint64_t seq = 0;
-  std::vector<double> times;
+  std::array<std::vector<double>, 3> times;  // cairn, message, raw
   for (auto _ : state) {
-    header.scene_seq = ++seq;
-    header.stamp_ns = nowNanoseconds();
-    const auto t0 = Clock::now();
-    if (convert) {
-      toMsg(graph, header, &sent);
-      writer.write(sent);
-    } else {
-      probe.header().scene_seq(seq);
-      writer.write(probe);
+    ++seq;
+    double total = 0.0;
+    for (std::uint64_t j = 0; j < 3; ++j) {
+      const int kind = static_cast<int>((seq + j) % 3);
+      std::optional<double> dt;
+      if (kind == 0) {
+        header.scene_seq = seq;
+        header.stamp_ns = nowNanoseconds();
+        dt = cairn_path.send([&]() -> const cairn_msgs::msg::SupportGraph& {
+          toMsg(graph, header, &sent);
+          return sent;
+        });
+      } else if (kind == 1) {
+        dt = message_path.send([&]() -> const cairn_msgs::msg::SupportGraph& {
+          probe.header().scene_seq(seq);
+          return probe;
+        });
+      } else {
+        dt = raw_path.send([&]() -> const RawBytes& {
+          raw.bytes[0] = static_cast<unsigned char>(seq);
+          return raw;
+        });
+      }
+      if (!dt) {
+        state.SkipWithError("sample lost");
+        return;
+      }
+      times[kind].push_back(*dt);
+      total += *dt;
     }
-    const auto t1 = arrivals.waitFor(seq, 30s);
-    if (!t1) {
-      state.SkipWithError("sample lost");
-      return;
-    }
-    const double dt = std::chrono::duration<double>(*t1 - t0).count();
-    times.push_back(dt);
-    state.SetIterationTime(dt);
+    state.SetIterationTime(total);
   }
   if (rejected) state.SkipWithError("the reader rejected samples");
   state.counters["bytes"] = static_cast<double>(bytes);
-  state.SetLabel(std::string(kTransportName[transport]) + ", " + std::to_string(n) + " objects" +
-                 (convert ? ", with conversion" : ", message only"));
-  results()[{convert ? "cairn" : "message", transport, n}] = summarize(times, bytes);
-}
-
-void BM_RawTopic(benchmark::State& state) {
-  const int transport = static_cast<int>(state.range(0));
-  const int n = static_cast<int>(state.range(1));
-  MessageHeader header;
-  header.source = "benchmark";  // as BM_GraphTopic's: the same serialized size
-  auto probe = toMsg(benchGraph(n), header);
-  const std::size_t bytes = serializedSize(probe);
-  RawBytes sample;
-  sample.bytes.assign(bytes - 4, 0x5a);  // the same payload length with its 4-byte header
-  Participant& pub = *participants(transport).pub;
-  Participant& sub = *participants(transport).sub;
-  const std::string topic = pub.settings().topic("raw_" + std::to_string(n));
-  Arrivals arrivals;
-  Reader<RawBytesPubSubType> reader(sub, topic, kResultReaderProfile,
-                                    [&](RawBytes&& m, const SampleMeta&) {
-                                      benchmark::DoNotOptimize(m.bytes.data());
-                                      arrivals.arrived();
-                                    });
-  Writer<RawBytesPubSubType> writer(pub, topic, kResultWriterProfile);
-  if (!writer.waitForMatched(1, 60s) || !reader.waitForMatched(1, 60s)) {
-    state.SkipWithError("writer and reader did not match");
-    return;
-  }
-  std::uint64_t seq = 0;
-  std::vector<double> times;
-  for (auto _ : state) {
-    ++seq;
-    sample.bytes[0] = static_cast<unsigned char>(seq);
-    const auto t0 = Clock::now();
-    writer.write(sample);
-    const auto t1 = arrivals.waitFor(seq, 30s);
-    if (!t1) {
-      state.SkipWithError("sample lost");
-      return;
-    }
-    const double dt = std::chrono::duration<double>(*t1 - t0).count();
-    times.push_back(dt);
-    state.SetIterationTime(dt);
-  }
-  state.counters["bytes"] = static_cast<double>(bytes);
-  state.SetLabel(std::string(kTransportName[transport]) + ", " + std::to_string(bytes) +
-                 " bytes (the " + std::to_string(n) + "-object graph's size)");
-  results()[{"raw", transport, n}] = summarize(times, bytes);
+  state.SetLabel(std::string(kTransportName[transport]) + ", " + std::to_string(n) +
+                 " objects: cairn + message + raw");
+  const char* kinds[] = {"cairn", "message", "raw"};
+  for (int k = 0; k < 3; ++k) results()[{kinds[k], transport, n}] = summarize(times[k], bytes);
 }
 
 // Where the time goes, without DDS: cairn's conversion each way and the generated type's CDR
@@ -436,16 +442,7 @@ void graphArgs(benchmark::internal::Benchmark* b) {
   }
   b->ArgNames({"transport", "objects"})->UseManualTime()->Unit(benchmark::kMicrosecond);
 }
-void graphConvertArgs(benchmark::internal::Benchmark* b) {
-  for (int convert : {1, 0}) {
-    for (int transport : {0, 1}) {
-      for (int n : {2, 16, 64}) b->Args({transport, n, convert});
-    }
-  }
-  b->ArgNames({"transport", "objects", "convert"})->UseManualTime()->Unit(benchmark::kMicrosecond);
-}
-BENCHMARK(BM_GraphTopic)->Apply(graphConvertArgs)->MinTime(1.0);
-BENCHMARK(BM_RawTopic)->Apply(graphArgs)->MinTime(1.0);
+BENCHMARK(BM_GraphLatency)->Apply(graphArgs)->MinTime(3.0);
 
 // Deletes the shared participants before Fast DDS's own statics go.
 void closeParticipants() {
