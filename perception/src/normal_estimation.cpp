@@ -284,16 +284,11 @@ class CellGrid {
     }
   }
 
-  // The positions (in the sorted arrays) of the points within `radius` of q (squared distance
-  // < r2), in the order of the sorted arrays, in out[0, count); returns count. `out` has room
-  // for size() values. Cells whose points' bounding box is not nearer than the radius are
-  // skipped: every point in them has each coordinate difference at least the box's (rounding is
-  // monotone), so its squared distance, summed in the same order, is at least the box's.
-  std::size_t within(const Eigen::Vector3d& q, double r2, int* out) const {
-    const std::array<std::int64_t, 3> c = cellOf(q);
-    const double q3[3] = {q.x(), q.y(), q.z()};
-    const SelectFn select = selectWithin();
-    std::size_t count = 0;
+  // Calls fn(cell) for the cells around q (the 3 x 3 x 3 block, in key order) whose points'
+  // bounding box is nearer to q than the radius (squared gap < r2).
+  template <class Fn>
+  void forEachNearCell(const double q3[3], double r2, Fn&& fn) const {
+    const std::array<std::int64_t, 3> c = cellOf(Eigen::Vector3d(q3[0], q3[1], q3[2]));
     for (std::int64_t dx = -1; dx <= 1; ++dx) {
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const std::int64_t first = key({c[0] + dx, c[1] + dy, c[2] - 1});
@@ -307,11 +302,24 @@ class CellGrid {
             const double g = below > 0.0 ? below : (above > 0.0 ? -above : 0.0);
             g2 += g * g;
           }
-          if (g2 >= r2) continue;
-          count += select(x_.data(), y_.data(), z_.data(), it->begin, it->end, q3, r2, out + count);
+          if (g2 < r2) fn(*it);
         }
       }
     }
+  }
+
+  // The positions (in the sorted arrays) of the points within `radius` of q (squared distance
+  // < r2), in the order of the sorted arrays, in out[0, count); returns count. `out` has room
+  // for size() values. Cells whose points' bounding box is not nearer than the radius are
+  // skipped: every point in them has each coordinate difference at least the box's (rounding is
+  // monotone), so its squared distance, summed in the same order, is at least the box's.
+  std::size_t within(const Eigen::Vector3d& q, double r2, int* out) const {
+    const double q3[3] = {q.x(), q.y(), q.z()};
+    const SelectFn select = selectWithin();
+    std::size_t count = 0;
+    forEachNearCell(q3, r2, [&](const Cell& cell) {
+      count += select(x_.data(), y_.data(), z_.data(), cell.begin, cell.end, q3, r2, out + count);
+    });
     return count;
   }
 
@@ -319,29 +327,13 @@ class CellGrid {
   // radius, in the order within() lists them, without listing them; returns their number and
   // the sums in m (as momentsAvx2's out).
   std::size_t withinMoments(const Eigen::Vector3d& q, double r2, double* m) const {
-    const std::array<std::int64_t, 3> c = cellOf(q);
     const double q3[3] = {q.x(), q.y(), q.z()};
     double state[9] = {};
     std::size_t count = 0;
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const std::int64_t first = key({c[0] + dx, c[1] + dy, c[2] - 1});
-        const std::int64_t last = key({c[0] + dx, c[1] + dy, c[2] + 1});
-        auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
-                                   [](const Cell& a, std::int64_t k) { return a.key < k; });
-        for (; it != cells_.end() && it->key <= last; ++it) {
-          double g2 = 0.0;
-          for (int a = 0; a < 3; ++a) {
-            const double below = it->lo[a] - q3[a], above = q3[a] - it->hi[a];
-            const double g = below > 0.0 ? below : (above > 0.0 ? -above : 0.0);
-            g2 += g * g;
-          }
-          if (g2 >= r2) continue;
-          count += selectMomentsAvx2(x_.data(), y_.data(), z_.data(), xyz1_.data(), it->begin,
-                                     it->end, q3, r2, state);
-        }
-      }
-    }
+    forEachNearCell(q3, r2, [&](const Cell& cell) {
+      count += selectMomentsAvx2(x_.data(), y_.data(), z_.data(), xyz1_.data(), cell.begin,
+                                 cell.end, q3, r2, state);
+    });
     // state: a = (m00, m01, m02, s0), b = (m11, m12, m22, s1), s2.
     const double r[9] = {state[3], state[7], state[8], state[0], state[1],
                          state[2], state[4], state[5], state[6]};
