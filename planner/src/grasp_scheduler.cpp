@@ -247,6 +247,13 @@ class Scheduler {
                         const Rejections& rejections, const std::string& last_path) const {
     const std::string who = std::string(toString(kind)) + " of object " + std::to_string(object) +
                             " by the " + toString(h) + " hand: ";
+    if (candidates == 0 && kind == GraspActionKind::kBrace) {
+      return failed(h, object, kind, PlanningFailure::kNoCollisionFreeGrasp,
+                    who + "no brace candidate: no side face of its " +
+                        toString(scene_.objects[scene_.indexOf(object)].primitive.type()) +
+                        " is within 30 deg of vertical with room above the table for the flat "
+                        "of the hand");
+    }
     if (candidates == 0) {
       // Say which limit it is: the object's narrowest grip against the opening, or the rest.
       const Primitive& p = scene_.objects[scene_.indexOf(object)].primitive;
