@@ -6,12 +6,9 @@
 
 #include "cairn/core/error.h"
 #include "cairn/dds/scene_conversion.h"
-#include "require.h"
 
 namespace cairn::dds {
 namespace {
-
-using detail::require;
 
 bool sortedContains(const std::vector<int>& ids, int id) {
   return std::binary_search(ids.begin(), ids.end(), id);
@@ -29,14 +26,14 @@ void toMsg(const SupportGraph& graph, const MessageHeader& header,
            cairn_msgs::msg::SupportGraph* out) {
   cairn_msgs::msg::SupportGraph& msg = *out;
   // Checked first, so that a failure leaves *out as it was.
-  require(graph.sample_edges.empty() ||
-              graph.sample_edges.size() == static_cast<std::size_t>(std::max(graph.samples, 0)),
-          [&] {
-            return "support graph: per-sample edges for " +
-                   std::to_string(graph.sample_edges.size()) + " samples, but " +
-                   std::to_string(graph.samples) + " samples";
-          });
-  require(graph.sample_edges.edgeBound() <= graph.edges.size(), [&] {
+  throwInputErrorUnless(
+      graph.sample_edges.empty() ||
+          graph.sample_edges.size() == static_cast<std::size_t>(std::max(graph.samples, 0)),
+      [&] {
+        return "support graph: per-sample edges for " + std::to_string(graph.sample_edges.size()) +
+               " samples, but " + std::to_string(graph.samples) + " samples";
+      });
+  throwInputErrorUnless(graph.sample_edges.edgeBound() <= graph.edges.size(), [&] {
     return "support graph: a sample has the edge index " +
            std::to_string(graph.sample_edges.edgeBound() - 1) + ", which is not among the " +
            std::to_string(graph.edges.size()) + " edges of the graph";
@@ -82,15 +79,15 @@ void fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limi
 
   // The scene's objects are sorted by id (sceneFromMsg checks it) and object_ids must be
   // ascending: one merge walk finds each id among the fitted objects.
-  require(msg.object_ids().size() <= limits.max_objects,
-          [&] { return what + "object_ids: more than the object limit"; });
+  throwInputErrorUnless(msg.object_ids().size() <= limits.max_objects,
+                        [&] { return what + "object_ids: more than the object limit"; });
   int previous = kTableId;
   auto object = g.scene.objects.begin();
   for (int id : msg.object_ids()) {
-    require(id > previous,
-            [&] { return what + "object_ids: not ascending at " + std::to_string(id); });
+    throwInputErrorUnless(
+        id > previous, [&] { return what + "object_ids: not ascending at " + std::to_string(id); });
     while (object != g.scene.objects.end() && object->id < id) ++object;
-    require(object != g.scene.objects.end() && object->id == id && object->fit, [&] {
+    throwInputErrorUnless(object != g.scene.objects.end() && object->id == id && object->fit, [&] {
       return what + "object_ids: unknown id " + std::to_string(id) +
              " (not a fitted object of the scene)";
     });
@@ -100,23 +97,25 @@ void fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limi
   const std::vector<int>& known = g.objects;  // ascending (checked above)
 
   g.probabilistic = msg.probabilistic();
-  require(msg.method().size() <= limits.max_string, [&] { return what + "method: too long"; });
+  throwInputErrorUnless(msg.method().size() <= limits.max_string,
+                        [&] { return what + "method: too long"; });
   const auto method = supportMethodFromString(msg.method());
-  require(method.has_value(),
-          [&] { return what + "method: unknown '" + msg.method() + "' (steq, steq-sp)"; });
+  throwInputErrorUnless(method.has_value(), [&] {
+    return what + "method: unknown '" + msg.method() + "' (steq, steq-sp)";
+  });
   g.method = *method;
-  require(msg.samples() <= limits.max_samples, [&] {
+  throwInputErrorUnless(msg.samples() <= limits.max_samples, [&] {
     return what + "samples: " + std::to_string(msg.samples()) + ", more than the limit " +
            std::to_string(limits.max_samples);
   });
-  require(msg.failed_samples() <= msg.samples() && msg.lp_failures() <= msg.samples(),
-          [&] { return what + "failed_samples / lp_failures exceed samples"; });
+  throwInputErrorUnless(msg.failed_samples() <= msg.samples() && msg.lp_failures() <= msg.samples(),
+                        [&] { return what + "failed_samples / lp_failures exceed samples"; });
   g.samples = static_cast<int>(msg.samples());
   g.seed = msg.seed();
   g.failed_samples = static_cast<int>(msg.failed_samples());
   g.lp_failures = static_cast<int>(msg.lp_failures());
 
-  require(msg.edges().size() <= limits.max_edges, [&] {
+  throwInputErrorUnless(msg.edges().size() <= limits.max_edges, [&] {
     return what + std::to_string(msg.edges().size()) + " edges, more than the limit " +
            std::to_string(limits.max_edges);
   });
@@ -127,24 +126,27 @@ void fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limi
     const auto& m = msg.edges()[k];
     auto field = [&](const std::string& problem) {
       return [&, problem] {
-        return what + "edges[" + std::to_string(k) + "] " + std::to_string(m.supporter()) +
-               " -> " + std::to_string(m.supported()) + ": " + problem;
+        return what + "edges[" + std::to_string(k) + "] " + std::to_string(m.supporter()) + " -> " +
+               std::to_string(m.supported()) + ": " + problem;
       };
     };
-    require(m.supporter() == kTableId || sortedContains(known, m.supporter()),
-            [&] { return field("unknown supporter id " + std::to_string(m.supporter()))(); });
-    require(sortedContains(known, m.supported()),
-            [&] { return field("unknown supported id " + std::to_string(m.supported()))(); });
-    require(m.supporter() != m.supported(), [&] { return field("self edge")(); });
+    throwInputErrorUnless(m.supporter() == kTableId || sortedContains(known, m.supporter()), [&] {
+      return field("unknown supporter id " + std::to_string(m.supporter()))();
+    });
+    throwInputErrorUnless(sortedContains(known, m.supported()), [&] {
+      return field("unknown supported id " + std::to_string(m.supported()))();
+    });
+    throwInputErrorUnless(m.supporter() != m.supported(), [&] { return field("self edge")(); });
     const std::pair<int, int> key{m.supporter(), m.supported()};
-    require(k == 0 || last < key, [&] { return field("edges not sorted or repeated")(); });
+    throwInputErrorUnless(k == 0 || last < key,
+                          [&] { return field("edges not sorted or repeated")(); });
     last = key;
-    require(std::isfinite(m.probability()) && m.probability() >= 0.0 && m.probability() <= 1.0,
-            [&] {
-              return field("probability " + std::to_string(m.probability()) +
-                           " is not in [0, 1]")();
-            });
-    require(m.count() <= msg.samples(), [&] { return field("count exceeds samples")(); });
+    throwInputErrorUnless(
+        std::isfinite(m.probability()) && m.probability() >= 0.0 && m.probability() <= 1.0, [&] {
+          return field("probability " + std::to_string(m.probability()) + " is not in [0, 1]")();
+        });
+    throwInputErrorUnless(m.count() <= msg.samples(),
+                          [&] { return field("count exceeds samples")(); });
     SupportGraphEdge e;
     e.supporter = m.supporter();
     e.supported = m.supported();
@@ -161,10 +163,11 @@ void fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limi
     throw InputError(what + "sample edges: " + e.what());
   }
 
-  require(msg.warnings().size() <= limits.max_edges,
-          [&] { return what + "warnings: more than the limit"; });
+  throwInputErrorUnless(msg.warnings().size() <= limits.max_edges,
+                        [&] { return what + "warnings: more than the limit"; });
   for (const std::string& w : msg.warnings()) {
-    require(w.size() <= limits.max_string, [&] { return what + "warnings: a line is too long"; });
+    throwInputErrorUnless(w.size() <= limits.max_string,
+                          [&] { return what + "warnings: a line is too long"; });
   }
   g.warnings = msg.warnings();
 }

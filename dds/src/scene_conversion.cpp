@@ -5,7 +5,6 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/scene.h"
-#include "require.h"
 
 namespace cairn::dds {
 namespace {
@@ -38,18 +37,18 @@ bool allFinite(const std::vector<double>& v) {
 
 template <class FieldFn>
 Primitive primitiveFromMsg(const cairn_msgs::msg::Primitive& m, FieldFn&& field) {
-  using detail::require;
-  require(m.type() < kPrimitiveTypeCount, [&] {
+  throwInputErrorUnless(m.type() < kPrimitiveTypeCount, [&] {
     return field() + ".type: unknown primitive type " + std::to_string(m.type()) +
            " (0 box, 1 cylinder, 2 sphere)";
   });
   const PrimitiveType type = static_cast<PrimitiveType>(m.type());
   const std::size_t dim = static_cast<std::size_t>(stateDimension(type));
-  require(m.state().size() == dim, [&] {
+  throwInputErrorUnless(m.state().size() == dim, [&] {
     return field() + ".state: " + std::to_string(m.state().size()) + " values, a " +
            toString(type) + " has " + std::to_string(dim);
   });
-  require(allFinite(m.state()), [&] { return field() + ".state: a value is not finite"; });
+  throwInputErrorUnless(allFinite(m.state()),
+                        [&] { return field() + ".state: a value is not finite"; });
   const Eigen::VectorXd state =
       Eigen::Map<const Eigen::VectorXd>(m.state().data(), static_cast<Eigen::Index>(dim));
   try {
@@ -92,44 +91,45 @@ template <class FieldFn>
 void readGaussians(const cairn_msgs::msg::ObjectDistribution& m, const FieldFn& field,
                    bool full_checks,
                    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>* gaussians) {
-  using detail::require;
   std::array<bool, kPrimitiveTypeCount> present{};
   for (const cairn_msgs::msg::TypeGaussian& gm : m.gaussians()) {
-    require(gm.type() < kPrimitiveTypeCount, [&] {
+    throwInputErrorUnless(gm.type() < kPrimitiveTypeCount, [&] {
       return field() + ".gaussians.type: unknown primitive type " + std::to_string(gm.type()) +
              " (0 box, 1 cylinder, 2 sphere)";
     });
     const PrimitiveType type = static_cast<PrimitiveType>(gm.type());
     const auto gfield = [&] { return field() + "." + toString(type); };
-    require(!present[gm.type()], [&] { return gfield() + ": the type appears twice"; });
+    throwInputErrorUnless(!present[gm.type()],
+                          [&] { return gfield() + ": the type appears twice"; });
     const std::uint32_t dim = static_cast<std::uint32_t>(stateDimension(type));
-    require(gm.dimension() == dim, [&] {
-      return gfield() + ".dimension: " + std::to_string(gm.dimension()) + ", a " +
-             toString(type) + " state has " + std::to_string(dim);
+    throwInputErrorUnless(gm.dimension() == dim, [&] {
+      return gfield() + ".dimension: " + std::to_string(gm.dimension()) + ", a " + toString(type) +
+             " state has " + std::to_string(dim);
     });
-    require(gm.mean().size() == dim, [&] {
+    throwInputErrorUnless(gm.mean().size() == dim, [&] {
       return gfield() + ".mean: " + std::to_string(gm.mean().size()) + " values for dimension " +
              std::to_string(dim);
     });
-    require(gm.covariance().size() == static_cast<std::size_t>(dim) * dim, [&] {
+    throwInputErrorUnless(gm.covariance().size() == static_cast<std::size_t>(dim) * dim, [&] {
       return gfield() + ".covariance: " + std::to_string(gm.covariance().size()) +
              " values for dimension " + std::to_string(dim) + " (need " +
              std::to_string(dim * dim) + ")";
     });
-    require(!full_checks || allFinite(gm.mean()),
-            [&] { return gfield() + ".mean: a value is not finite"; });
-    require(!full_checks || allFinite(gm.covariance()),
-            [&] { return gfield() + ".covariance: a value is not finite"; });
-    require(std::isfinite(gm.effective_samples()) && gm.effective_samples() >= 0,
-            [&] { return gfield() + ".effective_samples: not a finite non-negative number"; });
-    require(gm.hypotheses() >= 0, [&] { return gfield() + ".hypotheses: negative"; });
+    throwInputErrorUnless(!full_checks || allFinite(gm.mean()),
+                          [&] { return gfield() + ".mean: a value is not finite"; });
+    throwInputErrorUnless(!full_checks || allFinite(gm.covariance()),
+                          [&] { return gfield() + ".covariance: a value is not finite"; });
+    throwInputErrorUnless(
+        std::isfinite(gm.effective_samples()) && gm.effective_samples() >= 0,
+        [&] { return gfield() + ".effective_samples: not a finite non-negative number"; });
+    throwInputErrorUnless(gm.hypotheses() >= 0, [&] { return gfield() + ".hypotheses: negative"; });
     const Eigen::Map<const RowMajorMatrix> cov(gm.covariance().data(), dim, dim);
     // O(n^2) necessary conditions for a symmetric positive semi-definite matrix: a
     // non-negative diagonal and |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0),
     // within the same relative tolerance as the full test (PrimitiveDistribution's), which
     // rejects whatever fails them; they give the more specific message. Symmetry itself is
     // PrimitiveDistribution's check (same tolerance).
-    require(!full_checks || covariancePassesQuickChecks(cov), [&] {
+    throwInputErrorUnless(!full_checks || covariancePassesQuickChecks(cov), [&] {
       return gfield() +
              ": the covariance is not positive semi-definite (a negative diagonal "
              "entry or an off-diagonal entry beyond its 2x2 minor)";
@@ -222,13 +222,12 @@ ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
 
 void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limits,
                   ProbabilisticScene* out) {
-  using detail::require;
   const std::string what = "SupportGraph: ";
   ProbabilisticScene& scene = *out;
   scene.source.clear();
 
   const auto& t = msg.table();
-  require(t.hull().size() <= limits.max_hull_points, [&] {
+  throwInputErrorUnless(t.hull().size() <= limits.max_hull_points, [&] {
     return what + "table.hull: " + std::to_string(t.hull().size()) +
            " points, more than the limit " + std::to_string(limits.max_hull_points);
   });
@@ -240,10 +239,10 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
   throwInputErrorUnless(table_problem.empty(), what + "table: " + table_problem);
 
   scene.gravity = fromVector3(msg.gravity());
-  require(scene.gravity.allFinite() && scene.gravity.norm() > 0.0,
-          [&] { return what + "gravity: not a finite non-zero vector"; });
+  throwInputErrorUnless(scene.gravity.allFinite() && scene.gravity.norm() > 0.0,
+                        [&] { return what + "gravity: not a finite non-zero vector"; });
 
-  require(msg.objects().size() <= limits.max_objects, [&] {
+  throwInputErrorUnless(msg.objects().size() <= limits.max_objects, [&] {
     return what + std::to_string(msg.objects().size()) + " objects, more than the limit " +
            std::to_string(limits.max_objects);
   });
@@ -254,18 +253,19 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
   int previous_id = kTableId;
   for (std::size_t index = 0; index < msg.objects().size(); ++index) {
     const cairn_msgs::msg::ObjectDistribution& m = msg.objects()[index];
-    // Error messages are built only on failure (require): this loop runs per object and per
-    // Gaussian on every received graph.
+    // Error messages are built only on failure (throwInputErrorUnless with a message function):
+    // this loop runs per object and per Gaussian on every received graph.
     const auto field = [&] { return what + "object " + std::to_string(m.id()); };
-    require(m.id() > kTableId, [&] { return field() + ": id must be >= 2"; });
-    require(m.id() > previous_id, [&] {
+    throwInputErrorUnless(m.id() > kTableId, [&] { return field() + ": id must be >= 2"; });
+    throwInputErrorUnless(m.id() > previous_id, [&] {
       return field() + ": ids repeat or are not sorted (after " + std::to_string(previous_id) + ")";
     });
     previous_id = m.id();
-    require(m.label().size() <= limits.max_string && m.problem().size() <= limits.max_string,
-            [&] { return field() + ": label or problem longer than the limit"; });
-    require(m.point_count() <= limits.max_points,
-            [&] { return field() + ": point_count beyond the cloud limit"; });
+    throwInputErrorUnless(
+        m.label().size() <= limits.max_string && m.problem().size() <= limits.max_string,
+        [&] { return field() + ": label or problem longer than the limit"; });
+    throwInputErrorUnless(m.point_count() <= limits.max_points,
+                          [&] { return field() + ": point_count beyond the cloud limit"; });
     ObjectDistribution& o = scene.objects[index];
     o.id = m.id();
     o.point_count = static_cast<int>(m.point_count());
@@ -274,7 +274,8 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
     std::array<double, kPrimitiveTypeCount> p{};
     for (int k = 0; k < kPrimitiveTypeCount; ++k) {
       p[k] = m.type_probability()[k];
-      require(std::isfinite(p[k]), [&] { return field() + ".type_probability: not finite"; });
+      throwInputErrorUnless(std::isfinite(p[k]),
+                            [&] { return field() + ".type_probability: not finite"; });
     }
     const bool any_probability = p[0] != 0.0 || p[1] != 0.0 || p[2] != 0.0;
     try {
@@ -286,8 +287,8 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
           throw InputError(field() + ": " + e.what());
         }
       } else {
-        require(!any_probability && m.gaussians().empty(),
-                [&] { return field() + ": unfit but has a type distribution"; });
+        throwInputErrorUnless(!any_probability && m.gaussians().empty(),
+                              [&] { return field() + ": unfit but has a type distribution"; });
         o.distribution = PrimitiveDistribution();
       }
     } catch (const InputError&) {
@@ -297,7 +298,8 @@ void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits&
       readGaussians(m, field, true, &gaussians);
       throw;
     }
-    require(m.best().size() <= 1, [&] { return field() + ".best: more than one primitive"; });
+    throwInputErrorUnless(m.best().size() <= 1,
+                          [&] { return field() + ".best: more than one primitive"; });
     if (m.best().empty()) {
       o.best.reset();
     } else {

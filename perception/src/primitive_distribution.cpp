@@ -31,21 +31,20 @@ constexpr bool isStateDimension() {
 // finite, quaternion / axis norm within 1e-6 of 1 (the same expression as the full check),
 // positive sizes. Cheap (no allocation, no strings); when it does not hold, the full checks run
 // and give their messages.
+// The norm of a state's quaternion (box) or axis (cylinder), which must be 1; 1 for a sphere.
+double unitPartNorm(PrimitiveType type, const Eigen::VectorXd& mean) {
+  return type == PrimitiveType::kBox        ? mean.segment<4>(3).norm()
+         : type == PrimitiveType::kCylinder ? mean.segment<3>(3).norm()
+                                            : 1.0;
+}
+
 template <int N>
 bool meanClearlyUsable(PrimitiveType type, const Eigen::VectorXd& mean) {
   const Eigen::Map<const Eigen::Matrix<double, N, 1>> m(mean.data());
   if (!m.allFinite()) return false;
-  double unit = 1.0;
-  if (type == PrimitiveType::kBox) {
-    unit = mean.segment<4>(3).norm();
-    if (!(m[7] > 0.0 && m[8] > 0.0 && m[9] > 0.0)) return false;
-  } else if (type == PrimitiveType::kCylinder) {
-    unit = mean.segment<3>(3).norm();
-    if (!(m[6] > 0.0 && m[7] > 0.0)) return false;
-  } else if (!(m[3] > 0.0)) {
-    return false;
-  }
-  return std::abs(unit - 1.0) <= 1e-6;
+  for (int i = firstSizeIndex(type); i < N; ++i)
+    if (!(m[i] > 0.0)) return false;
+  return std::abs(unitPartNorm(type, mean) - 1.0) <= 1e-6;
 }
 
 // The Cholesky factor L (L L^T = m, lower triangular) of a symmetric N x N matrix (N >= 8)
@@ -106,10 +105,8 @@ void checkAndFactor(TypeGaussian& gauss, Square<N>* factor, const Fail& fail) {
     } catch (const InputError& e) {
       fail(std::string("mean is not a usable state: ") + e.what());
     }
-    const double unit = type == PrimitiveType::kBox        ? gauss.mean.segment<4>(3).norm()
-                        : type == PrimitiveType::kCylinder ? gauss.mean.segment<3>(3).norm()
-                                                           : 1.0;
-    if (!(std::abs(unit - 1.0) <= 1e-6)) fail("mean's quaternion / axis is not unit");
+    if (!(std::abs(unitPartNorm(type, gauss.mean) - 1.0) <= 1e-6))
+      fail("mean's quaternion / axis is not unit");
   }
   // Symmetric within 1e-9 of the largest magnitude, and 0.5 (C + C^T) in place (the same
   // arithmetic per entry as the expression; the diagonal too, 0.5 (c + c)): one pass over the

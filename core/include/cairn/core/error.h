@@ -8,6 +8,8 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 namespace cairn {
 
@@ -20,6 +22,13 @@ class InputError : public std::runtime_error {
 /// Throws `InputError(message)` unless `condition` holds.
 inline void throwInputErrorUnless(bool condition, const std::string& message) {
   if (!condition) throw InputError(message);
+}
+
+/// Throws `InputError(message())` unless `condition` holds: the message is built only on
+/// failure, for checks that run per object, sample or edge.
+template <class MessageFn, class = std::enable_if_t<std::is_invocable_v<MessageFn&>>>
+inline void throwInputErrorUnless(bool condition, MessageFn&& message) {
+  if (!condition) throw InputError(message());
 }
 
 }  // namespace cairn
