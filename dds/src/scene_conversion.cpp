@@ -58,12 +58,13 @@ Primitive primitiveFromMsg(const cairn_msgs::msg::Primitive& m, FieldFn&& field)
   }
 }
 
-using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+// The number of values of a packed symmetric n x n matrix (its upper triangle).
+constexpr std::size_t packedSize(std::size_t n) { return n * (n + 1) / 2; }
 
-// Cheap necessary conditions for positive semi-definiteness (see sceneFromMsg), relative to the
-// largest magnitude like PrimitiveDistribution's own tolerance (eigenvalues >= -1e-9 scale), and
-// no stricter than it: what it accepts passes here.
-bool covariancePassesQuickChecks(const Eigen::Map<const RowMajorMatrix>& c) {
+// Cheap necessary conditions for positive semi-definiteness of a symmetric matrix (see
+// sceneFromMsg), relative to the largest magnitude like PrimitiveDistribution's own tolerance
+// (eigenvalues >= -1e-9 scale), and no stricter than it: what it accepts passes here.
+bool covariancePassesQuickChecks(const Eigen::MatrixXd& c) {
   const Eigen::Index n = c.rows();
   const double scale = std::max(1e-300, c.cwiseAbs().maxCoeff());
   const double tol = 1e-9 * scale;
@@ -74,7 +75,7 @@ bool covariancePassesQuickChecks(const Eigen::Map<const RowMajorMatrix>& c) {
     const double di = std::max(c(i, i), 0.0);
     for (Eigen::Index j = i + 1; j < n; ++j) {
       const double dj = std::max(c(j, j), 0.0);
-      const double off = 0.5 * (c(i, j) + c(j, i));
+      const double off = c(i, j);
       // Accepted by the full test => C + tol I is PSD => its 2x2 minors are >= 0.
       if (off * off > (di + tol) * (dj + tol)) return false;
     }
@@ -110,10 +111,10 @@ void readGaussians(const cairn_msgs::msg::ObjectDistribution& m, const FieldFn& 
       return gfield() + ".mean: " + std::to_string(gm.mean().size()) + " values for dimension " +
              std::to_string(dim);
     });
-    throwInputErrorUnless(gm.covariance().size() == static_cast<std::size_t>(dim) * dim, [&] {
+    throwInputErrorUnless(gm.covariance().size() == packedSize(dim), [&] {
       return gfield() + ".covariance: " + std::to_string(gm.covariance().size()) +
-             " values for dimension " + std::to_string(dim) + " (need " +
-             std::to_string(dim * dim) + ")";
+             " values for dimension " + std::to_string(dim) + " (need the upper triangle, " +
+             std::to_string(packedSize(dim)) + ")";
     });
     throwInputErrorUnless(!full_checks || allFinite(gm.mean()),
                           [&] { return gfield() + ".mean: a value is not finite"; });
@@ -123,26 +124,32 @@ void readGaussians(const cairn_msgs::msg::ObjectDistribution& m, const FieldFn& 
         std::isfinite(gm.effective_samples()) && gm.effective_samples() >= 0,
         [&] { return gfield() + ".effective_samples: not a finite non-negative number"; });
     throwInputErrorUnless(gm.hypotheses() >= 0, [&] { return gfield() + ".hypotheses: negative"; });
-    const Eigen::Map<const RowMajorMatrix> cov(gm.covariance().data(), dim, dim);
-    // O(n^2) necessary conditions for a symmetric positive semi-definite matrix: a
-    // non-negative diagonal and |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0),
-    // within the same relative tolerance as the full test (PrimitiveDistribution's), which
-    // rejects whatever fails them; they give the more specific message. Symmetry itself is
-    // PrimitiveDistribution's check (same tolerance).
-    throwInputErrorUnless(!full_checks || covariancePassesQuickChecks(cov), [&] {
-      return gfield() +
-             ": the covariance is not positive semi-definite (a negative diagonal "
-             "entry or an off-diagonal entry beyond its 2x2 minor)";
-    });
     present[gm.type()] = true;
     if (!(*gaussians)[gm.type()]) (*gaussians)[gm.type()].emplace();
     TypeGaussian& g = *(*gaussians)[gm.type()];
     g.type = type;
     g.mean = Eigen::Map<const Eigen::VectorXd>(gm.mean().data(), dim);
-    // Copied as it lies: read column-major it is the transpose, which is the same to
-    // PrimitiveDistribution (its symmetry check is symmetric and it keeps 0.5 (C + C^T)).
-    g.covariance.resize(dim, dim);
-    std::copy(gm.covariance().begin(), gm.covariance().end(), g.covariance.data());
+    // The packed upper triangle, row by row, is the lower triangle column by column: each
+    // column's part from the diagonal down is contiguous in both; the strict upper part is its
+    // mirror. Symmetric by construction.
+    const Eigen::Index n = dim;
+    g.covariance.resize(n, n);
+    double* c = g.covariance.data();
+    const double* packed = gm.covariance().data();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      std::copy(packed, packed + (n - j), c + j * n + j);
+      for (Eigen::Index i = j + 1; i < n; ++i) c[i * n + j] = packed[i - j];
+      packed += n - j;
+    }
+    // O(n^2) necessary conditions for a positive semi-definite matrix: a non-negative
+    // diagonal and |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0), within the same
+    // relative tolerance as the full test (PrimitiveDistribution's), which rejects whatever
+    // fails them; they give the more specific message.
+    throwInputErrorUnless(!full_checks || covariancePassesQuickChecks(g.covariance), [&] {
+      return gfield() +
+             ": the covariance is not positive semi-definite (a negative diagonal "
+             "entry or an off-diagonal entry beyond its 2x2 minor)";
+    });
     g.hypotheses = gm.hypotheses();
     g.effective_samples = gm.effective_samples();
   }
@@ -193,12 +200,14 @@ void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGra
       gm.type(static_cast<std::uint8_t>(t));
       gm.dimension(static_cast<std::uint32_t>(g->mean.size()));
       gm.mean().assign(g->mean.data(), g->mean.data() + g->mean.size());
-      // Row-major: covariances are symmetric, but the layout is declared, so honour it.
+      // The upper triangle, row by row (see TypeGaussian.idl).
       const Eigen::Index n = g->covariance.rows();
       std::vector<double>& cov = gm.covariance();
-      cov.resize(static_cast<std::size_t>(g->covariance.size()));
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          cov.data(), n, g->covariance.cols()) = g->covariance;
+      cov.resize(packedSize(static_cast<std::size_t>(n)));
+      double* packed = cov.data();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        for (Eigen::Index j = i; j < n; ++j) *packed++ = g->covariance(i, j);
+      }
       gm.hypotheses(g->hypotheses);
       gm.effective_samples(g->effective_samples);
     }

@@ -348,22 +348,62 @@ TEST(GraphConversion, RejectsMalformedSamples) {
   expectInputError([&] { fromMsg(good, small); }, "more than the limit");
 }
 
-// Covariances: symmetric and positive semi-definite (within 1e-9 relative) or rejected; the
-// cheap O(n^2) checks (negative diagonal, a 2x2 minor) and the full test (an indefinite matrix
-// whose 2x2 minors are all fine) both name the problem; a rank-deficient PSD one is accepted.
+// The packed index of entry (r, c) of a symmetric n x n matrix sent as its upper triangle row
+// by row (TypeGaussian.idl); (r, c) and (c, r) are the same value.
+std::size_t packedIndex(int n, int r, int c) {
+  if (r > c) std::swap(r, c);
+  return static_cast<std::size_t>(r * n - r * (r - 1) / 2 + (c - r));
+}
+
+// The wire layout of a covariance: the upper triangle row by row, n (n + 1) / 2 values; read
+// back as a symmetric matrix.
+TEST(GraphConversion, CovarianceTravelsAsThePackedUpperTriangle) {
+  const SupportGraph graph = exampleGraph();
+  const auto msg = toMsg(graph, header(1));
+  const auto& box = msg.objects()[0].gaussians()[0];
+  const auto& cylinder = msg.objects()[0].gaussians()[1];
+  const auto& sphere = msg.objects()[1].gaussians()[0];
+  ASSERT_EQ(box.covariance().size(), 55u);
+  EXPECT_EQ(cylinder.covariance().size(), 36u);
+  EXPECT_EQ(sphere.covariance().size(), 10u);
+  const Eigen::MatrixXd& c =
+      graph.scene.objects[0].distribution.gaussian(PrimitiveType::kBox)->covariance;
+  for (int r = 0; r < 10; ++r)
+    for (int k = r; k < 10; ++k) EXPECT_EQ(box.covariance()[packedIndex(10, r, k)], c(r, k));
+  EXPECT_EQ(box.covariance()[1], c(0, 1));  // (0, 1) right after (0, 0)
+  EXPECT_EQ(box.covariance()[10], c(1, 1));  // row 1 starts on the diagonal
+
+  auto m = msg;
+  m.objects()[0].gaussians()[0].covariance()[packedIndex(10, 2, 6)] = 1e-7;
+  const GraphMessage back = fromMsg(m, MessageLimits{});
+  const auto& g = back.graph.scene.objects[0].distribution.gaussian(PrimitiveType::kBox);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_EQ(g->covariance(2, 6), 1e-7);
+  EXPECT_EQ(g->covariance(6, 2), 1e-7);
+  EXPECT_EQ(g->covariance(0, 1), c(0, 1));
+  EXPECT_EQ(g->covariance(1, 0), c(0, 1));
+
+  auto full = msg;
+  full.objects()[0].gaussians()[0].covariance().resize(100, 0.0);  // the full matrix: refused
+  expectInputError([&] { fromMsg(full, MessageLimits{}); }, "upper triangle, 55");
+}
+
+// Covariances: positive semi-definite (within 1e-9 relative) or rejected (symmetric by the
+// wire layout); the cheap O(n^2) checks (negative diagonal, a 2x2 minor) and the full test (an
+// indefinite matrix whose 2x2 minors are all fine) both name the problem; a rank-deficient PSD
+// one is accepted.
 TEST(GraphConversion, RejectsBadCovariancesAcceptsSemiDefinite) {
   const auto good = toMsg(exampleGraph(), header(1));
   const MessageLimits limits;
   constexpr int n = 10;  // object 2's box Gaussian, variance 1e-5, (0, 1) = 0.3e-5
   auto at = [](auto& m, int r, int c) -> double& {
-    return m.objects()[0].gaussians()[0].covariance()[r * n + c];
+    return m.objects()[0].gaussians()[0].covariance()[packedIndex(n, r, c)];
   };
   auto reject = [&](auto mutate, const std::string& needle) {
     auto m = good;
     mutate(m);
     expectInputError([&] { fromMsg(m, limits); }, needle);
   };
-  reject([&](auto& m) { at(m, 0, 1) += 1e-6; }, "not symmetric");
   reject([&](auto& m) { at(m, 3, 3) = -1e-6; }, "positive semi-definite");
   reject([&](auto& m) { at(m, 0, 1) = at(m, 1, 0) = 2e-5; }, "positive semi-definite");
   reject(
