@@ -47,6 +47,11 @@ bool meanClearlyUsable(PrimitiveType type, const Eigen::VectorXd& mean) {
   return std::abs(unitPartNorm(type, mean) - 1.0) <= 1e-6;
 }
 
+// Every loop of the factorization fully unrolled (N is fixed): the loop bookkeeping would
+// otherwise be half of its instructions (measured: 10 x 10 in 98 instead of 212 ns). Unrolling
+// changes no operation and no order.
+#define CAIRN_UNROLL _Pragma("GCC unroll 16")
+
 // The Cholesky factor L (L L^T = m, lower triangular) of a symmetric N x N matrix (N >= 8)
 // in place; false when m is not numerically positive definite (a pivot <= 0). Eigen 3.4's
 // unblocked LLT written out for fixed N, with the same operations in the same order, so the
@@ -58,11 +63,11 @@ bool meanClearlyUsable(PrimitiveType type, const Eigen::VectorXd& mean) {
 template <int N>
 bool choleskyInPlace(Square<N>& m) {
   static_assert(N >= 8, "below 8 Eigen evaluates the products differently");
-  for (int k = 0; k < N; ++k) {
+  CAIRN_UNROLL for (int k = 0; k < N; ++k) {
     double x = m(k, k);
     if (k > 0) {
       double s = m(k, 0) * m(k, 0);
-      for (int j = 1; j < k; ++j) s += m(k, j) * m(k, j);
+      CAIRN_UNROLL for (int j = 1; j < k; ++j) s += m(k, j) * m(k, j);
       x -= s;
     }
     if (x <= 0.0) return false;
@@ -70,23 +75,24 @@ bool choleskyInPlace(Square<N>& m) {
     if (k > 0) {
       if (k + 1 == N - 1) {
         double c = m(N - 1, 0) * m(k, 0);
-        for (int j = 1; j < k; ++j) c += m(N - 1, j) * m(k, j);
+        CAIRN_UNROLL for (int j = 1; j < k; ++j) c += m(N - 1, j) * m(k, j);
         m(N - 1, k) -= c;
       } else {
-        for (int i = k + 1; i < N; ++i) {
+        CAIRN_UNROLL for (int i = k + 1; i < N; ++i) {
           double c = 0.0;
-          for (int j = 0; j < k; ++j) c += m(i, j) * m(k, j);
+          CAIRN_UNROLL for (int j = 0; j < k; ++j) c += m(i, j) * m(k, j);
           m(i, k) -= c;
         }
       }
     }
-    for (int i = k + 1; i < N; ++i) m(i, k) /= x;
+    CAIRN_UNROLL for (int i = k + 1; i < N; ++i) m(i, k) /= x;
   }
-  for (int j = 1; j < N; ++j) {
-    for (int i = 0; i < j; ++i) m(i, j) = 0.0;
+  CAIRN_UNROLL for (int j = 1; j < N; ++j) {
+    CAIRN_UNROLL for (int i = 0; i < j; ++i) m(i, j) = 0.0;
   }
   return true;
 }
+#undef CAIRN_UNROLL
 
 // Checks the covariance of `gauss` (N = its state dimension, dimensions already checked),
 // symmetrizes it in place and writes the sampling factor L (L L^T = covariance) into *factor.
@@ -96,7 +102,9 @@ void checkAndFactor(TypeGaussian& gauss, Square<N>* factor, const Fail& fail) {
   static_assert(isStateDimension<N>());
   const PrimitiveType type = gauss.type;
   Eigen::Map<Square<N>> c(gauss.covariance.data());
-  if (!c.allFinite()) fail("covariance is not finite");
+  // Finite: a sum that is finite times 0 is 0 (a NaN or an infinity makes it NaN); a sum that
+  // overflows is settled entry by entry. Tree reductions: cheaper than the entry-wise test.
+  if (!(c.sum() * 0.0 == 0.0) && !c.allFinite()) fail("covariance is not finite");
   // The mean must be a usable primitive with a unit quaternion / axis (kept as given, so
   // that reading a written distribution reproduces it exactly).
   if (!meanClearlyUsable<N>(type, gauss.mean)) {
@@ -109,20 +117,15 @@ void checkAndFactor(TypeGaussian& gauss, Square<N>* factor, const Fail& fail) {
       fail("mean's quaternion / axis is not unit");
   }
   // Symmetric within 1e-9 of the largest magnitude, and 0.5 (C + C^T) in place (the same
-  // arithmetic per entry as the expression; the diagonal too, 0.5 (c + c)): one pass over the
-  // pairs; on failure the object is not made, so the overwritten entries do not matter.
-  double scale = 1e-300;
-  double asymmetry = 0.0;
-  for (int j = 0; j < N; ++j) {
-    for (int i = j; i < N; ++i) {
-      const double a = c(i, j);
-      const double b = c(j, i);
-      scale = std::max(scale, std::max(std::abs(a), std::abs(b)));
-      asymmetry = std::max(asymmetry, std::abs(a - b));
-      c(i, j) = c(j, i) = 0.5 * (a + b);
-    }
-  }
+  // arithmetic per entry as the expression; the diagonal too, 0.5 (c + c)), also the start of
+  // the factor. Whole-matrix fixed-size expressions against one transposed copy: vectorized,
+  // and their maxima are tree reductions (a loop over the pairs waits on one chain of maxima).
+  const Square<N> t = c.transpose();
+  const double scale = std::max(1e-300, c.cwiseAbs().maxCoeff());
+  const double asymmetry = (c - t).cwiseAbs().maxCoeff();
   if (!(asymmetry <= 1e-9 * scale)) fail("covariance is not symmetric");
+  *factor = 0.5 * (c + t);
+  c = *factor;
   if (gauss.hypotheses < 0 || !std::isfinite(gauss.effective_samples) ||
       gauss.effective_samples < 0.0)
     fail("hypothesis counts are negative");
@@ -132,7 +135,6 @@ void checkAndFactor(TypeGaussian& gauss, Square<N>* factor, const Fail& fail) {
   // *factor, with the same arithmetic in the same order as Eigen::LLT<Eigen::MatrixXd>: the
   // factor, and so every sampled scene, is bit-identical (box and cylinder: choleskyInPlace;
   // the sphere's 4 x 4: Eigen's fixed-size LLT, which Eigen evaluates like the dynamic one).
-  *factor = c;
   if constexpr (N >= 8) {
     if (choleskyInPlace<N>(*factor)) return;
   } else {
