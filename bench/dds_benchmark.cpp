@@ -1,14 +1,15 @@
 // DDS benchmark (issue 7).
 //
 // 1. Latency of the support-graph topic (BM_GraphLatency): a graph of 2, 16 and 64 objects
-//    (boxes in stacks of four, full 10x10 covariances, m = 200 sampled scenes with their
-//    per-sample edges) goes toMsg -> cairn Writer -> Fast DDS -> cairn Reader -> fromMsg
-//    (validation), one way, writer and reader in two participants of this process (as the
-//    components do, the writer's message is kept and rewritten in place, the reader makes a new
-//    graph), with the components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1). Transports:
-//    shared memory (profile cairn_loopback; Fast DDS picks SHM between participants of one
-//    host) and UDP (profile cairn_udp, loopback UDPv4 only). Intra-process delivery is switched
-//    off so the samples really cross the transport. Interleaved with it, sample by sample: the
+//    (boxes in stacks of four, full 10x10 covariances (55 values each on the wire: the upper
+//    triangle), m = 200 sampled scenes with their per-sample edges) goes toMsg -> cairn Writer
+//    -> Fast DDS -> cairn Reader -> fromMsg (validation), one way, writer and reader in two
+//    participants of this process (as the components do, the writer's message is kept and
+//    rewritten in place; the reader makes a new graph and keeps it: it is freed after the
+//    arrival is recorded), with the components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1).
+//    Transports: shared memory (profile cairn_loopback; Fast DDS picks SHM between participants
+//    of one host) and UDP (profile cairn_udp, loopback UDPv4 only). Intra-process delivery is
+//    switched off so the samples really cross the transport. Interleaved with it, sample by sample: the
 //    generated message alone (a prepared message written, nothing converted), which separates
 //    DDS + IDL serialization from cairn's conversion and validation, and a raw Fast DDS writer
 //    of an opaque byte payload of the same serialized size (no conversion, no validation, a
@@ -36,6 +37,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -249,12 +251,16 @@ template <class PubSubType>
 class Channel {
  public:
   using Message = typename PubSubType::type;
-  // `on_sample` runs in the reader's callback before the arrival is recorded.
-  Channel(int transport, const std::string& name, std::function<void(Message&&)> on_sample)
+  // `on_sample` runs in the reader's callback before the arrival is recorded; what it returns
+  // (what the reader made of the sample) is dropped after it, as a component keeps the graph
+  // it received (cairn-reasoning holds it for the plans of its scene): freeing it is not on
+  // the way from the writer to the reader's result.
+  using OnSample = std::function<std::shared_ptr<void>(Message&&)>;
+  Channel(int transport, const std::string& name, OnSample on_sample)
       : reader_(*participants(transport).sub, participants(transport).pub->settings().topic(name),
                 kResultReaderProfile,
                 [this, on = std::move(on_sample)](Message&& m, const SampleMeta&) {
-                  on(std::move(m));
+                  std::shared_ptr<void> made = on(std::move(m));
                   arrivals_.arrived();
                 }),
         writer_(*participants(transport).pub, participants(transport).pub->settings().topic(name),
@@ -301,18 +307,28 @@ void BM_GraphLatency(benchmark::State& state) {
   std::size_t rejected = 0;
   const std::string suffix = "_" + std::to_string(n);
   Channel<cairn_msgs::msg::SupportGraphPubSubType> cairn_path(
-      transport, "graph_c" + suffix, [&](cairn_msgs::msg::SupportGraph&& m) {
+      transport, "graph_c" + suffix,
+      [&](cairn_msgs::msg::SupportGraph&& m) -> std::shared_ptr<void> {
         try {
-          benchmark::DoNotOptimize(fromMsg(m, MessageLimits{}));
+          auto graph = std::make_shared<GraphMessage>(fromMsg(m, MessageLimits{}));
+          benchmark::DoNotOptimize(graph->graph.edges.data());
+          return graph;
         } catch (const std::exception&) {
           ++rejected;
+          return nullptr;
         }
       });
   Channel<cairn_msgs::msg::SupportGraphPubSubType> message_path(
       transport, "graph_m" + suffix,
-      [](cairn_msgs::msg::SupportGraph&& m) { benchmark::DoNotOptimize(m.objects().data()); });
-  Channel<RawBytesPubSubType> raw_path(
-      transport, "raw" + suffix, [](RawBytes&& m) { benchmark::DoNotOptimize(m.bytes.data()); });
+      [](cairn_msgs::msg::SupportGraph&& m) -> std::shared_ptr<void> {
+        benchmark::DoNotOptimize(m.objects().data());
+        return nullptr;
+      });
+  Channel<RawBytesPubSubType> raw_path(transport, "raw" + suffix,
+                                       [](RawBytes&& m) -> std::shared_ptr<void> {
+                                         benchmark::DoNotOptimize(m.bytes.data());
+                                         return nullptr;
+                                       });
   if (!cairn_path.matched() || !message_path.matched() || !raw_path.matched()) {
     state.SkipWithError("writers and readers did not match");
     return;
