@@ -3,6 +3,7 @@
 #include "fit_kernels.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <Eigen/Geometry>
 #include <limits>
@@ -30,8 +31,18 @@ struct Face {
   int axis = 0;  // box: index of the box axis along n; cylinder: 0
 };
 
-std::vector<Face> facesOf(const Primitive& p) {
-  std::vector<Face> faces;
+// The faces of a primitive (at most six; no allocation: made for every hypothesis).
+struct Faces {
+  Face face[6];
+  std::size_t count = 0;
+  std::size_t size() const { return count; }
+  bool empty() const { return count == 0; }
+  const Face& operator[](std::size_t i) const { return face[i]; }
+  void push_back(const Face& f) { face[count++] = f; }
+};
+
+Faces facesOf(const Primitive& p) {
+  Faces faces;
   if (const Box* b = p.box()) {
     const Eigen::Matrix3d R = b->R_CB.toRotationMatrix();
     const Eigen::Vector3d h = 0.5 * b->size;
@@ -106,72 +117,18 @@ struct TestPoint {
 };
 
 // Which faces of a primitive have points on them (indexed like facesOf).
-using Observed = std::vector<bool>;
-
-// Test points on the camera-facing surfaces of the slab between offsets d0 < d1 beyond face f,
-// handed to visit(TestPoint) as they are made (no list of them).
-template <typename Visit>
-void slabTestPoints(const Face& f, const Observed& observed, double d0, double d1, Visit& visit) {
-  const double rows[2] = {0.5 * (d0 + d1), d1};
-  if (!f.disc) {
-    struct Strip {
-      Eigen::Vector3d m;  // outward normal of the strip
-      double hm;          // offset of the strip from the face centre along m
-      Eigen::Vector3d e;  // direction along the strip
-      double he;
-      int face;  // index of the face the strip continues
-    };
-    const int k1 = (f.axis + 1) % 3, k2 = (f.axis + 2) % 3;
-    const Strip strips[4] = {{f.t1, f.e1, f.t2, f.e2, 2 * k1 + 1},
-                             {-f.t1, f.e1, f.t2, f.e2, 2 * k1},
-                             {f.t2, f.e2, f.t1, f.e1, 2 * k2 + 1},
-                             {-f.t2, f.e2, f.t1, f.e1, 2 * k2}};
-    for (const Strip& s : strips) {
-      const Eigen::Vector3d base = f.center + s.m * s.hm;
-      if (s.m.dot(-base) <= 0.0) continue;  // faces away from the camera
-      const bool cont = observed[static_cast<std::size_t>(s.face)];
-      const int nu = gridCount(2 * s.he, 0.006, 3, 24);
-      for (double t : rows)
-        for (int i = 0; i < nu; ++i)
-          visit(TestPoint{base + f.n * t + s.e * gridValue(i, nu, s.he), cont});
-    }
-    const Eigen::Vector3d outer = f.center + f.n * d1;
-    if (f.n.dot(-outer) > 0.0) {
-      const int n1 = gridCount(2 * f.e1, 0.008, 2, 16), n2 = gridCount(2 * f.e2, 0.008, 2, 16);
-      for (int i = 0; i < n1; ++i)
-        for (int j = 0; j < n2; ++j)
-          visit(TestPoint{outer + f.t1 * gridValue(i, n1, f.e1) + f.t2 * gridValue(j, n2, f.e2),
-                          false});
-    }
-  } else {
-    const UnitCircle<24>& c24 = circle24();
-    for (int k = 0; k < 24; ++k) {
-      const Eigen::Vector3d m = c24.c[k] * f.t1 + c24.s[k] * f.t2;
-      for (double t : rows) {
-        const Eigen::Vector3d x = f.center + f.n * t + m * f.radius;
-        if (m.dot(-x) > 0.0) visit(TestPoint{x, true});  // the side is always observed
-      }
-    }
-    const Eigen::Vector3d outer = f.center + f.n * d1;
-    if (f.n.dot(-outer) > 0.0) {
-      visit(TestPoint{outer, false});
-      const UnitCircle<12>& c12 = circle12();
-      for (double rho : {0.5 * f.radius, 0.95 * f.radius})
-        for (int k = 0; k < 12; ++k)
-          visit(TestPoint{outer + rho * (c12.c[k] * f.t1 + c12.s[k] * f.t2), false});
-    }
-  }
-}
+using Observed = std::array<bool, 6>;
 
 // DepthImage::project with the intrinsics at hand (inlined: it runs for every test point). The
 // rounding is lround's (half away from zero) without the library call.
 struct Projector {
-  explicit Projector(const DepthImage& depth) : k(depth.intrinsics()) {}
+  explicit Projector(const DepthImage& depth)
+      : k(depth.intrinsics()), u_end(k.width - 0.5), v_end(k.height - 0.5) {}
   bool operator()(const Eigen::Vector3d& p_C, int* u, int* v) const {
     if (!(p_C.z() > 1e-6)) return false;
     const double fu = k.fx * p_C.x() / p_C.z() + k.cx;
     const double fv = k.fy * p_C.y() / p_C.z() + k.cy;
-    if (!(fu > -0.5 && fv > -0.5 && fu < k.width - 0.5 && fv < k.height - 0.5)) return false;
+    if (!(fu > -0.5 && fv > -0.5 && fu < u_end && fv < v_end)) return false;
     *u = std::clamp(roundHalfAway(fu), 0, k.width - 1);
     *v = std::clamp(roundHalfAway(fv), 0, k.height - 1);
     return true;
@@ -185,6 +142,7 @@ struct Projector {
     return r;
   }
   const PinholeIntrinsics& k;
+  const double u_end, v_end;  // the image's far edges, k.width - 0.5 and k.height - 0.5
 };
 
 // The free-space test of a slab, one test point at a time (the counts do not depend on the
@@ -212,6 +170,147 @@ struct FreeSpaceTest {
   const Projector project;
   const double margin;
   int known = 0, free = 0;
+};
+
+// The free-space test points of the slabs beyond face f: the camera-facing surfaces of the slab
+// between offsets d0 < d1. Box face: the strips continuing the four adjacent faces (those facing
+// the camera; two rows, at the slab's mid-plane and outer plane, of points along each) and a grid
+// over the outer face when it faces the camera; cylinder cap: the side (24 directions, two rows)
+// and the centre and two rings of the outer disc. What does not depend on the slab's offsets
+// (which strips face the camera, the grid offsets) is computed once per face; each test point is
+// the same sum of the same terms as computed in place. The test stops as soon as its outcome is
+// decided (the counts do not depend on the points' order, and the points not yet tested can add
+// at most their number to the known and free counts).
+class SlabTester {
+ public:
+  SlabTester(const Face& f, const Observed& observed) : f_(f) {
+    if (!f.disc) {
+      struct Strip {
+        Eigen::Vector3d m;  // outward normal of the strip
+        double hm;          // offset of the strip from the face centre along m
+        Eigen::Vector3d e;  // direction along the strip
+        double he;
+        int face;  // index of the face the strip continues
+      };
+      const int k1 = (f.axis + 1) % 3, k2 = (f.axis + 2) % 3;
+      const Strip strips[4] = {{f.t1, f.e1, f.t2, f.e2, 2 * k1 + 1},
+                               {-f.t1, f.e1, f.t2, f.e2, 2 * k1},
+                               {f.t2, f.e2, f.t1, f.e1, 2 * k2 + 1},
+                               {-f.t2, f.e2, f.t1, f.e1, 2 * k2}};
+      // The offsets along a strip: the two strips along t2 share theirs, as do those along t1.
+      int filled[4] = {-1, -1, -1, -1};  // strip whose offsets strip s shares
+      for (int k = 0; k < 4; ++k) {
+        const Strip& s = strips[k];
+        const Eigen::Vector3d base = f.center + s.m * s.hm;
+        if (s.m.dot(-base) <= 0.0) continue;  // faces away from the camera
+        Row& r = strips_[n_strips_++];
+        r.base = base;
+        r.continues_observed = observed[static_cast<std::size_t>(s.face)];
+        r.n = gridCount(2 * s.he, 0.006, 3, 24);
+        const int twin = k ^ 1;  // the strip on the other side, along the same direction
+        if (filled[twin] >= 0) {
+          r.offset = strips_[filled[twin]].offset;
+        } else {
+          r.offset = offsets_[k / 2];
+          for (int i = 0; i < r.n; ++i) r.offset[i] = s.e * gridValue(i, r.n, s.he);
+        }
+        filled[k] = n_strips_ - 1;
+        side_points_ += 2 * r.n;
+      }
+      n1_ = gridCount(2 * f.e1, 0.008, 2, 16);
+      n2_ = gridCount(2 * f.e2, 0.008, 2, 16);
+    } else {
+      const UnitCircle<24>& c24 = circle24();
+      for (int k = 0; k < 24; ++k) {
+        side_dir_[k] = c24.c[k] * f.t1 + c24.s[k] * f.t2;
+        side_offset_[k] = side_dir_[k] * f.radius;
+      }
+      side_points_ = 48;
+      const UnitCircle<12>& c12 = circle12();
+      const double rhos[2] = {0.5 * f.radius, 0.95 * f.radius};
+      for (int r = 0; r < 2; ++r)
+        for (int k = 0; k < 12; ++k) ring_[r][k] = rhos[r] * (c12.c[k] * f.t1 + c12.s[k] * f.t2);
+    }
+  }
+
+  // Whether the slab between offsets d0 < d1 violates free space (see FreeSpaceTest).
+  bool violated(double d0, double d1, const DepthImage& depth, double margin) const {
+    FreeSpaceTest test(depth, margin);
+    const double rows[2] = {0.5 * (d0 + d1), d1};
+    const Eigen::Vector3d outer = f_.center + f_.n * d1;
+    const bool outer_visible = f_.n.dot(-outer) > 0.0;
+    int remaining = side_points_ + (outer_visible ? (f_.disc ? 25 : n1_ * n2_) : 0);
+    // 1: violated, 0: not violated, -1: open.
+    auto decided = [&]() {
+      if (test.free >= 2 && 4 * test.free >= test.known + remaining) return 1;
+      if (test.free + remaining < 2 || 4 * test.free + 3 * remaining < test.known) return 0;
+      return -1;
+    };
+    if (!f_.disc) {
+      for (int s = 0; s < n_strips_; ++s) {
+        const Row& r = strips_[s];
+        for (double t : rows) {
+          const Eigen::Vector3d row = r.base + f_.n * t;
+          for (int i = 0; i < r.n; ++i) test(TestPoint{row + r.offset[i], r.continues_observed});
+          remaining -= r.n;
+          if (const int d = decided(); d >= 0) return d == 1;
+        }
+      }
+      if (outer_visible) {
+        if (!grid_ready_) {
+          for (int i = 0; i < n1_; ++i) grid1_[i] = f_.t1 * gridValue(i, n1_, f_.e1);
+          for (int j = 0; j < n2_; ++j) grid2_[j] = f_.t2 * gridValue(j, n2_, f_.e2);
+          grid_ready_ = true;
+        }
+        for (int i = 0; i < n1_; ++i) {
+          const Eigen::Vector3d a = outer + grid1_[i];
+          for (int j = 0; j < n2_; ++j) test(TestPoint{a + grid2_[j], false});
+          remaining -= n2_;
+          if (const int d = decided(); d >= 0) return d == 1;
+        }
+      }
+    } else {
+      for (double t : rows) {
+        const Eigen::Vector3d row = f_.center + f_.n * t;
+        for (int k = 0; k < 24; ++k) {
+          const Eigen::Vector3d x = row + side_offset_[k];
+          if (side_dir_[k].dot(-x) > 0.0) test(TestPoint{x, true});  // the side is always observed
+        }
+        remaining -= 24;
+        if (const int d = decided(); d >= 0) return d == 1;
+      }
+      if (outer_visible) {
+        test(TestPoint{outer, false});
+        remaining -= 1;
+        for (int r = 0; r < 2; ++r) {
+          for (int k = 0; k < 12; ++k) test(TestPoint{outer + ring_[r][k], false});
+          remaining -= 12;
+          if (const int d = decided(); d >= 0) return d == 1;
+        }
+      }
+    }
+    return test.violated();
+  }
+
+ private:
+  struct Row {
+    Eigen::Vector3d base;
+    bool continues_observed = false;
+    int n = 0;
+    Eigen::Vector3d* offset = nullptr;  // n offsets along the strip (in offsets_)
+  };
+  const Face& f_;
+  int side_points_ = 0;  // test points of the strips / the side per slab (at most)
+  // Box face.
+  Row strips_[4];
+  int n_strips_ = 0;
+  Eigen::Vector3d offsets_[2][24];  // along t2 (strips 0, 1) and t1 (strips 2, 3)
+  int n1_ = 0, n2_ = 0;
+  // The outer face's grid offsets, made when the outer face is first seen facing the camera.
+  mutable bool grid_ready_ = false;
+  mutable Eigen::Vector3d grid1_[16], grid2_[16];
+  // Cylinder cap.
+  Eigen::Vector3d side_dir_[24], side_offset_[24], ring_[2][12];
 };
 
 // Interior test points of the slab between offsets d0 < d1 beyond face f: a grid over the face
@@ -250,6 +349,20 @@ bool entersObstacle(const std::vector<Eigen::Vector3d>& points,
   return false;
 }
 
+// Buffers reused by a thread's calls (no allocation per hypothesis or extension step).
+struct Scratch {
+  std::vector<Eigen::Vector3d> interior;  // freeExtension's slab interior points
+  std::vector<Primitive> near;            // hiddenExtents' obstacles within reach
+  std::vector<Eigen::AlignedBox3d> bounds;  // and their bounds
+};
+
+// Not inlined: a thread_local with a constructor costs a call each time its address is taken,
+// so each function takes the reference once.
+__attribute__((noinline)) Scratch& scratch() {
+  thread_local Scratch buffers;
+  return buffers;
+}
+
 // What ended an extension search.
 enum class Stop { kLimit, kFreeSpace, kObstacle };
 
@@ -258,15 +371,13 @@ enum class Stop { kLimit, kFreeSpace, kObstacle };
 double freeExtension(const Face& f, const Observed& observed, double limit, const DepthImage& depth,
                      const ExtentOptions& o, const std::vector<Primitive>& obstacles = {},
                      const std::vector<Eigen::AlignedBox3d>& bounds = {}, Stop* stop = nullptr) {
-  // A buffer reused by the thread's calls (no allocation per extension step or call).
-  thread_local std::vector<Eigen::Vector3d> interior;
+  std::vector<Eigen::Vector3d>& interior = scratch().interior;
+  const SlabTester tester(f, observed);
   double d = 0.0;
   Stop why = Stop::kLimit;
   while (d < limit - 1e-9) {
     const double d1 = std::min(d + o.step, limit);
-    FreeSpaceTest test(depth, o.margin);
-    slabTestPoints(f, observed, d, d1, test);
-    if (test.violated()) {
+    if (tester.violated(d, d1, depth, o.margin)) {
       why = Stop::kFreeSpace;
       break;
     }
@@ -312,9 +423,9 @@ bool frontFacing(const Face& f) { return f.n.dot(-f.center) > 0.0; }
 // along which it lies farthest out; cylinder: a cap when nearer to it than to the side), only
 // camera-facing faces can hold points, and a face is observed with at least max(4, 1.5 %) of
 // the points within the inlier threshold.
-Observed observedFaces(const Primitive& p, const std::vector<Face>& faces,
+Observed observedFaces(const Primitive& p, const Faces& faces,
                        const std::vector<Eigen::Vector3d>& points, double tau) {
-  std::vector<int> counts(faces.size(), 0);
+  int counts[6] = {0, 0, 0, 0, 0, 0};
   if (const Box* b = p.box()) {
     const Eigen::Matrix3d Rt = b->R_CB.toRotationMatrix().transpose();
     const Eigen::Vector3d h = 0.5 * b->size;
@@ -355,7 +466,7 @@ Observed observedFaces(const Primitive& p, const std::vector<Face>& faces,
       if (!frontFacing(faces[i])) counts[i] = 0;
   }
   const int need = std::max(4, static_cast<int>(std::ceil(0.015 * points.size())));
-  Observed observed(faces.size());
+  Observed observed{};
   for (std::size_t i = 0; i < faces.size(); ++i) observed[i] = counts[i] >= need;
   return observed;
 }
@@ -388,7 +499,7 @@ Primitive extendFace(const Primitive& p, const Eigen::Vector3d& direction_C, dou
 Primitive touchTable(const Primitive& p, const Table& table, const DepthImage& depth,
                      const ExtentOptions& o) {
   if (p.sphere()) return p;
-  const std::vector<Face> faces = facesOf(p);
+  const Faces faces = facesOf(p);
   int bottom = -1;
   double best = 0.5;  // cos 60 degrees
   for (std::size_t i = 0; i < faces.size(); ++i) {
@@ -417,7 +528,7 @@ Primitive touchTable(const Primitive& p, const Table& table, const DepthImage& d
   if (amount < 1e-6) return p;
   // Missing data under the object counts as unknown here (no observed faces): only a gap seen
   // through to a farther surface keeps the object off the table.
-  const Observed none(faces.size(), false);
+  const Observed none{};
   if (freeExtension(f, none, amount, depth, o) < amount - 1e-9) return p;  // seen empty
   return extendFace(p, f.n, amount);
 }
@@ -428,14 +539,17 @@ std::vector<HiddenExtent> hiddenExtents(const Primitive& p,
                                         const ExtentOptions& o,
                                         const std::vector<Primitive>& obstacles) {
   std::vector<HiddenExtent> hidden;
-  const std::vector<Face> faces = facesOf(p);
+  const Faces faces = facesOf(p);
   if (faces.empty()) return hidden;
   // Only obstacles within reach of an extension matter.
   Eigen::AlignedBox3d reach = p.bounds();
   reach.min().array() -= o.max_extension;
   reach.max().array() += o.max_extension;
-  std::vector<Primitive> near;
-  std::vector<Eigen::AlignedBox3d> bounds;
+  Scratch& buffers = scratch();
+  std::vector<Primitive>& near = buffers.near;
+  std::vector<Eigen::AlignedBox3d>& bounds = buffers.bounds;
+  near.clear();
+  bounds.clear();
   for (const Primitive& q : obstacles) {
     Eigen::AlignedBox3d b = q.bounds();
     if (!b.intersects(reach)) continue;

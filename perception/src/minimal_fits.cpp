@@ -550,7 +550,12 @@ std::vector<Cylinder> fitCylinders(const MinimalSample& s, const FitContext& ctx
     Eigen::Vector3d axis;
     double cost;  // inconsistency of the sample's normals with the axis
   };
-  std::vector<AxisCandidate> candidates;
+  // At most 1 + 3 + 3 candidates (no allocation: fitted for every sample).
+  AxisCandidate candidates[7];
+  std::size_t n_candidates = 0;
+  auto add = [&](const Eigen::Vector3d& axis, double cost) {
+    candidates[n_candidates++] = AxisCandidate{axis, cost};
+  };
   // How well a normal fits the axis: on the side (⊥) or on a cap (∥).
   auto misfit = [](const Eigen::Vector3d& n, const Eigen::Vector3d& a) {
     const double d = std::abs(n.dot(a));
@@ -562,7 +567,7 @@ std::vector<Cylinder> fitCylinders(const MinimalSample& s, const FitContext& ctx
     for (const OrientedPoint& o : s) M += o.n * o.n.transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(M);
     if (eig.eigenvalues()(1) > 0.1)
-      candidates.push_back({eig.eigenvectors().col(0).normalized(), eig.eigenvalues()(0)});
+      add(eig.eigenvectors().col(0).normalized(), eig.eigenvalues()(0));
   }
   // (B) point c on a cap (its normal is the axis); the others on the side or a cap, at least
   // one on the side.
@@ -575,25 +580,27 @@ std::vector<Cylinder> fitCylinders(const MinimalSample& s, const FitContext& ctx
       cost += misfit(s[j].n, a);
       side = side || std::abs(s[j].n.dot(a)) < 0.34;  // within 20 degrees of perpendicular
     }
-    if (side) candidates.push_back({a, cost});
+    if (side) add(a, cost);
   }
   // (C) two side points (PCL's two-point cylinder), the third on the side or a cap.
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d axis = s[i].n.cross(s[(i + 1) % 3].n);
     if (axis.norm() < 0.25) continue;  // normals within 15 degrees: no axis
     const Eigen::Vector3d a = axis.normalized();
-    candidates.push_back({a, 0.02 + misfit(s[(i + 2) % 3].n, a)});
+    add(a, 0.02 + misfit(s[(i + 2) % 3].n, a));
   }
-  std::sort(candidates.begin(), candidates.end(),
+  std::sort(candidates, candidates + n_candidates,
             [](const AxisCandidate& a, const AxisCandidate& b) { return a.cost < b.cost; });
-  std::vector<Eigen::Vector3d> axes;  // distinct axes tried so far
-  for (const AxisCandidate& cand : candidates) {
-    if (axes.size() >= kMaxCylinderCandidates || cand.cost > 0.12) break;
+  Eigen::Vector3d axes[kMaxCylinderCandidates];  // distinct axes tried so far
+  std::size_t n_axes = 0;
+  for (std::size_t ci = 0; ci < n_candidates; ++ci) {
+    const AxisCandidate& cand = candidates[ci];
+    if (n_axes >= kMaxCylinderCandidates || cand.cost > 0.12) break;
     bool duplicate = false;
-    for (const Eigen::Vector3d& a : axes)
-      duplicate = duplicate || std::abs(a.dot(cand.axis)) > 0.9986;
+    for (std::size_t ai = 0; ai < n_axes; ++ai)
+      duplicate = duplicate || std::abs(axes[ai].dot(cand.axis)) > 0.9986;
     if (duplicate) continue;  // within 3 degrees of a better candidate
-    axes.push_back(cand.axis);
+    axes[n_axes++] = cand.axis;
     std::optional<Cylinder> c = completeCylinder(cand.axis, ctx, s);
     if (!c) continue;
     // Every sample point must be explained: on the side (at the radius) or on a cap (within

@@ -282,6 +282,16 @@ class CellGrid {
       c.end = j;
       cells_.push_back(c);
     }
+    // The first occupied cell of each (x, y) column, or the next column's (a key's column is
+    // key / dims_[2]): a query's nine key ranges start there without a search.
+    // Only when there are not too many columns (the usual case; else a binary search).
+    const std::int64_t columns = dims_[0] * dims_[1];
+    if (columns > static_cast<std::int64_t>(8 * n + 4096)) return;
+    column_start_.assign(static_cast<std::size_t>(columns) + 1, cells_.size());
+    for (std::size_t i = cells_.size(); i-- > 0;)
+      column_start_[static_cast<std::size_t>(cells_[i].key / dims_[2])] = i;
+    for (std::size_t c = static_cast<std::size_t>(columns); c-- > 0;)
+      column_start_[c] = std::min(column_start_[c], column_start_[c + 1]);
   }
 
   // Calls fn(cell) for the cells around q (the 3 x 3 x 3 block, in key order) whose points'
@@ -293,8 +303,15 @@ class CellGrid {
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const std::int64_t first = key({c[0] + dx, c[1] + dy, c[2] - 1});
         const std::int64_t last = key({c[0] + dx, c[1] + dy, c[2] + 1});
-        auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
-                                   [](const Cell& a, std::int64_t k) { return a.key < k; });
+        // The first cell with key >= first (std::lower_bound's), from the column's first cell.
+        auto it = cells_.begin();
+        if (!column_start_.empty()) {
+          it += static_cast<std::ptrdiff_t>(column_start_[static_cast<std::size_t>(first / dims_[2])]);
+          while (it != cells_.end() && it->key < first) ++it;
+        } else {
+          it = std::lower_bound(cells_.begin(), cells_.end(), first,
+                                [](const Cell& a, std::int64_t k) { return a.key < k; });
+        }
         for (; it != cells_.end() && it->key <= last; ++it) {
           double g2 = 0.0;
           for (int a = 0; a < 3; ++a) {
@@ -369,6 +386,7 @@ class CellGrid {
     double lo[3], hi[3];       // their bounding box
   };
   std::vector<Cell> cells_;  // the occupied cells, by key
+  std::vector<std::size_t> column_start_;  // per (x, y) column: its first cell in cells_ (or later)
 };
 
 std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& points,

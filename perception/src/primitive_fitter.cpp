@@ -192,10 +192,11 @@ void iterate(const Table& table, const FitterOptions& options, Rng& rng, ObjectR
   const ExtentOptions eo = extentOptions(options);
   const int pool = static_cast<int>(run->pool.size());
   std::uniform_int_distribution<int> pick(0, pool - 1);
+  // Per type, the candidate fits of an iteration's sample (a cylinder sample can be read in
+  // several ways; the best-scoring reading is the iteration's cylinder). Reused by the
+  // iterations (cleared before every fit).
+  std::array<std::vector<Primitive>, kPrimitiveTypeCount> fits;
   for (int it = 0; it < options.iterations; ++it) {
-    // Per type, the candidate fits of this iteration's sample (a cylinder sample can be read in
-    // several ways; the best-scoring reading is the iteration's cylinder).
-    std::array<std::vector<Primitive>, kPrimitiveTypeCount> fits;
     bool any = false;
     for (int attempt = 0; attempt <= options.max_redraws; ++attempt) {
       const bool last = attempt == options.max_redraws;
