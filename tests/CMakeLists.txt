@@ -18,6 +18,7 @@ cairn_add_test(core_test SOURCES core/primitive_test.cpp core/json_test.cpp core
 cairn_add_test(support_metrics_test SOURCES reasoning/support_metrics_test.cpp LIBS cairn::reasoning)
 cairn_add_test(contact_detector_test SOURCES reasoning/contact_detector_test.cpp LIBS cairn::reasoning)
 cairn_add_test(equilibrium_check_test SOURCES reasoning/equilibrium_check_test.cpp LIBS cairn::reasoning)
+cairn_add_test(equilibrium_relaxation_test SOURCES reasoning/equilibrium_relaxation_test.cpp LIBS cairn::reasoning)
 cairn_add_test(support_analysis_test SOURCES reasoning/support_analysis_test.cpp LIBS cairn::reasoning)
 cairn_add_test(support_graph_test SOURCES reasoning/support_graph_test.cpp LIBS cairn::reasoning)
 cairn_add_test(sample_edge_sets_test SOURCES reasoning/sample_edge_sets_test.cpp LIBS cairn::reasoning)

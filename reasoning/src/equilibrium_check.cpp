@@ -40,6 +40,8 @@ struct Scratch {
   std::vector<int> index;
   std::vector<double> value, col_lb, col_ub, obj, rhs;
   std::vector<int> key, basis, contact_column;
+  std::vector<double> residual, force, bounds;  // of the last decided LP; relaxation bounds
+  std::vector<int> one, touching;
   detail::LpCertificate certificate;
 };
 
@@ -334,22 +336,14 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   // limit every LP goes to CLP, whose failures are then reported as before.
   const bool reuse_bases = m.options.reuse_bases && m.options.max_iterations == 0;
   std::string failures;
-  for (int root = 0; root < n; ++root) {
-    const auto& mem = members[root];
-    if (mem.empty() || !selected[root]) continue;
-    for (int i : mem) {
-      result.objects[i].evaluated = true;
-      result.objects[i].grounded = grounded[root] != 0;
-      result.objects[i].component = root;
-    }
-    if (!grounded[root]) {
-      // Nothing fixed holds the component: under gravity it falls.
-      for (int i : mem) {
-        result.objects[i].motionless = false;
-        result.objects[i].residual = 1.0;
-      }
-      continue;
-    }
+  enum class Outcome { kUndecided, kDecided, kFailed };
+  // The LP of the objects `mem` (scene indices) with the contacts `contacts` (prepared
+  // indices, each touching an object of mem), in which exactly the objects with
+  // is_movable(i) balance (the other bodies take any force). `certify`: try the cached bases
+  // first; `solve`: then CLP. Decided: scratch.residual holds the residual per object of mem
+  // and scratch.force the force per contact.
+  auto solveLp = [&](const std::vector<int>& mem, const std::vector<int>& contacts,
+                     auto&& is_movable, bool certify, bool solve) -> Outcome {
     // Build the LP (column-major).
     const int k = static_cast<int>(mem.size());
     std::vector<int>& local = scratch.local;  // scene index -> index in the component
@@ -365,16 +359,22 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     std::vector<int>& index = scratch.index;
     std::vector<double>& value = scratch.value;
     // Entries written through a running count into buffers sized for the most there can be
-    // (12 per force column, 1 per slack column).
+    // (12 per force column, 1 per slack column); the buffers only grow.
     size_t max_entries = 2 * static_cast<size_t>(rows);
-    for (int ci : component_contacts[root]) {
+    size_t max_columns = 2 * static_cast<size_t>(rows);
+    for (int ci : contacts) {
       const PreparedContact& c = m.prepared[ci];
       max_entries += 12 * c.points.size() * c.edges.size();
+      max_columns += c.points.size() * c.edges.size();
     }
-    start.assign(1, 0);
-    index.resize(max_entries);
-    value.resize(max_entries);
+    if (index.size() < max_entries) {
+      index.resize(max_entries);
+      value.resize(max_entries);
+    }
+    if (start.size() < max_columns + 1) start.resize(max_columns + 1);
     size_t nz = 0;
+    int col_count = 0;
+    start[0] = 0;
     auto addEntries = [&](int obj, double sign, const Eigen::Vector3d& p,
                           const Eigen::Vector3d& e) {
       const ObjectData& o = m.objects[obj];
@@ -395,27 +395,26 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         }
       }
     };
-    for (int ci : component_contacts[root]) {
+    for (int ci : contacts) {
       const PreparedContact& c = m.prepared[ci];
+      const bool move_b = is_movable(c.b), move_a = is_movable(c.a);
       for (const auto& p : c.points) {
         for (const auto& e : c.edges) {
-          if (movable(c.b)) addEntries(c.b, 1.0, p, e);
-          if (movable(c.a)) addEntries(c.a, -1.0, p, e);
-          start.push_back(static_cast<CoinBigIndex>(nz));
+          if (move_b) addEntries(c.b, 1.0, p, e);
+          if (move_a) addEntries(c.a, -1.0, p, e);
+          start[++col_count] = static_cast<CoinBigIndex>(nz);
         }
       }
     }
-    const int force_columns = static_cast<int>(start.size()) - 1;
+    const int force_columns = col_count;
     for (int r = 0; r < rows; ++r) {
       for (double sign : {1.0, -1.0}) {
         index[nz] = r;
         value[nz++] = sign;
-        start.push_back(static_cast<CoinBigIndex>(nz));
+        start[++col_count] = static_cast<CoinBigIndex>(nz);
       }
     }
-    index.resize(nz);
-    value.resize(nz);
-    const int cols = static_cast<int>(start.size()) - 1;
+    const int cols = col_count;
     std::vector<double>& rhs = scratch.rhs;
     rhs.assign(rows, 0.0);
     for (int j = 0; j < k; ++j) {
@@ -423,14 +422,16 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     }
     // The stored solution of a decided LP: contact forces and per-object residuals.
     auto storeForces = [&](const double* x) {
+      std::vector<double>& out = scratch.force;
+      out.clear();
       int col = 0;
-      for (int ci : component_contacts[root]) {
+      for (int ci : contacts) {
         const PreparedContact& c = m.prepared[ci];
         double force = 0.0;
         for (size_t e = 0; e < c.points.size() * c.edges.size(); ++e) {
           force += std::max(0.0, x[col++]);
         }
-        result.contact_force[ci] = force * w_ref;
+        out.push_back(force * w_ref);
       }
     };
     // Column layout: contact ordinal o starts at contact_column[o]; point p, edge e at
@@ -440,7 +441,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     contact_column.clear();
     {
       int col = 0;
-      for (int ci : component_contacts[root]) {
+      for (int ci : contacts) {
         contact_column.push_back(col);
         col += static_cast<int>(m.prepared[ci].points.size()) * edges_per_point;
       }
@@ -455,7 +456,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         } else if (it.kind == BasisItem::kSlack) {
           col = force_columns + 2 * it.row + it.edge;
         } else {
-          const auto& pts = m.prepared[component_contacts[root][it.contact]].points;
+          const auto& pts = m.prepared[contacts[it.contact]].points;
           int best = -1;
           double best_d = 1e300;
           for (int p = 0; p < static_cast<int>(pts.size()); ++p) {
@@ -492,7 +493,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
           const int within = col - contact_column[o];
           it.contact = o;
           it.edge = within % edges_per_point;
-          it.point = m.prepared[component_contacts[root][o]].points[within / edges_per_point];
+          it.point = m.prepared[contacts[o]].points[within / edges_per_point];
         }
         items->push_back(it);
       }
@@ -503,12 +504,14 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       key.push_back(rows);
       key.push_back(m.options.cone_edges);
       for (int i : mem) key.push_back(m.objects[i].id);
-      for (int ci : component_contacts[root]) {
+      for (int ci : contacts) {
         const PreparedContact& c = m.prepared[ci];
         key.push_back(c.a < 0 ? kTableId : m.objects[c.a].id);
         key.push_back(m.objects[c.b].id);
-        key.push_back((movable(c.a) ? 2 : 0) + (movable(c.b) ? 1 : 0));
+        key.push_back((is_movable(c.a) ? 2 : 0) + (is_movable(c.b) ? 1 : 0));
       }
+    }
+    if (reuse_bases && certify) {
       std::vector<std::vector<BasisItem>>* bases = threadBasisCache().find(key);
       const int tries = bases ? static_cast<int>(bases->size()) : 0;
       detail::ComponentLp lp;
@@ -534,14 +537,11 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         ++result.lp_solved;
         ++result.lp_certified;
         storeForces(cert.force.data());
-        for (int j = 0; j < k; ++j) {
-          ObjectEquilibrium& oe = result.objects[mem[j]];
-          oe.residual = cert.residual[j];
-          oe.motionless = oe.residual <= m.options.tolerance;
-        }
-        continue;
+        scratch.residual.assign(cert.residual.begin(), cert.residual.begin() + k);
+        return Outcome::kDecided;
       }
     }
+    if (!solve) return Outcome::kUndecided;
     std::vector<double>& col_lb = scratch.col_lb;
     std::vector<double>& col_ub = scratch.col_ub;
     std::vector<double>& obj = scratch.obj;
@@ -577,30 +577,97 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     const bool optimal = model.status() == 0 && model.secondaryStatus() == 0;
     const double* x = model.getColSolution();
     if (!optimal || x == nullptr) {
-      result.status = EquilibriumStatus::kLpFailed;
       failures += "CLP status " + std::to_string(model.status()) + "/" +
                   std::to_string(model.secondaryStatus()) + " for the component of object " +
                   std::to_string(m.objects[mem[0]].id) + "; ";
-      for (int i : mem) {
-        result.objects[i].motionless = false;
-        result.objects[i].residual = 1.0;
-      }
-      continue;
+      return Outcome::kFailed;
     }
     storeForces(x);
     if (reuse_bases) {
       detail::basisOf(model, rows, cols, &scratch.basis);
       keepBasis(scratch.basis, threadBasisCache().push(key));
     }
+    scratch.residual.assign(k, 0.0);
     for (int j = 0; j < k; ++j) {
       double residual = 0.0;
       for (int r = 0; r < 6; ++r) {
         const int c = force_columns + 2 * (6 * j + r);
         residual += std::max(0.0, x[c]) + std::max(0.0, x[c + 1]);
       }
+      scratch.residual[j] = residual;
+    }
+    return Outcome::kDecided;
+  };
+
+  // CLP reaches its optimum within its primal / dual tolerances (1e-7 per row): a lower bound
+  // this far above the threshold decides as CLP's solution would (as in lp_certificate.cpp).
+  constexpr double kClpSlack = 1e-5;
+  for (int root = 0; root < n; ++root) {
+    const auto& mem = members[root];
+    if (mem.empty() || !selected[root]) continue;
+    for (int i : mem) {
+      result.objects[i].evaluated = true;
+      result.objects[i].grounded = grounded[root] != 0;
+      result.objects[i].component = root;
+    }
+    if (!grounded[root]) {
+      // Nothing fixed holds the component: under gravity it falls.
+      for (int i : mem) {
+        result.objects[i].motionless = false;
+        result.objects[i].residual = 1.0;
+      }
+      continue;
+    }
+    const auto& contacts = component_contacts[root];
+    const int k = static_cast<int>(mem.size());
+    // verdicts_only: before CLP, lower bounds from the single-object relaxations (see
+    // EquilibriumOptions::verdicts_only).
+    const bool relax = m.options.verdicts_only && reuse_bases && k > 1;
+    Outcome outcome = solveLp(mem, contacts, movable, reuse_bases, !relax);
+    if (outcome == Outcome::kUndecided) {
+      const size_t failures_before = failures.size();
+      std::vector<double>& bounds = scratch.bounds;
+      bounds.clear();
+      for (int j : mem) {
+        std::vector<int>& one = scratch.one;
+        std::vector<int>& touching = scratch.touching;
+        one.assign(1, j);
+        touching.clear();
+        for (int ci : contacts) {
+          if (m.prepared[ci].a == j || m.prepared[ci].b == j) touching.push_back(ci);
+        }
+        const Outcome o =
+            solveLp(one, touching, [j](int i) { return i == j; }, /*certify=*/true, /*solve=*/true);
+        if (o != Outcome::kDecided || !(scratch.residual[0] > m.options.tolerance + kClpSlack)) {
+          failures.resize(failures_before);  // a relaxation is no LP of the query
+          break;
+        }
+        bounds.push_back(scratch.residual[0]);
+      }
+      if (static_cast<int>(bounds.size()) == k) {
+        // Every object's residual is above the tolerance in every feasible solution.
+        for (int j = 0; j < k; ++j) {
+          ObjectEquilibrium& oe = result.objects[mem[j]];
+          oe.residual = bounds[j];
+          oe.motionless = false;
+        }
+        continue;
+      }
+      outcome = solveLp(mem, contacts, movable, /*certify=*/false, /*solve=*/true);
+    }
+    if (outcome == Outcome::kFailed) {
+      result.status = EquilibriumStatus::kLpFailed;
+      for (int i : mem) {
+        result.objects[i].motionless = false;
+        result.objects[i].residual = 1.0;
+      }
+      continue;
+    }
+    for (size_t o = 0; o < contacts.size(); ++o) result.contact_force[contacts[o]] = scratch.force[o];
+    for (int j = 0; j < k; ++j) {
       ObjectEquilibrium& oe = result.objects[mem[j]];
-      oe.residual = residual;
-      oe.motionless = residual <= m.options.tolerance;
+      oe.residual = scratch.residual[j];
+      oe.motionless = oe.residual <= m.options.tolerance;
     }
   }
   result.message = std::move(failures);

@@ -145,6 +145,7 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   SupportAnalysisOptions analysis = options.analysis;
   analysis.method = options.method;
   analysis.report_motionless = false;
+  analysis.equilibrium.verdicts_only = true;  // the samples keep only their edges
 
   const int m = options.samples;
   std::vector<SampleOutcome> outcomes(m);

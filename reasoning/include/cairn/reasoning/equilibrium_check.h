@@ -50,6 +50,17 @@ struct EquilibriumOptions {
   /// checked on the LP's own coefficients); the residuals and contact forces are those of the
   /// certified solution. Off when max_iterations > 0.
   bool reuse_bases = true;
+  /// Only the motionless verdicts are wanted (with reuse_bases): a component of several
+  /// objects whose LP no cached basis decides is first bounded object by object. The LP of
+  /// object i alone, the other objects of its component held fixed (taking any force), is a
+  /// relaxation: every solution of the component's LP gives one of it with the same residual
+  /// of i, so its optimum bounds i's residual from below in every solution, CLP's included.
+  /// When every object's bound exceeds the tolerance by more than CLP's accuracy (1e-5), all
+  /// are reported not motionless, with the bounds as residuals (CLP's residuals of such a
+  /// component are one optimum among many, so they are not reproduced), and the contact
+  /// forces of the component are not set (-1). The relaxations are decided like other LPs
+  /// (cached bases, else CLP). Otherwise the component's LP goes to CLP as usual.
+  bool verdicts_only = false;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;

@@ -33,7 +33,8 @@ struct SupportGraphOptions {
   /// The deterministic analysis of each sample.
   SupportMethod method = SupportMethod::kSupportPolygon;
   /// Contact / equilibrium / polygon settings of each sample's analysis; its `method` is
-  /// replaced by `method` above and `report_motionless` is turned off (not needed for edges).
+  /// replaced by `method` above, `report_motionless` is turned off and
+  /// `equilibrium.verdicts_only` on (the samples keep only their edges).
   SupportAnalysisOptions analysis;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
