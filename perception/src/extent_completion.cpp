@@ -335,6 +335,24 @@ void slabInteriorPoints(const Face& f, double d0, double d1, std::vector<Eigen::
   }
 }
 
+// A box holding every interior test point of the slab between offsets d0 < d1 beyond face f (the
+// grid's or rings' reach along each axis, plus a micrometre for rounding): when it meets none of
+// the obstacles' bounds, no test point can lie inside an obstacle.
+Eigen::AlignedBox3d slabInteriorBounds(const Face& f, double d0, double d1) {
+  Eigen::Vector3d half;
+  for (int a = 0; a < 3; ++a)
+    half[a] = (f.disc ? f.radius * (std::abs(f.t1[a]) + std::abs(f.t2[a]))
+                      : std::abs(f.t1[a]) * f.e1 + std::abs(f.t2[a]) * f.e2) +
+              1e-6;
+  Eigen::AlignedBox3d box;  // empty
+  for (double t : {0.5 * (d0 + d1), d1}) {
+    const Eigen::Vector3d c = f.center + f.n * t;
+    box.extend(c - half);
+    box.extend(c + half);
+  }
+  return box;
+}
+
 // Whether at least two of the points lie deeper than `margin` inside one of the obstacles.
 bool entersObstacle(const std::vector<Eigen::Vector3d>& points,
                     const std::vector<Primitive>& obstacles,
@@ -381,7 +399,12 @@ double freeExtension(const Face& f, const Observed& observed, double limit, cons
       why = Stop::kFreeSpace;
       break;
     }
+    bool near_obstacle = false;
     if (!obstacles.empty()) {
+      const Eigen::AlignedBox3d reach = slabInteriorBounds(f, d, d1);
+      for (const Eigen::AlignedBox3d& b : bounds) near_obstacle = near_obstacle || reach.intersects(b);
+    }
+    if (near_obstacle) {
       slabInteriorPoints(f, d, d1, &interior);
       if (entersObstacle(interior, obstacles, bounds, kObstacleMargin)) {
         why = Stop::kObstacle;

@@ -168,7 +168,9 @@ __attribute__((target("avx2"))) std::size_t selectMomentsAvx2(const double* x, c
   const double q4a[4] = {q[0], q[1], q[2], 0.0};
   const __m256d q4 = _mm256_loadu_pd(q4a);
   __m256d a = _mm256_loadu_pd(state), bb = _mm256_loadu_pd(state + 4);
-  __m128d s2 = _mm_load_sd(state + 8);
+  // s2 in lane 2 of c, which adds the whole offset (d0, d1, d2, 1): its lane 2 gets the same
+  // sums as an _mm_add_sd of the low lane of d's upper half; the other lanes are not used.
+  __m256d c = _mm256_set_pd(0.0, state[8], 0.0, 0.0);
   std::size_t count = 0, j = b;
 // The moments' step for point i (a macro: a lambda would not be compiled for AVX2).
 #define CAIRN_ADD_MOMENTS(i)                                                    \
@@ -179,7 +181,7 @@ __attribute__((target("avx2"))) std::size_t selectMomentsAvx2(const double* x, c
     const __m256d v = _mm256_permute4x64_pd(d, 0xE9);  /* d1 d2 d2 1 */         \
     a = _mm256_add_pd(a, _mm256_mul_pd(d0, d));                                 \
     bb = _mm256_add_pd(bb, _mm256_mul_pd(u, v));                                \
-    s2 = _mm_add_sd(s2, _mm256_extractf128_pd(d, 1)); /* the low lane: s2 + d2 */ \
+    c = _mm256_add_pd(c, d); /* lane 2: s2 + d2 */                             \
     ++count;                                                                    \
   }
   for (; j + 4 <= e; j += 4) {
@@ -201,7 +203,9 @@ __attribute__((target("avx2"))) std::size_t selectMomentsAvx2(const double* x, c
 #undef CAIRN_ADD_MOMENTS
   _mm256_storeu_pd(state, a);
   _mm256_storeu_pd(state + 4, bb);
-  _mm_store_sd(state + 8, s2);
+  double cv[4];
+  _mm256_storeu_pd(cv, c);
+  state[8] = cv[2];
   return count;
 }
 
