@@ -129,17 +129,19 @@ void readGaussians(const cairn_msgs::msg::ObjectDistribution& m, const FieldFn& 
     TypeGaussian& g = *(*gaussians)[gm.type()];
     g.type = type;
     g.mean = Eigen::Map<const Eigen::VectorXd>(gm.mean().data(), dim);
-    // The packed upper triangle, row by row, is the lower triangle column by column: each
-    // column's part from the diagonal down is contiguous in both; the strict upper part is its
+    // The packed upper triangle, row by row, is the lower triangle column by column (the
+    // column-major storage's order from each diagonal entry down); each value also goes to its
     // mirror. Symmetric by construction.
     const Eigen::Index n = dim;
     g.covariance.resize(n, n);
     double* c = g.covariance.data();
     const double* packed = gm.covariance().data();
     for (Eigen::Index j = 0; j < n; ++j) {
-      std::copy(packed, packed + (n - j), c + j * n + j);
-      for (Eigen::Index i = j + 1; i < n; ++i) c[i * n + j] = packed[i - j];
-      packed += n - j;
+      for (Eigen::Index i = j; i < n; ++i) {
+        const double v = *packed++;
+        c[j * n + i] = v;  // (i, j)
+        c[i * n + j] = v;  // (j, i)
+      }
     }
     // O(n^2) necessary conditions for a positive semi-definite matrix: a non-negative
     // diagonal and |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0), within the same
