@@ -184,13 +184,14 @@ Primitive Primitive::fromState(PrimitiveType type, const Eigen::VectorXd& state)
     msg << toString(type) << " state has " << state.size() << " values, expected " << n;
     throw InputError(msg.str());
   }
-  throwInputErrorUnless(allFinite(state), std::string(toString(type)) + " state is not finite");
+  throwInputErrorUnless(allFinite(state),
+                        [&] { return std::string(toString(type)) + " state is not finite"; });
   Primitive result;
   if (type == PrimitiveType::kBox) {
     Box b;
     b.center = state.segment<3>(0);
     Eigen::Quaterniond q(state[3], state[4], state[5], state[6]);
-    throwInputErrorUnless(q.norm() > 1e-9, "box quaternion has zero norm");
+    throwInputErrorUnless(q.norm() > 1e-9, [] { return "box quaternion has zero norm"; });
     // Unit within round-off: kept as given, so that a written state reads back bit-exact.
     b.R_CB = std::abs(q.norm() - 1.0) > 1e-12 ? q.normalized() : q;
     b.size = state.segment<3>(7);
@@ -199,7 +200,7 @@ Primitive Primitive::fromState(PrimitiveType type, const Eigen::VectorXd& state)
     Cylinder c;
     c.center = state.segment<3>(0);
     const Eigen::Vector3d axis = state.segment<3>(3);
-    throwInputErrorUnless(axis.norm() > 1e-9, "cylinder axis has zero norm");
+    throwInputErrorUnless(axis.norm() > 1e-9, [] { return "cylinder axis has zero norm"; });
     c.axis = std::abs(axis.norm() - 1.0) > 1e-12 ? Eigen::Vector3d(axis.normalized()) : axis;
     c.radius = state[6];
     c.height = state[7];
