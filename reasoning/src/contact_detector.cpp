@@ -20,13 +20,13 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
-// Projection of 3-D points onto the plane basis (t1, t2), convex hull.
-Polygon2 project(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& t1,
-                 const Eigen::Vector3d& t2) {
-  Polygon2 p;
-  p.reserve(points.size());
-  for (const auto& x : points) p.emplace_back(t1.dot(x), t2.dot(x));
-  return detail::convexHull(std::move(p), 1e-6);
+// Projection of 3-D points onto the plane basis (t1, t2), convex hull, into *out (its storage
+// reused).
+void project(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& t1,
+             const Eigen::Vector3d& t2, detail::PolygonScratch* scratch, Polygon2* out) {
+  out->clear();
+  for (const auto& x : points) out->emplace_back(t1.dot(x), t2.dot(x));
+  detail::convexHullInPlace(out, 1e-6, scratch);
 }
 
 // Removes vertices of a convex polygon, each time the one whose triangle with its neighbours is
@@ -127,13 +127,17 @@ class Detector {
     const detail::Separation s = detail::tableSeparation(table_, b);
     if (!(s.distance < options_.delta)) return false;
     const Eigen::Vector3d& n = table_.normal;
-    thread_local std::vector<Eigen::Vector3d> feature;
+    std::vector<Eigen::Vector3d>& feature = poly_.fa;
     feature.clear();
     detail::appendFeature(b, -n, options_.feature_depth + std::max(0.0, -s.distance), tol_,
                           &feature);
-    Polygon2 region = project(feature, table_t1_, table_t2_);
+    // The detector's polygons: one body after another, no allocation once grown.
+    Polygon2& region = poly_.region;
+    project(feature, table_t1_, table_t2_, &poly_.scratch, &region);
     if (!table_hull_.empty()) {
-      region = detail::intersectConvex(region, table_hull_, options_.overlap_tolerance);
+      detail::intersectConvex(region, table_hull_, options_.overlap_tolerance, &poly_.scratch,
+                              &poly_.clipped);
+      region.swap(poly_.clipped);
       if (region.empty()) return false;  // beyond the table's edge
     }
     out->body_a = kTableId;
@@ -145,21 +149,23 @@ class Detector {
     return true;
   }
 
-  // Contact region along the separation's normal; empty when the features do not face each
-  // other.
-  Polygon2 region(const ConvexBody& a, const ConvexBody& b, const detail::Separation& s,
-                  Eigen::Vector3d* t1, Eigen::Vector3d* t2) const {
+  // Contact region along the separation's normal into *out; empty when the features do not
+  // face each other.
+  void region(const ConvexBody& a, const ConvexBody& b, const detail::Separation& s,
+              Eigen::Vector3d* t1, Eigen::Vector3d* t2, Polygon2* out) const {
     const Eigen::Vector3d& n = s.normal;
     const double window = options_.feature_depth + std::max(0.0, -s.distance);
-    // Per-thread buffers: one pair after another, thousands per analysed scene.
-    thread_local std::vector<Eigen::Vector3d> fa, fb;
+    // The detector's buffers: one pair after another, thousands per analysed scene.
+    std::vector<Eigen::Vector3d>& fa = poly_.fa;
+    std::vector<Eigen::Vector3d>& fb = poly_.fb;
     fa.clear();
     fb.clear();
     detail::appendFeature(a, n, window, tol_, &fa);
     detail::appendFeature(b, -n, window, tol_, &fb);
     detail::planeBasis(n, hint_, t1, t2);
-    return detail::intersectConvex(project(fa, *t1, *t2), project(fb, *t1, *t2),
-                                   options_.overlap_tolerance);
+    project(fa, *t1, *t2, &poly_.scratch, &poly_.a);
+    project(fb, *t1, *t2, &poly_.scratch, &poly_.b);
+    detail::intersectConvex(poly_.a, poly_.b, options_.overlap_tolerance, &poly_.scratch, out);
   }
 
   bool objectContact(const ConvexBody& a, const ConvexBody& b, Contact* out) const {
@@ -168,13 +174,14 @@ class Detector {
     detail::Separation s = detail::objectSeparation(a, b, /*refine=*/false, /*apart_at=*/d);
     if (!(s.distance < options_.delta)) return false;
     Eigen::Vector3d t1, t2;
-    Polygon2 r = region(a, b, s, &t1, &t2);
+    Polygon2& r = poly_.region;
+    region(a, b, s, &t1, &t2, &r);
     if (r.empty() && a.kind == ConvexBody::Kind::kBox && b.kind == ConvexBody::Kind::kBox) {
       // The analytic axis is not where the bodies face each other (box-box apart at a corner):
       // search for the true separating direction.
       s = detail::objectSeparation(a, b, /*refine=*/true, /*apart_at=*/d);
       if (!(s.distance < options_.delta)) return false;
-      r = region(a, b, s, &t1, &t2);
+      region(a, b, s, &t1, &t2, &r);
     }
     const Eigen::Vector3d& n = s.normal;
     const double level = 0.5 * (a.support(n) - b.support(-n));
@@ -194,6 +201,15 @@ class Detector {
     }
     return true;
   }
+
+  // Working features and polygons of the const queries above (one detector per call, used by
+  // one thread).
+  struct Polygons {
+    std::vector<Eigen::Vector3d> fa, fb;
+    detail::PolygonScratch scratch;
+    Polygon2 a, b, region, clipped;
+  };
+  mutable Polygons poly_;
 
   const Scene& scene_;
   const ContactOptions& options_;

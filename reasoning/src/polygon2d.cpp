@@ -52,14 +52,28 @@ void closestSegmentSegment(const Point2& p0, const Point2& p1, const Point2& q0,
   *cq = q0 + t * d2;
 }
 
-// A point or segment clipped by a convex polygon (>= 3 vertices) grown by eps.
-Polygon2 clipSmallByPolygon(const Polygon2& small, const Polygon2& poly, double eps) {
+// Sets *out to one point or to the segment [p, q].
+void setPoint(const Point2& p, Polygon2* out) {
+  out->resize(1);
+  (*out)[0] = p;
+}
+void setSegment(const Point2& p, const Point2& q, Polygon2* out) {
+  out->resize(2);
+  (*out)[0] = p;
+  (*out)[1] = q;
+}
+
+// A point or segment clipped by a convex polygon (>= 3 vertices) grown by eps, into *out (not
+// an input).
+void clipSmallByPolygon(const Polygon2& small, const Polygon2& poly, double eps, Polygon2* out) {
+  out->clear();
   const size_t n = poly.size();
   if (small.size() == 1) {
     for (size_t i = 0; i < n; ++i) {
-      if (edgeSide(poly[i], poly[(i + 1) % n], small[0]) < -eps) return {};
+      if (edgeSide(poly[i], poly[(i + 1) % n], small[0]) < -eps) return;
     }
-    return small;
+    out->assign(small.begin(), small.end());
+    return;
   }
   const Point2& s0 = small[0];
   const Point2& s1 = small[1];
@@ -67,7 +81,7 @@ Polygon2 clipSmallByPolygon(const Polygon2& small, const Polygon2& poly, double 
   for (size_t i = 0; i < n; ++i) {
     const double f0 = edgeSide(poly[i], poly[(i + 1) % n], s0) + eps;
     const double f1 = edgeSide(poly[i], poly[(i + 1) % n], s1) + eps;
-    if (f0 < 0.0 && f1 < 0.0) return {};
+    if (f0 < 0.0 && f1 < 0.0) return;
     if (f0 >= 0.0 && f1 >= 0.0) continue;
     const double t = f0 / (f0 - f1);
     if (f0 < 0.0) {
@@ -75,16 +89,20 @@ Polygon2 clipSmallByPolygon(const Polygon2& small, const Polygon2& poly, double 
     } else {
       t_hi = std::min(t_hi, t);
     }
-    if (t_lo > t_hi) return {};
+    if (t_lo > t_hi) return;
   }
   const Point2 a = s0 + t_lo * (s1 - s0);
   const Point2 b = s0 + t_hi * (s1 - s0);
-  if ((b - a).norm() <= 1e-12) return {a};
-  return {a, b};
+  if ((b - a).norm() <= 1e-12) {
+    setPoint(a, out);
+    return;
+  }
+  setSegment(a, b, out);
 }
 
-// Both inputs are points or segments.
-Polygon2 intersectSmall(const Polygon2& a, const Polygon2& b, double eps) {
+// Both inputs are points or segments; the result into *out (not an input).
+void intersectSmall(const Polygon2& a, const Polygon2& b, double eps, Polygon2* out) {
+  out->clear();
   const Point2 a0 = a[0], a1 = a.size() > 1 ? a[1] : a[0];
   const Point2 b0 = b[0], b1 = b.size() > 1 ? b[1] : b[0];
   const Point2 da = a1 - a0, db = b1 - b0;
@@ -94,25 +112,36 @@ Polygon2 intersectSmall(const Polygon2& a, const Polygon2& b, double eps) {
     const Point2 ua = da / la;
     const double off0 = std::abs(cross(ua, b0 - a0));
     const double off1 = std::abs(cross(ua, b1 - a0));
-    if (std::max(off0, off1) > eps) return {};
+    if (std::max(off0, off1) > eps) return;
     const double t0 = ua.dot(b0 - a0), t1 = ua.dot(b1 - a0);
     const double lo = std::max(0.0, std::min(t0, t1) - eps);
     const double hi = std::min(la, std::max(t0, t1) + eps);
-    if (lo > hi) return {};
+    if (lo > hi) return;
     const Point2 p = a0 + lo * ua, q = a0 + hi * ua;
-    if ((q - p).norm() <= 1e-12) return {p};
-    return {p, q};
+    if ((q - p).norm() <= 1e-12) {
+      setPoint(p, out);
+      return;
+    }
+    setSegment(p, q, out);
+    return;
   }
   Point2 cp, cq;
   closestSegmentSegment(a0, a1, b0, b1, &cp, &cq);
-  if ((cp - cq).norm() > eps) return {};
-  return {0.5 * (cp + cq)};
+  if ((cp - cq).norm() > eps) return;
+  setPoint(Point2(0.5 * (cp + cq)), out);
 }
 
 }  // namespace
 
 Polygon2 convexHull(Polygon2 points, double eps) {
-  if (points.empty()) return {};
+  PolygonScratch scratch;
+  convexHullInPlace(&points, eps, &scratch);
+  return points;
+}
+
+void convexHullInPlace(Polygon2* points_io, double eps, PolygonScratch* scratch) {
+  Polygon2& points = *points_io;
+  if (points.empty()) return;
   Point2 mean = Point2::Zero();
   for (const auto& p : points) mean += p;
   mean /= static_cast<double>(points.size());
@@ -122,21 +151,23 @@ Polygon2 convexHull(Polygon2 points, double eps) {
   points.erase(std::unique(points.begin(), points.end(),
                            [](const Point2& p, const Point2& q) { return (p - q).norm() < 1e-14; }),
                points.end());
-  Polygon2 hull;
-  if (points.size() <= 2) {
-    hull = points;
-  } else {
+  // `hull` is *points_io from here on; the chain is built in the scratch.
+  Polygon2& hull = points;
+  if (points.size() > 2) {
     // Andrew's monotone chain; drops collinear points.
-    hull.resize(2 * points.size());
+    Polygon2& chain = scratch->chain;
+    chain.resize(2 * points.size());
     size_t k = 0;
     for (size_t i = 0; i < points.size(); ++i) {
-      while (k >= 2 && cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
-      hull[k++] = points[i];
+      while (k >= 2 && cross(chain[k - 1] - chain[k - 2], points[i] - chain[k - 2]) <= 0.0) --k;
+      chain[k++] = points[i];
     }
     for (size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
-      while (k >= t && cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
-      hull[k++] = points[i];
+      while (k >= t && cross(chain[k - 1] - chain[k - 2], points[i] - chain[k - 2]) <= 0.0) --k;
+      chain[k++] = points[i];
     }
+    // The chain becomes *points_io (the storages exchanged, so nothing copied).
+    hull.swap(chain);
     hull.resize(k > 1 ? k - 1 : k);
   }
   // A polygon whose area is large for its perimeter is neither thin nor small, which the
@@ -176,12 +207,19 @@ Polygon2 convexHull(Polygon2 points, double eps) {
     }
   }
   if (!fat) {
-    if (diameter < eps) return {mean};
-    if (hull.size() <= 2) return hull;
+    if (diameter < eps) {
+      setPoint(mean, &hull);
+      return;
+    }
+    if (hull.size() <= 2) return;
     const Point2 u = (hull[qi] - hull[pi]) / diameter;
     double width = 0.0;
     for (const auto& p : hull) width = std::max(width, std::abs(cross(u, p - hull[pi])));
-    if (width < eps) return {hull[pi], hull[qi]};
+    if (width < eps) {
+      const Point2 p = hull[pi], q = hull[qi];
+      setSegment(p, q, &hull);
+      return;
+    }
   }
   // Drop vertices within eps of the segment joining their neighbours.
   for (bool changed = true; changed && hull.size() > 3;) {
@@ -196,25 +234,32 @@ Polygon2 convexHull(Polygon2 points, double eps) {
       }
     }
   }
-  return hull;
 }
 
 Polygon2 intersectConvex(const Polygon2& a, const Polygon2& b, double eps) {
-  if (a.empty() || b.empty()) return {};
+  PolygonScratch scratch;
+  Polygon2 result;
+  intersectConvex(a, b, eps, &scratch, &result);
+  return result;
+}
+
+void intersectConvex(const Polygon2& a, const Polygon2& b, double eps, PolygonScratch* scratch,
+                     Polygon2* result) {
+  result->clear();
+  if (a.empty() || b.empty()) return;
   // Exact where the sets overlap; the tolerance only makes touching sets meet.
   constexpr double kExact = 1e-9;
   if (eps > kExact) {
-    Polygon2 exact = intersectConvex(a, b, kExact);
-    if (!exact.empty()) return exact;
+    intersectConvex(a, b, kExact, scratch, result);
+    if (!result->empty()) return;
   }
   if (a.size() >= 3 && b.size() >= 3) {
-    // Sutherland-Hodgman: clip a by every edge of b (grown by eps). Two buffers alternate.
-    Polygon2 out, in;
-    out.reserve(a.size() + b.size());
-    in.reserve(a.size() + b.size());
-    out = a;
-    std::vector<double> side;  // edgeSide of each input vertex, + eps
-    side.reserve(a.size() + b.size());
+    // Sutherland-Hodgman: clip a by every edge of b (grown by eps). Two buffers alternate (the
+    // scratch's; the nested exact call above has finished with them).
+    Polygon2& out = scratch->clip_out;
+    Polygon2& in = scratch->clip_in;
+    out.assign(a.begin(), a.end());
+    std::vector<double>& side = scratch->side;  // edgeSide of each input vertex, + eps
     for (size_t i = 0; i < b.size() && !out.empty(); ++i) {
       const Point2& p = b[i];
       const Point2& q = b[(i + 1) % b.size()];
@@ -247,11 +292,17 @@ Polygon2 intersectConvex(const Polygon2& a, const Polygon2& b, double eps) {
         if ((fs >= 0.0) != (fe >= 0.0)) out.push_back(s + (fs / (fs - fe)) * (e - s));
       }
     }
-    return convexHull(std::move(out), 1e-9);
+    result->swap(out);  // the storages exchanged, nothing copied
+    convexHullInPlace(result, 1e-9, scratch);
+    return;
   }
-  if (a.size() >= 3) return clipSmallByPolygon(b, a, eps);
-  if (b.size() >= 3) return clipSmallByPolygon(a, b, eps);
-  return intersectSmall(a, b, eps);
+  if (a.size() >= 3) {
+    clipSmallByPolygon(b, a, eps, result);
+  } else if (b.size() >= 3) {
+    clipSmallByPolygon(a, b, eps, result);
+  } else {
+    intersectSmall(a, b, eps, result);
+  }
 }
 
 double signedDistanceInside(const Polygon2& poly, const Point2& p) {

@@ -205,10 +205,12 @@ class Analysis {
     }
     // Top-down candidates where the centre of mass is outside the support polygon.
     std::map<int, std::vector<int>> candidates;  // supporter -> supported
+    detail::PolygonScratch polygon_scratch;
     for (size_t i = 0; i < n; ++i) {
       const auto& o = scene_.objects[i];
       if (!movable(o.id) || rel_.objects[i].floating) continue;
-      const detail::Polygon2 polygon = detail::convexHull(bottom_points[i], 1e-6);
+      detail::Polygon2& polygon = bottom_points[i];  // not needed after its hull
+      detail::convexHullInPlace(&polygon, 1e-6, &polygon_scratch);
       const Eigen::Vector3d c = o.primitive.center();
       const double inside = detail::signedDistanceInside(polygon, {t1.dot(c), t2.dot(c)});
       if (inside >= options_.polygon_margin) continue;
