@@ -3,21 +3,49 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <vector>
 
 namespace cairn::detail {
 namespace {
 
-// Work space (per thread): the basis matrix and its factorization keep their storage.
+// Work space (per thread and number of rows): the basis matrix, its factorization and the
+// vectors keep their storage, so a try allocates nothing once its size has been seen.
 struct CertificateScratch {
   Eigen::MatrixXd basis;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  Eigen::VectorXd b, x, cost, basic_force, y, w;
+  Eigen::VectorXd b, x, cost, basic_force, y, w, permuted;
   std::vector<char> is_basic;
 };
 
-[[gnu::noinline]] CertificateScratch& certificateScratch() {
-  thread_local CertificateScratch scratch;
-  return scratch;
+// B x = rhs and B^T x = rhs by the steps of Eigen's PartialPivLU::solve and its transpose (the
+// same triangular solves, so the same rounding) with the row permutation applied by index: a
+// permutation product would be evaluated into a temporary (an allocation per solve); moving
+// the entries is exact either way.
+void luSolve(const CertificateScratch& s, const Eigen::VectorXd& rhs, Eigen::VectorXd* dst) {
+  const auto& p = s.lu.permutationP().indices();  // (P v)[p_i] = v_i
+  dst->resize(rhs.size());
+  for (Eigen::Index i = 0; i < rhs.size(); ++i) (*dst)[p[i]] = rhs[i];
+  s.lu.matrixLU().triangularView<Eigen::UnitLower>().solveInPlace(*dst);
+  s.lu.matrixLU().triangularView<Eigen::Upper>().solveInPlace(*dst);
+}
+
+void luSolveTransposed(CertificateScratch* s, const Eigen::VectorXd& rhs, Eigen::VectorXd* dst) {
+  Eigen::VectorXd& c = s->permuted;
+  c = rhs;
+  s->lu.matrixLU().triangularView<Eigen::Upper>().transpose().solveInPlace(c);
+  s->lu.matrixLU().triangularView<Eigen::UnitLower>().transpose().solveInPlace(c);
+  const auto& p = s->lu.permutationP().indices();  // (P^T v)_i = v[p_i]
+  dst->resize(rhs.size());
+  for (Eigen::Index i = 0; i < rhs.size(); ++i) (*dst)[i] = c[p[i]];
+}
+
+[[gnu::noinline]] CertificateScratch& certificateScratch(int rows) {
+  thread_local std::vector<std::unique_ptr<CertificateScratch>> by_rows;
+  const size_t k = static_cast<size_t>(rows);
+  if (k >= by_rows.size()) by_rows.resize(k + 1);
+  if (!by_rows[k]) by_rows[k] = std::make_unique<CertificateScratch>();
+  return *by_rows[k];
 }
 
 // Margins of the checks. The computed dot products have at most 12 terms of size <= ~10, so
@@ -74,7 +102,7 @@ void certifyFromBasis(const ComponentLp& lp, const std::vector<int>& basis, doub
   out->verdict = LpVerdict::kUndecided;
   const int R = lp.rows;
   if (R <= 0 || static_cast<int>(basis.size()) != R) return;
-  CertificateScratch& s = certificateScratch();
+  CertificateScratch& s = certificateScratch(R);
   s.basis.setZero(R, R);
   s.cost.setZero(R);
   s.basic_force.setZero(R);
@@ -96,7 +124,7 @@ void certifyFromBasis(const ComponentLp& lp, const std::vector<int>& basis, doub
   }
   s.lu.compute(s.basis);
   s.b = Eigen::Map<const Eigen::VectorXd>(lp.rhs, R);
-  s.x = s.lu.solve(s.b);
+  luSolve(s, s.b, &s.x);
 
   // Primal: the basic forces (cut to >= 0) and the slack they leave.
   out->force.assign(lp.force_columns, 0.0);
@@ -135,12 +163,12 @@ void certifyFromBasis(const ComponentLp& lp, const std::vector<int>& basis, doub
   // More objects: the basis must be the unique optimum.
   const bool single = objects == 1;
   if (single && !(total > tolerance + kClpSlack)) return;
-  s.y = s.lu.transpose().solve(s.cost);
+  luSolveTransposed(&s, s.cost, &s.y);
   if (!s.y.allFinite()) return;
   if (!single && !uniqueOptimum(lp, basis, &s)) return;
   // Weak duality with y' = y − shift·w (w from B^T w = 1 on basic force columns): a_j^T y' < 0
   // for every force column, so for feasible (f, s): b^T y' <= max(1, max |y'_r|) sum(s).
-  s.w = s.lu.transpose().solve(s.basic_force);
+  luSolveTransposed(&s, s.basic_force, &s.w);
   s.w = s.y - kDualShift * s.w;
   if (!s.w.allFinite()) return;
   for (int col = 0; col < lp.force_columns; ++col) {
