@@ -113,6 +113,7 @@ Scene ProbabilisticScene::sample(Rng& rng) const {
   Scene s;
   s.table = table;
   s.gravity = gravity;
+  s.objects.reserve(objects.size());  // once per sampled scene, m of them per graph
   for (const ObjectDistribution& o : objects)
     if (o.fit) s.objects.push_back(SceneObject{o.id, o.distribution.sample(rng)});
   return s;
