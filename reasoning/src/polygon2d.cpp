@@ -236,13 +236,6 @@ void convexHullInPlace(Polygon2* points_io, double eps, PolygonScratch* scratch)
   }
 }
 
-Polygon2 intersectConvex(const Polygon2& a, const Polygon2& b, double eps) {
-  PolygonScratch scratch;
-  Polygon2 result;
-  intersectConvex(a, b, eps, &scratch, &result);
-  return result;
-}
-
 void intersectConvex(const Polygon2& a, const Polygon2& b, double eps, PolygonScratch* scratch,
                      Polygon2* result) {
   result->clear();

@@ -28,11 +28,8 @@ struct PolygonScratch {
 void convexHullInPlace(Polygon2* points, double eps, PolygonScratch* scratch);
 
 /// Intersection of two convex sets (any of point/segment/polygon), each boundary grown by `eps`
-/// so that touching sets intersect. The result is again a convex set (possibly empty).
-Polygon2 intersectConvex(const Polygon2& a, const Polygon2& b, double eps);
-
-/// The same intersection written into *out (its storage reused). `out` must be neither `a` nor
-/// `b` nor one of the scratch's buffers.
+/// so that touching sets intersect, written into *out (its storage reused): again a convex set
+/// (possibly empty). `out` must be neither `a` nor `b` nor one of the scratch's buffers.
 void intersectConvex(const Polygon2& a, const Polygon2& b, double eps, PolygonScratch* scratch,
                      Polygon2* out);
 
