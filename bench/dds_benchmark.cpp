@@ -9,12 +9,12 @@
 //    arrival is recorded), with the components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1).
 //    Transports: shared memory (profile cairn_loopback; Fast DDS picks SHM between participants
 //    of one host) and UDP (profile cairn_udp, loopback UDPv4 only). Intra-process delivery is
-//    switched off so the samples really cross the transport. Interleaved with it, sample by sample: the
-//    generated message alone (a prepared message written, nothing converted), which separates
-//    DDS + IDL serialization from cairn's conversion and validation, and a raw Fast DDS writer
-//    of an opaque byte payload of the same serialized size (no conversion, no validation, a
-//    memcpy serializer): the floor. The summary prints cairn / raw per size and transport
-//    (goal <= 1.2). BM_GraphConversion times the parts (toMsg and fromMsg, each into new and
+//    switched off so the samples really cross the transport. Interleaved with it, sample by
+//    sample: the generated message alone (a prepared message written, nothing converted), which
+//    separates DDS + IDL serialization from cairn's conversion and validation, and a raw Fast
+//    DDS writer of an opaque byte payload of the same serialized size (no conversion, no
+//    validation, a memcpy serializer): the floor. The summary prints cairn / raw per size and
+//    transport (goal <= 1.2). BM_GraphConversion times the parts (toMsg and fromMsg, each into new and
 //    into kept objects, CDR serialize, CDR deserialize) without DDS.
 // 2. Cloud in -> plan out for the example scene (examples/scene.pcd): a PointCloud2 sample
 //    written on the cloud topic, cairn-perception and cairn-reasoning running in this process

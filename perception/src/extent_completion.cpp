@@ -402,7 +402,8 @@ double freeExtension(const Face& f, const Observed& observed, double limit, cons
     bool near_obstacle = false;
     if (!obstacles.empty()) {
       const Eigen::AlignedBox3d reach = slabInteriorBounds(f, d, d1);
-      for (const Eigen::AlignedBox3d& b : bounds) near_obstacle = near_obstacle || reach.intersects(b);
+      for (const Eigen::AlignedBox3d& b : bounds)
+        near_obstacle = near_obstacle || reach.intersects(b);
     }
     if (near_obstacle) {
       slabInteriorPoints(f, d, d1, &interior);

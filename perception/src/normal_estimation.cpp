@@ -310,7 +310,8 @@ class CellGrid {
         // The first cell with key >= first (std::lower_bound's), from the column's first cell.
         auto it = cells_.begin();
         if (!column_start_.empty()) {
-          it += static_cast<std::ptrdiff_t>(column_start_[static_cast<std::size_t>(first / dims_[2])]);
+          const std::size_t column = static_cast<std::size_t>(first / dims_[2]);
+          it += static_cast<std::ptrdiff_t>(column_start_[column]);
           while (it != cells_.end() && it->key < first) ++it;
         } else {
           it = std::lower_bound(cells_.begin(), cells_.end(), first,
