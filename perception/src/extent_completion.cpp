@@ -164,7 +164,14 @@ struct FreeSpaceTest {
     // kinectAxialNoise(z), inlined.
     if (d > z + margin + 3.0 * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4))) ++free;
   }
-  bool violated() const { return free >= 2 && 4 * free >= known; }
+  // With `remaining` points still untested (each can add at most 1 to known and to free): 1
+  // violated whatever they give, 0 not violated whatever they give, -1 open.
+  int outcome(int remaining) const {
+    if (free >= 2 && 4 * free >= known + remaining) return 1;
+    if (free + remaining < 2 || 4 * free + 3 * remaining < known) return 0;
+    return -1;
+  }
+  bool violated() const { return outcome(0) == 1; }
 
   const DepthImage& depth;
   const Projector project;
@@ -240,12 +247,7 @@ class SlabTester {
     const Eigen::Vector3d outer = f_.center + f_.n * d1;
     const bool outer_visible = f_.n.dot(-outer) > 0.0;
     int remaining = side_points_ + (outer_visible ? (f_.disc ? 25 : n1_ * n2_) : 0);
-    // 1: violated, 0: not violated, -1: open.
-    auto decided = [&]() {
-      if (test.free >= 2 && 4 * test.free >= test.known + remaining) return 1;
-      if (test.free + remaining < 2 || 4 * test.free + 3 * remaining < test.known) return 0;
-      return -1;
-    };
+    auto decided = [&]() { return test.outcome(remaining); };
     if (!f_.disc) {
       for (int s = 0; s < n_strips_; ++s) {
         const Row& r = strips_[s];

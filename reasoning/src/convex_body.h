@@ -31,6 +31,10 @@ struct ConvexBody {
 
   /// h(u) = max over the body of u·x (objects only; u need not be unit).
   double support(const Eigen::Vector3d& u) const;
+  /// h(u) and h(-u) from one evaluation of their shared terms (negating u negates the centre's
+  /// dot product exactly and leaves the other terms as they are): *at_u is support(u) to the
+  /// last bit.
+  void supportPair(const Eigen::Vector3d& u, double* at_u, double* at_minus_u) const;
   /// A point x of the body with u·x = h(u) (objects only).
   Eigen::Vector3d supportPoint(const Eigen::Vector3d& u) const;
   /// A length scale: the largest distance from the centre to the surface.
@@ -44,22 +48,43 @@ ConvexBody makeTableBody(int id, const Table& table);
 
 
 // Inline: the narrow phase's searches evaluate these thousands of times per scene.
-inline double ConvexBody::support(const Eigen::Vector3d& u) const {
+inline void ConvexBody::supportPair(const Eigen::Vector3d& u, double* at_u,
+                                     double* at_minus_u) const {
+  const double cu = center.dot(u);
   switch (kind) {
-    case Kind::kBox:
-      return center.dot(u) + half.x() * std::abs(R.col(0).dot(u)) +
-             half.y() * std::abs(R.col(1).dot(u)) + half.z() * std::abs(R.col(2).dot(u));
+    case Kind::kBox: {
+      const double t0 = half.x() * std::abs(R.col(0).dot(u));
+      const double t1 = half.y() * std::abs(R.col(1).dot(u));
+      const double t2 = half.z() * std::abs(R.col(2).dot(u));
+      *at_u = cu + t0 + t1 + t2;
+      *at_minus_u = -cu + t0 + t1 + t2;
+      return;
+    }
     case Kind::kCylinder: {
       const double ua = axis.dot(u);
       const double perp2 = std::max(0.0, u.squaredNorm() - ua * ua);
-      return center.dot(u) + half_height * std::abs(ua) + radius * std::sqrt(perp2);
+      const double t0 = half_height * std::abs(ua);
+      const double t1 = radius * std::sqrt(perp2);
+      *at_u = cu + t0 + t1;
+      *at_minus_u = -cu + t0 + t1;
+      return;
     }
-    case Kind::kSphere:
-      return center.dot(u) + radius * u.norm();
+    case Kind::kSphere: {
+      const double t0 = radius * u.norm();
+      *at_u = cu + t0;
+      *at_minus_u = -cu + t0;
+      return;
+    }
     case Kind::kTable:
       break;
   }
-  return 0.0;
+  *at_u = *at_minus_u = 0.0;
+}
+
+inline double ConvexBody::support(const Eigen::Vector3d& u) const {
+  double at_u, at_minus_u;  // the unused half is dead code once inlined
+  supportPair(u, &at_u, &at_minus_u);
+  return at_u;
 }
 
 /// Separation of b from a along unit u (from a to b): min over b of u·y − max over a of u·x.

@@ -88,43 +88,6 @@ Separation sphereAgainst(const ConvexBody& o, const ConvexBody& s) {
   return out;
 }
 
-// body.support(u) and body.support(-u) from one evaluation of their shared terms: the same
-// sums in the same order as ConvexBody::support (negating u negates the centre's and the axis'
-// dot products exactly and leaves the absolute values and norms as they are).
-void supportBoth(const ConvexBody& body, const Eigen::Vector3d& u, double* plus, double* minus) {
-  switch (body.kind) {
-    case Kind::kBox: {
-      const double cu = body.center.dot(u);
-      const double t0 = body.half.x() * std::abs(body.R.col(0).dot(u));
-      const double t1 = body.half.y() * std::abs(body.R.col(1).dot(u));
-      const double t2 = body.half.z() * std::abs(body.R.col(2).dot(u));
-      *plus = cu + t0 + t1 + t2;
-      *minus = -cu + t0 + t1 + t2;
-      return;
-    }
-    case Kind::kCylinder: {
-      const double ua = body.axis.dot(u);
-      const double perp2 = std::max(0.0, u.squaredNorm() - ua * ua);
-      const double cu = body.center.dot(u);
-      const double t0 = body.half_height * std::abs(ua);
-      const double t1 = body.radius * std::sqrt(perp2);
-      *plus = cu + t0 + t1;
-      *minus = -cu + t0 + t1;
-      return;
-    }
-    case Kind::kSphere: {
-      const double cu = body.center.dot(u);
-      const double t0 = body.radius * u.norm();
-      *plus = cu + t0;
-      *minus = -cu + t0;
-      return;
-    }
-    case Kind::kTable:
-      break;
-  }
-  *plus = *minus = 0.0;
-}
-
 // Best of u and -u as a separating direction from a to b.
 void consider(const ConvexBody& a, const ConvexBody& b, Eigen::Vector3d u, Separation* best) {
   const double n = u.norm();
@@ -132,8 +95,8 @@ void consider(const ConvexBody& a, const ConvexBody& b, Eigen::Vector3d u, Separ
   u /= n;
   // separationAlong(a, b, ±u) = -b.support(∓u) - a.support(±u).
   double a_plus, a_minus, b_plus, b_minus;
-  supportBoth(a, u, &a_plus, &a_minus);
-  supportBoth(b, u, &b_plus, &b_minus);
+  a.supportPair(u, &a_plus, &a_minus);
+  b.supportPair(u, &b_plus, &b_minus);
   const double s_pos = -b_minus - a_plus;
   const double s_neg = -b_plus - a_minus;
   if (s_pos >= s_neg) {
