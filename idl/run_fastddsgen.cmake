@@ -6,7 +6,9 @@
 # idl/CMakeLists.txt as
 #   cmake -DFASTDDSGEN=... -DIDL_ROOT=... -DIDLS=pkg/msg/A.idl,pkg/msg/B.idl -DOUT_ROOT=... -P run_fastddsgen.cmake
 # The files are generated serially: concurrent fastddsgen runs on IDLs of the same name
-# (std_msgs/Header, cairn_msgs/Header) were seen to lose one run's output under make -j.
+# (std_msgs/Header, cairn_msgs/Header) were seen to lose one run's output under make -j. The cause
+# is fastddsgen's preprocessing into a fixed path, /tmp/<name>.idl.cc, which two build trees on one
+# host share as well; `-t` moves it into each run's own temporary folder.
 foreach(var FASTDDSGEN IDL_ROOT IDLS OUT_ROOT)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "run_fastddsgen.cmake: ${var} is not set")
@@ -21,7 +23,7 @@ foreach(IDL IN LISTS IDLS)
   file(REMOVE_RECURSE "${tmp}")
   file(MAKE_DIRECTORY "${tmp}" "${OUT_ROOT}/${rel_dir}")
   execute_process(
-    COMMAND "${FASTDDSGEN}" -typeros2 -cs -replace -d "${tmp}" -I "${IDL_ROOT}" "${IDL}"
+    COMMAND "${FASTDDSGEN}" -typeros2 -cs -replace -t "${tmp}" -d "${tmp}" -I "${IDL_ROOT}" "${IDL}"
     WORKING_DIRECTORY "${IDL_ROOT}"
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
