@@ -16,6 +16,8 @@ add_library(cairn_dds
   src/cloud_conversion.cpp
   src/scene_conversion.cpp
   src/graph_conversion.cpp
+  src/graph_fields.cpp
+  src/graph_wire.cpp
   src/plan_conversion.cpp
   src/dds_settings.cpp
   src/log.cpp

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "cairn/core/error.h"
+#include "graph_fields.h"
 
 namespace cairn::dds {
 namespace {
@@ -56,13 +57,9 @@ cairn_msgs::msg::Header toMsg(const MessageHeader& header) {
 }
 
 MessageHeader fromMsg(const cairn_msgs::msg::Header& msg, const MessageLimits& limits) {
-  checkString(msg.frame_id(), "frame_id", limits);
-  checkString(msg.source(), "source", limits);
   MessageHeader header;
-  header.stamp_ns = stampFromTime(msg.stamp().sec(), msg.stamp().nanosec());
-  header.frame_id = msg.frame_id();
-  header.scene_seq = msg.scene_seq();
-  header.source = msg.source();
+  detail::readHeader(msg.stamp().sec(), msg.stamp().nanosec(), msg.frame_id(), msg.scene_seq(),
+                     msg.source(), limits, &header);
   return header;
 }
 
