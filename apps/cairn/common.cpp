@@ -2,12 +2,15 @@
 
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cairn/core/error.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
+#include "cairn/reasoning/support_graph_io.h"
 
 namespace cairn::cli {
 
@@ -88,6 +91,42 @@ void requireFitted(const ProbabilisticScene& scene, const std::string& what) {
     any_fit |= o.fit;
   }
   throwInputErrorUnless(any_fit, what + ": no object could be fitted");
+}
+
+SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
+                              int samples, std::uint64_t seed, int threads) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  SupportGraphOptions options;
+  options.samples = samples;
+  options.seed = seed;
+  options.threads = threads;
+  std::string why;
+  if (!options.isValid(&why)) throw InputError("support graph options: " + why);
+  if (ext == ".json") {
+    const nlohmann::json j = readJsonFile(path);
+    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
+    try {
+      if (format == SupportGraph::kFormat) return supportGraphFromJson(j);
+      throwInputErrorUnless(format == ProbabilisticScene::kFormat,
+                            "neither a support graph (" + std::string(SupportGraph::kFormat) +
+                                ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
+                                ")");
+      return estimateSupportGraph(probabilisticSceneFromJson(j), options);
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
+  }
+  throwInputErrorUnless(ext == ".pcd", path +
+                                           ": expected a .pcd cloud, a support graph .json or a "
+                                           "probabilistic scene .json");
+  return estimateSupportGraph(fitPcd(path, labels, iterations, seed, threads), options);
+}
+
+std::string idList(const std::vector<int>& ids) {
+  if (ids.empty()) return "-";
+  std::ostringstream s;
+  for (std::size_t i = 0; i < ids.size(); ++i) s << (i ? "," : "") << ids[i];
+  return s.str();
 }
 
 }  // namespace cairn::cli

@@ -4,8 +4,10 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cairn/perception/probabilistic_scene.h"
+#include "cairn/reasoning/support_graph.h"
 
 namespace cairn::cli {
 
@@ -45,5 +47,16 @@ void requireFitted(const ProbabilisticScene& scene, const std::string& what);
 /// fitter options, or when no object could be fitted.
 ProbabilisticScene fitPcd(const std::string& path, const std::string& labels, int iterations,
                           std::uint64_t seed, int threads);
+
+/// The support graph a command works on: a support graph .json (cairn-support-graph/1) as it
+/// is, or one estimated (SupportGraphOptions defaults with these samples, seed and threads) from
+/// a probabilistic scene .json (cairn-probabilistic-scene/1) or a .pcd cloud fitted as fitPcd.
+/// @throws InputError naming `path` for an unknown extension or format, an unusable file, or
+///         invalid options.
+SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
+                              int samples, std::uint64_t seed, int threads);
+
+/// "1,2,5" ("-" when empty): object ids in a table cell or a message.
+std::string idList(const std::vector<int>& ids);
 
 }  // namespace cairn::cli

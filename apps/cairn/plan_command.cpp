@@ -7,7 +7,6 @@
 // ends with the least risky unsafe step), 2 unusable input.
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -16,12 +15,10 @@
 
 #include "cairn/core/error.h"
 #include "cairn/perception/primitive_fitter.h"
-#include "cairn/perception/scene_loader.h"
 #include "cairn/reasoning/equilibrium_model.h"
 #include "cairn/reasoning/removal_planner.h"
 #include "cairn/reasoning/support_edge_model.h"
 #include "cairn/reasoning/support_graph.h"
-#include "cairn/reasoning/support_graph_io.h"
 #include "command.h"
 #include "common.h"
 
@@ -44,49 +41,6 @@ struct PlanArgs {
   std::string json;
 };
 
-SupportGraph loadGraph(const PlanArgs& args) {
-  const std::string ext = std::filesystem::path(args.input).extension().string();
-  SupportGraphOptions options;
-  options.samples = args.samples;
-  options.seed = args.seed;
-  options.threads = args.threads;
-  std::string why;
-  if (!options.isValid(&why)) throw InputError("support graph options: " + why);
-  if (ext == ".json") {
-    const nlohmann::json j = readJsonFile(args.input);
-    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
-    if (format == SupportGraph::kFormat) {
-      try {
-        return supportGraphFromJson(j);
-      } catch (const InputError& e) {
-        throw InputError(args.input + ": " + e.what());
-      }
-    }
-    throwInputErrorUnless(format == ProbabilisticScene::kFormat,
-                          args.input + ": neither a support graph (" + SupportGraph::kFormat +
-                              ") nor a probabilistic scene (" + ProbabilisticScene::kFormat + ")");
-    ProbabilisticScene scene;
-    try {
-      scene = probabilisticSceneFromJson(j);
-    } catch (const InputError& e) {
-      throw InputError(args.input + ": " + e.what());
-    }
-    return estimateSupportGraph(scene, options);
-  }
-  throwInputErrorUnless(ext == ".pcd", args.input +
-                                           ": expected a .pcd cloud, a support graph .json or a "
-                                           "probabilistic scene .json");
-  return estimateSupportGraph(
-      fitPcd(args.input, args.labels, args.iterations, args.seed, args.threads), options);
-}
-
-std::string ids(const std::vector<int>& v) {
-  if (v.empty()) return "-";
-  std::ostringstream s;
-  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? "," : "") << v[i];
-  return s.str();
-}
-
 void printPlan(const RemovalPlan& plan, const std::string& source,
                const RemovalVerification* verified) {
   std::cout << "plan for " << source << ": "
@@ -105,7 +59,7 @@ void printPlan(const RemovalPlan& plan, const std::string& source,
     std::ostringstream risk;
     risk << std::fixed << std::setprecision(3) << s.risk;
     std::cout << std::left << std::setw(6) << k + 1 << std::setw(8) << s.remove << std::setw(8)
-              << ids(s.brace) << std::setw(8) << risk.str();
+              << idList(s.brace) << std::setw(8) << risk.str();
     if (verified) {
       std::ostringstream v;
       v << std::fixed << std::setprecision(3) << verified->risk[k];
@@ -124,8 +78,8 @@ void printPlan(const RemovalPlan& plan, const std::string& source,
   if (!plan.held_at_end.empty()) {
     std::ostringstream r;
     r << std::fixed << std::setprecision(3) << plan.release_risk;
-    std::cout << "still braced at the end: " << ids(plan.held_at_end) << " (risk of letting go: "
-              << r.str() << ")\n";
+    std::cout << "still braced at the end: " << idList(plan.held_at_end)
+              << " (risk of letting go: " << r.str() << ")\n";
   }
 }
 
@@ -143,15 +97,16 @@ int runPlan(const PlanArgs& args) {
   throwInputErrorUnless(args.target != kTableId,
                         "--target 1: the table cannot be retrieved (object ids start at 2)");
 
-  const SupportGraph graph = loadGraph(args);
+  const SupportGraph graph = loadSupportGraph(args.input, args.labels, args.iterations,
+                                              args.samples, args.seed, args.threads);
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
-  const RemovalTask task = args.target < 0 ? RemovalTask::clear() : RemovalTask::retrieve(args.target);
+  const RemovalTask task =
+      args.target < 0 ? RemovalTask::clear() : RemovalTask::retrieve(args.target);
   if (args.target >= 0) {
-    throwInputErrorUnless(std::find(graph.objects.begin(), graph.objects.end(), args.target) !=
-                              graph.objects.end(),
-                          "--target " + std::to_string(args.target) +
-                              ": no such object in the scene (objects: " + ids(graph.objects) +
-                              ")");
+    throwInputErrorUnless(
+        std::find(graph.objects.begin(), graph.objects.end(), args.target) != graph.objects.end(),
+        "--target " + std::to_string(args.target) +
+            ": no such object in the scene (objects: " + idList(graph.objects) + ")");
   }
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
 

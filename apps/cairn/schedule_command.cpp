@@ -7,7 +7,6 @@
 // Exit codes: 0 every step planned and the removal plan complete, 1 some step could not be
 // planned (the reason is printed) or the removal plan has no safe way, 2 unusable input.
 #include <algorithm>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -15,12 +14,10 @@
 
 #include "cairn/core/error.h"
 #include "cairn/perception/primitive_fitter.h"
-#include "cairn/perception/scene_loader.h"
 #include "cairn/planner/grasp_scheduler.h"
 #include "cairn/planner/planning_scene.h"
 #include "cairn/reasoning/removal_planner.h"
 #include "cairn/reasoning/support_graph.h"
-#include "cairn/reasoning/support_graph_io.h"
 #include "command.h"
 #include "common.h"
 
@@ -43,42 +40,6 @@ struct ScheduleArgs {
   long iteration_budget = planner::MotionPlannerOptions{}.iteration_budget;
   double sigma = planner::UncertaintyInflation{}.sigma_multiplier;
 };
-
-SupportGraph loadGraph(const ScheduleArgs& args) {
-  const std::string ext = std::filesystem::path(args.input).extension().string();
-  SupportGraphOptions options;
-  options.samples = args.samples;
-  options.seed = args.seed;
-  options.threads = args.threads;
-  std::string why;
-  if (!options.isValid(&why)) throw InputError("support graph options: " + why);
-  if (ext == ".json") {
-    const nlohmann::json j = readJsonFile(args.input);
-    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
-    try {
-      if (format == SupportGraph::kFormat) return supportGraphFromJson(j);
-      throwInputErrorUnless(format == ProbabilisticScene::kFormat,
-                            "neither a support graph (" + std::string(SupportGraph::kFormat) +
-                                ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
-                                ")");
-      return estimateSupportGraph(probabilisticSceneFromJson(j), options);
-    } catch (const InputError& e) {
-      throw InputError(args.input + ": " + e.what());
-    }
-  }
-  throwInputErrorUnless(ext == ".pcd", args.input +
-                                           ": expected a .pcd cloud, a support graph .json or a "
-                                           "probabilistic scene .json");
-  return estimateSupportGraph(
-      fitPcd(args.input, args.labels, args.iterations, args.seed, args.threads), options);
-}
-
-std::string ids(const std::vector<int>& v) {
-  if (v.empty()) return "-";
-  std::ostringstream s;
-  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? "," : "") << v[i];
-  return s.str();
-}
 
 void printSchedule(const planner::GraspSchedule& s, const RemovalPlan& plan) {
   std::cout << "grasp schedule for " << s.source << ": "
@@ -112,7 +73,8 @@ void printSchedule(const planner::GraspSchedule& s, const RemovalPlan& plan) {
                            : "NOT complete: " + std::to_string(s.steps_planned) + " of " +
                                  std::to_string(s.steps_total) + " steps planned")
             << " in " << total.str() << " ms\n";
-  if (!s.held_at_end.empty()) std::cout << "still braced at the end: " << ids(s.held_at_end) << "\n";
+  if (!s.held_at_end.empty())
+    std::cout << "still braced at the end: " << idList(s.held_at_end) << "\n";
   if (!plan.complete) {
     std::cout << "note: the removal plan is not complete (it ends with an unsafe step)\n";
   }
@@ -133,15 +95,15 @@ int runSchedule(const ScheduleArgs& args) {
   inflation.sigma_multiplier = args.sigma;
   if (!inflation.isValid(&why)) throw InputError("--sigma: " + why);
 
-  const SupportGraph graph = loadGraph(args);
+  const SupportGraph graph = loadSupportGraph(args.input, args.labels, args.iterations,
+                                              args.samples, args.seed, args.threads);
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
   if (args.target >= 0) {
-    throwInputErrorUnless(std::find(graph.objects.begin(), graph.objects.end(), args.target) !=
-                              graph.objects.end(),
-                          "--target " + std::to_string(args.target) +
-                              ": no such object in the scene (objects: " + ids(graph.objects) +
-                              ")");
+    throwInputErrorUnless(
+        std::find(graph.objects.begin(), graph.objects.end(), args.target) != graph.objects.end(),
+        "--target " + std::to_string(args.target) +
+            ": no such object in the scene (objects: " + idList(graph.objects) + ")");
   }
   const planner::PlanningScene scene = planner::planningSceneFrom(graph.scene, inflation);
   for (int id : scene.unmodelled) {
