@@ -1,6 +1,6 @@
 # cairn::checker: the offline plan checker (re-checks a grasp schedule against its scene: dense
-# FCL path checks, Monte Carlo removal risk, Bullet removal simulation). FCL and Bullet (double
-# precision, cairn_bullet_double from synthetic/) are used only inside these .cpp files.
+# FCL path checks, Monte Carlo removal risk, Bullet removal simulation). FCL is used only inside
+# these .cpp files; Bullet through synthetic::PhysicsWorld.
 add_library(cairn_checker
   src/plan_check_options.cpp
   src/schedule_steps.cpp
@@ -16,5 +16,5 @@ target_include_directories(cairn_checker PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(cairn_checker
   PUBLIC cairn::core cairn::perception cairn::reasoning cairn::planner cairn::synthetic
-  PRIVATE fcl cairn_bullet_double)
+  PRIVATE fcl)
 install(TARGETS cairn_checker EXPORT cairnTargets)

@@ -2,8 +2,8 @@
 
 # Bullet in double precision: Debian's libbullet-dev ships both builds; the *-float64 libraries
 # must be used with BT_USE_DOUBLE_PRECISION (BulletConfig-float64.cmake says so, but its config
-# mode lists BulletInverseDynamics-float64, which is not installed). Only physics.cpp includes
-# Bullet; no other cairn library may link the single-precision cairn_bullet into the same
+# mode lists BulletInverseDynamics-float64, which is not installed). Only physics_world.cpp
+# includes Bullet; no other cairn library may link the single-precision cairn_bullet into the same
 # process (same symbol names, different layouts).
 set(_cairn_bullet64_libs)
 foreach(_lib BulletDynamics BulletCollision LinearMath)
@@ -21,6 +21,7 @@ add_library(cairn_synthetic
   src/renderer.cpp
   src/test_scenes.cpp
   src/physics.cpp
+  src/physics_world.cpp
   src/scene_generator.cpp
 )
 add_library(cairn::synthetic ALIAS cairn_synthetic)

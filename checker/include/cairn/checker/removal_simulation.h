@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// A removal sequence simulated in Bullet (double precision, inside the .cpp only), with braced
-/// objects held still: the physics part of the plan checker.
+/// A removal sequence simulated in Bullet (synthetic::PhysicsWorld, double precision), with
+/// braced objects held still: the physics part of the plan checker.
 ///
 /// The scene should be at rest (synthetic::settle). Each event then runs on the current state:
 /// 1. if it releases objects, they become free (dynamic) and the world is simulated for
@@ -11,8 +11,8 @@
 /// An object *falls* in an event when, in either part, it moves more than move_threshold or turns
 /// more than turn_threshold from its pose at the part's start while it is free. Positions and
 /// velocities carry over from event to event. Bodies, friction and contact settings are those of
-/// cairn/synthetic/physics.h (a fixed table prism under the hull, or a half-space; uniform
-/// density).
+/// the synthetic ground truth (cairn/synthetic/physics_world.h: a fixed table prism under the
+/// hull, or a half-space; uniform density).
 
 #include <vector>
 
