@@ -150,11 +150,14 @@ struct Projector {
 // least a quarter of them, are seen through.
 struct FreeSpaceTest {
   FreeSpaceTest(const DepthImage& image, double free_margin)
-      : depth(image), project(image), margin(free_margin) {}
+      : depth(image), pixels(image.data()), width(image.intrinsics().width), project(image),
+        margin(free_margin) {}
   void operator()(const TestPoint& t) {
     int u, v;
     if (!project(t.x, &u, &v)) return;
-    const double d = depth.depth(u, v);
+    // depth.depth(u, v) inlined (u, v are inside the image).
+    const double d = pixels ? static_cast<double>(pixels[static_cast<std::size_t>(v) * width + u])
+                            : std::numeric_limits<double>::quiet_NaN();
     if (!std::isfinite(d)) {
       if (t.continues_observed) ++known, ++free;
       return;
@@ -174,6 +177,8 @@ struct FreeSpaceTest {
   bool violated() const { return outcome(0) == 1; }
 
   const DepthImage& depth;
+  const float* const pixels;  // depth.data()
+  const std::size_t width;    // image columns
   const Projector project;
   const double margin;
   int known = 0, free = 0;

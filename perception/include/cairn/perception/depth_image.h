@@ -65,6 +65,9 @@ class DepthImage {
   const PinholeIntrinsics& intrinsics() const { return intrinsics_; }
   /// Depth at pixel (u, v), m; NaN when outside the image or no data.
   double depth(int u, int v) const;
+  /// The pixels' depths (m), row-major (index v * width + u; NaN for no data), or null when the
+  /// image is empty: depth(u, v) without the bounds check, for callers that clamp (u, v).
+  const float* data() const { return depth_.empty() ? nullptr : depth_.data(); }
   /// The pixel p_C (m, frame C) projects to, rounded; false when p_C is not in front of the
   /// camera or projects outside the image.
   bool project(const Eigen::Vector3d& p_C, int* u, int* v) const;
