@@ -18,6 +18,7 @@
 #include "../dds/component_cli.h"
 #include "cairn/core/error.h"
 #include "cairn/dds/graph_conversion.h"
+#include "cairn/dds/graph_wire.h"
 #include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
 #include "cairn/dds/perception_component.h"
@@ -27,7 +28,6 @@
 #include "cairn/dds/shutdown.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
-#include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "command.h"
 
 #ifndef CAIRN_EXAMPLE_SCENE
@@ -170,23 +170,23 @@ int runBringup(const BringupArgs& args) {
   std::optional<std::uint64_t> scheduled;  // scene of the last printed schedule
   dds::Participant observer(c.dds, "cairn-bringup");
   const dds::MessageLimits limits = c.dds.limits;
-  dds::Reader<cairn_msgs::msg::SupportGraphPubSubType> graphs(
+  dds::Reader<dds::SupportGraphWireType> graphs(
       observer, c.dds.topic(dds::kGraphTopic), dds::kResultReaderProfile,
-      [&](cairn_msgs::msg::SupportGraph&& msg, const dds::SampleMeta&) {
+      [&](dds::GraphWireSample&& sample, const dds::SampleMeta&) {
         std::string text;
         std::optional<std::uint64_t> seq;
-        try {
-          const dds::GraphMessage g = dds::fromMsg(msg, limits);
-          text = describeGraph(g);
-          seq = g.header.scene_seq;
-        } catch (const InputError& e) {
-          text = std::string("support graph rejected: ") + e.what() + "\n";
+        if (const std::shared_ptr<dds::GraphMessage>& g = sample.graph()) {
+          text = describeGraph(*g);
+          seq = g->header.scene_seq;
+        } else {
+          text = "support graph rejected: " + sample.error() + "\n";
         }
         std::lock_guard<std::mutex> lock(mutex);
         std::cout << "\n" << text << std::flush;
         if (seq) graphed = seq;
         cv.notify_all();
-      });
+      },
+      {}, std::make_unique<dds::SupportGraphWireType>(limits));
   dds::Reader<cairn_msgs::msg::RemovalPlanPubSubType> plans(
       observer, c.dds.topic(dds::kPlanTopic), dds::kResultReaderProfile,
       [&](cairn_msgs::msg::RemovalPlan&& msg, const dds::SampleMeta&) {

@@ -442,6 +442,7 @@ void GraphWireSample::receive(const unsigned char* data, std::size_t length,
                               const MessageLimits& limits) {
   error_.clear();
   if (!received_ || received_.use_count() > 1) received_ = std::make_shared<GraphMessage>();
+  received_->header.scene_seq = 0;
   try {
     readGraphWire(data, length, limits, received_.get(), &scratch_);
   } catch (const InputError& e) {
@@ -449,6 +450,7 @@ void GraphWireSample::receive(const unsigned char* data, std::size_t length,
   } catch (const std::exception& e) {
     error_ = kPayload + e.what();
   }
+  scene_seq_ = received_->header.scene_seq;
   if (!error_.empty()) received_.reset();
 }
 

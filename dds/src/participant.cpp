@@ -1,5 +1,7 @@
 #include "cairn/dds/participant.h"
 
+#include <typeinfo>
+
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -152,7 +154,12 @@ Participant::~Participant() {
 fdds::Topic* Participant::topic(const std::string& topic_name, fdds::TopicDataType* type) {
   fdds::TypeSupport support(type);  // owns `type`
   const std::string type_name = support.get_type_name();
-  if (!participant_->find_type(type_name).get()) {
+  if (const fdds::TypeSupport registered = participant_->find_type(type_name); registered.get()) {
+    if (typeid(*registered.get()) != typeid(*type)) {
+      throw DdsError("type " + type_name + " is registered in this participant with another "
+                     "implementation (" + typeid(*registered.get()).name() + ")");
+    }
+  } else {
     if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
       throw DdsError("cannot register type " + type_name);
     }

@@ -14,8 +14,8 @@
 #include "cairn/core/error.h"
 #include "cairn/dds/cloud_conversion.h"
 #include "cairn/dds/graph_conversion.h"
+#include "cairn/dds/graph_wire.h"
 #include "cairn/dds/participant.h"
-#include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "component_worker.h"
 #include "endpoint_logging.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
@@ -111,7 +111,7 @@ class PerceptionComponent::Impl {
                                              .count());
     participant_ = std::make_unique<Participant>(options_.dds, "cairn-perception");
     EndpointEvents writer_events = detail::loggedEndpointEvents(log_, "graph", "graph_subscribers");
-    graph_writer_ = std::make_unique<Writer<cairn_msgs::msg::SupportGraphPubSubType>>(
+    graph_writer_ = std::make_unique<Writer<SupportGraphWireType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultWriterProfile, writer_events);
     if (options_.input.kind == PerceptionInput::Kind::kTopic) {
       cloud_topic_ = options_.input.topic.empty() ? options_.dds.topic(kCloudTopic)
@@ -318,8 +318,11 @@ class PerceptionComponent::Impl {
       const auto t1 = Clock::now();
       const SupportGraph graph = estimateSupportGraph(fitted, options_.support);
       const auto t2 = Clock::now();
-      toMsg(graph, header, &graph_msg_);  // rewritten in place: its storage is reused
-      if (!graph_writer_->write(graph_msg_)) {
+      // Written straight from the graph into the payload (graph_wire.h: the generated
+      // type's bytes); set() checks it as toMsg does.
+      GraphWireSample sample;
+      sample.set(graph, header);
+      if (!graph_writer_->write(sample)) {
         log_.error("graph_write_failed", {{"scene_seq", header.scene_seq}});
         return;
       }
@@ -349,7 +352,7 @@ class PerceptionComponent::Impl {
   PerceptionComponentOptions options_;
   const Logger& log_;
   std::unique_ptr<Participant> participant_;
-  std::unique_ptr<Writer<cairn_msgs::msg::SupportGraphPubSubType>> graph_writer_;
+  std::unique_ptr<Writer<SupportGraphWireType>> graph_writer_;
   std::unique_ptr<Reader<sensor_msgs::msg::PointCloud2PubSubType>> cloud_reader_;
   std::string cloud_topic_;
 
@@ -362,7 +365,6 @@ class PerceptionComponent::Impl {
   bool silent_ = false;
   std::atomic<bool> input_done_{false};
   std::uint64_t next_sequence_ = 1;  // worker thread only
-  cairn_msgs::msg::SupportGraph graph_msg_;  // worker thread only: the last graph's message
 };
 
 PerceptionComponent::PerceptionComponent(PerceptionComponentOptions options, const Logger& logger)

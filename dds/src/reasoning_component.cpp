@@ -10,11 +10,11 @@
 
 #include "cairn/core/error.h"
 #include "cairn/dds/graph_conversion.h"
+#include "cairn/dds/graph_wire.h"
 #include "cairn/dds/participant.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/reasoning/equilibrium_model.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
-#include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
 #include "component_worker.h"
 #include "endpoint_logging.h"
@@ -91,10 +91,11 @@ class ReasoningComponent::Impl {
     EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
     graph_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
     graph_events.deadline_missed = [this](int total) { onDeadlineMissed(total); };
-    graph_reader_ = std::make_unique<Reader<cairn_msgs::msg::SupportGraphPubSubType>>(
+    // The wire type reads each graph straight from its payload, with fromMsg's checks.
+    graph_reader_ = std::make_unique<Reader<SupportGraphWireType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
-        [this](cairn_msgs::msg::SupportGraph&& msg, const SampleMeta&) { onGraph(msg); },
-        graph_events);
+        [this](GraphWireSample&& sample, const SampleMeta&) { onGraph(sample); }, graph_events,
+        std::make_unique<SupportGraphWireType>(options_.dds.limits));
     EndpointEvents request_events = detail::loggedEndpointEvents(log_, "request", "");
     request_reader_ = std::make_unique<Reader<cairn_msgs::msg::TaskRequestPubSubType>>(
         *participant_, options_.dds.topic(kRequestTopic), kRequestReaderProfile,
@@ -132,18 +133,16 @@ class ReasoningComponent::Impl {
 
  private:
   // ---- listener threads
-  void onGraph(const cairn_msgs::msg::SupportGraph& msg) {
-    std::shared_ptr<GraphMessage> graph;
-    try {
-      graph = std::make_shared<GraphMessage>(fromMsg(msg, options_.dds.limits));
-    } catch (const InputError& e) {
+  void onGraph(GraphWireSample& sample) {
+    // The graph is taken: the next sample makes a new one (this one is kept as latest_).
+    const std::shared_ptr<GraphMessage> graph = std::move(sample.graph());
+    if (!graph) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         ++counters_.graphs_received;
         ++counters_.graphs_rejected;
       }
-      log_.warn("graph_rejected",
-                {{"reason", e.what()}, {"scene_seq", msg.header().scene_seq()}});
+      log_.warn("graph_rejected", {{"reason", sample.error()}, {"scene_seq", sample.sceneSeq()}});
       return;
     }
     const std::uint64_t seq = graph->header.scene_seq;
@@ -328,7 +327,7 @@ class ReasoningComponent::Impl {
   const Logger& log_;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<Writer<cairn_msgs::msg::RemovalPlanPubSubType>> plan_writer_;
-  std::unique_ptr<Reader<cairn_msgs::msg::SupportGraphPubSubType>> graph_reader_;
+  std::unique_ptr<Reader<SupportGraphWireType>> graph_reader_;
   std::unique_ptr<Reader<cairn_msgs::msg::TaskRequestPubSubType>> request_reader_;
 
   detail::ComponentWorker worker_;

@@ -10,6 +10,9 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <cstring>
 #include <mutex>
 #include <set>
 
@@ -261,6 +264,39 @@ SupportGraph smallGraph() {
   return g;
 }
 
+// A writer of raw payloads under the support graph's type name: the bytes go on the wire as
+// they are (encapsulation header included), so a test can send what no type would write.
+struct GraphBytes {
+  std::vector<unsigned char> payload;
+};
+class GraphBytesType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  using type = GraphBytes;
+  GraphBytesType() {
+    setName(cairn_msgs::msg::SupportGraphPubSubType().getName());
+    m_typeSize = cairn_msgs::msg::SupportGraphPubSubType().m_typeSize;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& b = static_cast<GraphBytes*>(data)->payload;
+    if (b.size() > payload->max_size) return false;
+    std::memcpy(payload->data, b.data(), b.size());
+    payload->length = static_cast<std::uint32_t>(b.size());
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override {
+    return false;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    return [data] {
+      return static_cast<std::uint32_t>(static_cast<GraphBytes*>(data)->payload.size());
+    };
+  }
+  void* createData() override { return new GraphBytes(); }
+  void deleteData(void* data) override { delete static_cast<GraphBytes*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
 MessageHeader headerOf(std::uint64_t seq) {
   MessageHeader h;
   h.stamp_ns = nowNanoseconds();
@@ -305,6 +341,33 @@ TEST_F(ComponentsTest, MalformedSamplesAreRejectedAndCounted) {
     // One at a time: the readers keep only the latest sample (KEEP_LAST 1).
     ASSERT_TRUE(waitUntil([&] { return reasoning.countEvent("graph_rejected") == rejected; }, 60s))
         << needle;
+  }
+  // Payloads no type writes (cairn-reasoning reads the graph with its wire type, straight
+  // from the payload): truncated, XCDR2, big-endian. Each is logged with its reason and
+  // counted; from a participant of its own (the observer's has the generated type of the name).
+  {
+    Participant raw(testing::loopbackSettings(kDomain), "test-raw-graphs");
+    Writer<GraphBytesType> bytes(raw, raw.settings().topic(kGraphTopic), kResultWriterProfile);
+    ASSERT_TRUE(bytes.waitForMatched(1, 60s));
+    cairn_msgs::msg::SupportGraphPubSubType generated;
+    auto* data = const_cast<cairn_msgs::msg::SupportGraph*>(&good);
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(
+        generated.getSerializedSizeProvider(data)());
+    ASSERT_TRUE(generated.serialize(data, &payload));
+    const std::vector<unsigned char> full(payload.data, payload.data + payload.length);
+    std::vector<std::pair<std::string, GraphBytes>> foreign;
+    foreign.push_back({"truncated", {{full.begin(), full.begin() + full.size() / 2}}});
+    foreign.push_back({"XCDR2 little-endian", {full}});
+    foreign.back().second.payload[1] = 0x07;
+    foreign.push_back({"CDR big-endian", {full}});
+    foreign.back().second.payload[1] = 0x00;
+    for (const auto& [needle, sample] : foreign) {
+      ASSERT_TRUE(bytes.write(sample));
+      ++rejected;
+      ASSERT_TRUE(waitUntil([&] { return reasoning.countEvent("graph_rejected") == rejected; }, 60s))
+          << needle;
+      bad.emplace_back(needle, good);  // for the reasons' check below
+    }
   }
   for (const auto& l : reasoning.logLines()) {
     if (l.value("event", "") == "graph_rejected") {

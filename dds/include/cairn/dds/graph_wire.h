@@ -69,6 +69,9 @@ class GraphWireSample {
   std::shared_ptr<GraphMessage>& graph() { return received_; }
   /// Why the received sample was rejected; empty when graph() holds it.
   const std::string& error() const { return error_; }
+  /// The received sample's scene sequence number, also of a rejected one (0 when its header
+  /// was not readable).
+  std::uint64_t sceneSeq() const { return scene_seq_; }
 
   /// Reads a payload into graph(), or sets error() (used by SupportGraphWireType::deserialize).
   void receive(const unsigned char* data, std::size_t length, const MessageLimits& limits);
@@ -80,6 +83,7 @@ class GraphWireSample {
   GraphWireScratch scratch_;
   std::shared_ptr<GraphMessage> received_;
   std::string error_;
+  std::uint64_t scene_seq_ = 0;
 };
 
 /// The TopicDataType (see the file comment). Readers check samples against `limits`.

@@ -74,7 +74,10 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
 
   /// The topic `topic_name` of the type `type` (takes ownership of `type`; registers it on
-  /// first use and reuses the topic when it exists). @throws DdsError.
+  /// first use and reuses the topic when it exists). A type name is registered once per
+  /// participant: a second type of that name must be of the same class (the generated
+  /// SupportGraphPubSubType and SupportGraphWireType share a name, not their samples).
+  /// @throws DdsError.
   eprosima::fastdds::dds::Topic* topic(const std::string& topic_name,
                                        eprosima::fastdds::dds::TopicDataType* type);
 
@@ -131,6 +134,10 @@ class Writer : public WriterBase {
   Writer(Participant& participant, const std::string& topic_name, const std::string& profile,
          EndpointEvents events = {})
       : WriterBase(participant, topic_name, new PubSubType(), profile, std::move(events)) {}
+  /// The same with a type made by the caller (one with settings of its own).
+  Writer(Participant& participant, const std::string& topic_name, const std::string& profile,
+         EndpointEvents events, std::unique_ptr<PubSubType> type)
+      : WriterBase(participant, topic_name, type.release(), profile, std::move(events)) {}
   /// Publishes `message`; false when Fast DDS refuses.
   bool write(const Message& message) { return writeRaw(const_cast<Message*>(&message)); }
 };
@@ -171,8 +178,15 @@ class Reader : public ReaderBase {
   /// @throws DdsError when the reader cannot be created.
   Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
          Callback callback, EndpointEvents events = {})
+      : Reader(participant, topic_name, profile, std::move(callback), std::move(events),
+               std::make_unique<PubSubType>()) {}
+  /// The same with a type made by the caller (e.g. SupportGraphWireType with the reader's
+  /// MessageLimits). The participant's registered type makes the samples: when the type name
+  /// is registered already it must be of the same class (else DdsError).
+  Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
+         Callback callback, EndpointEvents events, std::unique_ptr<PubSubType> type)
       : ReaderBase(
-            participant, topic_name, new PubSubType(), profile,
+            participant, topic_name, type.release(), profile,
             [cb = std::move(callback)](void* sample, const SampleMeta& meta) {
               cb(std::move(*static_cast<Message*>(sample)), meta);
             },
