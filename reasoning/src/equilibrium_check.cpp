@@ -61,7 +61,10 @@ struct BasisItem {
 };
 
 struct BasisCache {
-  static constexpr int kBasesPerKey = 8;  // the most recent first
+  // The most recent first. On test57 (m = 1000) a key rarely collects more than 16 distinct
+  // optimal bases, and the 9th to 16th still decide LPs that CLP would otherwise solve
+  // (graph stage 1336 -> 1290 M instructions against 8).
+  static constexpr int kBasesPerKey = 16;
   struct Entry {
     std::vector<int> key;
     std::vector<std::vector<BasisItem>> bases;
