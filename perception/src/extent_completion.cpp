@@ -1,6 +1,9 @@
 #include "extent_completion.h"
 
+#include "cpu_features.h"
 #include "fit_kernels.h"
+
+#include <immintrin.h>
 
 #include <algorithm>
 #include <array>
@@ -145,6 +148,88 @@ struct Projector {
   const double u_end, v_end;  // the image's far edges, k.width - 0.5 and k.height - 0.5
 };
 
+// What the row kernel needs of a FreeSpaceTest: the intrinsics, the image's far edges and last
+// pixel, the pixels (null: no data anywhere) and the margin.
+struct RowParams {
+  double fx, fy, cx, cy, u_end, v_end, u_last, v_last, width, margin;
+  const float* pixels;
+};
+
+// FreeSpaceTest::operator() for the points base + off[i] (off: 3 doubles per point), four at a
+// time with AVX2: adds to *known and *free what the scalar test adds, point by point the same
+// operations on the same values (division, truncation and the rounding's comparisons are exact;
+// no fused multiply-add); returns the number of points handled (n rounded down to a multiple of
+// 4; the caller tests the rest).
+__attribute__((target("avx2"))) int freeSpaceRowAvx2(const double* base, const double* off, int n,
+                                                      bool continues_observed, const RowParams& p,
+                                                      int* known, int* free) {
+  const __m256d bx = _mm256_set1_pd(base[0]), by = _mm256_set1_pd(base[1]),
+                bz = _mm256_set1_pd(base[2]);
+  const __m256d fx = _mm256_set1_pd(p.fx), fy = _mm256_set1_pd(p.fy), cx = _mm256_set1_pd(p.cx),
+                cy = _mm256_set1_pd(p.cy);
+  const __m256d u_end = _mm256_set1_pd(p.u_end), v_end = _mm256_set1_pd(p.v_end);
+  const __m256d u_last = _mm256_set1_pd(p.u_last), v_last = _mm256_set1_pd(p.v_last);
+  const __m256d width = _mm256_set1_pd(p.width), margin = _mm256_set1_pd(p.margin);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  const __m256d half = _mm256_set1_pd(0.5), minus_half = _mm256_set1_pd(-0.5);
+  const __m256d no_data = _mm256_set1_pd(std::numeric_limits<double>::quiet_NaN());
+  int k = 0, f = 0, i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const double* o = off + 3 * static_cast<std::size_t>(i);
+    const __m256d x = _mm256_add_pd(bx, _mm256_setr_pd(o[0], o[3], o[6], o[9]));
+    const __m256d y = _mm256_add_pd(by, _mm256_setr_pd(o[1], o[4], o[7], o[10]));
+    const __m256d z = _mm256_add_pd(bz, _mm256_setr_pd(o[2], o[5], o[8], o[11]));
+    // Projector: in front of the camera and inside the image.
+    const __m256d fu = _mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fx, x), z), cx);
+    const __m256d fv = _mm256_add_pd(_mm256_div_pd(_mm256_mul_pd(fy, y), z), cy);
+    __m256d in = _mm256_cmp_pd(z, _mm256_set1_pd(1e-6), _CMP_GT_OQ);
+    in = _mm256_and_pd(in, _mm256_cmp_pd(fu, minus_half, _CMP_GT_OQ));
+    in = _mm256_and_pd(in, _mm256_cmp_pd(fv, minus_half, _CMP_GT_OQ));
+    in = _mm256_and_pd(in, _mm256_cmp_pd(fu, u_end, _CMP_LT_OQ));
+    in = _mm256_and_pd(in, _mm256_cmp_pd(fv, v_end, _CMP_LT_OQ));
+    const int in_mask = _mm256_movemask_pd(in);
+    if (in_mask == 0) continue;
+    // roundHalfAway: truncation, then the fraction's comparisons; the clamp (a macro: a lambda
+    // would not be compiled for AVX2).
+#define CAIRN_ROUND_CLAMP(a, last, out)                                                    \
+  __m256d out = _mm256_round_pd(a, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);               \
+  {                                                                                        \
+    const __m256d frac = _mm256_sub_pd(a, out);                                            \
+    out = _mm256_add_pd(out, _mm256_and_pd(_mm256_cmp_pd(frac, half, _CMP_GE_OQ), one));  \
+    out = _mm256_sub_pd(out,                                                               \
+                        _mm256_and_pd(_mm256_cmp_pd(frac, minus_half, _CMP_LE_OQ), one));  \
+    out = _mm256_max_pd(_mm256_min_pd(out, last), zero);                                   \
+  }
+    CAIRN_ROUND_CLAMP(fu, u_last, u)
+    CAIRN_ROUND_CLAMP(fv, v_last, v)
+#undef CAIRN_ROUND_CLAMP
+    // The pixel index (an exact integer), 0 for the points outside.
+    const __m256d index = _mm256_and_pd(_mm256_add_pd(_mm256_mul_pd(v, width), u), in);
+    const __m256d d =
+        p.pixels ? _mm256_cvtps_pd(_mm_i32gather_ps(p.pixels, _mm256_cvttpd_epi32(index), 4))
+                 : no_data;
+    const __m256d finite = _mm256_cmp_pd(_mm256_sub_pd(d, d), zero, _CMP_EQ_OQ);
+    const __m256d dz = _mm256_sub_pd(z, _mm256_set1_pd(0.4));
+    const __m256d noise = _mm256_mul_pd(
+        _mm256_set1_pd(3.0),
+        _mm256_add_pd(_mm256_set1_pd(0.0012),
+                      _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.0019), dz), dz)));
+    const __m256d beyond = _mm256_add_pd(_mm256_add_pd(z, margin), noise);
+    const int seen = in_mask & _mm256_movemask_pd(finite);
+    k += __builtin_popcount(static_cast<unsigned>(seen));
+    f += __builtin_popcount(
+        static_cast<unsigned>(seen & _mm256_movemask_pd(_mm256_cmp_pd(d, beyond, _CMP_GT_OQ))));
+    if (continues_observed) {
+      const int missing = __builtin_popcount(static_cast<unsigned>(in_mask & ~seen));
+      k += missing;
+      f += missing;
+    }
+  }
+  *known += k;
+  *free += f;
+  return i;
+}
+
 // The free-space test of a slab, one test point at a time (the counts do not depend on the
 // points' order): violated when at least two of the test points with a known outcome, and at
 // least a quarter of them, are seen through.
@@ -152,6 +237,21 @@ struct FreeSpaceTest {
   FreeSpaceTest(const DepthImage& image, double free_margin)
       : depth(image), pixels(image.data()), width(image.intrinsics().width), project(image),
         margin(free_margin) {}
+  // The points base + offsets[i], i in [0, n) (the AVX2 kernel when the CPU has it).
+  void row(const Eigen::Vector3d& base, const Eigen::Vector3d* offsets, int n,
+           bool continues_observed) {
+    static const bool avx2 = cpuHasAvx2();
+    int i = 0;
+    if (avx2 && n >= 4) {
+      const PinholeIntrinsics& k = project.k;
+      const RowParams p{k.fx,        k.fy,           k.cx, k.cy,   project.u_end,
+                        project.v_end, k.width - 1.0, k.height - 1.0,
+                        static_cast<double>(width), margin, pixels};
+      i = freeSpaceRowAvx2(base.data(), offsets[0].data(), n, continues_observed, p, &known,
+                           &free);
+    }
+    for (; i < n; ++i) (*this)(TestPoint{base + offsets[i], continues_observed});
+  }
   void operator()(const TestPoint& t) {
     int u, v;
     if (!project(t.x, &u, &v)) return;
@@ -258,7 +358,7 @@ class SlabTester {
         const Row& r = strips_[s];
         for (double t : rows) {
           const Eigen::Vector3d row = r.base + f_.n * t;
-          for (int i = 0; i < r.n; ++i) test(TestPoint{row + r.offset[i], r.continues_observed});
+          test.row(row, r.offset, r.n, r.continues_observed);
           remaining -= r.n;
           if (const int d = decided(); d >= 0) return d == 1;
         }
@@ -270,8 +370,7 @@ class SlabTester {
           grid_ready_ = true;
         }
         for (int i = 0; i < n1_; ++i) {
-          const Eigen::Vector3d a = outer + grid1_[i];
-          for (int j = 0; j < n2_; ++j) test(TestPoint{a + grid2_[j], false});
+          test.row(outer + grid1_[i], grid2_, n2_, false);
           remaining -= n2_;
           if (const int d = decided(); d >= 0) return d == 1;
         }
@@ -290,7 +389,7 @@ class SlabTester {
         test(TestPoint{outer, false});
         remaining -= 1;
         for (int r = 0; r < 2; ++r) {
-          for (int k = 0; k < 12; ++k) test(TestPoint{outer + ring_[r][k], false});
+          test.row(outer, ring_[r], 12, false);
           remaining -= 12;
           if (const int d = decided(); d >= 0) return d == 1;
         }
