@@ -2,11 +2,12 @@
 //
 // 1. Latency of the support-graph topic (BM_GraphLatency): a graph of 2, 16 and 64 objects
 //    (boxes in stacks of four, full 10x10 covariances (55 values each on the wire: the upper
-//    triangle), m = 200 sampled scenes with their per-sample edges) goes toMsg -> cairn Writer
-//    -> Fast DDS -> cairn Reader -> fromMsg (validation), one way, writer and reader in two
-//    participants of this process (as the components do, the writer's message is kept and
-//    rewritten in place; the reader makes a new graph and keeps it: it is freed after the
-//    arrival is recorded), with the components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1).
+//    triangle), m = 200 sampled scenes with their per-sample edges) goes the components' way:
+//    the wire type (SupportGraphWireType) writes it straight into the CDR payload -> cairn
+//    Writer -> Fast DDS -> cairn Reader -> the wire type reads it straight into a new graph
+//    with fromMsg's validation, one way, writer and reader in two participants of this process
+//    (the reader keeps the graph it made: it is freed after the arrival is recorded), with the
+//    components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1).
 //    Transports: shared memory (profile cairn_loopback; Fast DDS picks SHM between participants
 //    of one host) and UDP (profile cairn_udp, loopback UDPv4 only). Intra-process delivery is
 //    switched off so the samples really cross the transport. Interleaved with it, sample by
@@ -15,7 +16,7 @@
 //    DDS writer of an opaque byte payload of the same serialized size (no conversion, no
 //    validation, a memcpy serializer): the floor. The summary prints cairn / raw per size and
 //    transport (goal <= 1.2). BM_GraphConversion times the parts (toMsg and fromMsg, each into new and
-//    into kept objects, CDR serialize, CDR deserialize) without DDS.
+//    into kept objects, CDR serialize, CDR deserialize, the wire type each way) without DDS.
 // 2. Cloud in -> plan out for the example scene (examples/scene.pcd): a PointCloud2 sample
 //    written on the cloud topic, cairn-perception and cairn-reasoning running in this process
 //    (each its own participant, default fitter and m = 200), until the plan arrives.
@@ -46,6 +47,7 @@
 
 #include "cairn/dds/cloud_conversion.h"
 #include "cairn/dds/graph_conversion.h"
+#include "cairn/dds/graph_wire.h"
 #include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
 #include "cairn/dds/perception_component.h"
@@ -256,15 +258,19 @@ class Channel {
   // it received (cairn-reasoning holds it for the plans of its scene): freeing it is not on
   // the way from the writer to the reader's result.
   using OnSample = std::function<std::shared_ptr<void>(Message&&)>;
-  Channel(int transport, const std::string& name, OnSample on_sample)
+  // `make_type` makes the type of each end (a participant registers one type per name).
+  using MakeType = std::function<std::unique_ptr<PubSubType>()>;
+  Channel(int transport, const std::string& name, OnSample on_sample,
+          const MakeType& make_type = [] { return std::make_unique<PubSubType>(); })
       : reader_(*participants(transport).sub, participants(transport).pub->settings().topic(name),
                 kResultReaderProfile,
                 [this, on = std::move(on_sample)](Message&& m, const SampleMeta&) {
                   std::shared_ptr<void> made = on(std::move(m));
                   arrivals_.arrived();
-                }),
+                },
+                {}, make_type()),
         writer_(*participants(transport).pub, participants(transport).pub->settings().topic(name),
-                kResultWriterProfile) {}
+                kResultWriterProfile, {}, make_type()) {}
   bool matched() { return writer_.waitForMatched(1, 60s) && reader_.waitForMatched(1, 60s); }
   // Times `prepare()` (which returns the message to write), the write and the delivery up to the
   // end of the reader's callback: the one-way latency in s, or nullopt when the sample is lost.
@@ -288,10 +294,14 @@ class Channel {
 // sample on each, in an order that rotates with the iteration, so that the machine's changing
 // load (other processes, the host) falls on all three alike and their ratios come from the same
 // seconds. Measured one after another, a minute apart, the raw floor alone moved by 0.4x.
-//   cairn:   toMsg into the kept message (as cairn-perception does) + write + CDR into the
-//            generated type + fromMsg with its validation, a new graph (as cairn-reasoning);
+//   cairn:   the components' path: the graph written by the wire type (SupportGraphWireType,
+//            graph_wire.h: straight from the SupportGraph into the payload, as cairn-perception
+//            does) and read by it straight into a new graph with fromMsg's validation (as
+//            cairn-reasoning does);
 //   message: a prepared generated message written, the received one not converted (DDS plus
-//            cairn's IDL serialization);
+//            the generated type's CDR; registered under a benchmark-local type name, since
+//            the cairn path's wire type has the generated type's name in the same
+//            participants);
 //   raw:     an opaque byte string of the same serialized size (memcpy serializer): the floor.
 // The iteration time is the sum of the three; the summary prints the medians and ratios.
 void BM_GraphLatency(benchmark::State& state) {
@@ -306,23 +316,27 @@ void BM_GraphLatency(benchmark::State& state) {
   raw.bytes.assign(bytes - 4, 0x5a);  // the same payload length with its 4-byte header
   std::size_t rejected = 0;
   const std::string suffix = "_" + std::to_string(n);
-  Channel<cairn_msgs::msg::SupportGraphPubSubType> cairn_path(
-      transport, "graph_c" + suffix,
-      [&](cairn_msgs::msg::SupportGraph&& m) -> std::shared_ptr<void> {
-        try {
-          auto graph = std::make_shared<GraphMessage>(fromMsg(m, MessageLimits{}));
-          benchmark::DoNotOptimize(graph->graph.edges.data());
-          return graph;
-        } catch (const std::exception&) {
+  Channel<SupportGraphWireType> cairn_path(
+      transport, "graph_c" + suffix, [&](GraphWireSample&& m) -> std::shared_ptr<void> {
+        // Taken, as cairn-reasoning keeps it: the next sample is read into a new graph.
+        std::shared_ptr<GraphMessage> graph = std::move(m.graph());
+        if (!graph) {
           ++rejected;
           return nullptr;
         }
+        benchmark::DoNotOptimize(graph->graph.edges.data());
+        return graph;
       });
   Channel<cairn_msgs::msg::SupportGraphPubSubType> message_path(
       transport, "graph_m" + suffix,
       [](cairn_msgs::msg::SupportGraph&& m) -> std::shared_ptr<void> {
         benchmark::DoNotOptimize(m.objects().data());
         return nullptr;
+      },
+      [] {
+        auto type = std::make_unique<cairn_msgs::msg::SupportGraphPubSubType>();
+        type->setName("cairn_bench::SupportGraph_");
+        return type;
       });
   Channel<RawBytesPubSubType> raw_path(transport, "raw" + suffix,
                                        [](RawBytes&& m) -> std::shared_ptr<void> {
@@ -333,7 +347,7 @@ void BM_GraphLatency(benchmark::State& state) {
     state.SkipWithError("writers and readers did not match");
     return;
   }
-  cairn_msgs::msg::SupportGraph sent;
+  GraphWireSample sent;
   std::uint64_t seq = 0;
   std::array<std::vector<double>, 3> times;  // cairn, message, raw
   for (auto _ : state) {
@@ -345,8 +359,8 @@ void BM_GraphLatency(benchmark::State& state) {
       if (kind == 0) {
         header.scene_seq = seq;
         header.stamp_ns = nowNanoseconds();
-        dt = cairn_path.send([&]() -> const cairn_msgs::msg::SupportGraph& {
-          toMsg(graph, header, &sent);
+        dt = cairn_path.send([&]() -> const GraphWireSample& {
+          sent.set(graph, header);
           return sent;
         });
       } else if (kind == 1) {
@@ -403,8 +417,27 @@ void BM_GraphConversion(benchmark::State& state) {
   }
   cairn_msgs::msg::SupportGraph kept_msg = msg;
   GraphMessage kept_graph = fromMsg(msg, MessageLimits{});
+  SupportGraphWireType wire;
+  GraphWireSample wire_sample;
+  eprosima::fastrtps::rtps::SerializedPayload_t wire_payload(payload.max_size);
+  GraphWireScratch scratch;
   for (auto _ : state) {
     switch (part) {
+      case 7:
+        wire_sample.set(graph, header);
+        wire.serialize(&wire_sample, &wire_payload);
+        benchmark::DoNotOptimize(wire_payload.data);
+        break;
+      case 8: {
+        GraphMessage g;
+        readGraphWire(payload.data, payload.length, MessageLimits{}, &g, &scratch);
+        benchmark::DoNotOptimize(g);
+        break;
+      }
+      case 9:
+        readGraphWire(payload.data, payload.length, MessageLimits{}, &kept_graph, &scratch);
+        benchmark::DoNotOptimize(kept_graph);
+        break;
       case 5:
         toMsg(graph, header, &kept_msg);
         benchmark::DoNotOptimize(kept_msg);
@@ -444,11 +477,14 @@ void BM_GraphConversion(benchmark::State& state) {
                                 "CDR deserialize",
                                 "PrimitiveDistribution constructions, Gaussians copied in (perception/)",
                                 "toMsg into a kept message (the components' path)",
-                                "fromMsg (validation) into a kept graph"};
+                                "fromMsg (validation) into a kept graph",
+                                "wire type: set + serialize (the components' writer)",
+                                "wire type: read + validation, a new graph (the components' reader)",
+                                "wire type: read + validation into a kept graph"};
   state.SetLabel(kPart[part]);
 }
 BENCHMARK(BM_GraphConversion)
-    ->ArgsProduct({{0, 5, 1, 6, 4, 2, 3}, {2, 16, 64}})
+    ->ArgsProduct({{0, 5, 1, 6, 4, 2, 3, 7, 8, 9}, {2, 16, 64}})
     ->ArgNames({"part", "objects"})
     ->Unit(benchmark::kMicrosecond);
 

@@ -266,9 +266,14 @@ class Cursor {
 
  private:
   void need(std::size_t bytes, const char* field) { need(bytes, 1, field); }
-  // Room for `count` values of `size` bytes at the position (no overflow: divides).
+  // Room for `count` values of `size` bytes at the position (no overflow: divides; `size` is
+  // a constant where this is inlined).
   void need(std::size_t count, std::size_t size, const char* field) {
-    if (pos_ <= size_ && count <= (size_ - pos_) / size) return;
+    if (__builtin_expect(pos_ <= size_ && count <= (size_ - pos_) / size, 1)) return;
+    truncated(count, size, field);
+  }
+  [[noreturn]] __attribute__((noinline, cold)) void truncated(std::size_t count, std::size_t size,
+                                                             const char* field) const {
     throw InputError(kPayload + "truncated: " + field + " needs " + std::to_string(count) +
                      " x " + std::to_string(size) + " bytes at byte " +
                      std::to_string(kEncapsulation + pos_) + ", the payload has " +
