@@ -4,6 +4,7 @@
 #include <ClpFactorization.hpp>
 #include <ClpSimplex.hpp>
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -23,17 +24,20 @@ bool fail(std::string* why, const std::string& message) {
 }
 
 // One contact: its points and the edges of its friction cone (unit force directions on
-// body_b), the same at every point.
+// body_b), the same at every point. Built for every sampled scene, so it holds no storage of
+// its own: the points are the checker's Contact's, the edges a slice of Impl::edges.
 struct PreparedContact {
   int a = -1;  // object index of body_a, or -1 for the table
   int b = -1;  // object index of body_b
-  std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Vector3d> edges;
+  const std::vector<Eigen::Vector3d>* points = nullptr;
+  int edge0 = 0;  // its cone_edges edges start at Impl::edges[edge0]
 };
 
 // Per-thread work space of check(): the LPs are tiny and many (one analysis per Monte Carlo
 // sample asks several), so their buffers are reused instead of allocated per LP.
 struct Scratch {
+  std::vector<char> removed, fixed, wanted, grounded, selected;  // per object of a query
+  std::vector<int> parent, hops, frontier;
   std::vector<std::vector<int>> members, component_contacts;
   std::vector<int> local;
   std::vector<CoinBigIndex> start;
@@ -131,9 +135,16 @@ struct EquilibriumCheck::Impl {
   EquilibriumOptions options;
   std::vector<Contact> contacts;
   std::vector<PreparedContact> prepared;
+  std::vector<Eigen::Vector3d> edges;  // the cone edges of all contacts, cone_edges each
   std::vector<ObjectData> objects;
-  std::unordered_map<int, int> index_of;
+  std::vector<std::pair<int, int>> index_of;  // (id, scene index), sorted by id
   Eigen::Vector3d g_unit;
+
+  // The scene index of object `id`, or -1.
+  int indexOf(int id) const {
+    auto it = std::lower_bound(index_of.begin(), index_of.end(), std::make_pair(id, INT_MIN));
+    return it != index_of.end() && it->first == id ? it->second : -1;
+  }
 };
 
 bool EquilibriumOptions::isValid(std::string* why) const {
@@ -178,6 +189,8 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
   Impl& m = *impl_;
   m.options = options;
   m.g_unit = scene.gravity / g;
+  m.objects.reserve(scene.objects.size());
+  m.index_of.reserve(scene.objects.size());
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const auto& o = scene.objects[i];
     ObjectData d;
@@ -188,9 +201,18 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     if (!(std::isfinite(d.weight) && d.weight > 0.0)) {
       throw InputError("scene object " + std::to_string(o.id) + " has no positive mass");
     }
-    m.index_of[o.id] = static_cast<int>(i);
+    m.index_of.emplace_back(o.id, static_cast<int>(i));
     m.objects.push_back(d);
   }
+  // Sorted by id; of repeated ids the last object counts.
+  std::stable_sort(m.index_of.begin(), m.index_of.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  size_t unique_ids = 0;
+  for (size_t i = 0; i < m.index_of.size(); ++i) {
+    if (i + 1 < m.index_of.size() && m.index_of[i + 1].first == m.index_of[i].first) continue;
+    m.index_of[unique_ids++] = m.index_of[i];
+  }
+  m.index_of.resize(unique_ids);
   const int k = options.cone_edges;
   std::vector<double> cos_phi(k), sin_phi(k);
   for (int j = 0; j < k; ++j) {
@@ -199,15 +221,14 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     sin_phi[j] = std::sin(phi);
   }
   m.prepared.reserve(contacts.size());
+  m.edges.reserve(contacts.size() * k);
   for (const auto& c : contacts) {
     PreparedContact pc;
     auto indexOf = [&](int id) {
       if (id == kTableId) return -1;
-      auto it = m.index_of.find(id);
-      if (it == m.index_of.end()) {
-        throw InputError("contact names unknown body " + std::to_string(id));
-      }
-      return it->second;
+      const int i = m.indexOf(id);
+      if (i < 0) throw InputError("contact names unknown body " + std::to_string(id));
+      return i;
     };
     pc.a = indexOf(c.body_a);
     pc.b = indexOf(c.body_b);
@@ -218,14 +239,14 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     // depend on the scene frame.
     Eigen::Vector3d t1, t2;
     detail::planeBasis(n, m.g_unit, &t1, &t2);
-    pc.edges.reserve(k);
+    pc.edge0 = static_cast<int>(m.edges.size());
     for (int j = 0; j < k; ++j) {
-      pc.edges.push_back((n + options.friction * (cos_phi[j] * t1 + sin_phi[j] * t2)).normalized());
+      m.edges.push_back((n + options.friction * (cos_phi[j] * t1 + sin_phi[j] * t2)).normalized());
     }
-    pc.points = c.points;
-    m.prepared.push_back(std::move(pc));
+    m.prepared.push_back(pc);
   }
   m.contacts = std::move(contacts);
+  for (size_t i = 0; i < m.contacts.size(); ++i) m.prepared[i].points = &m.contacts[i].points;
 }
 
 EquilibriumCheck::~EquilibriumCheck() = default;
@@ -240,13 +261,20 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   EquilibriumResult result;
   result.objects.resize(n);
   result.contact_force.assign(m.prepared.size(), -1.0);
-  std::vector<char> removed(n, 0), fixed(n, 0), wanted(n, 0);
+  // The per-query flags live in this thread's scratch (one check after another).
+  Scratch& scratch = threadScratch();
+  std::vector<char>& removed = scratch.removed;
+  std::vector<char>& fixed = scratch.fixed;
+  std::vector<char>& wanted = scratch.wanted;
+  removed.assign(n, 0);
+  fixed.assign(n, 0);
+  wanted.assign(n, 0);
   bool table_removed = false;
   auto mark = [&](const std::vector<int>& ids, std::vector<char>* flags) {
     for (int id : ids) {
       if (id == kTableId && flags == &removed) table_removed = true;
-      auto it = m.index_of.find(id);
-      if (it != m.index_of.end()) (*flags)[it->second] = 1;
+      const int i = m.indexOf(id);
+      if (i >= 0) (*flags)[i] = 1;
     }
   };
   mark(query.removed, &removed);
@@ -268,8 +296,10 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   if (query.neighborhood >= 0 && !query.only.empty()) {
     // A local check: objects more than `neighborhood` contact hops from the wanted ones are
     // held fixed.
-    std::vector<int> hops(n, -1);
-    std::vector<int> frontier;
+    std::vector<int>& hops = scratch.hops;
+    std::vector<int>& frontier = scratch.frontier;
+    hops.assign(n, -1);
+    frontier.clear();
     for (int i = 0; i < n; ++i) {
       if (wanted[i] && movable(i)) {
         hops[i] = 0;
@@ -295,26 +325,28 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   }
 
   // Components of the movable objects.
-  std::vector<int> parent(n);
+  std::vector<int>& parent = scratch.parent;
+  parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0);
   for (const auto& c : m.prepared) {
     if (active(c) && movable(c.a) && movable(c.b)) {
       parent[findRoot(parent, c.a)] = findRoot(parent, c.b);
     }
   }
-  std::vector<char> grounded(n, 0);
+  std::vector<char>& grounded = scratch.grounded;
+  grounded.assign(n, 0);
   for (const auto& c : m.prepared) {
     if (!active(c)) continue;
     if (movable(c.b) && isFixed(c.a)) grounded[findRoot(parent, c.b)] = 1;
     if (movable(c.a) && isFixed(c.b)) grounded[findRoot(parent, c.a)] = 1;
   }
-  std::vector<char> selected(n, query.only.empty() ? 1 : 0);
+  std::vector<char>& selected = scratch.selected;
+  selected.assign(n, query.only.empty() ? 1 : 0);
   if (!query.only.empty()) {
     for (int i = 0; i < n; ++i) {
       if (wanted[i] && movable(i)) selected[findRoot(parent, i)] = 1;
     }
   }
-  Scratch& scratch = threadScratch();
   auto& members = scratch.members;
   auto& component_contacts = scratch.component_contacts;
   if (static_cast<int>(members.size()) < n) {
@@ -347,8 +379,28 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   // and scratch.force the force per contact.
   auto solveLp = [&](const std::vector<int>& mem, const std::vector<int>& contacts,
                      auto&& is_movable, bool certify, bool solve) -> Outcome {
-    // Build the LP (column-major).
     const int k = static_cast<int>(mem.size());
+    const int rows = 6 * k;
+    std::vector<int>& key = scratch.key;
+    if (reuse_bases) {
+      key.clear();
+      key.push_back(rows);
+      key.push_back(m.options.cone_edges);
+      for (int i : mem) key.push_back(m.objects[i].id);
+      for (int ci : contacts) {
+        const PreparedContact& c = m.prepared[ci];
+        key.push_back(c.a < 0 ? kTableId : m.objects[c.a].id);
+        key.push_back(m.objects[c.b].id);
+        key.push_back((is_movable(c.a) ? 2 : 0) + (is_movable(c.b) ? 1 : 0));
+      }
+    }
+    // Certify only, and no basis of this structure kept: nothing to try (the LP is not built).
+    if (!solve && !(reuse_bases && certify)) return Outcome::kUndecided;
+    if (!solve) {
+      const std::vector<std::vector<BasisItem>>* bases = threadBasisCache().find(key);
+      if (!bases || bases->empty()) return Outcome::kUndecided;
+    }
+    // Build the LP (column-major).
     std::vector<int>& local = scratch.local;  // scene index -> index in the component
     local.resize(n);
     double w_ref = 0.0;
@@ -357,7 +409,6 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       w_ref += m.objects[mem[j]].weight;
     }
     w_ref /= k;
-    const int rows = 6 * k;
     std::vector<CoinBigIndex>& start = scratch.start;
     std::vector<int>& index = scratch.index;
     std::vector<double>& value = scratch.value;
@@ -367,8 +418,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     size_t max_columns = 2 * static_cast<size_t>(rows);
     for (int ci : contacts) {
       const PreparedContact& c = m.prepared[ci];
-      max_entries += 12 * c.points.size() * c.edges.size();
-      max_columns += c.points.size() * c.edges.size();
+      max_entries += 12 * c.points->size() * static_cast<size_t>(m.options.cone_edges);
+      max_columns += c.points->size() * static_cast<size_t>(m.options.cone_edges);
     }
     if (index.size() < max_entries) {
       index.resize(max_entries);
@@ -401,8 +452,10 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     for (int ci : contacts) {
       const PreparedContact& c = m.prepared[ci];
       const bool move_b = is_movable(c.b), move_a = is_movable(c.a);
-      for (const auto& p : c.points) {
-        for (const auto& e : c.edges) {
+      const Eigen::Vector3d* edges = m.edges.data() + c.edge0;
+      for (const auto& p : *c.points) {
+        for (int j = 0; j < m.options.cone_edges; ++j) {
+          const Eigen::Vector3d& e = edges[j];
           if (move_b) addEntries(c.b, 1.0, p, e);
           if (move_a) addEntries(c.a, -1.0, p, e);
           start[++col_count] = static_cast<CoinBigIndex>(nz);
@@ -431,7 +484,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       for (int ci : contacts) {
         const PreparedContact& c = m.prepared[ci];
         double force = 0.0;
-        for (size_t e = 0; e < c.points.size() * c.edges.size(); ++e) {
+        for (size_t e = 0; e < c.points->size() * static_cast<size_t>(m.options.cone_edges); ++e) {
           force += std::max(0.0, x[col++]);
         }
         out.push_back(force * w_ref);
@@ -446,7 +499,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       int col = 0;
       for (int ci : contacts) {
         contact_column.push_back(col);
-        col += static_cast<int>(m.prepared[ci].points.size()) * edges_per_point;
+        col += static_cast<int>(m.prepared[ci].points->size()) * edges_per_point;
       }
     }
     auto mapBasis = [&](const std::vector<BasisItem>& items) {
@@ -459,7 +512,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         } else if (it.kind == BasisItem::kSlack) {
           col = force_columns + 2 * it.row + it.edge;
         } else {
-          const auto& pts = m.prepared[contacts[it.contact]].points;
+          const auto& pts = *m.prepared[contacts[it.contact]].points;
           int best = -1;
           double best_d = 1e300;
           for (int p = 0; p < static_cast<int>(pts.size()); ++p) {
@@ -496,24 +549,11 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
           const int within = col - contact_column[o];
           it.contact = o;
           it.edge = within % edges_per_point;
-          it.point = m.prepared[contacts[o]].points[within / edges_per_point];
+          it.point = (*m.prepared[contacts[o]].points)[within / edges_per_point];
         }
         items->push_back(it);
       }
     };
-    std::vector<int>& key = scratch.key;
-    if (reuse_bases) {
-      key.clear();
-      key.push_back(rows);
-      key.push_back(m.options.cone_edges);
-      for (int i : mem) key.push_back(m.objects[i].id);
-      for (int ci : contacts) {
-        const PreparedContact& c = m.prepared[ci];
-        key.push_back(c.a < 0 ? kTableId : m.objects[c.a].id);
-        key.push_back(m.objects[c.b].id);
-        key.push_back((is_movable(c.a) ? 2 : 0) + (is_movable(c.b) ? 1 : 0));
-      }
-    }
     if (reuse_bases && certify) {
       std::vector<std::vector<BasisItem>>* bases = threadBasisCache().find(key);
       const int tries = bases ? static_cast<int>(bases->size()) : 0;
