@@ -1,10 +1,12 @@
 #include "cairn/reasoning/support_analysis.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "cairn/core/error.h"
@@ -27,22 +29,24 @@ class Analysis {
         contacts_(findContacts(scene, options.contact)),
         eq_(scene, contacts_, options.equilibrium) {
     rel_.method = options.method;
+    rel_.objects.reserve(scene.objects.size());
+    index_.reserve(scene.objects.size());
     for (const auto& o : scene.objects) {
       ObjectSupport s;
       s.id = o.id;
-      index_[o.id] = static_cast<int>(rel_.objects.size());
+      index_.emplace_back(o.id, static_cast<int>(rel_.objects.size()));
       rel_.objects.push_back(s);
     }
+    std::sort(index_.begin(), index_.end());  // the ids are unique (validateScene)
     for (int id : options.fixed) {
-      auto it = index_.find(id);
-      throwInputErrorUnless(it != index_.end(),
-                            "fixed object " + std::to_string(id) + " is not in the scene");
-      rel_.objects[it->second].fixed = true;
+      const int i = find(id);
+      throwInputErrorUnless(i >= 0, "fixed object " + std::to_string(id) + " is not in the scene");
+      rel_.objects[i].fixed = true;
     }
     std::vector<int> degree(rel_.objects.size(), 0);
     for (const auto& c : contacts_) {
-      if (c.body_a != kTableId) ++degree[index_.at(c.body_a)];
-      ++degree[index_.at(c.body_b)];
+      if (c.body_a != kTableId) ++degree[at(c.body_a)];
+      ++degree[at(c.body_b)];
     }
     for (size_t i = 0; i < rel_.objects.size(); ++i) rel_.objects[i].floating = degree[i] == 0;
   }
@@ -58,9 +62,21 @@ class Analysis {
   }
 
  private:
+  // The scene index of object `id`, or -1.
+  int find(int id) const {
+    auto it = std::lower_bound(index_.begin(), index_.end(), std::make_pair(id, INT_MIN));
+    return it != index_.end() && it->first == id ? it->second : -1;
+  }
+  // The same for an id that must be in the scene (std::out_of_range otherwise, as map::at).
+  int at(int id) const {
+    const int i = find(id);
+    if (i < 0) throw std::out_of_range("support analysis: object " + std::to_string(id));
+    return i;
+  }
+
   bool movable(int id) const {
-    auto it = index_.find(id);
-    return it != index_.end() && !rel_.objects[it->second].fixed;
+    const int i = find(id);
+    return i >= 0 && !rel_.objects[i].fixed;
   }
 
   void note(const EquilibriumResult& r) {
@@ -83,7 +99,7 @@ class Analysis {
     note(full_);
     if (!report) return;
     for (const auto& oe : full_.objects) {
-      ObjectSupport& s = rel_.objects[index_.at(oe.id)];
+      ObjectSupport& s = rel_.objects[at(oe.id)];
       if (oe.evaluated) {
         s.motionless_known = true;
         s.motionless = oe.motionless;
@@ -132,7 +148,7 @@ class Analysis {
     if (!(tolerance < 1.0) || full_.contact_force.size() != contacts_.size()) return;
     auto componentOf = [&](int id) {
       if (id == kTableId) return -1;
-      return full_.objects[index_.at(id)].component;
+      return full_.objects[at(id)].component;
     };
     std::map<int, bool> implied;  // component of full_ -> all its wanted objects implied
     for (int b : *wanted) {
@@ -187,12 +203,17 @@ class Analysis {
     detail::planeBasis(g, Eigen::Vector3d(0.31, 0.57, 0.76), &t1, &t2);
     const size_t n = rel_.objects.size();
     std::vector<detail::Polygon2> bottom_points(n);
-    std::vector<std::set<int>> bottom_supporters(n), touching(n);
+    // Per object: its bottom supporters and the bodies it touches (few each: small vectors,
+    // not sets, as one analysis runs per Monte Carlo sample).
+    std::vector<std::vector<int>> bottom_supporters(n), touching(n);
+    auto insert = [](std::vector<int>* v, int id) {
+      if (std::find(v->begin(), v->end(), id) == v->end()) v->push_back(id);
+    };
     for (const auto& c : contacts_) {
       const double along = c.normal.dot(up);
       auto addBottom = [&](int lower, int upper) {
-        const int u = index_.at(upper);
-        bottom_supporters[u].insert(lower);
+        const int u = at(upper);
+        insert(&bottom_supporters[u], lower);
         for (const auto& p : c.points) bottom_points[u].emplace_back(t1.dot(p), t2.dot(p));
         addEdge(lower, upper, SupportEdge::Kind::kBottomUp);
       };
@@ -200,8 +221,8 @@ class Analysis {
       if (c.body_a != kTableId && movable(c.body_a) && -along >= cos_bu) {
         addBottom(c.body_b, c.body_a);
       }
-      if (c.body_a != kTableId) touching[index_.at(c.body_a)].insert(c.body_b);
-      touching[index_.at(c.body_b)].insert(c.body_a);
+      if (c.body_a != kTableId) insert(&touching[at(c.body_a)], c.body_b);
+      insert(&touching[at(c.body_b)], c.body_a);
     }
     // Top-down candidates where the centre of mass is outside the support polygon.
     std::map<int, std::vector<int>> candidates;  // supporter -> supported
@@ -215,8 +236,10 @@ class Analysis {
       const double inside = detail::signedDistanceInside(polygon, {t1.dot(c), t2.dot(c)});
       if (inside >= options_.polygon_margin) continue;
       rel_.objects[i].outside_support_polygon = true;
+      std::sort(touching[i].begin(), touching[i].end());  // in id order, as a set iterates
       for (int a : touching[i]) {
-        if (!bottom_supporters[i].count(a)) candidates[a].push_back(o.id);
+        const auto& below = bottom_supporters[i];
+        if (std::find(below.begin(), below.end(), a) == below.end()) candidates[a].push_back(o.id);
       }
     }
     const int hood = options_.neighborhood;
@@ -282,7 +305,7 @@ class Analysis {
   EquilibriumCheck eq_;
   EquilibriumResult full_;
   SupportRelation rel_;
-  std::map<int, int> index_;
+  std::vector<std::pair<int, int>> index_;  // (id, scene index), sorted by id
   std::map<std::pair<int, int>, SupportEdge> edges_;
 };
 
