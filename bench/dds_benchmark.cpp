@@ -4,10 +4,11 @@
 //    (boxes in stacks of four, full 10x10 covariances (55 values each on the wire: the upper
 //    triangle), m = 200 sampled scenes with their per-sample edges) goes the components' way:
 //    the wire type (SupportGraphWireType) writes it straight into the CDR payload -> cairn
-//    Writer -> Fast DDS -> cairn Reader -> the wire type reads it straight into a new graph
-//    with fromMsg's validation, one way, writer and reader in two participants of this process
-//    (the reader keeps the graph it made: it is freed after the arrival is recorded), with the
-//    components' QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1).
+//    Writer -> Fast DDS -> cairn Reader -> the wire type reads it straight into a graph with
+//    fromMsg's validation, one way, writer and reader in two participants of this process (the
+//    reader holds the graph it got until the arrival is recorded; the wire type reads a later
+//    sample into a graph no one holds any more, as in cairn-reasoning), with the components'
+//    QoS (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1).
 //    Transports: shared memory (profile cairn_loopback; Fast DDS picks SHM between participants
 //    of one host) and UDP (profile cairn_udp, loopback UDPv4 only). Intra-process delivery is
 //    switched off so the samples really cross the transport. Interleaved with it, sample by
@@ -296,8 +297,8 @@ class Channel {
 // seconds. Measured one after another, a minute apart, the raw floor alone moved by 0.4x.
 //   cairn:   the components' path: the graph written by the wire type (SupportGraphWireType,
 //            graph_wire.h: straight from the SupportGraph into the payload, as cairn-perception
-//            does) and read by it straight into a new graph with fromMsg's validation (as
-//            cairn-reasoning does);
+//            does) and read by it straight into a graph with fromMsg's validation (as
+//            cairn-reasoning does; into the storage of an earlier graph no one holds);
 //   message: a prepared generated message written, the received one not converted (DDS plus
 //            the generated type's CDR; registered under a benchmark-local type name, since
 //            the cairn path's wire type has the generated type's name in the same
@@ -318,7 +319,7 @@ void BM_GraphLatency(benchmark::State& state) {
   const std::string suffix = "_" + std::to_string(n);
   Channel<SupportGraphWireType> cairn_path(
       transport, "graph_c" + suffix, [&](GraphWireSample&& m) -> std::shared_ptr<void> {
-        // Taken, as cairn-reasoning keeps it: the next sample is read into a new graph.
+        // Taken, as cairn-reasoning keeps it (until the arrival is recorded here).
         std::shared_ptr<GraphMessage> graph = std::move(m.graph());
         if (!graph) {
           ++rejected;
@@ -479,8 +480,8 @@ void BM_GraphConversion(benchmark::State& state) {
                                 "toMsg into a kept message (the components' path)",
                                 "fromMsg (validation) into a kept graph",
                                 "wire type: set + serialize (the components' writer)",
-                                "wire type: read + validation, a new graph (the components' reader)",
-                                "wire type: read + validation into a kept graph"};
+                                "wire type: read + validation, a new graph",
+                                "wire type: read + validation into a kept graph (the components')"};
   state.SetLabel(kPart[part]);
 }
 BENCHMARK(BM_GraphConversion)
@@ -571,8 +572,8 @@ void printSummary() {
   if (r.empty()) return;
   std::cout << "\nsummary: one-way latency of the support-graph topic, cairn vs raw Fast DDS "
                "writer of the same size (goal: ratio <= 1.2)\n"
-            << "  cairn: toMsg + write + read + fromMsg (validation); message: the generated type "
-               "alone; median (mean) us, ratios of the medians\n"
+            << "  cairn: the wire type (graph -> payload -> graph with fromMsg's validation); "
+               "message: the generated type alone; median (mean) us, ratios of the medians\n"
             << "  transport  objects     bytes        cairn (us)          raw (us)   ratio  "
                "     message (us)  ratio\n";
   auto cell = [](const Result& x) {

@@ -1,6 +1,7 @@
 #include "cairn/dds/graph_wire.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -446,7 +447,22 @@ void GraphWireSample::set(const SupportGraph& graph, const MessageHeader& header
 void GraphWireSample::receive(const unsigned char* data, std::size_t length,
                               const MessageLimits& limits) {
   error_.clear();
-  if (!received_ || received_.use_count() > 1) received_ = std::make_shared<GraphMessage>();
+  received_.reset();
+  // A graph made earlier that only this sample holds now (the reader dropped it): its storage
+  // is reused. use_count() is a relaxed load; the fence orders the reads below after the other
+  // holders' last use (their release of the count).
+  for (const std::shared_ptr<GraphMessage>& made : made_) {
+    if (made && made.use_count() == 1) {
+      std::atomic_thread_fence(std::memory_order_acquire);
+      received_ = made;
+      break;
+    }
+  }
+  if (!received_) {
+    made_[next_] = std::make_shared<GraphMessage>();
+    received_ = made_[next_];
+    next_ = (next_ + 1) % made_.size();
+  }
   received_->header.scene_seq = 0;
   try {
     readGraphWire(data, length, limits, received_.get(), &scratch_);

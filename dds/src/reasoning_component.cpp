@@ -134,7 +134,8 @@ class ReasoningComponent::Impl {
  private:
   // ---- listener threads
   void onGraph(GraphWireSample& sample) {
-    // The graph is taken: the next sample makes a new one (this one is kept as latest_).
+    // The graph is taken (kept as latest_ and by jobs): the wire type reads a later sample into
+    // it again only once none of them holds it.
     const std::shared_ptr<GraphMessage> graph = std::move(sample.graph());
     if (!graph) {
       {

@@ -494,6 +494,29 @@ TEST(GraphWire, TopicDataTypeInteroperatesWithTheGeneratedType) {
   EXPECT_TRUE(r->graph() && r->error().empty());
   wire.deleteData(received);
 
+  // Graphs are reused only once no one else holds them.
+  {
+    GraphWireSample in;
+    in.receive(expected.data(), expected.size(), MessageLimits{});
+    std::shared_ptr<GraphMessage> g1 = std::move(in.graph());
+    in.receive(expected.data(), expected.size(), MessageLimits{});
+    std::shared_ptr<GraphMessage> g2 = std::move(in.graph());
+    ASSERT_TRUE(g1 && g2);
+    EXPECT_NE(g1, g2);
+    const GraphMessage* first = g1.get();
+    g1.reset();  // the sample still holds it: not freed
+    in.receive(expected.data(), expected.size(), MessageLimits{});
+    std::shared_ptr<GraphMessage> g3 = std::move(in.graph());
+    EXPECT_EQ(g3.get(), first);  // released: its storage again
+    EXPECT_EQ(toJson(g3->graph, true), toJson(g2->graph, true));
+    in.receive(expected.data(), expected.size(), MessageLimits{});
+    std::shared_ptr<GraphMessage> g4 = std::move(in.graph());
+    EXPECT_NE(g4, g2);  // both held: a new one
+    EXPECT_NE(g4, g3);
+    EXPECT_EQ(g2->header.scene_seq, 42u);
+    EXPECT_EQ(toJson(g4->graph, true), toJson(g2->graph, true));
+  }
+
   // A payload too small: serialize refuses instead of writing past it.
   eprosima::fastrtps::rtps::SerializedPayload_t small(100);
   EXPECT_FALSE(wire.serialize(&sample, &small));

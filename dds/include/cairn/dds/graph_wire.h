@@ -18,6 +18,7 @@
 /// graph, so a component logs and counts it (Fast DDS would drop a sample whose deserialize()
 /// fails without a word).
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <fastdds/dds/topic/TopicDataType.hpp>
@@ -65,7 +66,9 @@ class GraphWireSample {
   std::size_t sizeToWrite() const { return size_to_write_; }
 
   /// The received graph; null when the sample was rejected (see error()). A reader may take it
-  /// (std::move): the next sample then makes a new one.
+  /// (std::move) and keep it as long as it likes: the sample keeps the last two graphs it made
+  /// and reads the next payload into one of them only once no one else holds it (its storage
+  /// reused), else into a new graph.
   std::shared_ptr<GraphMessage>& graph() { return received_; }
   /// Why the received sample was rejected; empty when graph() holds it.
   const std::string& error() const { return error_; }
@@ -82,6 +85,8 @@ class GraphWireSample {
   std::size_t size_to_write_ = 0;
   GraphWireScratch scratch_;
   std::shared_ptr<GraphMessage> received_;
+  std::array<std::shared_ptr<GraphMessage>, 2> made_;  // the last graphs made, for reuse
+  std::size_t next_ = 0;                                // the slot a new graph goes to
   std::string error_;
   std::uint64_t scene_seq_ = 0;
 };
