@@ -30,24 +30,37 @@ void project(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& 
 }
 
 // Removes vertices of a convex polygon, each time the one whose triangle with its neighbours is
-// smallest, until at most max_points remain.
-void decimate(Polygon2* poly, int max_points) {
+// smallest (the first of equal ones), until at most max_points remain. A removal changes the
+// triangles of its two neighbours only, so only theirs are recomputed (*area: the buffer).
+void decimate(Polygon2* poly, int max_points, std::vector<double>* area_io) {
+  if (!(static_cast<int>(poly->size()) > max_points && poly->size() > 3)) return;
+  std::vector<double>& area = *area_io;
+  auto triangle = [poly](size_t i) {
+    const size_t n = poly->size();
+    const Point2& a = (*poly)[(i + n - 1) % n];
+    const Point2& b = (*poly)[i];
+    const Point2& c = (*poly)[(i + 1) % n];
+    const Point2 u = b - a, v = c - a;
+    return std::abs(u.x() * v.y() - u.y() * v.x());
+  };
+  area.resize(poly->size());
+  for (size_t i = 0; i < poly->size(); ++i) area[i] = triangle(i);
   while (static_cast<int>(poly->size()) > max_points && poly->size() > 3) {
     const size_t n = poly->size();
     size_t best = 0;
     double best_area = 1e300;
     for (size_t i = 0; i < n; ++i) {
-      const Point2& a = (*poly)[(i + n - 1) % n];
-      const Point2& b = (*poly)[i];
-      const Point2& c = (*poly)[(i + 1) % n];
-      const Point2 u = b - a, v = c - a;
-      const double area = std::abs(u.x() * v.y() - u.y() * v.x());
-      if (area < best_area) {
-        best_area = area;
+      if (area[i] < best_area) {
+        best_area = area[i];
         best = i;
       }
     }
     poly->erase(poly->begin() + static_cast<std::ptrdiff_t>(best));
+    area.erase(area.begin() + static_cast<std::ptrdiff_t>(best));
+    const size_t m = n - 1;
+    const size_t before = (best + m - 1) % m, after = best % m;
+    area[before] = triangle(before);
+    area[after] = triangle(after);
   }
 }
 
@@ -144,7 +157,7 @@ class Detector {
     out->body_b = b.id;
     out->normal = n;
     out->distance = s.distance;
-    decimate(&region, options_.max_points);
+    decimate(&region, options_.max_points, &poly_.area);
     out->points = lift(region, table_t1_, table_t2_, n, -table_.offset + 0.5 * s.distance);
     return true;
   }
@@ -190,7 +203,7 @@ class Detector {
     out->normal = n;
     out->distance = s.distance;
     if (!r.empty()) {
-      decimate(&r, options_.max_points);
+      decimate(&r, options_.max_points, &poly_.area);
       out->points = lift(r, t1, t2, n, level);
     } else {
       // Fall back to one point: the witness points' midpoint, or the support points' midpoint.
@@ -206,6 +219,7 @@ class Detector {
   // one thread).
   struct Polygons {
     std::vector<Eigen::Vector3d> fa, fb;
+    std::vector<double> area;  // decimate()'s
     detail::PolygonScratch scratch;
     Polygon2 a, b, region, clipped;
   };
