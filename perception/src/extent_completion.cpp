@@ -427,10 +427,13 @@ void slabInteriorPoints(const Face& f, double d0, double d1, std::vector<Eigen::
     const Eigen::Vector3d c = f.center + f.n * t;
     if (!f.disc) {
       const int n1 = gridCount(2 * f.e1, 0.01, 3, 12), n2 = gridCount(2 * f.e2, 0.01, 3, 12);
-      for (int i = 0; i < n1; ++i)
-        for (int j = 0; j < n2; ++j)
-          out->push_back(c + f.t1 * gridValue(i, n1, 0.95 * f.e1) +
-                         f.t2 * gridValue(j, n2, 0.95 * f.e2));
+      // c + t1 g_i + t2 g_j, summed in that order (the row's first sum made once).
+      Eigen::Vector3d along2[12];
+      for (int j = 0; j < n2; ++j) along2[j] = f.t2 * gridValue(j, n2, 0.95 * f.e2);
+      for (int i = 0; i < n1; ++i) {
+        const Eigen::Vector3d row = c + f.t1 * gridValue(i, n1, 0.95 * f.e1);
+        for (int j = 0; j < n2; ++j) out->push_back(row + along2[j]);
+      }
     } else {
       out->push_back(c);
       const UnitCircle<12>& c12 = circle12();
@@ -459,11 +462,13 @@ Eigen::AlignedBox3d slabInteriorBounds(const Face& f, double d0, double d1) {
   return box;
 }
 
-// Whether at least two of the points lie deeper than `margin` inside one of the obstacles.
+// Whether at least two of the points lie deeper than `margin` inside one of the obstacles
+// `candidates` (indices into obstacles and bounds).
 bool entersObstacle(const std::vector<Eigen::Vector3d>& points,
                     const std::vector<Primitive>& obstacles,
-                    const std::vector<Eigen::AlignedBox3d>& bounds, double margin) {
-  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+                    const std::vector<Eigen::AlignedBox3d>& bounds,
+                    const std::vector<std::size_t>& candidates, double margin) {
+  for (std::size_t k : candidates) {
     int inside = 0;
     for (const Eigen::Vector3d& x : points) {
       if (!bounds[k].contains(x)) continue;
@@ -478,6 +483,7 @@ struct Scratch {
   std::vector<Eigen::Vector3d> interior;  // freeExtension's slab interior points
   std::vector<Primitive> near;            // hiddenExtents' obstacles within reach
   std::vector<Eigen::AlignedBox3d> bounds;  // and their bounds
+  std::vector<std::size_t> meets;           // freeExtension's obstacles near a slab
 };
 
 // Not inlined: a thread_local with a constructor costs a call each time its address is taken,
@@ -495,7 +501,9 @@ enum class Stop { kLimit, kFreeSpace, kObstacle };
 double freeExtension(const Face& f, const Observed& observed, double limit, const DepthImage& depth,
                      const ExtentOptions& o, const std::vector<Primitive>& obstacles = {},
                      const std::vector<Eigen::AlignedBox3d>& bounds = {}, Stop* stop = nullptr) {
-  std::vector<Eigen::Vector3d>& interior = scratch().interior;
+  Scratch& buffers = scratch();
+  std::vector<Eigen::Vector3d>& interior = buffers.interior;
+  std::vector<std::size_t>& meets = buffers.meets;
   const SlabTester tester(f, observed);
   double d = 0.0;
   Stop why = Stop::kLimit;
@@ -505,15 +513,17 @@ double freeExtension(const Face& f, const Observed& observed, double limit, cons
       why = Stop::kFreeSpace;
       break;
     }
-    bool near_obstacle = false;
+    // Only the obstacles whose bounds meet the box around the slab's interior points can hold
+    // any of them.
+    meets.clear();
     if (!obstacles.empty()) {
       const Eigen::AlignedBox3d reach = slabInteriorBounds(f, d, d1);
-      for (const Eigen::AlignedBox3d& b : bounds)
-        near_obstacle = near_obstacle || reach.intersects(b);
+      for (std::size_t k = 0; k < bounds.size(); ++k)
+        if (reach.intersects(bounds[k])) meets.push_back(k);
     }
-    if (near_obstacle) {
+    if (!meets.empty()) {
       slabInteriorPoints(f, d, d1, &interior);
-      if (entersObstacle(interior, obstacles, bounds, kObstacleMargin)) {
+      if (entersObstacle(interior, obstacles, bounds, meets, kObstacleMargin)) {
         why = Stop::kObstacle;
         break;
       }
