@@ -9,11 +9,117 @@
 namespace cairn::detail {
 namespace {
 
+// The LU of a 6 x 6 basis (one object: most LPs) and its solves, with the arithmetic of
+// Eigen's PartialPivLU and triangular solves on dynamic-size matrices operation for operation
+// (the same pivots, products, differences and quotients in the same order, hence the same
+// roundings), without their dynamic-size overhead: Eigen's unblocked LU (sizes <= 16), the
+// column-major solves (axpy updates, skipped for a zero entry) and the row-major solves of the
+// transposes (dot products summed as Eigen's SSE2 reduction adds them: pairs of two-lane
+// partial sums, then the rest in order).
+struct Lu6 {
+  static constexpr int kN = 6;
+  double a[kN * kN];  // column-major L\U
+  int perm[kN];       // Eigen's permutationP().indices()
+
+  double& at(int i, int j) { return a[i + kN * j]; }
+  double at(int i, int j) const { return a[i + kN * j]; }
+
+  void compute(const Eigen::MatrixXd& m) {
+    for (int e = 0; e < kN * kN; ++e) a[e] = m.data()[e];
+    int transposition[kN];
+    for (int k = 0; k < kN; ++k) {
+      int best = k;
+      double biggest = std::abs(at(k, k));
+      for (int i = k + 1; i < kN; ++i) {
+        const double v = std::abs(at(i, k));
+        if (v > biggest) {
+          biggest = v;
+          best = i;
+        }
+      }
+      transposition[k] = best;
+      if (biggest != 0.0) {
+        if (best != k) {
+          for (int j = 0; j < kN; ++j) std::swap(at(k, j), at(best, j));
+        }
+        const double pivot = at(k, k);
+        for (int i = k + 1; i < kN; ++i) at(i, k) /= pivot;
+      }
+      for (int j = k + 1; j < kN; ++j) {
+        const double u = at(k, j);
+        for (int i = k + 1; i < kN; ++i) at(i, j) -= u * at(i, k);
+      }
+    }
+    for (int i = 0; i < kN; ++i) perm[i] = i;
+    for (int k = kN - 1; k >= 0; --k) std::swap(perm[k], perm[transposition[k]]);
+  }
+
+  // sum of t[0..n) as Eigen's LinearVectorizedTraversal redux with two-lane packets (n <= 5).
+  static double sum(const double* t, int n) {
+    if (n < 2) return t[0];
+    double res;
+    int done;
+    if (n >= 4) {
+      res = (t[0] + t[2]) + (t[1] + t[3]);
+      done = 4;
+    } else {
+      res = t[0] + t[1];
+      done = 2;
+    }
+    for (int i = done; i < n; ++i) res = res + t[i];
+    return res;
+  }
+
+  // B x = rhs (as luSolve below).
+  void solve(const Eigen::VectorXd& rhs, Eigen::VectorXd* dst) const {
+    dst->resize(kN);
+    double* d = dst->data();
+    for (int i = 0; i < kN; ++i) d[perm[i]] = rhs[i];
+    for (int i = 0; i < kN; ++i) {  // unit lower
+      if (d[i] != 0.0) {
+        const double x = d[i];
+        for (int j = i + 1; j < kN; ++j) d[j] -= x * at(j, i);
+      }
+    }
+    for (int i = kN - 1; i >= 0; --i) {  // upper
+      if (d[i] != 0.0) {
+        d[i] /= at(i, i);
+        const double x = d[i];
+        for (int j = 0; j < i; ++j) d[j] -= x * at(j, i);
+      }
+    }
+  }
+
+  // B^T x = rhs (as luSolveTransposed below).
+  void solveTransposed(const Eigen::VectorXd& rhs, Eigen::VectorXd* dst) const {
+    double c[kN], t[kN];
+    for (int i = 0; i < kN; ++i) c[i] = rhs[i];
+    for (int i = 0; i < kN; ++i) {  // U^T: lower, row by row
+      if (i > 0) {
+        for (int j = 0; j < i; ++j) t[j] = at(j, i) * c[j];
+        c[i] -= sum(t, i);
+      }
+      if (c[i] != 0.0) c[i] /= at(i, i);
+    }
+    for (int i = kN - 1; i >= 0; --i) {  // L^T: unit upper, row by row from the last
+      const int n = kN - 1 - i;
+      if (n > 0) {
+        for (int j = 0; j < n; ++j) t[j] = at(i + 1 + j, i) * c[i + 1 + j];
+        c[i] -= sum(t, n);
+      }
+    }
+    dst->resize(kN);
+    for (int i = 0; i < kN; ++i) (*dst)[i] = c[perm[i]];
+  }
+};
+
 // Work space (per thread and number of rows): the basis matrix, its factorization and the
 // vectors keep their storage, so a try allocates nothing once its size has been seen.
 struct CertificateScratch {
   Eigen::MatrixXd basis;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // rows != 6
+  Lu6 lu6;                                   // rows == 6
+  bool small = false;
   Eigen::VectorXd b, x, cost, basic_force, y, w, permuted;
   std::vector<char> is_basic;
 };
@@ -23,6 +129,10 @@ struct CertificateScratch {
 // permutation product would be evaluated into a temporary (an allocation per solve); moving
 // the entries is exact either way.
 void luSolve(const CertificateScratch& s, const Eigen::VectorXd& rhs, Eigen::VectorXd* dst) {
+  if (s.small) {
+    s.lu6.solve(rhs, dst);
+    return;
+  }
   const auto& p = s.lu.permutationP().indices();  // (P v)[p_i] = v_i
   dst->resize(rhs.size());
   for (Eigen::Index i = 0; i < rhs.size(); ++i) (*dst)[p[i]] = rhs[i];
@@ -31,6 +141,10 @@ void luSolve(const CertificateScratch& s, const Eigen::VectorXd& rhs, Eigen::Vec
 }
 
 void luSolveTransposed(CertificateScratch* s, const Eigen::VectorXd& rhs, Eigen::VectorXd* dst) {
+  if (s->small) {
+    s->lu6.solveTransposed(rhs, dst);
+    return;
+  }
   Eigen::VectorXd& c = s->permuted;
   c = rhs;
   s->lu.matrixLU().triangularView<Eigen::Upper>().transpose().solveInPlace(c);
@@ -122,7 +236,12 @@ void certifyFromBasis(const ComponentLp& lp, const std::vector<int>& basis, doub
       s.basic_force[k] = 1.0;
     }
   }
-  s.lu.compute(s.basis);
+  s.small = R == Lu6::kN;
+  if (s.small) {
+    s.lu6.compute(s.basis);
+  } else {
+    s.lu.compute(s.basis);
+  }
   s.b = Eigen::Map<const Eigen::VectorXd>(lp.rhs, R);
   luSolve(s, s.b, &s.x);
 
