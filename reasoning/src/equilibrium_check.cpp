@@ -44,6 +44,7 @@ struct Scratch {
   std::vector<int> index;
   std::vector<double> value, col_lb, col_ub, obj, rhs;
   std::vector<int> key, basis, contact_column;
+  std::vector<double> force_scale, torque_scale;  // per object of the LP being built
   std::vector<double> residual, force, bounds;  // of the last decided LP; relaxation bounds
   std::vector<int> one, touching;
   detail::LpCertificate certificate;
@@ -429,12 +430,25 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     size_t nz = 0;
     int col_count = 0;
     start[0] = 0;
-    auto addEntries = [&](int obj, double sign, const Eigen::Vector3d& p,
+    // Per object of the component: the scales of its force and torque rows (the same
+    // quotients for each of its columns, so computed once).
+    std::vector<double>& force_scale = scratch.force_scale;
+    std::vector<double>& torque_scale = scratch.torque_scale;
+    force_scale.resize(k);
+    torque_scale.resize(k);
+    for (int j = 0; j < k; ++j) {
+      const ObjectData& o = m.objects[mem[j]];
+      force_scale[j] = w_ref / o.weight;
+      torque_scale[j] = w_ref / (o.weight * o.length);
+    }
+    // The entries of one force column on object obj: cone edge e at the point whose offset
+    // from obj's centre is d.
+    auto addEntries = [&](int obj, double sign, const Eigen::Vector3d& d,
                           const Eigen::Vector3d& e) {
-      const ObjectData& o = m.objects[obj];
-      const int r0 = 6 * local[obj];
-      const Eigen::Vector3d f = sign * e * (w_ref / o.weight);
-      const Eigen::Vector3d t = sign * (p - o.center).cross(e) * (w_ref / (o.weight * o.length));
+      const int j = local[obj];
+      const int r0 = 6 * j;
+      const Eigen::Vector3d f = sign * e * force_scale[j];
+      const Eigen::Vector3d t = sign * d.cross(e) * torque_scale[j];
       // Explicit zeros are left out (CLP expects none).
       for (int r = 0; r < 3; ++r) {
         if (f[r] != 0.0) {
@@ -454,10 +468,12 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       const bool move_b = is_movable(c.b), move_a = is_movable(c.a);
       const Eigen::Vector3d* edges = m.edges.data() + c.edge0;
       for (const auto& p : *c.points) {
+        const Eigen::Vector3d d_b = move_b ? Eigen::Vector3d(p - m.objects[c.b].center) : p;
+        const Eigen::Vector3d d_a = move_a ? Eigen::Vector3d(p - m.objects[c.a].center) : p;
         for (int j = 0; j < m.options.cone_edges; ++j) {
           const Eigen::Vector3d& e = edges[j];
-          if (move_b) addEntries(c.b, 1.0, p, e);
-          if (move_a) addEntries(c.a, -1.0, p, e);
+          if (move_b) addEntries(c.b, 1.0, d_b, e);
+          if (move_a) addEntries(c.a, -1.0, d_a, e);
           start[++col_count] = static_cast<CoinBigIndex>(nz);
         }
       }
