@@ -40,7 +40,7 @@ struct Scratch {
   std::vector<int> parent, hops, frontier;
   std::vector<std::vector<int>> members, component_contacts;
   std::vector<int> local;
-  std::vector<CoinBigIndex> start;
+  std::vector<CoinBigIndex> start, no_entries;
   std::vector<int> index;
   std::vector<double> value, col_lb, col_ub, obj, rhs;
   std::vector<int> key, basis, contact_column;
@@ -618,8 +618,16 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       return m;
     }();
     thread_local const int default_iterations = model.maximumIterations();
-    model.loadProblem(cols, rows, start.data(), index.data(), value.data(), col_lb.data(),
+    // The bounds, costs and rows are loaded with an empty matrix, and the matrix handed over
+    // (CLP owns it): loading it directly copies it twice (into a CoinPackedMatrix, then into
+    // CLP's own).
+    std::vector<CoinBigIndex>& no_entries = scratch.no_entries;
+    no_entries.assign(static_cast<size_t>(cols) + 1, 0);
+    model.loadProblem(cols, rows, no_entries.data(), index.data(), value.data(), col_lb.data(),
                       col_ub.data(), obj.data(), rhs.data(), rhs.data());
+    model.replaceMatrix(new CoinPackedMatrix(true, rows, cols, static_cast<CoinBigIndex>(nz),
+                                             value.data(), index.data(), start.data(), nullptr),
+                        /*deleteCurrent=*/true);
     model.setMaximumIterations(m.options.max_iterations > 0 ? m.options.max_iterations
                                                             : default_iterations);
     model.scaling(0);
