@@ -342,33 +342,6 @@ TEST_F(ComponentsTest, MalformedSamplesAreRejectedAndCounted) {
     ASSERT_TRUE(waitUntil([&] { return reasoning.countEvent("graph_rejected") == rejected; }, 60s))
         << needle;
   }
-  // Payloads no type writes (cairn-reasoning reads the graph with its wire type, straight
-  // from the payload): truncated, XCDR2, big-endian. Each is logged with its reason and
-  // counted; from a participant of its own (the observer's has the generated type of the name).
-  {
-    Participant raw(testing::loopbackSettings(kDomain), "test-raw-graphs");
-    Writer<GraphBytesType> bytes(raw, raw.settings().topic(kGraphTopic), kResultWriterProfile);
-    ASSERT_TRUE(bytes.waitForMatched(1, 60s));
-    cairn_msgs::msg::SupportGraphPubSubType generated;
-    auto* data = const_cast<cairn_msgs::msg::SupportGraph*>(&good);
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(
-        generated.getSerializedSizeProvider(data)());
-    ASSERT_TRUE(generated.serialize(data, &payload));
-    const std::vector<unsigned char> full(payload.data, payload.data + payload.length);
-    std::vector<std::pair<std::string, GraphBytes>> foreign;
-    foreign.push_back({"truncated", {{full.begin(), full.begin() + full.size() / 2}}});
-    foreign.push_back({"XCDR2 little-endian", {full}});
-    foreign.back().second.payload[1] = 0x07;
-    foreign.push_back({"CDR big-endian", {full}});
-    foreign.back().second.payload[1] = 0x00;
-    for (const auto& [needle, sample] : foreign) {
-      ASSERT_TRUE(bytes.write(sample));
-      ++rejected;
-      ASSERT_TRUE(waitUntil([&] { return reasoning.countEvent("graph_rejected") == rejected; }, 60s))
-          << needle;
-      bad.emplace_back(needle, good);  // for the reasons' check below
-    }
-  }
   for (const auto& l : reasoning.logLines()) {
     if (l.value("event", "") == "graph_rejected") {
       EXPECT_FALSE(l.value("reason", "").empty());
@@ -426,6 +399,59 @@ TEST_F(ComponentsTest, MalformedSamplesAreRejectedAndCounted) {
   const auto ps = perception.waitForLog(isEvent("stopped"), 1s);
   EXPECT_EQ(ps["clouds_rejected"], 1);
   EXPECT_EQ(ps["graphs_published"], 1);
+}
+
+// 4b. Payloads no type writes reach cairn-reasoning (it reads the graph with its wire type,
+//     straight from the payload): truncated, XCDR2, big-endian CDR. Each is logged with its
+//     reason and counted, and the next good payload is used. No generated-type reader in this
+//     process: the generated type throws on an encapsulation it does not know (Fast CDR's
+//     BadParamException, which its deserialize() does not catch) and intra-process delivery
+//     would throw it here.
+TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
+  constexpr int kDomain = 108;
+  Process reasoning(bin("cairn-reasoning"), reasoningArgs(kDomain), log("reasoning"));
+  Participant raw(testing::loopbackSettings(kDomain), "test-raw-graphs");
+  Writer<GraphBytesType> bytes(raw, raw.settings().topic(kGraphTopic), kResultWriterProfile);
+  ASSERT_TRUE(bytes.waitForMatched(1, 60s));
+  const auto good = toMsg(smallGraph(), headerOf(1000));
+  cairn_msgs::msg::SupportGraphPubSubType generated;
+  auto* data = const_cast<cairn_msgs::msg::SupportGraph*>(&good);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(data)());
+  ASSERT_TRUE(generated.serialize(data, &payload));
+  const std::vector<unsigned char> full(payload.data, payload.data + payload.length);
+  std::vector<std::pair<std::string, GraphBytes>> foreign;
+  foreign.push_back({"truncated", {{full.begin(), full.begin() + full.size() / 2}}});
+  foreign.push_back({"(XCDR2 little-endian) is not supported", {full}});
+  foreign.back().second.payload[1] = 0x07;
+  foreign.push_back({"(CDR big-endian) is not supported", {full}});
+  foreign.back().second.payload[1] = 0x00;
+  int rejected = 0;
+  for (const auto& [needle, sample] : foreign) {
+    ASSERT_TRUE(bytes.write(sample));
+    ++rejected;
+    // One at a time: the reader keeps only the latest sample (KEEP_LAST 1).
+    ASSERT_TRUE(waitUntil([&] { return reasoning.countEvent("graph_rejected") == rejected; }, 60s))
+        << needle;
+  }
+  std::size_t k = 0;
+  for (const auto& l : reasoning.logLines()) {
+    if (l.value("event", "") != "graph_rejected") continue;
+    ASSERT_LT(k, foreign.size());
+    EXPECT_NE(l["reason"].get<std::string>().find(foreign[k].first), std::string::npos)
+        << l["reason"] << " should mention " << foreign[k].first;
+    ++k;
+  }
+  // The generated type's bytes, sent raw, are a good graph.
+  ASSERT_TRUE(bytes.write(GraphBytes{full}));
+  const auto received = reasoning.waitForLog(isEvent("graph_received"), 60s);
+  ASSERT_FALSE(received.is_null());
+  EXPECT_EQ(received["scene_seq"], 1000);
+  EXPECT_TRUE(reasoning.running());
+  reasoning.signal(SIGTERM);
+  ASSERT_EQ(reasoning.wait(30s), 0);
+  const auto rs = reasoning.waitForLog(isEvent("stopped"), 1s);
+  EXPECT_EQ(rs["graphs_rejected"], 3);
+  EXPECT_EQ(rs["graphs_received"], 4);
 }
 
 // 6. A publisher with ROS 2's type and topic names (sensor_msgs/msg/PointCloud2 on
