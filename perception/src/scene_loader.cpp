@@ -1,10 +1,8 @@
 #include "cairn/perception/scene_loader.h"
 
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <map>
-#include <thread>
 #include <utility>
 
 #include "cairn/core/error.h"
@@ -126,51 +124,7 @@ PointCloudScene makeScene(PointCloud cloud, std::string source, const SceneLoadO
   ObjectMap objects;
   ObjectCollector collect(objects);
   std::vector<Eigen::Vector3f> unlabelled;  // kPlain: candidate table points
-  // mOSD labels of a large cloud: the objects' points are collected on a second thread while
-  // this one counts and collects the table's (the same scene).
-  constexpr std::size_t kParallelPoints = 1 << 15;
-  const bool split = options.labels == LabelScheme::kMosd && n >= kParallelPoints;
-  if (split) {
-    std::exception_ptr objects_error;
-    std::thread objects_thread([&] {
-      try {
-        for (std::size_t i = 0; i < n; ++i) {
-          const std::uint32_t label = cloud.labels[i];
-          if (label < 20) continue;
-          const Eigen::Vector3f& p = cloud.points[i];
-          if (!p.allFinite()) continue;
-          collect.add(static_cast<int>(label / 10), p,
-                      organized ? static_cast<std::int64_t>(i) : -1);
-        }
-      } catch (...) {
-        objects_error = std::current_exception();
-      }
-    });
-    try {
-      for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3f& p = cloud.points[i];
-        if (!p.allFinite()) {
-          ++report.non_finite_points;
-          continue;
-        }
-        const std::uint32_t label = cloud.labels[i];
-        if (label == 0) {
-          ++report.unassigned_points;
-        } else if (label < 10) {
-          scene.table_points.push_back(p);
-        } else if (label < 20) {
-          ++report.invalid_label_points;
-        }
-      }
-    } catch (...) {
-      objects_thread.join();
-      throw;
-    }
-    objects_thread.join();
-    if (objects_error) std::rethrow_exception(objects_error);
-  }
-  const std::size_t serial = split ? 0 : n;  // the points the loop below sorts
-  for (std::size_t i = 0; i < serial; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!p.allFinite()) {
       ++report.non_finite_points;

@@ -12,9 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <exception>
 #include <numeric>
-#include <thread>
 
 #include "cairn/core/error.h"
 #include "cairn/core/random.h"
@@ -40,94 +38,30 @@ double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::V
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// The extreme points of a set in eight directions (Akl-Toussaint). Directions,
-// counter-clockwise: +x, +(x+y), +y, +(y-x), -x, -(x+y), -y, -(y-x); the dot products with
-// (±1, 0), (±1, ±1), ... are these sums exactly. Each extreme is the first point of greatest
-// value.
-struct Extremes {
-  std::array<double, 4> hi{}, lo{};
-  std::array<Eigen::Vector2d, 4> hi_at, lo_at;
-  bool empty = true;
-
-  static std::array<double, 4> keys(const Eigen::Vector2d& q) {
-    return std::array<double, 4>{q.x(), q.x() + q.y(), q.y(), q.y() - q.x()};
-  }
-  // The extremes of p[b, e), in one pass.
-  static Extremes of(const std::vector<Eigen::Vector2d>& p, std::size_t b, std::size_t e) {
-    Extremes x;
-    if (b >= e) return x;
-    std::array<std::size_t, 4> hi_i, lo_i;
-    hi_i.fill(b);
-    lo_i.fill(b);
-    x.hi = x.lo = keys(p[b]);
-    for (std::size_t i = b + 1; i < e; ++i) {
-      const std::array<double, 4> k = keys(p[i]);
-      for (int d = 0; d < 4; ++d) {
-        if (k[d] > x.hi[d]) x.hi[d] = k[d], hi_i[d] = i;
-        if (k[d] < x.lo[d]) x.lo[d] = k[d], lo_i[d] = i;
-      }
-    }
-    for (int d = 0; d < 4; ++d) x.hi_at[d] = p[hi_i[d]], x.lo_at[d] = p[lo_i[d]];
-    x.empty = false;
-    return x;
-  }
-  // The extremes of this set followed by `later` (the first of greatest value stays first).
-  void merge(const Extremes& later) {
-    if (later.empty) return;
-    if (empty) {
-      *this = later;
-      return;
-    }
-    for (int d = 0; d < 4; ++d) {
-      if (later.hi[d] > hi[d]) hi[d] = later.hi[d], hi_at[d] = later.hi_at[d];
-      if (later.lo[d] < lo[d]) lo[d] = later.lo[d], lo_at[d] = later.lo_at[d];
-    }
-  }
-};
-
-// Sets with at least this many points are scanned in two halves on two threads (the same result).
-constexpr std::size_t kParallelPoints = 1 << 15;
-
-// Runs a(), and b() on a second thread; returns when both are done (a's or b's exception, in
-// that order, is rethrown).
-template <class A, class B>
-void bothAtOnce(A&& a, B&& b) {
-  std::exception_ptr b_error;
-  std::thread other([&] {
-    try {
-      b();
-    } catch (...) {
-      b_error = std::current_exception();
-    }
-  });
-  try {
-    a();
-  } catch (...) {
-    other.join();
-    throw;
-  }
-  other.join();
-  if (b_error) std::rethrow_exception(b_error);
-}
-
-// Drops the points strictly inside the polygon of the extreme points (Akl-Toussaint): they
-// cannot be hull vertices, and on a table most points are such.
+// Drops the points strictly inside the polygon of the extreme points in eight directions
+// (Akl-Toussaint): they cannot be hull vertices, and on a table most points are such.
+// Directions, counter-clockwise: +x, +(x+y), +y, +(y-x), -x, -(x+y), -y, -(y-x); the dot
+// products with (±1, 0), (±1, ±1), ... are these sums exactly. Each extreme is the first point
+// of greatest value, found in one pass.
 void dropInterior(std::vector<Eigen::Vector2d>& p) {
   if (p.size() < 64) return;
-  const bool split = p.size() >= kParallelPoints;
-  const std::size_t mid = split ? p.size() / 2 : p.size();
-  Extremes x, second;
-  if (split) {
-    bothAtOnce([&] { x = Extremes::of(p, 0, mid); },
-               [&] { second = Extremes::of(p, mid, p.size()); });
-    x.merge(second);
-  } else {
-    x = Extremes::of(p, 0, p.size());
+  std::array<double, 4> hi, lo;
+  std::array<std::size_t, 4> hi_at{}, lo_at{};
+  auto keys = [](const Eigen::Vector2d& q) {
+    return std::array<double, 4>{q.x(), q.x() + q.y(), q.y(), q.y() - q.x()};
+  };
+  hi = lo = keys(p.front());
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const std::array<double, 4> k = keys(p[i]);
+    for (int d = 0; d < 4; ++d) {
+      if (k[d] > hi[d]) hi[d] = k[d], hi_at[d] = i;
+      if (k[d] < lo[d]) lo[d] = k[d], lo_at[d] = i;
+    }
   }
   std::array<Eigen::Vector2d, 8> extreme;
   for (int d = 0; d < 4; ++d) {
-    extreme[d] = x.hi_at[d];
-    extreme[d + 4] = x.lo_at[d];
+    extreme[d] = p[hi_at[d]];
+    extreme[d + 4] = p[lo_at[d]];
   }
   // The extremes in angular order of their directions form a convex polygon (counter-clockwise,
   // possibly with repeated vertices); a point strictly left of every proper edge is inside it.
@@ -143,18 +77,7 @@ void dropInterior(std::vector<Eigen::Vector2d>& p) {
       if (cross2(a, b, q) <= 0) return false;
     return true;
   };
-  if (!split) {
-    p.erase(std::remove_if(p.begin(), p.end(), inside), p.end());
-    return;
-  }
-  // Each half compacted in place, then the second half's survivors moved after the first's:
-  // the order remove_if over the whole keeps.
-  const auto first_mid = p.begin() + static_cast<std::ptrdiff_t>(mid);
-  std::vector<Eigen::Vector2d>::iterator first_end, second_end;
-  bothAtOnce([&] { first_end = std::remove_if(p.begin(), first_mid, inside); },
-             [&] { second_end = std::remove_if(first_mid, p.end(), inside); });
-  const auto end = std::move(first_mid, second_end, first_end);
-  p.erase(end, p.end());
+  p.erase(std::remove_if(p.begin(), p.end(), inside), p.end());
 }
 
 // Andrew's monotone chain: counter-clockwise hull without collinear points.
@@ -187,25 +110,12 @@ std::vector<Eigen::Vector3d> projectedConvexHull(const Table& table,
   // u x v = n, so counter-clockwise in (u, v) is counter-clockwise around n.
   const Eigen::Vector3d u = n.unitOrthogonal();
   const Eigen::Vector3d v = n.cross(u);
-  // The finite points in (u, v), in point order (two halves at once for large sets).
-  auto project = [&](std::size_t b, std::size_t e, std::vector<Eigen::Vector2d>* out) {
-    out->reserve(e - b);
-    for (std::size_t i = b; i < e; ++i) {
-      const Eigen::Vector3f& p = points[i];
-      if (!p.allFinite()) continue;
-      const Eigen::Vector3d q = p.cast<double>();
-      out->emplace_back(u.dot(q), v.dot(q));
-    }
-  };
   std::vector<Eigen::Vector2d> flat;
-  if (points.size() >= kParallelPoints) {
-    const std::size_t mid = points.size() / 2;
-    std::vector<Eigen::Vector2d> second;
-    bothAtOnce([&] { project(0, mid, &flat); },
-               [&] { project(mid, points.size(), &second); });
-    flat.insert(flat.end(), second.begin(), second.end());
-  } else {
-    project(0, points.size(), &flat);
+  flat.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d q = p.cast<double>();
+    flat.emplace_back(u.dot(q), v.dot(q));
   }
   const std::vector<Eigen::Vector2d> hull = convexHull2d(std::move(flat));
   const Eigen::Vector3d origin = -table.offset * n;  // the plane point closest to the origin
