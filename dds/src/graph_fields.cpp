@@ -115,9 +115,9 @@ void readGaussians(const ObjectView& m, const FieldFn& field, bool full_checks,
                           [&] { return gfield() + ".mean: a value is not finite"; });
     throwInputErrorUnless(!full_checks || allFinite(gm.covariance),
                           [&] { return gfield() + ".covariance: a value is not finite"; });
-    throwInputErrorUnless(
-        std::isfinite(gm.effective_samples) && gm.effective_samples >= 0,
-        [&] { return gfield() + ".effective_samples: not a finite non-negative number"; });
+    throwInputErrorUnless(std::isfinite(gm.effective_samples) && gm.effective_samples >= 0, [&] {
+      return gfield() + ".effective_samples: not a finite non-negative number";
+    });
     throwInputErrorUnless(gm.hypotheses >= 0, [&] { return gfield() + ".hypotheses: negative"; });
     present[gm.type] = true;
     if (!(*gaussians)[gm.type]) (*gaussians)[gm.type].emplace();
@@ -170,7 +170,8 @@ void readHeader(std::int32_t sec, std::uint32_t nanosec, std::string_view frame_
   throwInputErrorUnless(nanosec < kNsPerSecond, [&] {
     return "header.stamp.nanosec: " + std::to_string(nanosec) + " is not below 1e9";
   });
-  out->stamp_ns = static_cast<std::int64_t>(sec) * kNsPerSecond + static_cast<std::int64_t>(nanosec);
+  out->stamp_ns =
+      static_cast<std::int64_t>(sec) * kNsPerSecond + static_cast<std::int64_t>(nanosec);
   out->frame_id.assign(frame_id.data(), frame_id.size());
   out->scene_seq = scene_seq;
   out->source.assign(source.data(), source.size());
@@ -270,11 +271,10 @@ void readObjectIds(PodSpan<std::int32_t> ids, const MessageLimits& limits, Suppo
       return kWhat + "object_ids: not ascending at " + std::to_string(id);
     });
     while (object != g->scene.objects.end() && object->id < id) ++object;
-    throwInputErrorUnless(object != g->scene.objects.end() && object->id == id && object->fit,
-                          [&] {
-                            return kWhat + "object_ids: unknown id " + std::to_string(id) +
-                                   " (not a fitted object of the scene)";
-                          });
+    throwInputErrorUnless(object != g->scene.objects.end() && object->id == id && object->fit, [&] {
+      return kWhat + "object_ids: unknown id " + std::to_string(id) +
+             " (not a fitted object of the scene)";
+    });
     previous = id;
     g->objects[k] = id;
   }
@@ -319,22 +319,18 @@ void readEdge(std::size_t k, std::int32_t supporter, std::int32_t supported, dou
     return kWhat + "edges[" + std::to_string(k) + "] " + std::to_string(supporter) + " -> " +
            std::to_string(supported) + ": " + problem;
   };
-  throwInputErrorUnless(supporter == kTableId || sortedContains(known, supporter), [&] {
-    return field("unknown supporter id " + std::to_string(supporter));
-  });
-  throwInputErrorUnless(sortedContains(known, supported), [&] {
-    return field("unknown supported id " + std::to_string(supported));
-  });
+  throwInputErrorUnless(supporter == kTableId || sortedContains(known, supporter),
+                        [&] { return field("unknown supporter id " + std::to_string(supporter)); });
+  throwInputErrorUnless(sortedContains(known, supported),
+                        [&] { return field("unknown supported id " + std::to_string(supported)); });
   throwInputErrorUnless(supporter != supported, [&] { return field("self edge"); });
   throwInputErrorUnless(g->edges.empty() || std::pair<int, int>(g->edges.back().supporter,
                                                                 g->edges.back().supported) <
                                                 std::pair<int, int>(supporter, supported),
                         [&] { return field("edges not sorted or repeated"); });
-  throwInputErrorUnless(std::isfinite(probability) && probability >= 0.0 && probability <= 1.0,
-                        [&] {
-                          return field("probability " + std::to_string(probability) +
-                                       " is not in [0, 1]");
-                        });
+  throwInputErrorUnless(
+      std::isfinite(probability) && probability >= 0.0 && probability <= 1.0,
+      [&] { return field("probability " + std::to_string(probability) + " is not in [0, 1]"); });
   throwInputErrorUnless(count <= static_cast<std::uint32_t>(g->samples),
                         [&] { return field("count exceeds samples"); });
   SupportGraphEdge e;
@@ -349,8 +345,7 @@ void readSampleEdges(const std::vector<std::uint32_t>& offsets,
                      const std::vector<std::uint32_t>& indices, SupportGraph* g) {
   // O(size), into the graph's own storage: offsets, index range, each sample a set.
   try {
-    g->sample_edges.assign(offsets, indices, static_cast<std::size_t>(g->samples),
-                           g->edges.size());
+    g->sample_edges.assign(offsets, indices, static_cast<std::size_t>(g->samples), g->edges.size());
   } catch (const InputError& e) {
     throw InputError(kWhat + "sample edges: " + e.what());
   }

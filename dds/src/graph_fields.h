@@ -6,6 +6,7 @@
 // small views below (pointers into the message or the payload, nothing copied) and hands them
 // to the same function here, so both accept and reject the same samples with the same messages.
 // Also the few derived values both writers need (toMsg and the wire type). Private to dds/src.
+#include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -14,8 +15,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/message_header.h"

@@ -1,11 +1,12 @@
 #include "cairn/dds/graph_wire.h"
 
+#include <fastcdr/Cdr.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstring>
-#include <fastdds/rtps/common/SerializedPayload.h>
-#include <fastcdr/Cdr.h>
 
 #include "cairn/core/error.h"
 #include "cairn_msgs/msg/SupportGraph.h"
@@ -274,9 +275,9 @@ class Cursor {
     truncated(count, size, field);
   }
   [[noreturn]] __attribute__((noinline, cold)) void truncated(std::size_t count, std::size_t size,
-                                                             const char* field) const {
-    throw InputError(kPayload + "truncated: " + field + " needs " + std::to_string(count) +
-                     " x " + std::to_string(size) + " bytes at byte " +
+                                                              const char* field) const {
+    throw InputError(kPayload + "truncated: " + field + " needs " + std::to_string(count) + " x " +
+                     std::to_string(size) + " bytes at byte " +
                      std::to_string(kEncapsulation + pos_) + ", the payload has " +
                      std::to_string(kEncapsulation + size_));
   }
@@ -288,16 +289,26 @@ class Cursor {
 
 std::string encapsulationName(unsigned kind) {
   switch (kind) {
-    case 0x0000: return "CDR big-endian";
-    case 0x0002: return "PL_CDR big-endian";
-    case 0x0003: return "PL_CDR little-endian";
-    case 0x0006: return "XCDR2 big-endian";
-    case 0x0007: return "XCDR2 little-endian";
-    case 0x0008: return "XCDR2 delimited big-endian";
-    case 0x0009: return "XCDR2 delimited little-endian";
-    case 0x000a: return "XCDR2 parameter list big-endian";
-    case 0x000b: return "XCDR2 parameter list little-endian";
-    default: return "unknown";
+    case 0x0000:
+      return "CDR big-endian";
+    case 0x0002:
+      return "PL_CDR big-endian";
+    case 0x0003:
+      return "PL_CDR little-endian";
+    case 0x0006:
+      return "XCDR2 big-endian";
+    case 0x0007:
+      return "XCDR2 little-endian";
+    case 0x0008:
+      return "XCDR2 delimited big-endian";
+    case 0x0009:
+      return "XCDR2 delimited little-endian";
+    case 0x000a:
+      return "XCDR2 parameter list big-endian";
+    case 0x000b:
+      return "XCDR2 parameter list little-endian";
+    default:
+      return "unknown";
   }
 }
 

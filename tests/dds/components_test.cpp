@@ -416,7 +416,8 @@ TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
   const auto good = toMsg(smallGraph(), headerOf(1000));
   cairn_msgs::msg::SupportGraphPubSubType generated;
   auto* data = const_cast<cairn_msgs::msg::SupportGraph*>(&good);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(data)());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(
+      generated.getSerializedSizeProvider(data)());
   ASSERT_TRUE(generated.serialize(data, &payload));
   const std::vector<unsigned char> full(payload.data, payload.data + payload.length);
   std::vector<std::pair<std::string, GraphBytes>> foreign;

@@ -86,7 +86,7 @@ class GraphWireSample {
   GraphWireScratch scratch_;
   std::shared_ptr<GraphMessage> received_;
   std::array<std::shared_ptr<GraphMessage>, 2> made_;  // the last graphs made, for reuse
-  std::size_t next_ = 0;                                // the slot a new graph goes to
+  std::size_t next_ = 0;                               // the slot a new graph goes to
   std::string error_;
   std::uint64_t scene_seq_ = 0;
 };
