@@ -12,12 +12,12 @@
 
 #include "cairn/core/error.h"
 #include "cairn/dds/graph_conversion.h"
+#include "cairn/dds/graph_wire.h"
 #include "cairn/dds/participant.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/dds/schedule_conversion.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
-#include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "component_worker.h"
 #include "endpoint_logging.h"
 #include "stats_period.h"
@@ -122,10 +122,11 @@ class PlannerComponent::Impl {
         *participant_, options_.dds.topic(kScheduleTopic), kResultWriterProfile, schedule_events);
 
     EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
-    graph_reader_ = std::make_unique<Reader<cairn_msgs::msg::SupportGraphPubSubType>>(
+    // The wire type reads each graph straight from its payload, with fromMsg's checks.
+    graph_reader_ = std::make_unique<Reader<SupportGraphWireType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
-        [this](cairn_msgs::msg::SupportGraph&& msg, const SampleMeta&) { onGraph(msg); },
-        graph_events);
+        [this](GraphWireSample&& sample, const SampleMeta&) { onGraph(sample); }, graph_events,
+        std::make_unique<SupportGraphWireType>(options_.dds.limits));
     EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_publishers");
     plan_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
     plan_reader_ = std::make_unique<Reader<cairn_msgs::msg::RemovalPlanPubSubType>>(
@@ -163,19 +164,21 @@ class PlannerComponent::Impl {
 
  private:
   // ---- listener threads
-  void onGraph(const cairn_msgs::msg::SupportGraph& msg) {
+  void onGraph(GraphWireSample& sample) {
     auto entry = std::make_shared<SceneEntry>();
     try {
-      GraphMessage graph = fromMsg(msg, options_.dds.limits);
-      entry->header = graph.header;
-      entry->scene = planner::planningSceneFrom(graph.graph.scene, options_.inflation);
+      // Not kept: the sample reads a later graph into the same storage.
+      const GraphMessage* graph = sample.graph().get();
+      if (!graph) throw InputError(sample.error());
+      entry->header = graph->header;
+      entry->scene = planner::planningSceneFrom(graph->graph.scene, options_.inflation);
     } catch (const InputError& e) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         ++counters_.graphs_received;
         ++counters_.graphs_rejected;
       }
-      log_.warn("graph_rejected", {{"reason", e.what()}, {"scene_seq", msg.header().scene_seq()}});
+      log_.warn("graph_rejected", {{"reason", e.what()}, {"scene_seq", sample.sceneSeq()}});
       return;
     }
     const std::uint64_t seq = entry->header.scene_seq;
@@ -369,7 +372,7 @@ class PlannerComponent::Impl {
   const Logger& log_;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<Writer<cairn_msgs::msg::GraspSchedulePubSubType>> schedule_writer_;
-  std::unique_ptr<Reader<cairn_msgs::msg::SupportGraphPubSubType>> graph_reader_;
+  std::unique_ptr<Reader<SupportGraphWireType>> graph_reader_;
   std::unique_ptr<Reader<cairn_msgs::msg::RemovalPlanPubSubType>> plan_reader_;
 
   detail::ComponentWorker worker_;
