@@ -506,16 +506,21 @@ class CloudBuilder {
            (h_.label < 0 || (h_.fields[h_.label].type == 'U' && h_.fields[h_.label].size == 4));
   }
 
-  // append(loc, n) (for a pipelinable layout, on an empty builder) while another thread is still
-  // writing the values: ready(end) returns once every byte before `end` is final (false: the
-  // writer failed, and the builder stops). The arrays are sized first, then filled group by
-  // group (points, colours, labels) in the order in which their last bytes become final, in
-  // chunks of points: the same values as append's. False when stopped.
-  template <class Ready>
-  bool appendAsReady(const std::vector<Locator>& loc, std::uint64_t n, Ready&& ready) {
+  // Sizes the arrays of an empty builder for n points, for appendAsReady (on the thread that
+  // made the builder: the memory comes from its allocator arena, as append's does).
+  void sizeFor(std::uint64_t n) {
     cloud_.points.resize(n);
     if (h_.color >= 0) cloud_.colors.resize(n);
     if (h_.label >= 0) cloud_.labels.resize(n);
+  }
+
+  // append(loc, n) (for a pipelinable layout, after sizeFor(n)) while another thread is still
+  // writing the values: ready(end) returns once every byte before `end` is final (false: the
+  // writer failed, and the builder stops). The arrays are filled group by group (points,
+  // colours, labels) in the order in which their last bytes become final, in chunks of points:
+  // the same values as append's. False when stopped.
+  template <class Ready>
+  bool appendAsReady(const std::vector<Locator>& loc, std::uint64_t n, Ready&& ready) {
     // The end of the bytes the points [0, e) of field f need.
     const auto end = [&](int f, std::uint64_t e) { return loc[f].base + loc[f].stride * e; };
     struct Group {
@@ -858,6 +863,7 @@ PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, cons
   constexpr std::uint64_t kPipelinePoints = 1 << 15;
   if (h.points >= kPipelinePoints && builder.pipelinable() &&
       std::thread::hardware_concurrency() > 1) {
+    builder.sizeFor(h.points);
     LzfProgress progress;
     std::exception_ptr convert_error;
     std::thread converter([&] {
