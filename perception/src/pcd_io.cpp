@@ -4,19 +4,15 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <condition_variable>
 #include <cstring>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string_view>
 #include <system_error>
-#include <thread>
 
 #include "cairn/core/error.h"
 
@@ -499,88 +495,6 @@ class CloudBuilder {
     }
   }
 
-  // Whether appendAsReady handles the layout: float x, y, z and a uint32 label or none.
-  bool pipelinable() const {
-    const auto isF4 = [&](int f) { return h_.fields[f].type == 'F' && h_.fields[f].size == 4; };
-    return isF4(h_.x) && isF4(h_.y) && isF4(h_.z) &&
-           (h_.label < 0 || (h_.fields[h_.label].type == 'U' && h_.fields[h_.label].size == 4));
-  }
-
-  // Sizes the arrays of an empty builder for n points, for appendAsReady (on the thread that
-  // made the builder: the memory comes from its allocator arena, as append's does).
-  void sizeFor(std::uint64_t n) {
-    cloud_.points.resize(n);
-    if (h_.color >= 0) cloud_.colors.resize(n);
-    if (h_.label >= 0) cloud_.labels.resize(n);
-  }
-
-  // append(loc, n) (for a pipelinable layout, after sizeFor(n)) while another thread is still
-  // writing the values: ready(end) returns once every byte before `end` is final (false: the
-  // writer failed, and the builder stops). The arrays are filled group by group (points,
-  // colours, labels) in the order in which their last bytes become final, in chunks of points:
-  // the same values as append's. False when stopped.
-  template <class Ready>
-  bool appendAsReady(const std::vector<Locator>& loc, std::uint64_t n, Ready&& ready) {
-    // The end of the bytes the points [0, e) of field f need.
-    const auto end = [&](int f, std::uint64_t e) { return loc[f].base + loc[f].stride * e; };
-    struct Group {
-      int kind;  // 0 points, 1 colours, 2 labels
-      int fields[3];
-      int count;
-      const std::uint8_t* last;  // end of all the group's bytes
-    };
-    Group groups[3];
-    int n_groups = 0;
-    auto add = [&](int kind, std::initializer_list<int> fields) {
-      Group g{kind, {0, 0, 0}, 0, nullptr};
-      for (int f : fields) {
-        g.fields[g.count++] = f;
-        g.last = std::max(g.last, end(f, n));
-      }
-      groups[n_groups++] = g;
-    };
-    add(0, {h_.x, h_.y, h_.z});
-    if (h_.color >= 0) add(1, {h_.color});
-    if (h_.label >= 0) add(2, {h_.label});
-    for (int i = 1; i < n_groups; ++i)  // by `last` (insertion sort: at most three)
-      for (int j = i; j > 0 && groups[j].last < groups[j - 1].last; --j)
-        std::swap(groups[j], groups[j - 1]);
-    constexpr std::uint64_t kChunk = 8192;
-    std::uint64_t finite = 0;
-    for (int g = 0; g < n_groups; ++g) {
-      const Group& group = groups[g];
-      for (std::uint64_t b = 0; b < n; b += kChunk) {
-        const std::uint64_t e = std::min(n, b + kChunk);
-        const std::uint8_t* need = nullptr;
-        for (int k = 0; k < group.count; ++k) need = std::max(need, end(group.fields[k], e));
-        if (!ready(need)) return false;
-        if (group.kind == 0) {
-          const std::uint8_t *x = loc[h_.x].base, *y = loc[h_.y].base, *z = loc[h_.z].base;
-          const std::uint64_t sx = loc[h_.x].stride, sy = loc[h_.y].stride, sz = loc[h_.z].stride;
-          Eigen::Vector3f* points = cloud_.points.data();
-          for (std::uint64_t i = b; i < e; ++i) {
-            const Eigen::Vector3f p(load<float>(x + i * sx), load<float>(y + i * sy),
-                                    load<float>(z + i * sz));
-            finite += p.allFinite();
-            points[i] = p;
-          }
-        } else if (group.kind == 1) {
-          const std::uint8_t* c = loc[h_.color].base;
-          const std::uint64_t sc = loc[h_.color].stride;
-          std::uint32_t* colors = cloud_.colors.data();
-          for (std::uint64_t i = b; i < e; ++i) colors[i] = load<std::uint32_t>(c + i * sc) & 0xFFFFFFu;
-        } else {
-          const std::uint8_t* l = loc[h_.label].base;
-          const std::uint64_t sl = loc[h_.label].stride;
-          std::uint32_t* labels = cloud_.labels.data();
-          for (std::uint64_t i = b; i < e; ++i) labels[i] = load<std::uint32_t>(l + i * sl);
-        }
-      }
-    }
-    finite_ += finite;
-    return true;
-  }
-
   PointCloud finish() {
     if (cloud_.points.size() != h_.points) {
       fail(path_, "read " + std::to_string(cloud_.points.size()) + " points, header says " +
@@ -731,43 +645,12 @@ PointCloud readBinary(const std::string& path, std::ifstream& in, const Header& 
   return builder.finish();
 }
 
-// How far a decompression has come, for a reader on another thread: `bytes` of the output are
-// final (published every kStep bytes or so and at the end), or `failed`.
-struct LzfProgress {
-  static constexpr std::size_t kStep = 1 << 18;
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::size_t bytes = 0;
-  bool failed = false;
-  void publish(std::size_t b, bool fail = false) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      bytes = std::max(bytes, b);
-      failed = failed || fail;
-    }
-    changed.notify_all();
-  }
-  // Waits until `need` bytes are final (true) or the decompression failed (false).
-  bool wait(std::size_t need) {
-    std::unique_lock<std::mutex> lock(mutex);
-    changed.wait(lock, [&] { return bytes >= need || failed; });
-    return bytes >= need;
-  }
-};
-
-// Decompresses LZF `data` into `out` (expected_size bytes, fully written on success). Every byte
-// before the output position is final (the bytes written past it are rewritten later), so
-// `progress` (when given) receives that position now and then.
+// Decompresses LZF `data` into `out` (expected_size bytes, fully written on success).
 void lzfDecompressInto(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
-                       std::size_t expected_size, LzfProgress* progress = nullptr) {
+                       std::size_t expected_size) {
   std::size_t ip = 0;
   std::size_t op = 0;
-  std::size_t next_publish = progress ? LzfProgress::kStep : static_cast<std::size_t>(-1);
   while (ip < size) {
-    if (op >= next_publish) {
-      progress->publish(op);
-      next_publish = op + LzfProgress::kStep;
-    }
     const unsigned ctrl = data[ip++];
     if (ctrl < 32) {
       const std::size_t n = ctrl + 1;
@@ -850,6 +733,12 @@ PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, cons
   }
   // Not zero-filled: the decompression writes every byte or throws.
   std::unique_ptr<std::uint8_t[]> data(new std::uint8_t[expected]);
+  try {
+    lzfDecompressInto(packed.data(), packed.size(), data.get(), static_cast<std::size_t>(expected));
+  } catch (const InputError& e) {
+    fail(path, std::string("corrupt binary_compressed data: ") + e.what());
+  }
+  packed = {};
   // Fields are stored one after the other: all points' x, then all y, ...
   std::vector<Locator> loc(h.fields.size());
   std::uint64_t block = 0;
@@ -858,47 +747,6 @@ PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, cons
     block += h.fields[f].bytes() * h.points;
   }
   CloudBuilder builder(path, h);
-  // Large clouds of the common layout: a second thread converts the fields while the rest of
-  // the body is decompressed (the same cloud either way).
-  constexpr std::uint64_t kPipelinePoints = 1 << 15;
-  if (h.points >= kPipelinePoints && builder.pipelinable() &&
-      std::thread::hardware_concurrency() > 1) {
-    builder.sizeFor(h.points);
-    LzfProgress progress;
-    std::exception_ptr convert_error;
-    std::thread converter([&] {
-      try {
-        const std::uint8_t* base = data.get();
-        builder.appendAsReady(loc, h.points, [&](const std::uint8_t* end) {
-          return progress.wait(static_cast<std::size_t>(end - base));
-        });
-      } catch (...) {
-        convert_error = std::current_exception();
-      }
-    });
-    try {
-      lzfDecompressInto(packed.data(), packed.size(), data.get(),
-                        static_cast<std::size_t>(expected), &progress);
-      progress.publish(static_cast<std::size_t>(expected));
-    } catch (const InputError& e) {
-      progress.publish(0, true);
-      converter.join();
-      fail(path, std::string("corrupt binary_compressed data: ") + e.what());
-    } catch (...) {
-      progress.publish(0, true);
-      converter.join();
-      throw;
-    }
-    converter.join();
-    if (convert_error) std::rethrow_exception(convert_error);
-    return builder.finish();
-  }
-  try {
-    lzfDecompressInto(packed.data(), packed.size(), data.get(), static_cast<std::size_t>(expected));
-  } catch (const InputError& e) {
-    fail(path, std::string("corrupt binary_compressed data: ") + e.what());
-  }
-  packed = {};
   builder.append(loc, h.points);
   return builder.finish();
 }
