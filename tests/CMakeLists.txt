@@ -48,6 +48,7 @@ cairn_add_test(planner_test
   LIBS cairn::planner cairn::synthetic cairn_test_support fcl)
 cairn_add_test(dds_conversion_test SOURCES dds/conversion_test.cpp LIBS cairn::dds)
 cairn_add_test(dds_graph_wire_test SOURCES dds/graph_wire_test.cpp LIBS cairn::dds)
+cairn_add_test(dds_guarded_type_test SOURCES dds/guarded_type_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 cairn_add_test(dds_msg_idl_sync_test SOURCES dds/msg_idl_sync_test.cpp)
 cairn_add_test(dds_components_test SOURCES dds/components_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_components_test cairn-perception cairn-reasoning)

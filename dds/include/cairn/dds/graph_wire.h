@@ -97,6 +97,8 @@ class SupportGraphWireType : public eprosima::fastdds::dds::TopicDataType {
   using type = GraphWireSample;
   /// The DDS type name, as the generated type's (ROS 2 naming).
   static constexpr const char* kTypeName = "cairn_msgs::msg::dds_::SupportGraph_";
+  /// deserialize() never throws: a bad payload is a sample holding its error (participant.h).
+  static constexpr bool kValidatesPayload = true;
 
   explicit SupportGraphWireType(MessageLimits limits = {});
 

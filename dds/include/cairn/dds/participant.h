@@ -12,12 +12,18 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <fastcdr/exceptions/Exception.h>
 #include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "cairn/dds/dds_settings.h"
+
+namespace eprosima::fastrtps::rtps {
+struct SerializedPayload_t;
+}  // namespace eprosima::fastrtps::rtps
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -96,6 +102,39 @@ struct SampleMeta {
   std::array<std::uint8_t, 16> writer{};    ///< the writer's instance handle (its GUID)
 };
 
+/// A generated type whose deserialize() refuses the payloads Fast CDR throws on (an
+/// encapsulation other than CDR, e.g. XCDR2 from a newer peer; a boolean byte other than 0 or 1)
+/// instead of letting the exception escape: the generated code catches only a short buffer, and
+/// an exception in Fast DDS's take would end the process. Fast DDS drops a refused sample;
+/// Writer and Reader use this class for every generated type (one class per type name in a
+/// participant).
+template <class PubSubType>
+class GuardedType : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSubType::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
+
+namespace detail {
+template <class T, class = void>
+struct ValidatesPayload : std::false_type {};
+template <class T>
+struct ValidatesPayload<T, std::void_t<decltype(T::kValidatesPayload)>>
+    : std::bool_constant<T::kValidatesPayload> {};
+}  // namespace detail
+
+/// The class a Writer / Reader of `PubSubType` registers: GuardedType of a generated type; a
+/// type that reads its payload itself without throwing (`static constexpr bool
+/// kValidatesPayload = true`, e.g. SupportGraphWireType) as it is.
+template <class PubSubType>
+using EndpointType = std::conditional_t<detail::ValidatesPayload<PubSubType>::value, PubSubType,
+                                        GuardedType<PubSubType>>;
+
 /// Untyped writer (see Writer).
 class WriterBase {
  public:
@@ -133,7 +172,8 @@ class Writer : public WriterBase {
   /// @throws DdsError when the writer cannot be created (unknown profile, ...).
   Writer(Participant& participant, const std::string& topic_name, const std::string& profile,
          EndpointEvents events = {})
-      : WriterBase(participant, topic_name, new PubSubType(), profile, std::move(events)) {}
+      : WriterBase(participant, topic_name, new EndpointType<PubSubType>(), profile,
+                   std::move(events)) {}
   /// The same with a type made by the caller (one with settings of its own).
   Writer(Participant& participant, const std::string& topic_name, const std::string& profile,
          EndpointEvents events, std::unique_ptr<PubSubType> type)
@@ -179,7 +219,7 @@ class Reader : public ReaderBase {
   Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
          Callback callback, EndpointEvents events = {})
       : Reader(participant, topic_name, profile, std::move(callback), std::move(events),
-               std::make_unique<PubSubType>()) {}
+               std::make_unique<EndpointType<PubSubType>>()) {}
   /// The same with a type made by the caller (e.g. SupportGraphWireType with the reader's
   /// MessageLimits). The participant's registered type makes the samples: when the type name
   /// is registered already it must be of the same class (else DdsError).

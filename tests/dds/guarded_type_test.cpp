@@ -1,0 +1,123 @@
+// A reader of a generated type survives payloads that Fast CDR throws on (participant.h's
+// GuardedType): without the guard the exception leaves the generated deserialize() inside Fast
+// DDS's take, on its listener thread, and ends the process.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <mutex>
+#include <vector>
+
+#include "cairn/dds/dds_settings.h"
+#include "cairn/dds/participant.h"
+#include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
+#include "process_harness.h"
+
+namespace cairn::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Raw payloads under TaskRequest's type name (encapsulation header included), so the test can
+// send what no type would write.
+struct RawPayload {
+  std::vector<unsigned char> bytes;
+};
+class RawPayloadType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  using type = RawPayload;
+  static constexpr bool kValidatesPayload = true;  // never read here
+  RawPayloadType() {
+    setName(cairn_msgs::msg::TaskRequestPubSubType().getName());
+    m_typeSize = cairn_msgs::msg::TaskRequestPubSubType().m_typeSize;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& b = static_cast<RawPayload*>(data)->bytes;
+    if (b.size() > payload->max_size) return false;
+    std::memcpy(payload->data, b.data(), b.size());
+    payload->length = static_cast<std::uint32_t>(b.size());
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override {
+    return false;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    return [data] {
+      return static_cast<std::uint32_t>(static_cast<RawPayload*>(data)->bytes.size());
+    };
+  }
+  void* createData() override { return new RawPayload(); }
+  void deleteData(void* data) override { delete static_cast<RawPayload*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+// The CDR bytes of a request, as the generated type writes them.
+std::vector<unsigned char> bytesOf(cairn_msgs::msg::TaskRequest request) {
+  cairn_msgs::msg::TaskRequestPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
+  EXPECT_TRUE(type.serialize(&request, &payload));
+  return std::vector<unsigned char>(payload.data, payload.data + payload.length);
+}
+
+TEST(GuardedType, RefusesWhatFastCdrThrowsOnAndReadsTheNextSample) {
+  cairn_msgs::msg::TaskRequest good;
+  good.request_id(7);
+  good.target_id(3);
+  const std::vector<unsigned char> good_bytes = bytesOf(good);
+
+  // The guarded type itself: the generated one throws on these.
+  std::vector<std::vector<unsigned char>> bad;
+  bad.push_back(good_bytes);
+  bad.back()[0] = 0x01;  // a non-zero first byte of the encapsulation
+  bad.push_back(good_bytes);
+  bad.back()[1] = 0x07;  // XCDR2 (PLAIN_CDR2, little endian)
+  for (const auto& b : bad) {
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(b.size()));
+    std::memcpy(payload.data, b.data(), b.size());
+    payload.length = static_cast<std::uint32_t>(b.size());
+    cairn_msgs::msg::TaskRequest out;
+    cairn_msgs::msg::TaskRequestPubSubType generated;
+    EXPECT_ANY_THROW(generated.deserialize(&payload, &out));
+    GuardedType<cairn_msgs::msg::TaskRequestPubSubType> guarded;
+    EXPECT_FALSE(guarded.deserialize(&payload, &out));
+  }
+
+  // And on the wire: a reader gets the good sample after the bad ones, in a process that lives.
+  constexpr int kDomain = 119;
+  Participant writer_side(testing::loopbackSettings(kDomain), "guarded_writer");
+  Participant reader_side(testing::loopbackSettings(kDomain), "guarded_reader");
+  std::mutex mutex;
+  std::vector<std::uint32_t> received;
+  Reader<cairn_msgs::msg::TaskRequestPubSubType> reader(
+      reader_side, reader_side.settings().topic(kRequestTopic), kRequestReaderProfile,
+      [&](cairn_msgs::msg::TaskRequest&& r, const SampleMeta&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        received.push_back(r.request_id());
+      });
+  Writer<RawPayloadType> writer(writer_side, writer_side.settings().topic(kRequestTopic),
+                                kRequestWriterProfile);
+  ASSERT_TRUE(writer.waitForMatched(1, 60s));
+  ASSERT_TRUE(reader.waitForMatched(1, 60s));
+  // Each bad sample acknowledged (in the reader's history, its listener taking it) before the
+  // next is written: the histories keep the last sample only.
+  for (const auto& b : bad) {
+    ASSERT_TRUE(writer.write(RawPayload{b}));
+    ASSERT_TRUE(writer.waitForAcknowledgments(60s));
+  }
+  ASSERT_TRUE(writer.write(RawPayload{good_bytes}));
+  ASSERT_TRUE(testing::waitUntil(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return !received.empty();
+      },
+      60s));
+  ASSERT_TRUE(writer.waitForAcknowledgments(60s));
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(received, std::vector<std::uint32_t>{7});
+}
+
+}  // namespace
+}  // namespace cairn::dds
