@@ -10,7 +10,6 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <cstring>
 #include <mutex>
@@ -25,6 +24,7 @@
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
 #include "process_harness.h"
+#include "raw_payload_type.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 
 namespace cairn::dds {
@@ -264,38 +264,8 @@ SupportGraph smallGraph() {
   return g;
 }
 
-// A writer of raw payloads under the support graph's type name: the bytes go on the wire as
-// they are (encapsulation header included), so a test can send what no type would write.
-struct GraphBytes {
-  std::vector<unsigned char> payload;
-};
-class GraphBytesType : public eprosima::fastdds::dds::TopicDataType {
- public:
-  using type = GraphBytes;
-  GraphBytesType() {
-    setName(cairn_msgs::msg::SupportGraphPubSubType().getName());
-    m_typeSize = cairn_msgs::msg::SupportGraphPubSubType().m_typeSize;
-    m_isGetKeyDefined = false;
-  }
-  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
-    const auto& b = static_cast<GraphBytes*>(data)->payload;
-    if (b.size() > payload->max_size) return false;
-    std::memcpy(payload->data, b.data(), b.size());
-    payload->length = static_cast<std::uint32_t>(b.size());
-    return true;
-  }
-  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override {
-    return false;
-  }
-  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
-    return [data] {
-      return static_cast<std::uint32_t>(static_cast<GraphBytes*>(data)->payload.size());
-    };
-  }
-  void* createData() override { return new GraphBytes(); }
-  void deleteData(void* data) override { delete static_cast<GraphBytes*>(data); }
-  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
-};
+using RawGraphType = testing::RawPayloadType<cairn_msgs::msg::SupportGraphPubSubType>;
+using testing::RawPayload;
 
 MessageHeader headerOf(std::uint64_t seq) {
   MessageHeader h;
@@ -403,15 +373,13 @@ TEST_F(ComponentsTest, MalformedSamplesAreRejectedAndCounted) {
 
 // 4b. Payloads no type writes reach cairn-reasoning (it reads the graph with its wire type,
 //     straight from the payload): truncated, XCDR2, big-endian CDR. Each is logged with its
-//     reason and counted, and the next good payload is used. No generated-type reader in this
-//     process: the generated type throws on an encapsulation it does not know (Fast CDR's
-//     BadParamException, which its deserialize() does not catch) and intra-process delivery
-//     would throw it here.
+//     reason and counted, and the next good payload is used. (A generated-type reader would
+//     drop them unseen: GuardedType, dds_guarded_type_test.)
 TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
   constexpr int kDomain = 108;
   Process reasoning(bin("cairn-reasoning"), reasoningArgs(kDomain), log("reasoning"));
   Participant raw(testing::loopbackSettings(kDomain), "test-raw-graphs");
-  Writer<GraphBytesType> bytes(raw, raw.settings().topic(kGraphTopic), kResultWriterProfile);
+  Writer<RawGraphType> bytes(raw, raw.settings().topic(kGraphTopic), kResultWriterProfile);
   ASSERT_TRUE(bytes.waitForMatched(1, 60s));
   const auto good = toMsg(smallGraph(), headerOf(1000));
   cairn_msgs::msg::SupportGraphPubSubType generated;
@@ -420,12 +388,12 @@ TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
       generated.getSerializedSizeProvider(data)());
   ASSERT_TRUE(generated.serialize(data, &payload));
   const std::vector<unsigned char> full(payload.data, payload.data + payload.length);
-  std::vector<std::pair<std::string, GraphBytes>> foreign;
+  std::vector<std::pair<std::string, RawPayload>> foreign;
   foreign.push_back({"truncated", {{full.begin(), full.begin() + full.size() / 2}}});
   foreign.push_back({"(XCDR2 little-endian) is not supported", {full}});
-  foreign.back().second.payload[1] = 0x07;
+  foreign.back().second.bytes[1] = 0x07;
   foreign.push_back({"(CDR big-endian) is not supported", {full}});
-  foreign.back().second.payload[1] = 0x00;
+  foreign.back().second.bytes[1] = 0x00;
   int rejected = 0;
   for (const auto& [needle, sample] : foreign) {
     ASSERT_TRUE(bytes.write(sample));
@@ -443,7 +411,7 @@ TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
     ++k;
   }
   // The generated type's bytes, sent raw, are a good graph.
-  ASSERT_TRUE(bytes.write(GraphBytes{full}));
+  ASSERT_TRUE(bytes.write(RawPayload{full}));
   const auto received = reasoning.waitForLog(isEvent("graph_received"), 60s);
   ASSERT_FALSE(received.is_null());
   EXPECT_EQ(received["scene_seq"], 1000);

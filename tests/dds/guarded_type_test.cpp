@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cstring>
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <mutex>
 #include <vector>
@@ -14,45 +13,15 @@
 #include "cairn/dds/participant.h"
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
 #include "process_harness.h"
+#include "raw_payload_type.h"
 
 namespace cairn::dds {
 namespace {
 
 using namespace std::chrono_literals;
 
-// Raw payloads under TaskRequest's type name (encapsulation header included), so the test can
-// send what no type would write.
-struct RawPayload {
-  std::vector<unsigned char> bytes;
-};
-class RawPayloadType : public eprosima::fastdds::dds::TopicDataType {
- public:
-  using type = RawPayload;
-  static constexpr bool kValidatesPayload = true;  // never read here
-  RawPayloadType() {
-    setName(cairn_msgs::msg::TaskRequestPubSubType().getName());
-    m_typeSize = cairn_msgs::msg::TaskRequestPubSubType().m_typeSize;
-    m_isGetKeyDefined = false;
-  }
-  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
-    const auto& b = static_cast<RawPayload*>(data)->bytes;
-    if (b.size() > payload->max_size) return false;
-    std::memcpy(payload->data, b.data(), b.size());
-    payload->length = static_cast<std::uint32_t>(b.size());
-    return true;
-  }
-  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override {
-    return false;
-  }
-  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
-    return [data] {
-      return static_cast<std::uint32_t>(static_cast<RawPayload*>(data)->bytes.size());
-    };
-  }
-  void* createData() override { return new RawPayload(); }
-  void deleteData(void* data) override { delete static_cast<RawPayload*>(data); }
-  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
-};
+using RawRequestType = testing::RawPayloadType<cairn_msgs::msg::TaskRequestPubSubType>;
+using testing::RawPayload;
 
 // The CDR bytes of a request, as the generated type writes them.
 std::vector<unsigned char> bytesOf(cairn_msgs::msg::TaskRequest request) {
@@ -97,7 +66,7 @@ TEST(GuardedType, RefusesWhatFastCdrThrowsOnAndReadsTheNextSample) {
         std::lock_guard<std::mutex> lock(mutex);
         received.push_back(r.request_id());
       });
-  Writer<RawPayloadType> writer(writer_side, writer_side.settings().topic(kRequestTopic),
+  Writer<RawRequestType> writer(writer_side, writer_side.settings().topic(kRequestTopic),
                                 kRequestWriterProfile);
   ASSERT_TRUE(writer.waitForMatched(1, 60s));
   ASSERT_TRUE(reader.waitForMatched(1, 60s));
