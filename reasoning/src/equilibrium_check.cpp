@@ -4,7 +4,6 @@
 #include <ClpFactorization.hpp>
 #include <ClpSimplex.hpp>
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -14,6 +13,7 @@
 #include "cairn/core/error.h"
 #include "convex_body.h"
 #include "lp_certificate.h"
+#include "object_index.h"
 
 namespace cairn {
 namespace {
@@ -138,14 +138,11 @@ struct EquilibriumCheck::Impl {
   std::vector<PreparedContact> prepared;
   std::vector<Eigen::Vector3d> edges;  // the cone edges of all contacts, cone_edges each
   std::vector<ObjectData> objects;
-  std::vector<std::pair<int, int>> index_of;  // (id, scene index), sorted by id
+  detail::ObjectIndex index_of;  // id -> scene index
   Eigen::Vector3d g_unit;
 
   // The scene index of object `id`, or -1.
-  int indexOf(int id) const {
-    auto it = std::lower_bound(index_of.begin(), index_of.end(), std::make_pair(id, INT_MIN));
-    return it != index_of.end() && it->first == id ? it->second : -1;
-  }
+  int indexOf(int id) const { return index_of.find(id); }
 };
 
 bool EquilibriumOptions::isValid(std::string* why) const {
@@ -191,7 +188,7 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
   m.options = options;
   m.g_unit = scene.gravity / g;
   m.objects.reserve(scene.objects.size());
-  m.index_of.reserve(scene.objects.size());
+  m.index_of.reset(scene.objects.size());
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const auto& o = scene.objects[i];
     ObjectData d;
@@ -202,18 +199,10 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     if (!(std::isfinite(d.weight) && d.weight > 0.0)) {
       throw InputError("scene object " + std::to_string(o.id) + " has no positive mass");
     }
-    m.index_of.emplace_back(o.id, static_cast<int>(i));
+    m.index_of.add(o.id, static_cast<int>(i));
     m.objects.push_back(d);
   }
-  // Sorted by id; of repeated ids the last object counts.
-  std::stable_sort(m.index_of.begin(), m.index_of.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
-  size_t unique_ids = 0;
-  for (size_t i = 0; i < m.index_of.size(); ++i) {
-    if (i + 1 < m.index_of.size() && m.index_of[i + 1].first == m.index_of[i].first) continue;
-    m.index_of[unique_ids++] = m.index_of[i];
-  }
-  m.index_of.resize(unique_ids);
+  m.index_of.finish();  // of repeated ids the last object counts
   const int k = options.cone_edges;
   std::vector<double> cos_phi(k), sin_phi(k);
   for (int j = 0; j < k; ++j) {

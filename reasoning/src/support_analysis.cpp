@@ -1,7 +1,6 @@
 #include "cairn/reasoning/support_analysis.h"
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -11,6 +10,7 @@
 
 #include "cairn/core/error.h"
 #include "convex_body.h"
+#include "object_index.h"
 #include "polygon2d.h"
 
 namespace cairn {
@@ -30,14 +30,14 @@ class Analysis {
         eq_(scene, contacts_, options.equilibrium) {
     rel_.method = options.method;
     rel_.objects.reserve(scene.objects.size());
-    index_.reserve(scene.objects.size());
+    index_.reset(scene.objects.size());
     for (const auto& o : scene.objects) {
       ObjectSupport s;
       s.id = o.id;
-      index_.emplace_back(o.id, static_cast<int>(rel_.objects.size()));
+      index_.add(o.id, static_cast<int>(rel_.objects.size()));
       rel_.objects.push_back(s);
     }
-    std::sort(index_.begin(), index_.end());  // the ids are unique (validateScene)
+    index_.finish();  // the ids are unique (validateScene)
     for (int id : options.fixed) {
       const int i = find(id);
       throwInputErrorUnless(i >= 0, "fixed object " + std::to_string(id) + " is not in the scene");
@@ -63,10 +63,7 @@ class Analysis {
 
  private:
   // The scene index of object `id`, or -1.
-  int find(int id) const {
-    auto it = std::lower_bound(index_.begin(), index_.end(), std::make_pair(id, INT_MIN));
-    return it != index_.end() && it->first == id ? it->second : -1;
-  }
+  int find(int id) const { return index_.find(id); }
   // The same for an id that must be in the scene (std::out_of_range otherwise, as map::at).
   int at(int id) const {
     const int i = find(id);
@@ -305,7 +302,7 @@ class Analysis {
   EquilibriumCheck eq_;
   EquilibriumResult full_;
   SupportRelation rel_;
-  std::vector<std::pair<int, int>> index_;  // (id, scene index), sorted by id
+  detail::ObjectIndex index_;  // id -> scene index
   std::map<std::pair<int, int>, SupportEdge> edges_;
 };
 
