@@ -52,7 +52,10 @@ bool PinholeIntrinsics::isValid(std::string* why) const {
   return true;
 }
 
-double kinectAxialNoise(double z) { return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4); }
+double kinectAxialNoise(double z) {
+  using N = KinectAxialNoise;
+  return N::kBase + N::kQuadratic * (z - N::kNearest) * (z - N::kNearest);
+}
 
 DepthImage::DepthImage(const PinholeIntrinsics& intrinsics, std::vector<float> depth)
     : intrinsics_(intrinsics), depth_(std::move(depth)) {

@@ -209,11 +209,12 @@ __attribute__((target("avx2"))) int freeSpaceRowAvx2(const double* base, const d
         p.pixels ? _mm256_cvtps_pd(_mm_i32gather_ps(p.pixels, _mm256_cvttpd_epi32(index), 4))
                  : no_data;
     const __m256d finite = _mm256_cmp_pd(_mm256_sub_pd(d, d), zero, _CMP_EQ_OQ);
-    const __m256d dz = _mm256_sub_pd(z, _mm256_set1_pd(0.4));
+    using N = KinectAxialNoise;
+    const __m256d dz = _mm256_sub_pd(z, _mm256_set1_pd(N::kNearest));
     const __m256d noise = _mm256_mul_pd(
         _mm256_set1_pd(3.0),
-        _mm256_add_pd(_mm256_set1_pd(0.0012),
-                      _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.0019), dz), dz)));
+        _mm256_add_pd(_mm256_set1_pd(N::kBase),
+                      _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(N::kQuadratic), dz), dz)));
     const __m256d beyond = _mm256_add_pd(_mm256_add_pd(z, margin), noise);
     const int seen = in_mask & _mm256_movemask_pd(finite);
     k += __builtin_popcount(static_cast<unsigned>(seen));
@@ -265,7 +266,9 @@ struct FreeSpaceTest {
     ++known;
     const double z = t.x.z();
     // kinectAxialNoise(z), inlined.
-    if (d > z + margin + 3.0 * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4))) ++free;
+    using N = KinectAxialNoise;
+    if (d > z + margin + 3.0 * (N::kBase + N::kQuadratic * (z - N::kNearest) * (z - N::kNearest)))
+      ++free;
   }
   // With `remaining` points still untested (each can add at most 1 to known and to free): 1
   // violated whatever they give, 0 not violated whatever they give, -1 open.

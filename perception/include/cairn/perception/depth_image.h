@@ -31,8 +31,17 @@ struct PinholeIntrinsics {
   bool isValid(std::string* why) const;
 };
 
+/// The Kinect v1 axial depth noise model (Nguyen, Izadi, Lovell 2012): the standard deviation
+/// at depth z is kBase + kQuadratic (z - kNearest)^2 (m). Its coefficients, for code that
+/// evaluates it in bulk.
+struct KinectAxialNoise {
+  static constexpr double kBase = 0.0012;       ///< m
+  static constexpr double kQuadratic = 0.0019;  ///< 1/m
+  static constexpr double kNearest = 0.4;       ///< m
+};
+
 /// Standard deviation of the Kinect v1 axial depth noise at depth z (m), in m:
-/// 0.0012 + 0.0019 (z - 0.4)^2 (Nguyen, Izadi, Lovell 2012).
+/// 0.0012 + 0.0019 (z - 0.4)^2 (KinectAxialNoise).
 double kinectAxialNoise(double z);
 
 /// A depth image with its intrinsics.
