@@ -31,6 +31,7 @@ add_library(cairn_dds
   src/endpoint_logging.cpp
   src/upstream_liveliness.cpp
   src/component_worker.cpp
+  src/component_participant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cpp
 )
 add_library(cairn::dds ALIAS cairn_dds)

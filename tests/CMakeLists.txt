@@ -52,6 +52,8 @@ cairn_add_test(dds_guarded_type_test SOURCES dds/guarded_type_test.cpp dds/proce
 cairn_add_test(dds_msg_idl_sync_test SOURCES dds/msg_idl_sync_test.cpp)
 cairn_add_test(dds_components_test SOURCES dds/components_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_components_test cairn-perception cairn-reasoning)
+cairn_add_test(dds_shared_participant_test SOURCES dds/shared_participant_test.cpp dds/process_harness.cpp
+  LIBS cairn::dds cairn::synthetic)
 cairn_add_test(dds_planner_component_test SOURCES dds/planner_component_test.cpp dds/process_harness.cpp
   LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_planner_component_test cairn-perception cairn-reasoning cairn-planner)

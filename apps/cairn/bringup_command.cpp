@@ -1,10 +1,16 @@
-// cairn bringup [CONFIG]: the DDS components in one process, each with its own participant
-// (cairn-perception on the bundled example scene, cairn-reasoning with the standing task "clear
-// the table", cairn-planner), and an observer participant that prints the support graph, the
-// removal plan and the grasp schedule as they arrive. Component log lines (JSON, one per line)
-// go to stderr. Exits 0 once the grasp schedule of the published scene was received (complete or
-// not: the schedule says which step cannot be planned and why), 1 when the planner refused the
-// plan or on timeout; --keep-running serves until SIGINT / SIGTERM.
+// cairn bringup [CONFIG]: the DDS components in one process (cairn-perception on the bundled
+// example scene, cairn-reasoning with the standing task "clear the table", cairn-planner) and
+// an observer that prints the support graph, the removal plan and the grasp schedule as they
+// arrive. They share one participant, "cairn-bringup", as the nodes of a ROS 2 process do: the
+// process is one peer on the network, its components need not discover one another, and with
+// DDS Security it makes one handshake per remote peer instead of one per pair of components.
+// (With a participant each, the security handshakes among the four participants of one process
+// left a reader unmatched, or matched but never receiving, in about one start of thirty here,
+// more under load; Fast DDS fixed races in the handshakes of several participants at once after
+// 2.9.1, the version Debian 12 ships: eProsima/Fast-DDS#3362.) Component log lines (JSON, one
+// per line) go to stderr. Exits 0 once the grasp schedule of the published scene was received
+// (complete or not: the schedule says which step cannot be planned and why), 1 when the planner
+// refused the plan or on timeout; --keep-running serves until SIGINT / SIGTERM.
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -162,16 +168,16 @@ int runBringup(const BringupArgs& args) {
             << "\n"
             << std::flush;
 
-  // The observer: its own participant, like any other subscriber on the network.
+  // The observer: readers on the process's participant, which the components share.
   std::mutex mutex;
   std::condition_variable cv;
   std::optional<std::uint64_t> graphed;  // scene of the last printed graph
   std::optional<std::uint64_t> planned;  // scene of the last printed plan
   std::optional<std::uint64_t> scheduled;  // scene of the last printed schedule
-  dds::Participant observer(c.dds, "cairn-bringup");
+  dds::Participant participant(c.dds, "cairn-bringup");
   const dds::MessageLimits limits = c.dds.limits;
   dds::Reader<dds::SupportGraphWireType> graphs(
-      observer, c.dds.topic(dds::kGraphTopic), dds::kResultReaderProfile,
+      participant, c.dds.topic(dds::kGraphTopic), dds::kResultReaderProfile,
       [&](dds::GraphWireSample&& sample, const dds::SampleMeta&) {
         std::string text;
         std::optional<std::uint64_t> seq;
@@ -188,7 +194,7 @@ int runBringup(const BringupArgs& args) {
       },
       {}, std::make_unique<dds::SupportGraphWireType>(limits));
   dds::Reader<cairn_msgs::msg::RemovalPlanPubSubType> plans(
-      observer, c.dds.topic(dds::kPlanTopic), dds::kResultReaderProfile,
+      participant, c.dds.topic(dds::kPlanTopic), dds::kResultReaderProfile,
       [&](cairn_msgs::msg::RemovalPlan&& msg, const dds::SampleMeta&) {
         std::string text;
         std::optional<std::uint64_t> seq;
@@ -205,7 +211,7 @@ int runBringup(const BringupArgs& args) {
         cv.notify_all();
       });
   dds::Reader<cairn_msgs::msg::GraspSchedulePubSubType> schedules(
-      observer, c.dds.topic(dds::kScheduleTopic), dds::kResultReaderProfile,
+      participant, c.dds.topic(dds::kScheduleTopic), dds::kResultReaderProfile,
       [&](cairn_msgs::msg::GraspSchedule&& msg, const dds::SampleMeta&) {
         std::lock_guard<std::mutex> lock(mutex);
         std::cout << "\n" << describeSchedule(msg) << std::flush;
@@ -213,9 +219,9 @@ int runBringup(const BringupArgs& args) {
         cv.notify_all();
       });
 
-  dds::PlannerComponent planner(c.planner, planner_log);
-  dds::ReasoningComponent reasoning(c.reasoning, reasoning_log);
-  dds::PerceptionComponent perception(po, perception_log);
+  dds::PlannerComponent planner(c.planner, planner_log, participant);
+  dds::ReasoningComponent reasoning(c.reasoning, reasoning_log, participant);
+  dds::PerceptionComponent perception(po, perception_log, participant);
   dds::installShutdownHandlers();
   planner.start();
   reasoning.start();
@@ -225,25 +231,36 @@ int runBringup(const BringupArgs& args) {
       std::chrono::steady_clock::now() + std::chrono::duration<double>(args.timeout_s);
   int code = 0;
   while (!dds::shutdownRequested()) {
-    std::unique_lock<std::mutex> lock(mutex);
-    cv.wait_for(lock, std::chrono::milliseconds(100));
+    std::optional<std::uint64_t> graph_seen, plan_seen, schedule_seen;
+    {
+      // The components are asked for their counters without this lock: their writes run the
+      // observer's callbacks, which take it, on their own threads.
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait_for(lock, std::chrono::milliseconds(100));
+      graph_seen = graphed;
+      plan_seen = planned;
+      schedule_seen = scheduled;
+    }
     if (args.keep_running) continue;
     // Done when the graph and the schedule of the last published scene have arrived (or its
-    // plan was refused). The observer's readers match the writers at their own pace (slowly
-    // with DDS Security), so the schedule can arrive before the graph.
+    // plan was refused). The observer's readers match the writers at their own pace, so the
+    // schedule can arrive before the graph.
     const std::uint64_t published = perception.counters().last_sequence;
-    if (perception.inputDone() && published != 0 && graphed && *graphed == published &&
-        planned && *planned == published) {
-      if (scheduled && *scheduled == published) break;
+    if (perception.inputDone() && published != 0 && graph_seen && *graph_seen == published &&
+        plan_seen && *plan_seen == published) {
+      if (schedule_seen && *schedule_seen == published) break;
       const dds::PlannerCounters k = planner.counters();
       if (k.plans_rejected > 0 && k.schedules_published == 0) {
+        std::lock_guard<std::mutex> lock(mutex);
         std::cout << "\ncairn bringup: the planner refused the removal plan (see the log)\n";
         code = 1;
         break;
       }
     }
     if (std::chrono::steady_clock::now() > deadline) {
-      const char* missing = !graphed ? "support graph" : !planned ? "plan" : "grasp schedule";
+      const char* missing =
+          !graph_seen ? "support graph" : !plan_seen ? "plan" : "grasp schedule";
+      std::lock_guard<std::mutex> lock(mutex);
       std::cout << "\ncairn bringup: no " << missing << " within " << args.timeout_s << " s\n";
       code = 1;
       break;
@@ -270,7 +287,7 @@ void addBringupCommand(CLI::App& app, Runner& runner) {
   auto args = std::make_shared<BringupArgs>();
   CLI::App* cmd = app.add_subcommand(
       "bringup",
-      "Run the DDS components in one process (each with its own participant) on the bundled "
+      "Run the DDS components in one process (on one shared participant) on the bundled "
       "example scene and print the support graph, the removal plan and the grasp schedule as "
       "they arrive");
   cmd->add_option("config", args->config,

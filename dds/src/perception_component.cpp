@@ -16,6 +16,7 @@
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/graph_wire.h"
 #include "cairn/dds/participant.h"
+#include "component_participant.h"
 #include "component_worker.h"
 #include "endpoint_logging.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
@@ -99,7 +100,7 @@ nlohmann::json countersJson(const PerceptionCounters& c) {
 
 class PerceptionComponent::Impl {
  public:
-  Impl(PerceptionComponentOptions options, const Logger& logger)
+  Impl(PerceptionComponentOptions options, const Logger& logger, Participant* shared)
       : options_(std::move(options)), log_(logger) {
     std::string why;
     if (!options_.isValid(&why)) throw InputError(why);
@@ -109,7 +110,8 @@ class PerceptionComponent::Impl {
             : static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
                                              std::chrono::system_clock::now().time_since_epoch())
                                              .count());
-    participant_ = std::make_unique<Participant>(options_.dds, "cairn-perception");
+    participant_ = &detail::componentParticipant(options_.dds, "cairn-perception", shared,
+                                                 &own_participant_);
     EndpointEvents writer_events = detail::loggedEndpointEvents(log_, "graph", "graph_subscribers");
     graph_writer_ = std::make_unique<Writer<SupportGraphWireType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultWriterProfile, writer_events);
@@ -131,7 +133,8 @@ class PerceptionComponent::Impl {
                {"graph_topic", options_.dds.topic(kGraphTopic)},
                {"input", inputDescription()},
                {"first_sequence", next_sequence_},
-               {"security", options_.dds.security.enabled}});
+               {"security", options_.dds.security.enabled},
+               {"participant", participant_->name()}});
   }
 
   ~Impl() { stop(); }
@@ -351,7 +354,8 @@ class PerceptionComponent::Impl {
 
   PerceptionComponentOptions options_;
   const Logger& log_;
-  std::unique_ptr<Participant> participant_;
+  std::unique_ptr<Participant> own_participant_;  // null on a shared participant
+  Participant* participant_ = nullptr;
   std::unique_ptr<Writer<SupportGraphWireType>> graph_writer_;
   std::unique_ptr<Reader<sensor_msgs::msg::PointCloud2PubSubType>> cloud_reader_;
   std::string cloud_topic_;
@@ -368,7 +372,10 @@ class PerceptionComponent::Impl {
 };
 
 PerceptionComponent::PerceptionComponent(PerceptionComponentOptions options, const Logger& logger)
-    : impl_(std::make_unique<Impl>(std::move(options), logger)) {}
+    : impl_(std::make_unique<Impl>(std::move(options), logger, nullptr)) {}
+PerceptionComponent::PerceptionComponent(PerceptionComponentOptions options, const Logger& logger,
+                                         Participant& participant)
+    : impl_(std::make_unique<Impl>(std::move(options), logger, &participant)) {}
 PerceptionComponent::~PerceptionComponent() = default;
 void PerceptionComponent::start() { impl_->start(); }
 void PerceptionComponent::stop() { impl_->stop(); }

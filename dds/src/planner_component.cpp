@@ -18,6 +18,7 @@
 #include "cairn/dds/schedule_conversion.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
+#include "component_participant.h"
 #include "component_worker.h"
 #include "endpoint_logging.h"
 #include "stats_period.h"
@@ -111,11 +112,12 @@ struct Job {
 
 class PlannerComponent::Impl {
  public:
-  Impl(PlannerComponentOptions options, const Logger& logger)
+  Impl(PlannerComponentOptions options, const Logger& logger, Participant* shared)
       : options_(std::move(options)), log_(logger) {
     std::string why;
     if (!options_.isValid(&why)) throw InputError(why);
-    participant_ = std::make_unique<Participant>(options_.dds, "cairn-planner");
+    participant_ = &detail::componentParticipant(options_.dds, "cairn-planner", shared,
+                                                 &own_participant_);
     EndpointEvents schedule_events =
         detail::loggedEndpointEvents(log_, "schedule", "schedule_subscribers");
     schedule_writer_ = std::make_unique<Writer<cairn_msgs::msg::GraspSchedulePubSubType>>(
@@ -139,7 +141,8 @@ class PlannerComponent::Impl {
                           {"schedule_topic", options_.dds.topic(kScheduleTopic)},
                           {"motion_planner", options_.scheduler.motion.planner},
                           {"seed", options_.scheduler.seed},
-                          {"security", options_.dds.security.enabled}});
+                          {"security", options_.dds.security.enabled},
+                          {"participant", participant_->name()}});
   }
 
   ~Impl() { stop(); }
@@ -331,21 +334,29 @@ class PlannerComponent::Impl {
         return;
       }
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!latest_ || latest_->header.scene_seq != seq) {
-      ++counters_.schedules_superseded;
-      log_.info("schedule_superseded",
-                {{"scene_seq", seq}, {"latest_seq", latest_ ? latest_->header.scene_seq : 0}});
-      return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!latest_ || latest_->header.scene_seq != seq) {
+        ++counters_.schedules_superseded;
+        log_.info("schedule_superseded",
+                  {{"scene_seq", seq}, {"latest_seq", latest_ ? latest_->header.scene_seq : 0}});
+        return;
+      }
     }
+    // Written without the lock: on a participant shared with other components, write() runs
+    // their readers' callbacks on this thread (intra-process delivery). Only this thread
+    // writes schedules, so a newer scene's schedule still follows this one.
     // The plan's header is its graph's: stamp, frame, sequence and source of the scene.
     if (!schedule_writer_->write(toMsg(schedule, job.plan.header, job.plan.request_id))) {
       log_.error("schedule_write_failed", {{"scene_seq", seq}});
       return;
     }
-    ++counters_.schedules_published;
-    if (!schedule.complete) ++counters_.schedules_incomplete;
-    counters_.last_sequence = seq;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.schedules_published;
+      if (!schedule.complete) ++counters_.schedules_incomplete;
+      counters_.last_sequence = seq;
+    }
     nlohmann::json fields = {{"scene_seq", seq},
                              {"request_id", job.plan.request_id},
                              {"actions", schedule.actions.size()},
@@ -370,7 +381,8 @@ class PlannerComponent::Impl {
 
   PlannerComponentOptions options_;
   const Logger& log_;
-  std::unique_ptr<Participant> participant_;
+  std::unique_ptr<Participant> own_participant_;  // null on a shared participant
+  Participant* participant_ = nullptr;
   std::unique_ptr<Writer<cairn_msgs::msg::GraspSchedulePubSubType>> schedule_writer_;
   std::unique_ptr<Reader<SupportGraphWireType>> graph_reader_;
   std::unique_ptr<Reader<cairn_msgs::msg::RemovalPlanPubSubType>> plan_reader_;
@@ -386,7 +398,10 @@ class PlannerComponent::Impl {
 };
 
 PlannerComponent::PlannerComponent(PlannerComponentOptions options, const Logger& logger)
-    : impl_(std::make_unique<Impl>(std::move(options), logger)) {}
+    : impl_(std::make_unique<Impl>(std::move(options), logger, nullptr)) {}
+PlannerComponent::PlannerComponent(PlannerComponentOptions options, const Logger& logger,
+                                   Participant& participant)
+    : impl_(std::make_unique<Impl>(std::move(options), logger, &participant)) {}
 PlannerComponent::~PlannerComponent() = default;
 void PlannerComponent::start() { impl_->start(); }
 void PlannerComponent::stop() { impl_->stop(); }

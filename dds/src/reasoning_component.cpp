@@ -16,6 +16,7 @@
 #include "cairn/reasoning/equilibrium_model.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
+#include "component_participant.h"
 #include "component_worker.h"
 #include "endpoint_logging.h"
 #include "stats_period.h"
@@ -74,7 +75,7 @@ struct Job {
 
 class ReasoningComponent::Impl {
  public:
-  Impl(ReasoningComponentOptions options, const Logger& logger)
+  Impl(ReasoningComponentOptions options, const Logger& logger, Participant* shared)
       : options_(std::move(options)), log_(logger) {
     std::string why;
     if (!options_.isValid(&why)) throw InputError(why);
@@ -83,7 +84,8 @@ class ReasoningComponent::Impl {
       standing.task = *options_.default_task;
       standing_ = standing;
     }
-    participant_ = std::make_unique<Participant>(options_.dds, "cairn-reasoning");
+    participant_ = &detail::componentParticipant(options_.dds, "cairn-reasoning", shared,
+                                                 &own_participant_);
     EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_subscribers");
     plan_writer_ = std::make_unique<Writer<cairn_msgs::msg::RemovalPlanPubSubType>>(
         *participant_, options_.dds.topic(kPlanTopic), kResultWriterProfile, plan_events);
@@ -108,7 +110,8 @@ class ReasoningComponent::Impl {
                           {"model", options_.model},
                           {"default_task", options_.default_task ? taskJson(*options_.default_task)
                                                                  : nlohmann::json()},
-                          {"security", options_.dds.security.enabled}});
+                          {"security", options_.dds.security.enabled},
+                          {"participant", participant_->name()}});
   }
 
   ~Impl() { stop(); }
@@ -298,20 +301,28 @@ class ReasoningComponent::Impl {
       return;
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!latest_ || latest_->header.scene_seq != seq) {
-      ++counters_.plans_superseded;
-      log_.info("plan_superseded",
-                {{"scene_seq", seq}, {"latest_seq", latest_ ? latest_->header.scene_seq : 0}});
-      return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!latest_ || latest_->header.scene_seq != seq) {
+        ++counters_.plans_superseded;
+        log_.info("plan_superseded",
+                  {{"scene_seq", seq}, {"latest_seq", latest_ ? latest_->header.scene_seq : 0}});
+        return;
+      }
     }
+    // Written without the lock: on a participant shared with other components, write() runs
+    // their readers' callbacks on this thread (intra-process delivery). Only this thread
+    // writes plans, so a newer scene's plan still follows this one.
     MessageHeader header = job.graph->header;  // stamp, frame, sequence and source of the scene
     if (!plan_writer_->write(toMsg(plan, header, job.request.request_id))) {
       log_.error("plan_write_failed", {{"scene_seq", seq}});
       return;
     }
-    ++counters_.plans_published;
-    counters_.last_sequence = seq;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.plans_published;
+      counters_.last_sequence = seq;
+    }
     nlohmann::json order = nlohmann::json::array();
     for (const RemovalStep& s : plan.steps) order.push_back(s.remove);
     log_.info("plan_published", {{"scene_seq", seq},
@@ -326,7 +337,8 @@ class ReasoningComponent::Impl {
 
   ReasoningComponentOptions options_;
   const Logger& log_;
-  std::unique_ptr<Participant> participant_;
+  std::unique_ptr<Participant> own_participant_;  // null on a shared participant
+  Participant* participant_ = nullptr;
   std::unique_ptr<Writer<cairn_msgs::msg::RemovalPlanPubSubType>> plan_writer_;
   std::unique_ptr<Reader<SupportGraphWireType>> graph_reader_;
   std::unique_ptr<Reader<cairn_msgs::msg::TaskRequestPubSubType>> request_reader_;
@@ -344,7 +356,10 @@ class ReasoningComponent::Impl {
 };
 
 ReasoningComponent::ReasoningComponent(ReasoningComponentOptions options, const Logger& logger)
-    : impl_(std::make_unique<Impl>(std::move(options), logger)) {}
+    : impl_(std::make_unique<Impl>(std::move(options), logger, nullptr)) {}
+ReasoningComponent::ReasoningComponent(ReasoningComponentOptions options, const Logger& logger,
+                                       Participant& participant)
+    : impl_(std::make_unique<Impl>(std::move(options), logger, &participant)) {}
 ReasoningComponent::~ReasoningComponent() = default;
 void ReasoningComponent::start() { impl_->start(); }
 void ReasoningComponent::stop() { impl_->stop(); }

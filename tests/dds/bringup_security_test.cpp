@@ -2,7 +2,8 @@
 // identity (scripts/make_test_pki.sh; granted every topic, since bringup runs every component
 // and the observer under one identity; governance: no unauthenticated participants, everything
 // encrypted) completes the example run: the support graph, the removal plan and the grasp
-// schedule arrive at bringup's observer, and every component started with security on.
+// schedule arrive at bringup's observer, and every component started with security on, on
+// bringup's one participant.
 // Skipped with a message where the test PKI cannot be made (openssl missing or failing).
 #include <gtest/gtest.h>
 
@@ -83,13 +84,14 @@ TEST(BringupSecurityTest, ExampleRunCompletesWithSecurityOn) {
             std::string::npos)
       << out;
 
-  // Every component's participant was made with security on.
+  // Every component ran on bringup's one participant, made with security on.
   int secure_starts = 0;
   std::istringstream lines(readText(components_log));
   for (std::string line; std::getline(lines, line);) {
     const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_object() && j.value("event", "") == "started") {
       EXPECT_TRUE(j.value("security", false)) << line;
+      EXPECT_EQ(j.value("participant", ""), "cairn-bringup") << line;
       ++secure_starts;
     }
   }

@@ -24,6 +24,8 @@
 
 namespace cairn::dds {
 
+class Participant;  // cairn/dds/participant.h
+
 /// Where the clouds come from.
 struct PerceptionInput {
   enum class Kind {
@@ -78,6 +80,15 @@ class PerceptionComponent {
   /// Joins the domain (participant, graph writer, cloud reader for kTopic).
   /// @throws InputError for invalid options; DdsError when DDS refuses.
   PerceptionComponent(PerceptionComponentOptions options, const Logger& logger);
+  /// The same on `participant` (not owned; it must outlive the component) instead of a
+  /// participant of its own: the components of one process share one (cairn bringup), which
+  /// spares them discovering one another and, with DDS Security, their handshakes. It must
+  /// have been made from the participant part of options.dds (domain, QoS profiles,
+  /// participant profile, initial peers, security).
+  /// @throws InputError for invalid options or a participant made with other settings;
+  ///         DdsError when DDS refuses.
+  PerceptionComponent(PerceptionComponentOptions options, const Logger& logger,
+                      Participant& participant);
   ~PerceptionComponent();
   PerceptionComponent(const PerceptionComponent&) = delete;
   PerceptionComponent& operator=(const PerceptionComponent&) = delete;

@@ -28,6 +28,8 @@
 
 namespace cairn::dds {
 
+class Participant;  // cairn/dds/participant.h
+
 /// Everything the reasoning component needs.
 struct ReasoningComponentOptions {
   DdsSettings dds;
@@ -66,6 +68,15 @@ class ReasoningComponent {
  public:
   /// @throws InputError for invalid options; DdsError when DDS refuses.
   ReasoningComponent(ReasoningComponentOptions options, const Logger& logger);
+  /// The same on `participant` (not owned; it must outlive the component) instead of a
+  /// participant of its own: the components of one process share one (cairn bringup), which
+  /// spares them discovering one another and, with DDS Security, their handshakes. It must
+  /// have been made from the participant part of options.dds (domain, QoS profiles,
+  /// participant profile, initial peers, security).
+  /// @throws InputError for invalid options or a participant made with other settings;
+  ///         DdsError when DDS refuses.
+  ReasoningComponent(ReasoningComponentOptions options, const Logger& logger,
+                     Participant& participant);
   ~ReasoningComponent();
   ReasoningComponent(const ReasoningComponent&) = delete;
   ReasoningComponent& operator=(const ReasoningComponent&) = delete;
