@@ -18,6 +18,7 @@ add_library(cairn_dds
   src/graph_conversion.cpp
   src/graph_fields.cpp
   src/graph_wire.cpp
+  src/encapsulation.cpp
   src/plan_conversion.cpp
   src/dds_settings.cpp
   src/log.cpp

@@ -193,6 +193,15 @@ int runBringup(const BringupArgs& args) {
         cv.notify_all();
       },
       {}, std::make_unique<dds::SupportGraphWireType>(limits));
+  // A payload the generated type refused (a foreign encapsulation, malformed CDR) is printed.
+  auto refused = [&](const std::string& what) {
+    dds::EndpointEvents events;
+    events.payload_refused = [&, what](const std::string& reason) {
+      std::lock_guard<std::mutex> lock(mutex);
+      std::cout << "\n" << what << " rejected: " << reason << "\n" << std::flush;
+    };
+    return events;
+  };
   dds::Reader<cairn_msgs::msg::RemovalPlanPubSubType> plans(
       participant, c.dds.topic(dds::kPlanTopic), dds::kResultReaderProfile,
       [&](cairn_msgs::msg::RemovalPlan&& msg, const dds::SampleMeta&) {
@@ -209,7 +218,8 @@ int runBringup(const BringupArgs& args) {
         std::cout << "\n" << text << std::flush;
         if (seq) planned = seq;
         cv.notify_all();
-      });
+      },
+      refused("removal plan"));
   dds::Reader<cairn_msgs::msg::GraspSchedulePubSubType> schedules(
       participant, c.dds.topic(dds::kScheduleTopic), dds::kResultReaderProfile,
       [&](cairn_msgs::msg::GraspSchedule&& msg, const dds::SampleMeta&) {
@@ -217,7 +227,8 @@ int runBringup(const BringupArgs& args) {
         std::cout << "\n" << describeSchedule(msg) << std::flush;
         scheduled = msg.header().scene_seq();
         cv.notify_all();
-      });
+      },
+      refused("grasp schedule"));
 
   dds::PlannerComponent planner(c.planner, planner_log, participant);
   dds::ReasoningComponent reasoning(c.reasoning, reasoning_log, participant);

@@ -10,6 +10,7 @@
 
 #include "cairn/core/error.h"
 #include "cairn_msgs/msg/SupportGraph.h"
+#include "encapsulation.h"
 #include "graph_fields.h"
 
 namespace cairn::dds {
@@ -287,31 +288,6 @@ class Cursor {
   std::size_t pos_ = 0;
 };
 
-std::string encapsulationName(unsigned kind) {
-  switch (kind) {
-    case 0x0000:
-      return "CDR big-endian";
-    case 0x0002:
-      return "PL_CDR big-endian";
-    case 0x0003:
-      return "PL_CDR little-endian";
-    case 0x0006:
-      return "XCDR2 big-endian";
-    case 0x0007:
-      return "XCDR2 little-endian";
-    case 0x0008:
-      return "XCDR2 delimited big-endian";
-    case 0x0009:
-      return "XCDR2 delimited little-endian";
-    case 0x000a:
-      return "XCDR2 parameter list big-endian";
-    case 0x000b:
-      return "XCDR2 parameter list little-endian";
-    default:
-      return "unknown";
-  }
-}
-
 // One object's fields into *v (the first ObjectView::kMaxGaussianViews Gaussians). Returns
 // false when there are more (the rest is not read: ObjectReader rejects the object).
 bool readObject(Cursor& in, detail::ObjectView* v) {
@@ -372,7 +348,7 @@ void readGraphWire(const unsigned char* data, std::size_t length, const MessageL
   throwInputErrorUnless(kind == 0x0001, [&] {
     char hex[8];
     std::snprintf(hex, sizeof(hex), "0x%04x", kind);
-    return kPayload + "encapsulation " + hex + " (" + encapsulationName(kind) +
+    return kPayload + "encapsulation " + hex + " (" + detail::encapsulationName(kind) +
            ") is not supported: only CDR little-endian (0x0001, XCDR1) is read";
   });
   GraphWireScratch local;

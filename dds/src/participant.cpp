@@ -16,14 +16,18 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <mutex>
 #include <set>
 #include <thread>
+#include <vector>
 
 #include "cairn/core/error.h"
+#include "encapsulation.h"
 
 namespace cairn::dds {
 
@@ -240,6 +244,24 @@ bool WriterBase::waitForAcknowledgments(std::chrono::milliseconds timeout) const
 bool WriterBase::writeRaw(void* sample) { return writer_->write(sample); }
 
 // ---------------------------------------------------------------------------------------------
+namespace {
+// GuardedType's refusals on this thread since the listener last collected them.
+thread_local std::vector<std::string> refused_payloads;
+}  // namespace
+
+void detail::notePayloadRefused(const eprosima::fastrtps::rtps::SerializedPayload_t& payload,
+                                const char* type_name, const char* what) {
+  std::string reason = std::string(type_name) + ": " + std::to_string(payload.length) +
+                       "-byte payload refused (" + what + ")";
+  if (payload.length >= 2) {
+    const unsigned kind = (static_cast<unsigned>(payload.data[0]) << 8) | payload.data[1];
+    char hex[8];
+    std::snprintf(hex, sizeof(hex), "0x%04x", kind);
+    reason += std::string("; encapsulation ") + hex + " (" + detail::encapsulationName(kind) + ")";
+  }
+  refused_payloads.push_back(std::move(reason));
+}
+
 class ReaderBase::Listener : public fdds::DataReaderListener {
  public:
   Listener(fdds::TopicDataType* type, RawCallback callback, EndpointEvents events)
@@ -250,7 +272,12 @@ class ReaderBase::Listener : public fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard<std::mutex> lock(mutex_);
     fdds::SampleInfo info;
-    while (reader->take_next_sample(sample_, &info) == ReturnCode_t::RETCODE_OK) {
+    refused_payloads.clear();
+    while (true) {
+      // A take deserializes on this thread, skipping (and dropping) what the type refuses.
+      const bool taken = reader->take_next_sample(sample_, &info) == ReturnCode_t::RETCODE_OK;
+      reportRefusals();
+      if (!taken) break;
       if (!info.valid_data) continue;
       SampleMeta meta;
       meta.source_timestamp_ns = toNs(info.source_timestamp);
@@ -284,6 +311,14 @@ class ReaderBase::Listener : public fdds::DataReaderListener {
   std::atomic<int> matched_{0};
 
  private:
+  void reportRefusals() {
+    if (refused_payloads.empty()) return;
+    std::vector<std::string> refused;
+    refused.swap(refused_payloads);
+    if (!events_.payload_refused) return;
+    for (const std::string& reason : refused) events_.payload_refused(reason);
+  }
+
   fdds::TopicDataType* type_;  // owned by the participant's TypeSupport
   RawCallback callback_;
   EndpointEvents events_;

@@ -123,6 +123,7 @@ class PerceptionComponent::Impl {
       reader_events.sample_lost = [this](int total) {
         log_.warn("cloud_samples_lost", {{"total", total}});
       };
+      reader_events.payload_refused = [this](const std::string& reason) { rejectCloud(reason); };
       cloud_reader_ = std::make_unique<Reader<sensor_msgs::msg::PointCloud2PubSubType>>(
           *participant_, cloud_topic_, kCloudReaderProfile,
           [this](sensor_msgs::msg::PointCloud2&& msg, const SampleMeta&) { onCloud(msg); },
@@ -172,18 +173,24 @@ class PerceptionComponent::Impl {
     return "";
   }
 
+  // Listener thread: a cloud sample that cannot be used (a payload the type refused, or one
+  // that fails validation), counted and logged with the reason.
+  void rejectCloud(const std::string& reason) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.clouds_received;
+      ++counters_.clouds_rejected;
+    }
+    log_.warn("cloud_rejected", {{"reason", reason}, {"topic", cloud_topic_}});
+  }
+
   // Listener thread: validate, then put into the one-cloud slot (the latest wins).
   void onCloud(const sensor_msgs::msg::PointCloud2& msg) {
     PendingCloud pending;
     try {
       pending.cloud = fromMsg(msg, options_.dds.limits, &pending.header);
     } catch (const InputError& e) {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        ++counters_.clouds_received;
-        ++counters_.clouds_rejected;
-      }
-      log_.warn("cloud_rejected", {{"reason", e.what()}, {"topic", cloud_topic_}});
+      rejectCloud(e.what());
       return;
     }
     pending.source = cloud_topic_;

@@ -131,6 +131,9 @@ class PlannerComponent::Impl {
         std::make_unique<SupportGraphWireType>(options_.dds.limits));
     EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_publishers");
     plan_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
+    plan_events.payload_refused = [this](const std::string& reason) {
+      rejectPlan(reason, nlohmann::json::object());
+    };
     plan_reader_ = std::make_unique<Reader<cairn_msgs::msg::RemovalPlanPubSubType>>(
         *participant_, options_.dds.topic(kPlanTopic), kResultReaderProfile,
         [this](cairn_msgs::msg::RemovalPlan&& msg, const SampleMeta&) { onPlan(msg); },
@@ -219,19 +222,25 @@ class PlannerComponent::Impl {
     cv_.notify_all();
   }
 
+  // Listener thread: a plan message that cannot be used (a payload the type refused, or one
+  // that fails validation), counted and logged with the reason and what is known of it.
+  void rejectPlan(const std::string& reason, nlohmann::json fields) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.plans_received;
+      ++counters_.plans_rejected;
+    }
+    fields["reason"] = reason;
+    log_.warn("plan_rejected", fields);
+  }
+
   void onPlan(const cairn_msgs::msg::RemovalPlan& msg) {
     PlanMessage plan;
     try {
       plan = fromMsg(msg, options_.dds.limits);
     } catch (const InputError& e) {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        ++counters_.plans_received;
-        ++counters_.plans_rejected;
-      }
-      log_.warn("plan_rejected", {{"reason", e.what()},
-                                  {"scene_seq", msg.header().scene_seq()},
-                                  {"request_id", msg.request_id()}});
+      rejectPlan(e.what(),
+                 {{"scene_seq", msg.header().scene_seq()}, {"request_id", msg.request_id()}});
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);

@@ -99,6 +99,9 @@ class ReasoningComponent::Impl {
         [this](GraphWireSample&& sample, const SampleMeta&) { onGraph(sample); }, graph_events,
         std::make_unique<SupportGraphWireType>(options_.dds.limits));
     EndpointEvents request_events = detail::loggedEndpointEvents(log_, "request", "");
+    request_events.payload_refused = [this](const std::string& reason) {
+      rejectRequest(reason, nlohmann::json::object());
+    };
     request_reader_ = std::make_unique<Reader<cairn_msgs::msg::TaskRequestPubSubType>>(
         *participant_, options_.dds.topic(kRequestTopic), kRequestReaderProfile,
         [this](cairn_msgs::msg::TaskRequest&& msg, const SampleMeta&) { onRequest(msg); },
@@ -187,17 +190,24 @@ class ReasoningComponent::Impl {
     cv_.notify_all();
   }
 
+  // Listener thread: a request that cannot be used (a payload the type refused, or one that
+  // fails validation), counted and logged with the reason and what is known of it.
+  void rejectRequest(const std::string& reason, nlohmann::json fields) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.requests_received;
+      ++counters_.requests_rejected;
+    }
+    fields["reason"] = reason;
+    log_.warn("request_rejected", fields);
+  }
+
   void onRequest(const cairn_msgs::msg::TaskRequest& msg) {
     TaskRequest request;
     try {
       request = fromMsg(msg, options_.dds.limits);
     } catch (const InputError& e) {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        ++counters_.requests_received;
-        ++counters_.requests_rejected;
-      }
-      log_.warn("request_rejected", {{"reason", e.what()}, {"request_id", msg.request_id()}});
+      rejectRequest(e.what(), {{"request_id", msg.request_id()}});
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);

@@ -371,10 +371,10 @@ TEST_F(ComponentsTest, MalformedSamplesAreRejectedAndCounted) {
   EXPECT_EQ(ps["graphs_published"], 1);
 }
 
-// 4b. Payloads no type writes reach cairn-reasoning (it reads the graph with its wire type,
-//     straight from the payload): truncated, XCDR2, big-endian CDR. Each is logged with its
-//     reason and counted, and the next good payload is used. (A generated-type reader would
-//     drop them unseen: GuardedType, dds_guarded_type_test.)
+// 4b. Payloads no type writes reach cairn-reasoning: on the graph topic (read with its wire type,
+//     straight from the payload) truncated, XCDR2 and big-endian CDR; on the request topic (a
+//     generated type behind GuardedType) XCDR2 and truncated. Each is logged with its reason
+//     and counted; the next good graph is used.
 TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
   constexpr int kDomain = 108;
   Process reasoning(bin("cairn-reasoning"), reasoningArgs(kDomain), log("reasoning"));
@@ -415,12 +415,47 @@ TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
   const auto received = reasoning.waitForLog(isEvent("graph_received"), 60s);
   ASSERT_FALSE(received.is_null());
   EXPECT_EQ(received["scene_seq"], 1000);
+
+  using RawRequestType = testing::RawPayloadType<cairn_msgs::msg::TaskRequestPubSubType>;
+  Writer<RawRequestType> requests(raw, raw.settings().topic(kRequestTopic),
+                                  kRequestWriterProfile);
+  ASSERT_TRUE(requests.waitForMatched(1, 60s));
+  cairn_msgs::msg::TaskRequest request;
+  request.request_id(5);
+  cairn_msgs::msg::TaskRequestPubSubType request_type;
+  eprosima::fastrtps::rtps::SerializedPayload_t request_payload(request_type.m_typeSize);
+  ASSERT_TRUE(request_type.serialize(&request, &request_payload));
+  const std::vector<unsigned char> request_bytes(
+      request_payload.data, request_payload.data + request_payload.length);
+  std::vector<std::pair<std::string, RawPayload>> foreign_requests;
+  foreign_requests.push_back({"(XCDR2 little-endian)", {request_bytes}});
+  foreign_requests.back().second.bytes[1] = 0x07;
+  foreign_requests.push_back(
+      {"(truncated or malformed CDR)", {{request_bytes.begin(), request_bytes.begin() + 6}}});
+  int requests_rejected = 0;
+  for (const auto& [needle, sample] : foreign_requests) {
+    ASSERT_TRUE(requests.write(sample));
+    ++requests_rejected;
+    ASSERT_TRUE(waitUntil(
+        [&] { return reasoning.countEvent("request_rejected") == requests_rejected; }, 60s))
+        << needle;
+  }
+  k = 0;
+  for (const auto& l : reasoning.logLines()) {
+    if (l.value("event", "") != "request_rejected") continue;
+    ASSERT_LT(k, foreign_requests.size());
+    EXPECT_NE(l["reason"].get<std::string>().find(foreign_requests[k].first), std::string::npos)
+        << l["reason"] << " should mention " << foreign_requests[k].first;
+    ++k;
+  }
   EXPECT_TRUE(reasoning.running());
   reasoning.signal(SIGTERM);
   ASSERT_EQ(reasoning.wait(30s), 0);
   const auto rs = reasoning.waitForLog(isEvent("stopped"), 1s);
   EXPECT_EQ(rs["graphs_rejected"], 3);
   EXPECT_EQ(rs["graphs_received"], 4);
+  EXPECT_EQ(rs["requests_rejected"], 2);
+  EXPECT_EQ(rs["requests_received"], 2);
 }
 
 // 6. A publisher with ROS 2's type and topic names (sensor_msgs/msg/PointCloud2 on

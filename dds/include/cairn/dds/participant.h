@@ -59,6 +59,10 @@ struct EndpointEvents {
   std::function<void(int alive, int not_alive)> liveliness;
   std::function<void(const std::string& policy)> incompatible_qos;  ///< a peer did not match
   std::function<void(int total)> sample_lost;          ///< reader: samples lost (best effort)
+  /// Reader: a payload its type could not read (GuardedType: a foreign encapsulation such as
+  /// XCDR2, malformed or truncated CDR), dropped; `reason` names the problem. Runs on the
+  /// listener thread, before the next sample's callback.
+  std::function<void(const std::string& reason)> payload_refused;
 };
 
 /// One participant with one publisher and one subscriber.
@@ -102,21 +106,31 @@ struct SampleMeta {
   std::array<std::uint8_t, 16> writer{};    ///< the writer's instance handle (its GUID)
 };
 
+namespace detail {
+/// Records on this thread that `type_name`'s deserializer refused `payload` (GuardedType); the
+/// reader's listener reports the records after each take.
+void notePayloadRefused(const eprosima::fastrtps::rtps::SerializedPayload_t& payload,
+                        const char* type_name, const char* what);
+}  // namespace detail
+
 /// A generated type whose deserialize() refuses the payloads Fast CDR throws on (an
 /// encapsulation other than CDR, e.g. XCDR2 from a newer peer; a boolean byte other than 0 or 1)
 /// instead of letting the exception escape: the generated code catches only a short buffer, and
 /// an exception in Fast DDS's take would end the process. Fast DDS drops a refused sample;
 /// Writer and Reader use this class for every generated type (one class per type name in a
-/// participant).
+/// participant). A refused payload is reported to the reader that took it (its EndpointEvents'
+/// payload_refused): Fast DDS deserializes inside the reader's take, on the taking thread.
 template <class PubSubType>
 class GuardedType : public PubSubType {
  public:
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     try {
-      return PubSubType::deserialize(payload, data);
-    } catch (const eprosima::fastcdr::exception::Exception&) {
-      return false;
+      if (PubSubType::deserialize(payload, data)) return true;
+      detail::notePayloadRefused(*payload, this->getName(), "truncated or malformed CDR");
+    } catch (const eprosima::fastcdr::exception::Exception& e) {
+      detail::notePayloadRefused(*payload, this->getName(), e.what());
     }
+    return false;
   }
 };
 
