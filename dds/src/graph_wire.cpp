@@ -429,6 +429,8 @@ void GraphWireSample::set(const SupportGraph& graph, const MessageHeader& header
   to_write_ = &graph;
   header_to_write_ = &header;
   size_to_write_ = p.size;
+  stamp_sec_to_write_ = p.sec;
+  stamp_nanosec_to_write_ = p.nanosec;
 }
 
 void GraphWireSample::receive(const unsigned char* data, std::size_t length,
@@ -476,9 +478,10 @@ bool SupportGraphWireType::serialize(void* data,
   const auto* s = static_cast<const GraphWireSample*>(data);
   if (!s->graphToWrite() || !s->headerToWrite()) return false;
   try {
-    Prepared p;
-    p.size = s->sizeToWrite();
-    toTimeMsg(s->headerToWrite()->stamp_ns, &p.sec, &p.nanosec);  // checked by set()
+    Prepared p;  // as set() prepared it
+    p.size = s->size_to_write_;
+    p.sec = s->stamp_sec_to_write_;
+    p.nanosec = s->stamp_nanosec_to_write_;
     const std::size_t n =
         write(*s->graphToWrite(), *s->headerToWrite(), p, payload->data, payload->max_size);
     if (n == 0) return false;

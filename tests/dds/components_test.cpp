@@ -275,6 +275,29 @@ MessageHeader headerOf(std::uint64_t seq) {
   return h;
 }
 
+// Writes each of `samples` (what its rejection must mention, the sample) one at a time, waiting
+// until `process` has logged `event` once more (the readers keep only the latest sample:
+// KEEP_LAST 1); then checks that the k-th `event` line's reason mentions the k-th needle.
+template <class WriterT, class Sample>
+void expectRejectedInTurn(WriterT& writer,
+                          const std::vector<std::pair<std::string, Sample>>& samples,
+                          const Process& process, const std::string& event) {
+  int rejected = 0;
+  for (const auto& [needle, sample] : samples) {
+    ASSERT_TRUE(writer.write(sample));
+    ++rejected;
+    ASSERT_TRUE(waitUntil([&] { return process.countEvent(event) == rejected; }, 60s)) << needle;
+  }
+  std::size_t k = 0;
+  for (const auto& l : process.logLines()) {
+    if (l.value("event", "") != event) continue;
+    ASSERT_LT(k, samples.size());
+    EXPECT_NE(l["reason"].get<std::string>().find(samples[k].first), std::string::npos)
+        << l["reason"] << " should mention " << samples[k].first;
+    ++k;
+  }
+}
+
 // 4. Malformed graphs, requests and clouds are rejected with a reason and counted; the
 //    components keep running and handle the next good sample.
 TEST_F(ComponentsTest, MalformedSamplesAreRejectedAndCounted) {
@@ -304,26 +327,11 @@ TEST_F(ComponentsTest, MalformedSamplesAreRejectedAndCounted) {
   bad.back().second.edges()[1].supported(7);
   bad.emplace_back("more than the limit", good);
   bad.back().second.samples(2'000'000);
-  int rejected = 0;
-  for (const auto& [needle, msg] : bad) {
-    ASSERT_TRUE(graphs.write(msg));
-    ++rejected;
-    // One at a time: the readers keep only the latest sample (KEEP_LAST 1).
-    ASSERT_TRUE(waitUntil([&] { return reasoning.countEvent("graph_rejected") == rejected; }, 60s))
-        << needle;
-  }
+  ASSERT_NO_FATAL_FAILURE(expectRejectedInTurn(graphs, bad, reasoning, "graph_rejected"));
   for (const auto& l : reasoning.logLines()) {
     if (l.value("event", "") == "graph_rejected") {
       EXPECT_FALSE(l.value("reason", "").empty());
     }
-  }
-  const auto reasons = reasoning.logLines();
-  std::size_t k = 0;
-  for (const auto& l : reasons) {
-    if (l.value("event", "") != "graph_rejected") continue;
-    EXPECT_NE(l["reason"].get<std::string>().find(bad[k].first), std::string::npos)
-        << l["reason"] << " should mention " << bad[k].first;
-    ++k;
   }
 
   // A malformed request (unknown task code) is rejected, too.
@@ -394,22 +402,7 @@ TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
   foreign.back().second.bytes[1] = 0x07;
   foreign.push_back({"(CDR big-endian) is not supported", {full}});
   foreign.back().second.bytes[1] = 0x00;
-  int rejected = 0;
-  for (const auto& [needle, sample] : foreign) {
-    ASSERT_TRUE(bytes.write(sample));
-    ++rejected;
-    // One at a time: the reader keeps only the latest sample (KEEP_LAST 1).
-    ASSERT_TRUE(waitUntil([&] { return reasoning.countEvent("graph_rejected") == rejected; }, 60s))
-        << needle;
-  }
-  std::size_t k = 0;
-  for (const auto& l : reasoning.logLines()) {
-    if (l.value("event", "") != "graph_rejected") continue;
-    ASSERT_LT(k, foreign.size());
-    EXPECT_NE(l["reason"].get<std::string>().find(foreign[k].first), std::string::npos)
-        << l["reason"] << " should mention " << foreign[k].first;
-    ++k;
-  }
+  ASSERT_NO_FATAL_FAILURE(expectRejectedInTurn(bytes, foreign, reasoning, "graph_rejected"));
   // The generated type's bytes, sent raw, are a good graph.
   ASSERT_TRUE(bytes.write(RawPayload{full}));
   const auto received = reasoning.waitForLog(isEvent("graph_received"), 60s);
@@ -432,22 +425,8 @@ TEST_F(ComponentsTest, ForeignPayloadsAreRejectedAndCounted) {
   foreign_requests.back().second.bytes[1] = 0x07;
   foreign_requests.push_back(
       {"(truncated or malformed CDR)", {{request_bytes.begin(), request_bytes.begin() + 6}}});
-  int requests_rejected = 0;
-  for (const auto& [needle, sample] : foreign_requests) {
-    ASSERT_TRUE(requests.write(sample));
-    ++requests_rejected;
-    ASSERT_TRUE(waitUntil(
-        [&] { return reasoning.countEvent("request_rejected") == requests_rejected; }, 60s))
-        << needle;
-  }
-  k = 0;
-  for (const auto& l : reasoning.logLines()) {
-    if (l.value("event", "") != "request_rejected") continue;
-    ASSERT_LT(k, foreign_requests.size());
-    EXPECT_NE(l["reason"].get<std::string>().find(foreign_requests[k].first), std::string::npos)
-        << l["reason"] << " should mention " << foreign_requests[k].first;
-    ++k;
-  }
+  ASSERT_NO_FATAL_FAILURE(
+      expectRejectedInTurn(requests, foreign_requests, reasoning, "request_rejected"));
   EXPECT_TRUE(reasoning.running());
   reasoning.signal(SIGTERM);
   ASSERT_EQ(reasoning.wait(30s), 0);

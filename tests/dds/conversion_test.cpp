@@ -14,6 +14,7 @@
 #include "cairn/reasoning/support_graph_io.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
+#include "example_header.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 
 namespace cairn::dds {
@@ -44,13 +45,7 @@ void expectInputError(F&& f, const std::string& needle) {
   }
 }
 
-MessageHeader header(std::uint64_t seq) {
-  MessageHeader h;
-  h.stamp_ns = 1'700'000'000'123'456'789;
-  h.scene_seq = seq;
-  h.source = "examples/scene.pcd";
-  return h;
-}
+using testing::header;
 
 // ------------------------------------------------------------------------------------- header
 TEST(HeaderConversion, RoundTripIncludingNegativeStamps) {

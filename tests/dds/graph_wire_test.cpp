@@ -19,19 +19,14 @@
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/reasoning/support_graph_io.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
+#include "example_header.h"
 
 namespace cairn::dds {
 namespace {
 
 using Bytes = std::vector<unsigned char>;
 
-MessageHeader header(std::uint64_t seq) {
-  MessageHeader h;
-  h.stamp_ns = 1'700'000'000'123'456'789;
-  h.scene_seq = seq;
-  h.source = "examples/scene.pcd";
-  return h;
-}
+using testing::header;
 
 // The generated type's payload of `msg`.
 Bytes generatedBytes(const cairn_msgs::msg::SupportGraph& msg) {

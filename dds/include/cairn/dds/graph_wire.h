@@ -58,7 +58,8 @@ void readGraphWire(const unsigned char* data, std::size_t length, const MessageL
 /// they must outlive the write). Reading: graph() or, for a rejected sample, error().
 class GraphWireSample {
  public:
-  /// The graph to write next. Checks it as toMsg does and computes its size.
+  /// The graph to write next. Checks it as toMsg does and computes its size and the stamp's
+  /// seconds / nanoseconds (serialize() writes them).
   /// @throws InputError as toMsg(graph, header).
   void set(const SupportGraph& graph, const MessageHeader& header);
   const SupportGraph* graphToWrite() const { return to_write_; }
@@ -83,6 +84,9 @@ class GraphWireSample {
   const SupportGraph* to_write_ = nullptr;
   const MessageHeader* header_to_write_ = nullptr;
   std::size_t size_to_write_ = 0;
+  std::int32_t stamp_sec_to_write_ = 0;
+  std::uint32_t stamp_nanosec_to_write_ = 0;
+  friend class SupportGraphWireType;  // serialize() reads the prepared stamp
   GraphWireScratch scratch_;
   std::shared_ptr<GraphMessage> received_;
   std::array<std::shared_ptr<GraphMessage>, 2> made_;  // the last graphs made, for reuse
