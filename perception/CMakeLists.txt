@@ -7,6 +7,7 @@ add_library(cairn_perception
   src/minimal_fits.cpp
   src/cpu_features.cpp
   src/fit_kernels.cpp
+  src/selection.cpp
   src/primitive_scoring.cpp
   src/extent_completion.cpp
   src/state_alignment.cpp

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "fit_kernels.h"
+#include "selection.h"
 
 namespace cairn::internal {
 namespace {
@@ -30,11 +31,10 @@ void reserveValues(std::vector<double>& v, std::size_t n) {
   if (v.size() < n) v.resize(n);
 }
 
-// Value at fraction f (0..1) of v (reordered).
+// Value at fraction f (0..1) of v (reordered): the k-th smallest, k = floor(f (n - 1)).
 double quantile(Values v, double f) {
   const std::size_t k = static_cast<std::size_t>(std::floor(f * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
+  return kthSmallest(v.data(), v.size(), k);
 }
 
 double median(Values v) { return quantile(v, 0.5); }
