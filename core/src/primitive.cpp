@@ -217,8 +217,17 @@ Primitive Primitive::fromState(PrimitiveType type, const Eigen::VectorXd& state)
 }
 
 std::string Primitive::problem() const {
-  const Eigen::VectorXd s = state();
-  if (!s.allFinite()) return std::string(toString(type())) + " has non-finite values";
+  // Checked for every object of every sampled scene: the state's values in place (no vector).
+  bool finite = false;
+  if (const Box* b = box()) {
+    finite = b->center.allFinite() && b->R_CB.coeffs().allFinite() && b->size.allFinite();
+  } else if (const Cylinder* c = cylinder()) {
+    finite = c->center.allFinite() && c->axis.allFinite() && std::isfinite(c->radius) &&
+             std::isfinite(c->height);
+  } else {
+    finite = sphere()->center.allFinite() && std::isfinite(sphere()->radius);
+  }
+  if (!finite) return std::string(toString(type())) + " has non-finite values";
   if (const Box* b = box()) {
     if (std::abs(b->R_CB.norm() - 1.0) > kUnitTolerance) return "box quaternion is not unit";
     if ((b->size.array() <= 0.0).any()) return "box has a non-positive edge length";

@@ -204,7 +204,7 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
   }
   m.index_of.finish();  // of repeated ids the last object counts
   const int k = options.cone_edges;
-  std::vector<double> cos_phi(k), sin_phi(k);
+  double cos_phi[64], sin_phi[64];  // cone_edges <= 64 (isValid)
   for (int j = 0; j < k; ++j) {
     const double phi = 2.0 * M_PI * j / k;
     cos_phi[j] = std::cos(phi);
@@ -244,6 +244,11 @@ EquilibriumCheck::EquilibriumCheck(EquilibriumCheck&&) noexcept = default;
 EquilibriumCheck& EquilibriumCheck::operator=(EquilibriumCheck&&) noexcept = default;
 
 const std::vector<Contact>& EquilibriumCheck::contacts() const { return impl_->contacts; }
+
+std::vector<Contact> EquilibriumCheck::releaseContacts() && {
+  impl_->prepared.clear();
+  return std::move(impl_->contacts);
+}
 
 EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   const Impl& m = *impl_;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -26,8 +25,8 @@ class Analysis {
   Analysis(const Scene& scene, const SupportAnalysisOptions& options)
       : scene_(scene),
         options_(options),
-        contacts_(findContacts(scene, options.contact)),
-        eq_(scene, contacts_, options.equilibrium) {
+        eq_(scene, findContacts(scene, options.contact), options.equilibrium),
+        contacts_(eq_.contacts()) {
     rel_.method = options.method;
     rel_.objects.reserve(scene.objects.size());
     index_.reset(scene.objects.size());
@@ -147,11 +146,16 @@ class Analysis {
       if (id == kTableId) return -1;
       return full_.objects[at(id)].component;
     };
-    std::map<int, bool> implied;  // component of full_ -> all its wanted objects implied
+    // (component of full_, all its wanted objects implied); a few components
+    std::vector<std::pair<int, bool>> implied;
+    auto impliedOf = [&](int comp) {
+      return std::find_if(implied.begin(), implied.end(),
+                          [comp](const auto& c) { return c.first == comp; });
+    };
     for (int b : *wanted) {
       const int comp = componentOf(b);
       if (comp < 0) return;  // not expected: b is motionless in full_
-      if (implied.count(comp)) continue;
+      if (impliedOf(comp) != implied.end()) continue;
       bool ok = true;
       double total = 0.0;
       for (const auto& o : full_.objects) {
@@ -165,19 +169,24 @@ class Analysis {
         const bool acts = componentOf(a) == comp || componentOf(other) == comp;
         if (acts && !(full_.contact_force[k] == 0.0)) ok = false;
       }
-      implied[comp] = ok;
+      implied.emplace_back(comp, ok);
     }
     wanted->erase(std::remove_if(wanted->begin(), wanted->end(),
-                                 [&](int b) { return implied.at(componentOf(b)); }),
+                                 [&](int b) { return impliedOf(componentOf(b))->second; }),
                   wanted->end());
   }
 
+  // Adds the edge a -> b unless there is one (the first kind stays).
   void addEdge(int a, int b, SupportEdge::Kind kind) {
+    const auto it = std::find_if(edges_.begin(), edges_.end(), [&](const SupportEdge& e) {
+      return e.supporter == a && e.supported == b;
+    });
+    if (it != edges_.end()) return;
     SupportEdge e;
     e.supporter = a;
     e.supported = b;
     e.kind = kind;
-    edges_.insert({{a, b}, e});
+    edges_.push_back(e);
   }
 
   void runStaticEquilibrium() {
@@ -192,6 +201,18 @@ class Analysis {
     }
   }
 
+  // runSupportPolygon's per-object lists (one analysis per Monte Carlo sample: their storage is
+  // this thread's, reused from sample to sample).
+  struct PolygonStep {
+    std::vector<detail::Polygon2> bottom_points;
+    std::vector<std::vector<int>> bottom_supporters, touching;
+    detail::PolygonScratch polygon_scratch;
+  };
+  [[gnu::noinline]] static PolygonStep& polygonStep() {
+    thread_local PolygonStep step;
+    return step;
+  }
+
   void runSupportPolygon() {
     const Eigen::Vector3d g = scene_.gravity.normalized();
     const Eigen::Vector3d up = -g;
@@ -199,10 +220,19 @@ class Analysis {
     Eigen::Vector3d t1, t2;
     detail::planeBasis(g, Eigen::Vector3d(0.31, 0.57, 0.76), &t1, &t2);
     const size_t n = rel_.objects.size();
-    std::vector<detail::Polygon2> bottom_points(n);
-    // Per object: its bottom supporters and the bodies it touches (few each: small vectors,
-    // not sets, as one analysis runs per Monte Carlo sample).
-    std::vector<std::vector<int>> bottom_supporters(n), touching(n);
+    // Per object: the points of its bottom contacts, its bottom supporters and the bodies it
+    // touches (few each: small vectors, not sets).
+    PolygonStep& step = polygonStep();
+    auto fresh = [n](auto* lists) {
+      if (lists->size() < n) lists->resize(n);
+      for (size_t i = 0; i < n; ++i) (*lists)[i].clear();
+    };
+    fresh(&step.bottom_points);
+    fresh(&step.bottom_supporters);
+    fresh(&step.touching);
+    std::vector<detail::Polygon2>& bottom_points = step.bottom_points;
+    std::vector<std::vector<int>>&bottom_supporters = step.bottom_supporters,
+    &touching = step.touching;
     auto insert = [](std::vector<int>* v, int id) {
       if (std::find(v->begin(), v->end(), id) == v->end()) v->push_back(id);
     };
@@ -221,65 +251,86 @@ class Analysis {
       if (c.body_a != kTableId) insert(&touching[at(c.body_a)], c.body_b);
       insert(&touching[at(c.body_b)], c.body_a);
     }
-    // Top-down candidates where the centre of mass is outside the support polygon.
-    std::map<int, std::vector<int>> candidates;  // supporter -> supported
-    detail::PolygonScratch polygon_scratch;
+    // The pairs (A, B) to test, with their kind: top-down candidates A touching B where B's
+    // centre of mass is outside its support polygon, then (verify_bottom_up) the bottom-up
+    // edges, whose kind replaces a candidate's.
+    using Tested = std::pair<std::pair<int, int>, SupportEdge::Kind>;
+    std::vector<Tested> tested;
     for (size_t i = 0; i < n; ++i) {
       const auto& o = scene_.objects[i];
       if (!movable(o.id) || rel_.objects[i].floating) continue;
       detail::Polygon2& polygon = bottom_points[i];  // not needed after its hull
-      detail::convexHullInPlace(&polygon, 1e-6, &polygon_scratch);
+      detail::convexHullInPlace(&polygon, 1e-6, &step.polygon_scratch);
       const Eigen::Vector3d c = o.primitive.center();
       const double inside = detail::signedDistanceInside(polygon, {t1.dot(c), t2.dot(c)});
       if (inside >= options_.polygon_margin) continue;
       rel_.objects[i].outside_support_polygon = true;
-      std::sort(touching[i].begin(), touching[i].end());  // in id order, as a set iterates
+      const auto& below = bottom_supporters[i];
       for (int a : touching[i]) {
-        const auto& below = bottom_supporters[i];
-        if (std::find(below.begin(), below.end(), a) == below.end()) candidates[a].push_back(o.id);
+        if (std::find(below.begin(), below.end(), a) == below.end()) {
+          tested.push_back({{a, o.id}, SupportEdge::Kind::kTopDown});
+        }
       }
     }
     const int hood = options_.neighborhood;
     if (options_.report_motionless) solveFull({}, -1);
     // Step 3: B's equilibrium in the scene (one LP over all candidates' neighbourhoods), then
     // one removal LP per supporter A for its candidates B that are motionless.
-    std::map<std::pair<int, int>, SupportEdge::Kind> tested;  // (a, b) -> kind
-    for (const auto& [a, bs] : candidates) {
-      for (int b : bs) tested[{a, b}] = SupportEdge::Kind::kTopDown;
-    }
     if (options_.verify_bottom_up) {
-      for (const auto& [key, e] : edges_) tested[key] = SupportEdge::Kind::kBottomUp;
+      for (const SupportEdge& e : edges_) {
+        tested.push_back({{e.supporter, e.supported}, SupportEdge::Kind::kBottomUp});
+      }
     }
     if (tested.empty()) return;
-    std::map<int, std::vector<int>> by_supporter;
-    std::set<int> checked;
-    for (const auto& [key, kind] : tested) {
-      by_supporter[key.first].push_back(key.second);
-      checked.insert(key.second);
+    // In (A, B) order, one entry per pair: the last added (a bottom-up edge over a candidate).
+    std::stable_sort(tested.begin(), tested.end(),
+                     [](const Tested& x, const Tested& y) { return x.first < y.first; });
+    size_t unique = 0;
+    for (size_t i = 0; i < tested.size(); ++i) {
+      if (i + 1 < tested.size() && tested[i + 1].first == tested[i].first) continue;
+      tested[unique++] = tested[i];
     }
+    tested.resize(unique);
     if (hood >= 0 || !options_.report_motionless) {
-      solveFull({checked.begin(), checked.end()}, hood, /*report=*/!options_.report_motionless);
+      std::vector<int> checked;
+      checked.reserve(tested.size());
+      for (const Tested& t : tested) checked.push_back(t.first.second);
+      std::sort(checked.begin(), checked.end());
+      checked.erase(std::unique(checked.begin(), checked.end()), checked.end());
+      solveFull(checked, hood, /*report=*/!options_.report_motionless);
     }
-    std::set<std::pair<int, int>> falls;  // B motionless, but not once A is removed
-    for (const auto& [a, bs] : by_supporter) {
-      for (int b : removalTest(a, bs, hood)) falls.insert({a, b});
+    std::vector<std::pair<int, int>> falls;  // B motionless, but not once A is removed
+    std::vector<int> bs;
+    for (size_t i = 0; i < tested.size();) {  // per supporter A, its B in order
+      const int a = tested[i].first.first;
+      bs.clear();
+      for (; i < tested.size() && tested[i].first.first == a; ++i) bs.push_back(tested[i].first.second);
+      for (int b : removalTest(a, bs, hood)) falls.emplace_back(a, b);
     }
-    for (const auto& [key, kind] : tested) {
-      const bool edge = falls.count(key) > 0;
-      if (kind == SupportEdge::Kind::kTopDown && edge) addEdge(key.first, key.second, kind);
-      if (kind == SupportEdge::Kind::kBottomUp && !edge) edges_.erase(key);
+    std::sort(falls.begin(), falls.end());
+    for (const Tested& t : tested) {
+      const bool edge = std::binary_search(falls.begin(), falls.end(), t.first);
+      const int a = t.first.first, b = t.first.second;
+      if (t.second == SupportEdge::Kind::kTopDown && edge) addEdge(a, b, t.second);
+      if (t.second == SupportEdge::Kind::kBottomUp && !edge) {
+        edges_.erase(std::remove_if(edges_.begin(), edges_.end(),
+                                    [&](const SupportEdge& e) {
+                                      return e.supporter == a && e.supported == b;
+                                    }),
+                     edges_.end());
+      }
     }
   }
 
   void finish() {
-    std::set<int> supported;
-    for (const auto& [key, e] : edges_) {
-      rel_.edges.push_back(e);
-      supported.insert(key.second);
-    }
+    std::sort(edges_.begin(), edges_.end());
+    std::vector<int> supported;
+    for (const SupportEdge& e : edges_) supported.push_back(e.supported);
+    std::sort(supported.begin(), supported.end());
+    rel_.edges = std::move(edges_);
     for (auto& s : rel_.objects) {
       if (s.fixed) continue;
-      s.unsupported = supported.count(s.id) == 0;
+      s.unsupported = !std::binary_search(supported.begin(), supported.end(), s.id);
       if (s.floating) {
         rel_.warnings.push_back("object " + std::to_string(s.id) +
                                 " touches nothing (floating): unsupported");
@@ -293,17 +344,17 @@ class Analysis {
         rel_.warnings.push_back(std::move(w));
       }
     }
-    rel_.contacts = std::move(contacts_);  // the last use
+    rel_.contacts = std::move(eq_).releaseContacts();  // the last use of eq_ and contacts_
   }
 
   const Scene& scene_;
   const SupportAnalysisOptions& options_;
-  std::vector<Contact> contacts_;
   EquilibriumCheck eq_;
+  const std::vector<Contact>& contacts_;  // eq_'s
   EquilibriumResult full_;
   SupportRelation rel_;
   detail::ObjectIndex index_;  // id -> scene index
-  std::map<std::pair<int, int>, SupportEdge> edges_;
+  std::vector<SupportEdge> edges_;  // one per (supporter, supported)
 };
 
 }  // namespace

@@ -137,6 +137,9 @@ class EquilibriumCheck {
   EquilibriumResult check(const EquilibriumQuery& query = {}) const;
 
   const std::vector<Contact>& contacts() const;
+  /// Moves the contacts out (for a caller that keeps them after its last check); the checker
+  /// is left without contacts and must not be asked again.
+  std::vector<Contact> releaseContacts() &&;
 
  private:
   struct Impl;
