@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <numeric>
 #include <string>
 #include <unordered_map>
@@ -33,24 +35,7 @@ struct PreparedContact {
   int edge0 = 0;  // its cone_edges edges start at Impl::edges[edge0]
 };
 
-// Per-thread work space of check(): the LPs are tiny and many (one analysis per Monte Carlo
-// sample asks several), so their buffers are reused instead of allocated per LP.
-struct Scratch {
-  std::vector<char> removed, fixed, wanted, grounded, selected;  // per object of a query
-  std::vector<int> parent, hops, frontier;
-  std::vector<std::vector<int>> members, component_contacts;
-  std::vector<int> local;
-  std::vector<CoinBigIndex> start, no_entries;
-  std::vector<int> index;
-  std::vector<double> value, col_lb, col_ub, obj, rhs;
-  std::vector<int> key, basis, contact_column;
-  std::vector<double> force_scale, torque_scale;  // per object of the LP being built
-  std::vector<double> residual, force, bounds;  // of the last decided LP; relaxation bounds
-  std::vector<int> one, touching;
-  detail::LpCertificate certificate;
-};
-
-// The optimal bases of earlier LPs (this thread), by the structure of their LP: the component's
+// The optimal bases of earlier LPs (LpBasisCache), by the structure of their LP: the component's
 // objects and, per contact in column order, its bodies and which of them move. A basis is kept
 // by what its columns mean (a force column by its contact, cone edge and contact point, a slack
 // or row logical by its row), and mapped onto a later LP of the same structure with the nearest
@@ -65,18 +50,76 @@ struct BasisItem {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // kForce: the contact point
 };
 
-struct BasisCache {
-  // The most recent first. On test57 (m = 1000) a key rarely collects more than 16 distinct
-  // optimal bases, and the 9th to 16th still decide LPs that CLP would otherwise solve
-  // (graph stage 1336 -> 1290 M instructions against 8).
+using Basis = std::vector<BasisItem>;
+// The bases of one LP structure, the most recent (or last successful) first. A basis is never
+// changed once kept, so a list copied out of the cache stays valid without the lock.
+using BasisList = std::vector<std::shared_ptr<const Basis>>;
+
+// Per-thread work space of check(): the LPs are tiny and many (one analysis per Monte Carlo
+// sample asks several), so their buffers are reused instead of allocated per LP.
+struct Scratch {
+  std::vector<char> removed, fixed, wanted, grounded, selected;  // per object of a query
+  std::vector<int> parent, hops, frontier;
+  std::vector<std::vector<int>> members, component_contacts;
+  std::vector<int> local;
+  std::vector<CoinBigIndex> start, no_entries;
+  std::vector<int> index;
+  std::vector<double> value, col_lb, col_ub, obj, rhs;
+  std::vector<int> key, basis, contact_column;
+  BasisList bases;  // the bases of the LP's key, copied out of the cache
+  std::vector<double> force_scale, torque_scale;  // per object of the LP being built
+  std::vector<double> residual, force, bounds;  // of the last decided LP; relaxation bounds
+  std::vector<int> one, touching;
+  detail::LpCertificate certificate;
+};
+
+}  // namespace
+
+class LpBasisCache {
+ public:
+  // On test57 (m = 1000) a key rarely collects more than 16 distinct optimal bases, and the
+  // 9th to 16th still decide LPs that CLP would otherwise solve (graph stage 1336 -> 1290 M
+  // instructions against 8).
   static constexpr int kBasesPerKey = 16;
-  struct Entry {
-    std::vector<int> key;
-    std::vector<std::vector<BasisItem>> bases;
-  };
-  std::unordered_map<std::uint64_t, Entry> entries;
   static constexpr size_t kMaxEntries = 1 << 14;
 
+  // The bases kept for `key` into *out (empty when there are none).
+  void find(const std::vector<int>& key, BasisList* out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = entries_.find(hash(key));
+    if (it != entries_.end() && it->second.key == key) {
+      *out = it->second.bases;
+    } else {
+      out->clear();
+    }
+  }
+  // `basis` (one of key's) decided an LP: it is tried first next time.
+  void promote(const std::vector<int>& key, const std::shared_ptr<const Basis>& basis) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = entries_.find(hash(key));
+    if (it == entries_.end() || it->second.key != key) return;
+    BasisList& bases = it->second.bases;
+    const auto at = std::find(bases.begin(), bases.end(), basis);
+    if (at != bases.end()) std::rotate(bases.begin(), at, at + 1);
+  }
+  // A new front basis of `key` (the oldest dropped beyond kBasesPerKey).
+  void push(const std::vector<int>& key, std::shared_ptr<const Basis> basis) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (entries_.size() >= kMaxEntries) entries_.clear();
+    Entry& e = entries_[hash(key)];
+    if (e.key != key) {
+      e.key = key;
+      e.bases.clear();
+    }
+    if (static_cast<int>(e.bases.size()) == kBasesPerKey) e.bases.pop_back();
+    e.bases.insert(e.bases.begin(), std::move(basis));
+  }
+
+ private:
+  struct Entry {
+    std::vector<int> key;
+    BasisList bases;
+  };
   static std::uint64_t hash(const std::vector<int>& key) {
     std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the 32-bit words
     for (int v : key) {
@@ -85,26 +128,18 @@ struct BasisCache {
     }
     return h;
   }
-  std::vector<std::vector<BasisItem>>* find(const std::vector<int>& key) {
-    auto it = entries.find(hash(key));
-    return it != entries.end() && it->second.key == key ? &it->second.bases : nullptr;
-  }
-  // A new front entry of the bases of `key` (the oldest dropped beyond kBasesPerKey).
-  std::vector<BasisItem>* push(const std::vector<int>& key) {
-    if (entries.size() >= kMaxEntries) entries.clear();
-    Entry& e = entries[hash(key)];
-    if (e.key != key) {
-      e.key = key;
-      e.bases.clear();
-    }
-    if (static_cast<int>(e.bases.size()) < kBasesPerKey) e.bases.emplace_back();
-    std::rotate(e.bases.rbegin(), e.bases.rbegin() + 1, e.bases.rend());
-    return &e.bases.front();
-  }
+
+  std::mutex mutex_;
+  std::unordered_map<std::uint64_t, Entry> entries_;
 };
 
-[[gnu::noinline]] BasisCache& threadBasisCache() {
-  thread_local BasisCache cache;
+std::shared_ptr<LpBasisCache> makeLpBasisCache() { return std::make_shared<LpBasisCache>(); }
+
+namespace {
+
+// The cache of checks without a shared one: this thread's.
+[[gnu::noinline]] LpBasisCache& threadBasisCache() {
+  thread_local LpBasisCache cache;
   return cache;
 }
 
@@ -389,12 +424,12 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         key.push_back((is_movable(c.a) ? 2 : 0) + (is_movable(c.b) ? 1 : 0));
       }
     }
+    LpBasisCache& cache = m.options.basis_cache ? *m.options.basis_cache : threadBasisCache();
+    BasisList& bases = scratch.bases;
+    bases.clear();
+    if (reuse_bases && certify) cache.find(key, &bases);
     // Certify only, and no basis of this structure kept: nothing to try (the LP is not built).
-    if (!solve && !(reuse_bases && certify)) return Outcome::kUndecided;
-    if (!solve) {
-      const std::vector<std::vector<BasisItem>>* bases = threadBasisCache().find(key);
-      if (!bases || bases->empty()) return Outcome::kUndecided;
-    }
+    if (!solve && bases.empty()) return Outcome::kUndecided;
     // Build the LP (column-major).
     std::vector<int>& local = scratch.local;  // scene index -> index in the component
     local.resize(n);
@@ -540,7 +575,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       }
       return static_cast<int>(out.size()) == rows;
     };
-    auto keepBasis = [&](const std::vector<int>& basis, std::vector<BasisItem>* items) {
+    auto keepBasis = [&](const std::vector<int>& basis, Basis* items) {
       items->clear();
       if (static_cast<int>(basis.size()) != rows) return;
       for (int col : basis) {
@@ -564,9 +599,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         items->push_back(it);
       }
     };
-    if (reuse_bases && certify) {
-      std::vector<std::vector<BasisItem>>* bases = threadBasisCache().find(key);
-      const int tries = bases ? static_cast<int>(bases->size()) : 0;
+    bool warm = false;  // scratch.basis: CLP's start (see below)
+    if (!bases.empty()) {
       detail::ComponentLp lp;
       lp.rows = rows;
       lp.cols = cols;
@@ -577,12 +611,11 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       lp.rhs = rhs.data();
       detail::LpCertificate& cert = scratch.certificate;
       cert.verdict = detail::LpVerdict::kUndecided;
-      for (int t = 0; t < tries; ++t) {
-        if (!mapBasis((*bases)[t])) continue;
+      for (size_t t = 0; t < bases.size(); ++t) {
+        if (!mapBasis(*bases[t])) continue;
         detail::certifyFromBasis(lp, scratch.basis, m.options.tolerance, &cert);
         if (cert.verdict != detail::LpVerdict::kUndecided) {
-          // The basis that worked is tried first next time.
-          std::rotate(bases->begin(), bases->begin() + t, bases->begin() + t + 1);
+          if (t > 0) cache.promote(key, bases[t]);  // tried first next time
           break;
         }
       }
@@ -593,6 +626,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         scratch.residual.assign(cert.residual.begin(), cert.residual.begin() + k);
         return Outcome::kDecided;
       }
+      warm = k == 1 && mapBasis(*bases.front());
     }
     if (!solve) return Outcome::kUndecided;
     std::vector<double>& col_lb = scratch.col_lb;
@@ -630,6 +664,18 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     model.factorization()->forceOtherFactorization(2);
     ClpDualRowDantzig dantzig;
     model.setDualRowPivotAlgorithm(dantzig);
+    if (warm) {
+      model.createStatus();
+      for (int c = 0; c < cols; ++c) model.setColumnStatus(c, ClpSimplex::atLowerBound);
+      for (int r = 0; r < rows; ++r) model.setRowStatus(r, ClpSimplex::atLowerBound);
+      for (int b : scratch.basis) {
+        if (b < cols) {
+          model.setColumnStatus(b, ClpSimplex::basic);
+        } else {
+          model.setRowStatus(b - cols, ClpSimplex::basic);
+        }
+      }
+    }
     // Dual simplex from the all-slack basis (dual feasible: costs >= 0); primal if it did not
     // end at a proven optimum.
     model.dual();
@@ -646,7 +692,9 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     storeForces(x);
     if (reuse_bases) {
       detail::basisOf(model, rows, cols, &scratch.basis);
-      keepBasis(scratch.basis, threadBasisCache().push(key));
+      auto kept = std::make_shared<Basis>();
+      keepBasis(scratch.basis, kept.get());
+      cache.push(key, std::move(kept));
     }
     scratch.residual.assign(k, 0.0);
     for (int j = 0; j < k; ++j) {

@@ -223,6 +223,9 @@ void EquilibriumModel::init(std::vector<std::vector<Contact>> contacts,
   }
   data_.reserve(samples_.size());
   resting_on_.assign(ids_.size(), 0);
+  // The samples' checks share one cache of LP bases, whichever thread asks them.
+  EquilibriumOptions shared = equilibrium;
+  if (!shared.basis_cache) shared.basis_cache = makeLpBasisCache();
   const double cos45 = std::sqrt(0.5);
   for (std::size_t s = 0; s < samples_.size(); ++s) {
     throwInputErrorUnless(
@@ -241,7 +244,7 @@ void EquilibriumModel::init(std::vector<std::vector<Contact>> contacts,
       if (up >= cos45) resting_on_[a] |= objectBit(b);
       if (up <= -cos45) resting_on_[b] |= objectBit(a);
     }
-    d->check = std::make_unique<EquilibriumCheck>(samples_[s], std::move(contacts[s]), equilibrium);
+    d->check = std::make_unique<EquilibriumCheck>(samples_[s], std::move(contacts[s]), shared);
     data_.push_back(std::move(d));
   }
 }

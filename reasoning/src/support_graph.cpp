@@ -146,6 +146,10 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   analysis.method = options.method;
   analysis.report_motionless = false;
   analysis.equilibrium.verdicts_only = true;  // the samples keep only their edges
+  // One cache of LP bases for all samples, on every thread: a structure one thread met decides
+  // the other's LPs too (test57, m = 1000, 2 threads: CLP ran 1074 times with a cache per
+  // thread).
+  if (!analysis.equilibrium.basis_cache) analysis.equilibrium.basis_cache = makeLpBasisCache();
 
   const int m = options.samples;
   std::vector<SampleOutcome> outcomes(m);

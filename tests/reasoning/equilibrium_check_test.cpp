@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "cairn/core/error.h"
 #include "cairn/reasoning/contact_detector.h"
@@ -187,6 +188,32 @@ TEST(EquilibriumCheck, NoReuseWithAnIterationLimit) {
   EquilibriumOptions reuse;
   check(s, reuse);
   EXPECT_EQ(check(s, reuse).lp_certified, 1);  // the same LP again: its own basis decides
+}
+
+// A cache given in the options serves every check that holds it, on any thread; without one,
+// each thread keeps its own.
+TEST(EquilibriumCheck, SharedBasisCacheServesOtherThreads) {
+  Scene s = tableScene();
+  addObject(&s, 2, makeBox({0, 0, 0.05}, {0.1, 0.1, 0.1}));
+  addObject(&s, 3, makeBox({0.01, 0, 0.13}, {0.1, 0.1, 0.06}));  // stacked
+  const auto contacts = findContacts(s);
+  auto onNewThread = [&](const EquilibriumOptions& o) {
+    EquilibriumResult r;
+    std::thread([&] { r = EquilibriumCheck(s, contacts, o).check(); }).join();
+    return r;
+  };
+  EquilibriumOptions shared;
+  shared.basis_cache = makeLpBasisCache();
+  const EquilibriumResult first = onNewThread(shared), second = onNewThread(shared);
+  EXPECT_EQ(first.lp_certified, 0);
+  EXPECT_EQ(second.lp_certified, second.lp_solved);  // the first thread's bases decide
+  EXPECT_GT(second.lp_solved, 0);
+  const EquilibriumResult own1 = onNewThread({}), own2 = onNewThread({});
+  EXPECT_EQ(own1.lp_certified, 0);
+  EXPECT_EQ(own2.lp_certified, 0);  // a new thread: an empty cache of its own
+  for (const EquilibriumResult* r : {&first, &second, &own1, &own2}) {
+    EXPECT_TRUE(r->motionless(2) && r->motionless(3));
+  }
 }
 
 TEST(EquilibriumCheck, InvalidInput) {

@@ -30,6 +30,12 @@
 
 namespace cairn {
 
+/// The optimal LP bases that EquilibriumOptions::reuse_bases keeps, by LP structure, for the
+/// checks that share it (from any thread: access is locked). Opaque; bounded in size.
+class LpBasisCache;
+/// A new, empty cache.
+std::shared_ptr<LpBasisCache> makeLpBasisCache();
+
 /// Options of the equilibrium check.
 struct EquilibriumOptions {
   double friction = 0.5;             ///< Coulomb friction coefficient mu (>= 0), every contact
@@ -61,6 +67,10 @@ struct EquilibriumOptions {
   /// forces of the component are not set (-1). The relaxations are decided like other LPs
   /// (cached bases, else CLP). Otherwise the component's LP goes to CLP as usual.
   bool verdicts_only = false;
+  /// Where reuse_bases keeps and finds its bases: this cache, shared by every check that holds
+  /// it (e.g. the analyses of one support graph's samples, on all its threads), or, when null,
+  /// a cache of the calling thread. The verdicts do not depend on it (see reuse_bases).
+  std::shared_ptr<LpBasisCache> basis_cache;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
