@@ -66,16 +66,15 @@ struct Scratch {
   std::vector<int> index;
   std::vector<double> value, col_lb, col_ub, obj, rhs;
   std::vector<int> key, basis, contact_column;
-  BasisList bases;  // the bases of the LP's key, copied out of the cache
+  BasisList bases;  // the bases of the LP's key copied out of the shared cache
   std::vector<double> force_scale, torque_scale;  // per object of the LP being built
   std::vector<double> residual, force, bounds;  // of the last decided LP; relaxation bounds
   std::vector<int> one, touching;
   detail::LpCertificate certificate;
 };
 
-}  // namespace
-
-class LpBasisCache {
+// Bases by LP structure (key), not locked.
+class BasisTable {
  public:
   // On test57 (m = 1000) a key rarely collects more than 16 distinct optimal bases, and the
   // 9th to 16th still decide LPs that CLP would otherwise solve (graph stage 1336 -> 1290 M
@@ -83,28 +82,13 @@ class LpBasisCache {
   static constexpr int kBasesPerKey = 16;
   static constexpr size_t kMaxEntries = 1 << 14;
 
-  // The bases kept for `key` into *out (empty when there are none).
-  void find(const std::vector<int>& key, BasisList* out) {
-    std::lock_guard<std::mutex> lock(mutex_);
+  // The bases of `key`, or null.
+  BasisList* find(const std::vector<int>& key) {
     const auto it = entries_.find(hash(key));
-    if (it != entries_.end() && it->second.key == key) {
-      *out = it->second.bases;
-    } else {
-      out->clear();
-    }
-  }
-  // `basis` (one of key's) decided an LP: it is tried first next time.
-  void promote(const std::vector<int>& key, const std::shared_ptr<const Basis>& basis) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = entries_.find(hash(key));
-    if (it == entries_.end() || it->second.key != key) return;
-    BasisList& bases = it->second.bases;
-    const auto at = std::find(bases.begin(), bases.end(), basis);
-    if (at != bases.end()) std::rotate(bases.begin(), at, at + 1);
+    return it != entries_.end() && it->second.key == key ? &it->second.bases : nullptr;
   }
   // A new front basis of `key` (the oldest dropped beyond kBasesPerKey).
   void push(const std::vector<int>& key, std::shared_ptr<const Basis> basis) {
-    std::lock_guard<std::mutex> lock(mutex_);
     if (entries_.size() >= kMaxEntries) entries_.clear();
     Entry& e = entries_[hash(key)];
     if (e.key != key) {
@@ -129,19 +113,45 @@ class LpBasisCache {
     return h;
   }
 
-  std::mutex mutex_;
   std::unordered_map<std::uint64_t, Entry> entries_;
+};
+
+// Every check first tries the bases of its own thread's table, without a lock and without
+// touching the bases' reference counts (which, shared between threads, would move their cache
+// lines from core to core at every LP); only when those decide nothing does it look in the
+// shared cache, if it has one, for bases other threads kept.
+[[gnu::noinline]] BasisTable& threadBasisTable() {
+  thread_local BasisTable table;
+  return table;
+}
+
+}  // namespace
+
+class LpBasisCache {
+ public:
+  // The bases kept for `key` into *out (empty when there are none).
+  void copy(const std::vector<int>& key, BasisList* out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const BasisList* bases = table_.find(key);
+    if (bases) {
+      *out = *bases;
+    } else {
+      out->clear();
+    }
+  }
+  void push(const std::vector<int>& key, std::shared_ptr<const Basis> basis) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    table_.push(key, std::move(basis));
+  }
+
+ private:
+  std::mutex mutex_;
+  BasisTable table_;
 };
 
 std::shared_ptr<LpBasisCache> makeLpBasisCache() { return std::make_shared<LpBasisCache>(); }
 
 namespace {
-
-// The cache of checks without a shared one: this thread's.
-[[gnu::noinline]] LpBasisCache& threadBasisCache() {
-  thread_local LpBasisCache cache;
-  return cache;
-}
 
 // This thread's Scratch. Out of line: references into a thread_local object that the compiler
 // can see through cost a TLS address lookup at every use in the LP-building loops.
@@ -424,12 +434,32 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         key.push_back((is_movable(c.a) ? 2 : 0) + (is_movable(c.b) ? 1 : 0));
       }
     }
-    LpBasisCache& cache = m.options.basis_cache ? *m.options.basis_cache : threadBasisCache();
-    BasisList& bases = scratch.bases;
-    bases.clear();
-    if (reuse_bases && certify) cache.find(key, &bases);
+    // The bases to try: this thread's for the key (`mine`), then the shared cache's others
+    // (`theirs`, copied out when mine decide nothing).
+    BasisTable& table = threadBasisTable();
+    LpBasisCache* const shared = m.options.basis_cache.get();
+    BasisList* const mine = reuse_bases && certify ? table.find(key) : nullptr;
+    BasisList& theirs = scratch.bases;
+    theirs.clear();
+    bool fetched = false;
+    auto fetchTheirs = [&] {
+      if (fetched || !shared || !(reuse_bases && certify)) return;
+      fetched = true;
+      shared->copy(key, &theirs);
+      if (mine) {
+        theirs.erase(std::remove_if(theirs.begin(), theirs.end(),
+                                    [&](const auto& b) {
+                                      return std::find(mine->begin(), mine->end(), b) !=
+                                             mine->end();
+                                    }),
+                     theirs.end());
+      }
+    };
     // Certify only, and no basis of this structure kept: nothing to try (the LP is not built).
-    if (!solve && bases.empty()) return Outcome::kUndecided;
+    if (!solve && (!mine || mine->empty())) {
+      fetchTheirs();
+      if (theirs.empty()) return Outcome::kUndecided;
+    }
     // Build the LP (column-major).
     std::vector<int>& local = scratch.local;  // scene index -> index in the component
     local.resize(n);
@@ -600,7 +630,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       }
     };
     bool warm = false;  // scratch.basis: CLP's start (see below)
-    if (!bases.empty()) {
+    if (reuse_bases && certify) {
       detail::ComponentLp lp;
       lp.rows = rows;
       lp.cols = cols;
@@ -611,13 +641,22 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       lp.rhs = rhs.data();
       detail::LpCertificate& cert = scratch.certificate;
       cert.verdict = detail::LpVerdict::kUndecided;
-      for (size_t t = 0; t < bases.size(); ++t) {
-        if (!mapBasis(*bases[t])) continue;
-        detail::certifyFromBasis(lp, scratch.basis, m.options.tolerance, &cert);
-        if (cert.verdict != detail::LpVerdict::kUndecided) {
-          if (t > 0) cache.promote(key, bases[t]);  // tried first next time
-          break;
+      // The first of `bases` that decides the LP, or -1.
+      auto decide = [&](const BasisList& bases) -> int {
+        for (size_t t = 0; t < bases.size(); ++t) {
+          if (!mapBasis(*bases[t])) continue;
+          detail::certifyFromBasis(lp, scratch.basis, m.options.tolerance, &cert);
+          if (cert.verdict != detail::LpVerdict::kUndecided) return static_cast<int>(t);
         }
+        return -1;
+      };
+      const int t = mine ? decide(*mine) : -1;
+      if (t > 0) {  // tried first next time
+        std::rotate(mine->begin(), mine->begin() + t, mine->begin() + t + 1);
+      } else if (t < 0) {
+        fetchTheirs();
+        const int u = decide(theirs);
+        if (u >= 0) table.push(key, theirs[static_cast<size_t>(u)]);  // now mine too
       }
       if (cert.verdict != detail::LpVerdict::kUndecided) {
         ++result.lp_solved;
@@ -626,7 +665,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         scratch.residual.assign(cert.residual.begin(), cert.residual.begin() + k);
         return Outcome::kDecided;
       }
-      warm = k == 1 && mapBasis(*bases.front());
+      const BasisList* start_from = mine && !mine->empty() ? mine : &theirs;
+      warm = k == 1 && !start_from->empty() && mapBasis(*start_from->front());
     }
     if (!solve) return Outcome::kUndecided;
     std::vector<double>& col_lb = scratch.col_lb;
@@ -694,7 +734,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       detail::basisOf(model, rows, cols, &scratch.basis);
       auto kept = std::make_shared<Basis>();
       keepBasis(scratch.basis, kept.get());
-      cache.push(key, std::move(kept));
+      if (shared) shared->push(key, kept);
+      table.push(key, std::move(kept));
     }
     scratch.residual.assign(k, 0.0);
     for (int j = 0; j < k; ++j) {
