@@ -215,15 +215,19 @@ class Detector {
     return true;
   }
 
-  // Working features and polygons of the const queries above (one detector per call, used by
-  // one thread).
+  // Working features and polygons of the queries above: this thread's, so that their storage
+  // outlives the detector (one per sampled scene) and is not grown again for every scene.
   struct Polygons {
     std::vector<Eigen::Vector3d> fa, fb;
     std::vector<double> area;  // decimate()'s
     detail::PolygonScratch scratch;
     Polygon2 a, b, region, clipped;
   };
-  mutable Polygons poly_;
+  [[gnu::noinline]] static Polygons& threadPolygons() {
+    thread_local Polygons polygons;
+    return polygons;
+  }
+  Polygons& poly_ = threadPolygons();
 
   const Scene& scene_;
   const ContactOptions& options_;

@@ -148,8 +148,13 @@ void convexHullInPlace(Polygon2* points_io, double eps, PolygonScratch* scratch)
   std::sort(points.begin(), points.end(), [](const Point2& p, const Point2& q) {
     return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y());
   });
+  // Coincident: closer than 1e-14. The square root only where the squared distance is not
+  // clearly above 1e-28 (sqrt is correctly rounded: a square 1e-7 above it has a root > 1e-14).
   points.erase(std::unique(points.begin(), points.end(),
-                           [](const Point2& p, const Point2& q) { return (p - q).norm() < 1e-14; }),
+                           [](const Point2& p, const Point2& q) {
+                             const double sq = (p - q).squaredNorm();
+                             return sq < 1.0000001e-28 && std::sqrt(sq) < 1e-14;
+                           }),
                points.end());
   // `hull` is *points_io from here on; the chain is built in the scratch.
   Polygon2& hull = points;
@@ -227,8 +232,13 @@ void convexHullInPlace(Polygon2* points_io, double eps, PolygonScratch* scratch)
     for (size_t i = 0; i < hull.size() && hull.size() > 3; ++i) {
       const Point2& p = hull[(i + hull.size() - 1) % hull.size()];
       const Point2& q = hull[(i + 1) % hull.size()];
-      const double len = (q - p).norm();
-      if (len > 0.0 && -cross(q - p, hull[i] - p) / len < eps) {
+      // -cross / len < eps, len = |q - p|: skipped without the square root where -cross
+      // exceeds eps times the L1 length (>= len) by more than the rounding can make up.
+      const Point2 d = q - p;
+      const double c = -cross(d, hull[i] - p);
+      if (c > eps * (std::abs(d.x()) + std::abs(d.y())) * (1.0 + 1e-12)) continue;
+      const double len = d.norm();
+      if (len > 0.0 && c / len < eps) {
         hull.erase(hull.begin() + static_cast<std::ptrdiff_t>(i));
         changed = true;
       }
