@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <vector>
 #include <utility>
 
 namespace cairn::internal {
@@ -209,6 +210,80 @@ __attribute__((target("avx2"))) std::size_t selectMomentsAvx2(const double* x, c
   return count;
 }
 
+// selectMomentsAvx2 for two queries at once over the same points: each point is loaded and
+// offset once per query, and the two queries' sums are two independent chains (one query's
+// additions wait for each other, four cycles apart; two queries fill those cycles). Each
+// query's sums get the same operations in the same order as selectMomentsAvx2's; qa / qb,
+// r2, state_a / state_b as there; returns the two counts in *count_a, *count_b.
+__attribute__((target("avx2"))) void selectMoments2Avx2(const double* x, const double* y,
+                                                        const double* z, const double* xyz1,
+                                                        std::size_t b, std::size_t e,
+                                                        const double* qa, const double* qb,
+                                                        double r2, double* state_a,
+                                                        double* state_b, std::size_t* count_a,
+                                                        std::size_t* count_b) {
+  const __m256d rr = _mm256_set1_pd(r2);
+  const double q4a_[4] = {qa[0], qa[1], qa[2], 0.0}, q4b_[4] = {qb[0], qb[1], qb[2], 0.0};
+  const __m256d q4a = _mm256_loadu_pd(q4a_), q4b = _mm256_loadu_pd(q4b_);
+  __m256d aa = _mm256_loadu_pd(state_a), ba = _mm256_loadu_pd(state_a + 4);
+  __m256d ab = _mm256_loadu_pd(state_b), bb = _mm256_loadu_pd(state_b + 4);
+  __m256d ca = _mm256_set_pd(0.0, state_a[8], 0.0, 0.0);
+  __m256d cb = _mm256_set_pd(0.0, state_b[8], 0.0, 0.0);
+  std::size_t na = 0, nb = 0, j = b;
+// One point's step into one query's sums (as CAIRN_ADD_MOMENTS).
+#define CAIRN_ADD_MOMENTS_TO(i, q4, a, bq, c, n)                                \
+  {                                                                             \
+    const __m256d d = _mm256_sub_pd(_mm256_loadu_pd(xyz1 + 4 * (i)), q4);       \
+    const __m256d d0 = _mm256_permute4x64_pd(d, 0x00);                          \
+    const __m256d u = _mm256_permute4x64_pd(d, 0x65);                           \
+    const __m256d v = _mm256_permute4x64_pd(d, 0xE9);                           \
+    a = _mm256_add_pd(a, _mm256_mul_pd(d0, d));                                 \
+    bq = _mm256_add_pd(bq, _mm256_mul_pd(u, v));                                \
+    c = _mm256_add_pd(c, d);                                                    \
+    ++n;                                                                        \
+  }
+  // The squared distances of points j..j+3 from query q, as selectMomentsAvx2 computes them.
+  auto near4 = [&](const double* q, std::size_t at) __attribute__((target("avx2"))) {
+    const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(x + at), _mm256_set1_pd(q[0]));
+    const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(y + at), _mm256_set1_pd(q[1]));
+    const __m256d ez = _mm256_sub_pd(_mm256_loadu_pd(z + at), _mm256_set1_pd(q[2]));
+    const __m256d d2 = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)), _mm256_mul_pd(ez, ez));
+    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rr, _CMP_LT_OQ)));
+  };
+  for (; j + 4 <= e; j += 4) {
+    unsigned mask_a = near4(qa, j), mask_b = near4(qb, j);
+    while (mask_a != 0 && mask_b != 0) {  // interleaved: independent chains
+      CAIRN_ADD_MOMENTS_TO(j + static_cast<std::size_t>(__builtin_ctz(mask_a)), q4a, aa, ba, ca, na)
+      CAIRN_ADD_MOMENTS_TO(j + static_cast<std::size_t>(__builtin_ctz(mask_b)), q4b, ab, bb, cb, nb)
+      mask_a &= mask_a - 1;
+      mask_b &= mask_b - 1;
+    }
+    for (; mask_a != 0; mask_a &= mask_a - 1)
+      CAIRN_ADD_MOMENTS_TO(j + static_cast<std::size_t>(__builtin_ctz(mask_a)), q4a, aa, ba, ca, na)
+    for (; mask_b != 0; mask_b &= mask_b - 1)
+      CAIRN_ADD_MOMENTS_TO(j + static_cast<std::size_t>(__builtin_ctz(mask_b)), q4b, ab, bb, cb, nb)
+  }
+  for (; j < e; ++j) {
+    const double exa = x[j] - qa[0], eya = y[j] - qa[1], eza = z[j] - qa[2];
+    if ((exa * exa + eya * eya) + eza * eza < r2) CAIRN_ADD_MOMENTS_TO(j, q4a, aa, ba, ca, na)
+    const double exb = x[j] - qb[0], eyb = y[j] - qb[1], ezb = z[j] - qb[2];
+    if ((exb * exb + eyb * eyb) + ezb * ezb < r2) CAIRN_ADD_MOMENTS_TO(j, q4b, ab, bb, cb, nb)
+  }
+#undef CAIRN_ADD_MOMENTS_TO
+  _mm256_storeu_pd(state_a, aa);
+  _mm256_storeu_pd(state_a + 4, ba);
+  _mm256_storeu_pd(state_b, ab);
+  _mm256_storeu_pd(state_b + 4, bb);
+  double cv[4];
+  _mm256_storeu_pd(cv, ca);
+  state_a[8] = cv[2];
+  _mm256_storeu_pd(cv, cb);
+  state_b[8] = cv[2];
+  *count_a += na;
+  *count_b += nb;
+}
+
 MomentsFn moments() {
   static const MomentsFn fn = cpuHasAvx2() ? momentsAvx2 : momentsScalar;
   return fn;
@@ -302,6 +377,21 @@ class CellGrid {
   // bounding box is nearer to q than the radius (squared gap < r2).
   template <class Fn>
   void forEachNearCell(const double q3[3], double r2, Fn&& fn) const {
+    forEachNearCell2(q3, q3, r2, std::forward<Fn>(fn));
+  }
+
+  // The same for two queries in one cell: the cells that either keeps, once each.
+  template <class Fn>
+  void forEachNearCell2(const double q3[3], const double p3[3], double r2, Fn&& fn) const {
+    auto gap2 = [](const Cell& cell, const double* q) {
+      double g2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double below = cell.lo[a] - q[a], above = q[a] - cell.hi[a];
+        const double g = below > 0.0 ? below : (above > 0.0 ? -above : 0.0);
+        g2 += g * g;
+      }
+      return g2;
+    };
     const std::array<std::int64_t, 3> c = cellOf(Eigen::Vector3d(q3[0], q3[1], q3[2]));
     for (std::int64_t dx = -1; dx <= 1; ++dx) {
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
@@ -318,16 +408,39 @@ class CellGrid {
                                 [](const Cell& a, std::int64_t k) { return a.key < k; });
         }
         for (; it != cells_.end() && it->key <= last; ++it) {
-          double g2 = 0.0;
-          for (int a = 0; a < 3; ++a) {
-            const double below = it->lo[a] - q3[a], above = q3[a] - it->hi[a];
-            const double g = below > 0.0 ? below : (above > 0.0 ? -above : 0.0);
-            g2 += g * g;
-          }
-          if (g2 < r2) fn(*it);
+          if (gap2(*it, q3) < r2 || (p3 != q3 && gap2(*it, p3) < r2)) fn(*it);
         }
       }
     }
+  }
+
+  // The cell key of q's cell (forEachNearCell's centre).
+  std::int64_t centerKey(const Eigen::Vector3d& q) const { return key(cellOf(q)); }
+
+  // withinMoments for two queries in the same cell (centerKey equal): the cells around it in
+  // the same order, each visited once for both when either query's test (forEachNearCell's)
+  // keeps it. The other query finds no point there (forEachNearCell skips a cell only when
+  // every point's squared distance is at least the radius's), so each gets the sums of
+  // withinMoments. Returns the counts in *count_a, *count_b, the sums in ma, mb.
+  void withinMoments2(const Eigen::Vector3d& qa, const Eigen::Vector3d& qb, double r2,
+                      std::size_t* count_a, std::size_t* count_b, double* ma,
+                      double* mb) const {
+    const double qa3[3] = {qa.x(), qa.y(), qa.z()}, qb3[3] = {qb.x(), qb.y(), qb.z()};
+    double state_a[9] = {}, state_b[9] = {};
+    std::size_t na = 0, nb = 0;
+    forEachNearCell2(qa3, qb3, r2, [&](const Cell& cell) {
+      selectMoments2Avx2(x_.data(), y_.data(), z_.data(), xyz1_.data(), cell.begin, cell.end,
+                         qa3, qb3, r2, state_a, state_b, &na, &nb);
+    });
+    auto unpack = [](const double* state, double* m) {
+      const double r[9] = {state[3], state[7], state[8], state[0], state[1],
+                           state[2], state[4], state[5], state[6]};
+      std::copy(r, r + 9, m);
+    };
+    unpack(state_a, ma);
+    unpack(state_b, mb);
+    *count_a = na;
+    *count_b = nb;
   }
 
   // The positions (in the sorted arrays) of the points within `radius` of q (squared distance
@@ -404,27 +517,54 @@ std::vector<PointNormal> radiusNormals(const std::vector<Eigen::Vector3f>& point
   const bool fused = sums == momentsAvx2 && selectWithin() == selectWithinAvx2;
   // Room for every point, plus one: the selection writes one position past its count.
   std::unique_ptr<int[]> near(new int[grid.size() + 1]);
-  for (std::size_t i = 0; i < query.size(); ++i) {
-    const Eigen::Vector3d q = points[static_cast<std::size_t>(query[i])].cast<double>();
-    // Moments of the offsets from q (centimetres, not metres from the camera: no cancellation),
-    // summed in the neighbours' order; the second moments' six distinct entries.
-    double m[9];
-    int count;
-    if (fused) {
-      count = static_cast<int>(grid.withinMoments(q, r2, m));
-      if (count < 3) continue;
-    } else {
-      count = static_cast<int>(grid.within(q, r2, near.get()));
-      if (count < 3) continue;
-      const double q3[3] = {q.x(), q.y(), q.z()};
-      sums(grid.xyz1(), near.get(), count, q3, m);
-    }
+  auto queryPoint = [&](std::size_t i) {
+    return points[static_cast<std::size_t>(query[i])].cast<double>().eval();
+  };
+  // Query i's normal from the moments m of its `count` neighbours' offsets from it
+  // (centimetres, not metres from the camera: no cancellation), summed in the neighbours'
+  // order; the second moments' six distinct entries.
+  auto finish = [&](std::size_t i, const double* m, std::size_t count) {
+    if (count < 3) return;
     const double s0 = m[0], s1 = m[1], s2 = m[2], m00 = m[3], m01 = m[4], m02 = m[5], m11 = m[6],
                  m12 = m[7], m22 = m[8];
     Eigen::Matrix3d second;
     second << m00, m01, m02, m01, m11, m12, m02, m12, m22;
-    const Eigen::Vector3d mean = Eigen::Vector3d(s0, s1, s2) / count;
-    out[i] = planeOf(second / count - mean * mean.transpose(), q);
+    const double n = static_cast<double>(static_cast<int>(count));
+    const Eigen::Vector3d mean = Eigen::Vector3d(s0, s1, s2) / n;
+    out[i] = planeOf(second / n - mean * mean.transpose(), queryPoint(i));
+  };
+  if (!fused) {
+    for (std::size_t i = 0; i < query.size(); ++i) {
+      const Eigen::Vector3d q = queryPoint(i);
+      const std::size_t count = grid.within(q, r2, near.get());
+      if (count < 3) continue;
+      const double q3[3] = {q.x(), q.y(), q.z()};
+      double m[9];
+      sums(grid.xyz1(), near.get(), static_cast<int>(count), q3, m);
+      finish(i, m, count);
+    }
+    return out;
+  }
+  // Fused: the queries in cell order, two of one cell at a time (each query's sums are its
+  // own, so the order of the queries changes nothing).
+  std::vector<std::pair<std::int64_t, std::size_t>> by_cell(query.size());
+  for (std::size_t i = 0; i < query.size(); ++i) by_cell[i] = {grid.centerKey(queryPoint(i)), i};
+  std::sort(by_cell.begin(), by_cell.end());
+  for (std::size_t k = 0; k < by_cell.size();) {
+    const std::size_t i = by_cell[k].second;
+    double m[9];
+    if (k + 1 < by_cell.size() && by_cell[k + 1].first == by_cell[k].first) {
+      const std::size_t j = by_cell[k + 1].second;
+      double mj[9];
+      std::size_t ci = 0, cj = 0;
+      grid.withinMoments2(queryPoint(i), queryPoint(j), r2, &ci, &cj, m, mj);
+      finish(i, m, ci);
+      finish(j, mj, cj);
+      k += 2;
+    } else {
+      finish(i, m, grid.withinMoments(queryPoint(i), r2, m));
+      k += 1;
+    }
   }
   return out;
 }
