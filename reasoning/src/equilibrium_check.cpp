@@ -37,14 +37,16 @@ struct PreparedContact {
 
 // The optimal bases of earlier LPs (LpBasisCache), by the structure of their LP: the component's
 // objects and, per contact in column order, its bodies and which of them move. A basis is kept
-// by what its columns mean (a force column by its contact, cone edge and contact point, a slack
-// or row logical by its row), and mapped onto a later LP of the same structure with the nearest
-// contact point: the point counts and orders of the contacts vary from sample to sample. A
+// by what its columns mean (a force column by its contact's bodies, cone edge and contact
+// point, a slack or row logical by its row), and mapped onto a later LP with the nearest
+// contact point: the point counts and orders of the contacts vary from sample to sample. The
+// LP of one object also keeps its bases under the object alone (objectKey), for LPs of the
+// object whose contacts differ (a contact more or less, a neighbour fixed or removed). A
 // mapped basis only proposes a certificate (lp_certificate.h); a poor proposal costs the
 // simplex, never a wrong answer.
 struct BasisItem {
   enum Kind { kForce, kSlack, kLogical } kind = kForce;
-  int contact = 0;  // kForce: the contact's position in the component's contact list
+  int body_a = 0, body_b = 0;  // kForce: the contact's bodies (ids)
   int edge = 0;     // kForce: the cone edge; kSlack: 0 for s+, 1 for s-
   int row = 0;      // kSlack, kLogical
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // kForce: the contact point
@@ -65,8 +67,8 @@ struct Scratch {
   std::vector<CoinBigIndex> start, no_entries;
   std::vector<int> index;
   std::vector<double> value, col_lb, col_ub, obj, rhs;
-  std::vector<int> key, basis, contact_column;
-  BasisList bases;  // the bases of the LP's key copied out of the shared cache
+  std::vector<int> key, object_key, basis, contact_column;
+  BasisList bases, object_bases;  // of key and object_key, copied out of the shared cache
   std::vector<double> force_scale, torque_scale;  // per object of the LP being built
   std::vector<double> residual, force, bounds;  // of the last decided LP; relaxation bounds
   std::vector<int> one, touching;
@@ -410,6 +412,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   // Certificates from earlier bases decide as CLP would (lp_certificate.h); with an iteration
   // limit every LP goes to CLP, whose failures are then reported as before.
   const bool reuse_bases = m.options.reuse_bases && m.options.max_iterations == 0;
+  // The id of the body at object index i (-1: the table).
+  auto bodyId = [&m](int i) { return i < 0 ? kTableId : m.objects[i].id; };
   std::string failures;
   enum class Outcome { kUndecided, kDecided, kFailed };
   // The LP of the objects `mem` (scene indices) with the contacts `contacts` (prepared
@@ -422,6 +426,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     const int k = static_cast<int>(mem.size());
     const int rows = 6 * k;
     std::vector<int>& key = scratch.key;
+    std::vector<int>& object_key = scratch.object_key;  // one object: its bases of any contacts
+    object_key.clear();
     if (reuse_bases) {
       key.clear();
       key.push_back(rows);
@@ -429,10 +435,11 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       for (int i : mem) key.push_back(m.objects[i].id);
       for (int ci : contacts) {
         const PreparedContact& c = m.prepared[ci];
-        key.push_back(c.a < 0 ? kTableId : m.objects[c.a].id);
-        key.push_back(m.objects[c.b].id);
+        key.push_back(bodyId(c.a));
+        key.push_back(bodyId(c.b));
         key.push_back((is_movable(c.a) ? 2 : 0) + (is_movable(c.b) ? 1 : 0));
       }
+      if (k == 1) object_key = {-1, m.options.cone_edges, m.objects[mem[0]].id};
     }
     // The bases to try: this thread's for the key (`mine`), then the shared cache's others
     // (`theirs`, copied out when mine decide nothing).
@@ -587,7 +594,14 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         } else if (it.kind == BasisItem::kSlack) {
           col = force_columns + 2 * it.row + it.edge;
         } else {
-          const auto& pts = *m.prepared[contacts[it.contact]].points;
+          int o = 0;  // the contact of the item's bodies
+          const int n_contacts = static_cast<int>(contacts.size());
+          while (o < n_contacts && !(bodyId(m.prepared[contacts[o]].a) == it.body_a &&
+                                     bodyId(m.prepared[contacts[o]].b) == it.body_b)) {
+            ++o;
+          }
+          if (o == n_contacts) return false;
+          const auto& pts = *m.prepared[contacts[o]].points;
           int best = -1;
           double best_d = 1e300;
           for (int p = 0; p < static_cast<int>(pts.size()); ++p) {
@@ -598,7 +612,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
             }
           }
           if (best < 0) return false;
-          col = contact_column[it.contact] + best * edges_per_point + it.edge;
+          col = contact_column[o] + best * edges_per_point + it.edge;
         }
         if (std::find(out.begin(), out.end(), col) != out.end()) return false;
         out.push_back(col);
@@ -622,7 +636,8 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
               std::upper_bound(contact_column.begin(), contact_column.end(), col) -
               contact_column.begin() - 1);
           const int within = col - contact_column[o];
-          it.contact = o;
+          it.body_a = bodyId(m.prepared[contacts[o]].a);
+          it.body_b = bodyId(m.prepared[contacts[o]].b);
           it.edge = within % edges_per_point;
           it.point = (*m.prepared[contacts[o]].points)[within / edges_per_point];
         }
@@ -658,6 +673,32 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         const int u = decide(theirs);
         if (u >= 0) table.push(key, theirs[static_cast<size_t>(u)]);  // now mine too
       }
+      // One object, nothing decided: its bases from LPs with other contacts.
+      BasisList* const object_mine = !object_key.empty() && cert.verdict == detail::LpVerdict::kUndecided
+                                         ? table.find(object_key)
+                                         : nullptr;
+      BasisList& object_theirs = scratch.object_bases;
+      object_theirs.clear();
+      if (!object_key.empty() && cert.verdict == detail::LpVerdict::kUndecided) {
+        const int v = object_mine ? decide(*object_mine) : -1;
+        if (v > 0) {
+          std::rotate(object_mine->begin(), object_mine->begin() + v,
+                      object_mine->begin() + v + 1);
+        } else if (v < 0 && shared) {
+          shared->copy(object_key, &object_theirs);
+          if (object_mine) {
+            object_theirs.erase(
+                std::remove_if(object_theirs.begin(), object_theirs.end(),
+                               [&](const auto& b) {
+                                 return std::find(object_mine->begin(), object_mine->end(), b) !=
+                                        object_mine->end();
+                               }),
+                object_theirs.end());
+          }
+          const int w = decide(object_theirs);
+          if (w >= 0) table.push(object_key, object_theirs[static_cast<size_t>(w)]);
+        }
+      }
       if (cert.verdict != detail::LpVerdict::kUndecided) {
         ++result.lp_solved;
         ++result.lp_certified;
@@ -665,8 +706,16 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         scratch.residual.assign(cert.residual.begin(), cert.residual.begin() + k);
         return Outcome::kDecided;
       }
-      const BasisList* start_from = mine && !mine->empty() ? mine : &theirs;
-      warm = k == 1 && !start_from->empty() && mapBasis(*start_from->front());
+      // CLP's start (one object): the first basis of these lists that maps onto this LP.
+      if (k == 1) {
+        const BasisList* const lists[] = {mine, &theirs, object_mine, &object_theirs};
+        for (const BasisList* list : lists) {
+          if (list && !list->empty() && mapBasis(*list->front())) {
+            warm = true;
+            break;
+          }
+        }
+      }
     }
     if (!solve) return Outcome::kUndecided;
     std::vector<double>& col_lb = scratch.col_lb;
@@ -735,6 +784,10 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       auto kept = std::make_shared<Basis>();
       keepBasis(scratch.basis, kept.get());
       if (shared) shared->push(key, kept);
+      if (!object_key.empty()) {
+        if (shared) shared->push(object_key, kept);
+        table.push(object_key, kept);
+      }
       table.push(key, std::move(kept));
     }
     scratch.residual.assign(k, 0.0);

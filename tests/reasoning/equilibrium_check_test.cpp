@@ -216,6 +216,34 @@ TEST(EquilibriumCheck, SharedBasisCacheServesOtherThreads) {
   }
 }
 
+// The LP of one object keeps its basis under the object too: an LP of the same object with
+// other contacts (here a neighbour fixed instead of removed) is decided by it without CLP.
+TEST(EquilibriumCheck, OneObjectsBasisDecidesItsLpsWithOtherContacts) {
+  Scene s = tableScene();
+  addObject(&s, 2, makeBox({0, 0, 0.05}, {0.1, 0.1, 0.1}));
+  addObject(&s, 3, makeBox({0.1, 0, 0.05}, {0.1, 0.1, 0.1}));  // side by side, touching
+  const auto contacts = findContacts(s);
+  EquilibriumOptions o;
+  o.basis_cache = makeLpBasisCache();
+  EquilibriumResult without, braced;
+  std::thread([&] {  // a fresh thread: nothing kept from other tests
+    const EquilibriumCheck check(s, contacts, o);
+    EquilibriumQuery removed, fixed;
+    removed.removed = {3};
+    removed.only = {2};
+    fixed.fixed = {3};
+    fixed.only = {2};
+    without = check.check(removed);
+    braced = check.check(fixed);
+  }).join();
+  EXPECT_TRUE(without.motionless(2));
+  EXPECT_TRUE(braced.motionless(2));
+  EXPECT_EQ(without.lp_solved, 1);
+  EXPECT_EQ(without.lp_certified, 0);  // CLP
+  EXPECT_EQ(braced.lp_solved, 1);
+  EXPECT_EQ(braced.lp_certified, 1);  // another key: the object's basis decides
+}
+
 TEST(EquilibriumCheck, InvalidInput) {
   Scene s = tableScene();
   addObject(&s, 2, makeBox({0, 0, 0.05}, {0.1, 0.1, 0.1}));
