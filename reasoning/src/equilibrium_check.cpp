@@ -39,9 +39,9 @@ struct PreparedContact {
 // objects and, per contact in column order, its bodies and which of them move. A basis is kept
 // by what its columns mean (a force column by its contact's bodies, cone edge and contact
 // point, a slack or row logical by its row), and mapped onto a later LP with the nearest
-// contact point: the point counts and orders of the contacts vary from sample to sample. The
-// LP of one object also keeps its bases under the object alone (objectKey), for LPs of the
-// object whose contacts differ (a contact more or less, a neighbour fixed or removed). A
+// contact point: the point counts and orders of the contacts vary from sample to sample. An
+// LP also keeps its bases under its objects alone (object_key), for LPs of the same objects
+// whose contacts differ (a contact more or less, a neighbour fixed or removed). A
 // mapped basis only proposes a certificate (lp_certificate.h); a poor proposal costs the
 // simplex, never a wrong answer.
 struct BasisItem {
@@ -426,7 +426,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
     const int k = static_cast<int>(mem.size());
     const int rows = 6 * k;
     std::vector<int>& key = scratch.key;
-    std::vector<int>& object_key = scratch.object_key;  // one object: its bases of any contacts
+    std::vector<int>& object_key = scratch.object_key;  // the objects' bases of any contacts
     object_key.clear();
     if (reuse_bases) {
       key.clear();
@@ -439,33 +439,34 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         key.push_back(bodyId(c.b));
         key.push_back((is_movable(c.a) ? 2 : 0) + (is_movable(c.b) ? 1 : 0));
       }
-      if (k == 1) object_key = {-1, m.options.cone_edges, m.objects[mem[0]].id};
+      object_key = {-1, m.options.cone_edges};
+      for (int i : mem) object_key.push_back(m.objects[i].id);
     }
-    // The bases to try: this thread's for the key (`mine`), then the shared cache's others
+    // The bases of a key: this thread's (`mine`), then those only the shared cache has
     // (`theirs`, copied out when mine decide nothing).
     BasisTable& table = threadBasisTable();
     LpBasisCache* const shared = m.options.basis_cache.get();
-    BasisList* const mine = reuse_bases && certify ? table.find(key) : nullptr;
-    BasisList& theirs = scratch.bases;
-    theirs.clear();
-    bool fetched = false;
-    auto fetchTheirs = [&] {
-      if (fetched || !shared || !(reuse_bases && certify)) return;
-      fetched = true;
-      shared->copy(key, &theirs);
-      if (mine) {
-        theirs.erase(std::remove_if(theirs.begin(), theirs.end(),
-                                    [&](const auto& b) {
-                                      return std::find(mine->begin(), mine->end(), b) !=
-                                             mine->end();
-                                    }),
-                     theirs.end());
-      }
+    auto copyTheirs = [&](const std::vector<int>& of, const BasisList* mine, BasisList* theirs) {
+      theirs->clear();
+      if (!shared) return;
+      shared->copy(of, theirs);
+      if (!mine) return;
+      theirs->erase(std::remove_if(theirs->begin(), theirs->end(),
+                                   [&](const auto& b) {
+                                     return std::find(mine->begin(), mine->end(), b) != mine->end();
+                                   }),
+                    theirs->end());
     };
-    // Certify only, and no basis of this structure kept: nothing to try (the LP is not built).
-    if (!solve && (!mine || mine->empty())) {
-      fetchTheirs();
-      if (theirs.empty()) return Outcome::kUndecided;
+    // Certify only, and no basis of these objects kept: nothing to try (the LP is not built).
+    if (!solve) {
+      if (!(reuse_bases && certify)) return Outcome::kUndecided;
+      auto any = [&](const std::vector<int>& of) {
+        const BasisList* mine = table.find(of);
+        if (mine && !mine->empty()) return true;
+        copyTheirs(of, mine, &scratch.bases);
+        return !scratch.bases.empty();
+      };
+      if (!any(key) && !any(object_key)) return Outcome::kUndecided;
     }
     // Build the LP (column-major).
     std::vector<int>& local = scratch.local;  // scene index -> index in the component
@@ -665,39 +666,29 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
         }
         return -1;
       };
-      const int t = mine ? decide(*mine) : -1;
-      if (t > 0) {  // tried first next time
-        std::rotate(mine->begin(), mine->begin() + t, mine->begin() + t + 1);
-      } else if (t < 0) {
-        fetchTheirs();
-        const int u = decide(theirs);
-        if (u >= 0) table.push(key, theirs[static_cast<size_t>(u)]);  // now mine too
-      }
-      // One object, nothing decided: its bases from LPs with other contacts.
-      BasisList* const object_mine = !object_key.empty() && cert.verdict == detail::LpVerdict::kUndecided
-                                         ? table.find(object_key)
-                                         : nullptr;
+      // Tries the bases of `of` (this thread's, then the shared cache's others; one of those
+      // that decides becomes this thread's too); *mine and *theirs: the lists tried.
+      auto decideWith = [&](const std::vector<int>& of, BasisList** mine, BasisList* theirs) {
+        *mine = table.find(of);
+        theirs->clear();
+        const int t = *mine ? decide(**mine) : -1;
+        if (t >= 0) {
+          // Tried first next time.
+          std::rotate((*mine)->begin(), (*mine)->begin() + t, (*mine)->begin() + t + 1);
+          return;
+        }
+        copyTheirs(of, *mine, theirs);
+        const int u = decide(*theirs);
+        if (u >= 0) table.push(of, (*theirs)[static_cast<size_t>(u)]);
+      };
+      BasisList *mine = nullptr, *object_mine = nullptr;
+      BasisList& theirs = scratch.bases;
       BasisList& object_theirs = scratch.object_bases;
       object_theirs.clear();
-      if (!object_key.empty() && cert.verdict == detail::LpVerdict::kUndecided) {
-        const int v = object_mine ? decide(*object_mine) : -1;
-        if (v > 0) {
-          std::rotate(object_mine->begin(), object_mine->begin() + v,
-                      object_mine->begin() + v + 1);
-        } else if (v < 0 && shared) {
-          shared->copy(object_key, &object_theirs);
-          if (object_mine) {
-            object_theirs.erase(
-                std::remove_if(object_theirs.begin(), object_theirs.end(),
-                               [&](const auto& b) {
-                                 return std::find(object_mine->begin(), object_mine->end(), b) !=
-                                        object_mine->end();
-                               }),
-                object_theirs.end());
-          }
-          const int w = decide(object_theirs);
-          if (w >= 0) table.push(object_key, object_theirs[static_cast<size_t>(w)]);
-        }
+      decideWith(key, &mine, &theirs);
+      // Nothing decided: the bases of the same objects from LPs with other contacts.
+      if (cert.verdict == detail::LpVerdict::kUndecided) {
+        decideWith(object_key, &object_mine, &object_theirs);
       }
       if (cert.verdict != detail::LpVerdict::kUndecided) {
         ++result.lp_solved;
