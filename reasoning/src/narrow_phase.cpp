@@ -111,14 +111,16 @@ void consider(const ConvexBody& a, const ConvexBody& b, Eigen::Vector3d u, Separ
 }
 
 // Box-box separating axis test: exact for penetration (the minimum translation is along a face
-// normal or an edge-edge cross product), a lower bound of the gap when apart.
-Separation boxBox(const ConvexBody& a, const ConvexBody& b) {
+// normal or an edge-edge cross product), a lower bound of the gap when apart. Stops at the
+// first axis with a gap >= apart_at (that lower bound is the answer objectSeparation gives).
+Separation boxBox(const ConvexBody& a, const ConvexBody& b, double apart_at) {
   Separation best;
   best.distance = -1e300;
-  for (int i = 0; i < 3; ++i) consider(a, b, a.R.col(i), &best);
-  for (int i = 0; i < 3; ++i) consider(a, b, b.R.col(i), &best);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
+  auto apart = [&] { return best.distance >= apart_at; };
+  for (int i = 0; i < 3 && !apart(); ++i) consider(a, b, a.R.col(i), &best);
+  for (int i = 0; i < 3 && !apart(); ++i) consider(a, b, b.R.col(i), &best);
+  for (int i = 0; i < 3 && !apart(); ++i) {
+    for (int j = 0; j < 3 && !apart(); ++j) {
       const Eigen::Vector3d c = a.R.col(i).cross(b.R.col(j));
       if (c.norm() > 1e-6) consider(a, b, c, &best);
     }
@@ -275,7 +277,7 @@ Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refin
   }
   Separation best;
   if (a.kind == Kind::kBox && b.kind == Kind::kBox) {
-    best = boxBox(a, b);
+    best = boxBox(a, b, apart_at);
     if (!refine || best.distance >= apart_at) return best;
   } else {
     // Box-cylinder or cylinder-cylinder: analytic candidate axes.
@@ -293,17 +295,21 @@ Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refin
     };
     axesOf(a, &axes_a);
     axesOf(b, &axes_b);
-    for (int i = 0; i < axes_a.n; ++i) consider(a, b, axes_a.u[i], &best);
-    for (int j = 0; j < axes_b.n; ++j) consider(a, b, axes_b.u[j], &best);
+    // The candidates in turn, until one shows a gap >= apart_at.
+    auto tryAxis = [&](const Eigen::Vector3d& u) {
+      if (best.distance < apart_at) consider(a, b, u, &best);
+    };
+    for (int i = 0; i < axes_a.n; ++i) tryAxis(axes_a.u[i]);
+    for (int j = 0; j < axes_b.n; ++j) tryAxis(axes_b.u[j]);
     for (int i = 0; i < axes_a.n; ++i) {
-      for (int j = 0; j < axes_b.n; ++j) consider(a, b, axes_a.u[i].cross(axes_b.u[j]), &best);
+      for (int j = 0; j < axes_b.n; ++j) tryAxis(axes_a.u[i].cross(axes_b.u[j]));
     }
-    consider(a, b, b.center - a.center, &best);
+    tryAxis(b.center - a.center);
     // Radial directions of each cylinder towards the other body's centre and box corners.
     auto radial = [&](const ConvexBody& cyl, const ConvexBody& other) {
       auto toward = [&](const Eigen::Vector3d& p) {
         const Eigen::Vector3d d = p - cyl.center;
-        consider(a, b, d - d.dot(cyl.axis) * cyl.axis, &best);
+        tryAxis(d - d.dot(cyl.axis) * cyl.axis);
       };
       toward(other.center);
       if (other.kind == Kind::kBox) {
