@@ -67,7 +67,7 @@ struct Scratch {
   std::vector<CoinBigIndex> start, no_entries;
   std::vector<int> index;
   std::vector<double> value, col_lb, col_ub, obj, rhs;
-  std::vector<int> key, object_key, basis, contact_column;
+  std::vector<int> key, object_key, basis, contact_column, tried, columns;
   BasisList bases, object_bases;  // of key and object_key, copied out of the shared cache
   std::vector<double> force_scale, torque_scale;  // per object of the LP being built
   std::vector<double> residual, force, bounds;  // of the last decided LP; relaxation bounds
@@ -657,10 +657,25 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
       lp.rhs = rhs.data();
       detail::LpCertificate& cert = scratch.certificate;
       cert.verdict = detail::LpVerdict::kUndecided;
+      // The column sets tried on this LP, sorted, one after another (bases kept for other
+      // samples often map onto the same columns: their certificates would be the same).
+      std::vector<int>& tried = scratch.tried;
+      tried.clear();
+      auto triedBefore = [&] {
+        std::vector<int>& columns = scratch.columns;
+        columns.assign(scratch.basis.begin(), scratch.basis.end());
+        std::sort(columns.begin(), columns.end());
+        const auto size = static_cast<std::ptrdiff_t>(columns.size());
+        for (auto at = tried.begin(); at != tried.end(); at += size) {
+          if (std::equal(columns.begin(), columns.end(), at)) return true;
+        }
+        tried.insert(tried.end(), columns.begin(), columns.end());
+        return false;
+      };
       // The first of `bases` that decides the LP, or -1.
       auto decide = [&](const BasisList& bases) -> int {
         for (size_t t = 0; t < bases.size(); ++t) {
-          if (!mapBasis(*bases[t])) continue;
+          if (!mapBasis(*bases[t]) || triedBefore()) continue;
           detail::certifyFromBasis(lp, scratch.basis, m.options.tolerance, &cert);
           if (cert.verdict != detail::LpVerdict::kUndecided) return static_cast<int>(t);
         }
