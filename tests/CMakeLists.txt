@@ -32,7 +32,8 @@ cairn_add_test(plan_command_test SOURCES apps/plan_command_test.cpp LIBS cairn::
 add_dependencies(plan_command_test cairn)
 cairn_add_test(synthetic_physics_test SOURCES synthetic/physics_test.cpp LIBS cairn::synthetic)
 cairn_add_test(perception_io_test SOURCES perception/pcd_io_test.cpp perception/table_fitter_test.cpp perception/scene_loader_test.cpp LIBS cairn::perception cairn_pcl)
-cairn_add_test(perception_fit_test SOURCES perception/primitive_fitter_test.cpp perception/state_alignment_test.cpp perception/primitive_distribution_test.cpp perception/probabilistic_scene_test.cpp perception/selection_test.cpp LIBS cairn::perception cairn::synthetic)
+cairn_add_test(perception_fit_test SOURCES perception/primitive_fitter_test.cpp perception/state_alignment_test.cpp perception/primitive_distribution_test.cpp perception/probabilistic_scene_test.cpp
+  perception/selection_test.cpp LIBS cairn::perception cairn::synthetic)
 target_include_directories(perception_fit_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
 cairn_add_test(perception_normals_test SOURCES perception/normal_estimation_test.cpp LIBS cairn::perception)
 target_include_directories(perception_normals_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)

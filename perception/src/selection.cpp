@@ -29,7 +29,9 @@ double kthSmallest(double* v, std::size_t n, std::size_t k) {
   for (std::size_t i = 0; i < n; ++i) ++count[bin(v[i])];
   int b = 0;
   std::size_t below = 0;  // the values in the bins before b
-  while (below + static_cast<std::size_t>(count[b]) <= k) below += static_cast<std::size_t>(count[b++]);
+  while (below + static_cast<std::size_t>(count[b]) <= k) {
+    below += static_cast<std::size_t>(count[b++]);
+  }
   // The bin's values to the front (each write goes to a position already read).
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i)

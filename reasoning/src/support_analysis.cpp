@@ -231,8 +231,8 @@ class Analysis {
     fresh(&step.bottom_supporters);
     fresh(&step.touching);
     std::vector<detail::Polygon2>& bottom_points = step.bottom_points;
-    std::vector<std::vector<int>>&bottom_supporters = step.bottom_supporters,
-    &touching = step.touching;
+    std::vector<std::vector<int>>& bottom_supporters = step.bottom_supporters;
+    std::vector<std::vector<int>>& touching = step.touching;
     auto insert = [](std::vector<int>* v, int id) {
       if (std::find(v->begin(), v->end(), id) == v->end()) v->push_back(id);
     };
@@ -304,7 +304,9 @@ class Analysis {
     for (size_t i = 0; i < tested.size();) {  // per supporter A, its B in order
       const int a = tested[i].first.first;
       bs.clear();
-      for (; i < tested.size() && tested[i].first.first == a; ++i) bs.push_back(tested[i].first.second);
+      for (; i < tested.size() && tested[i].first.first == a; ++i) {
+        bs.push_back(tested[i].first.second);
+      }
       for (int b : removalTest(a, bs, hood)) falls.emplace_back(a, b);
     }
     std::sort(falls.begin(), falls.end());
@@ -353,7 +355,7 @@ class Analysis {
   const std::vector<Contact>& contacts_;  // eq_'s
   EquilibriumResult full_;
   SupportRelation rel_;
-  detail::ObjectIndex index_;  // id -> scene index
+  detail::ObjectIndex index_;       // id -> scene index
   std::vector<SupportEdge> edges_;  // one per (supporter, supported)
 };
 

@@ -48,13 +48,16 @@ struct EquilibriumOptions {
   /// (effectively none: these LPs need a few tens at most). A small limit (1) makes every LP
   /// stop before its optimum, i.e. status kLpFailed: meant for tests of that path.
   int max_iterations = 0;
-  /// Decide an LP without the simplex when one of the last optimal bases of earlier LPs of
-  /// the same structure (same component objects and contacts, kept per thread, mapped onto the
-  /// new contact points) proves its answer: a force solution leaving at most tolerance / 2 of
-  /// slack (all motionless), or an optimal basis (for more than one object, the unique one)
-  /// whose residuals are clear of the tolerance. The decisions are CLP's (the certificates are
+  /// Decide an LP without the simplex when one of the last optimal bases of earlier LPs (of
+  /// the same structure, i.e. component objects and contacts, then of the same objects with
+  /// other contacts; kept per thread and in basis_cache, mapped onto the new contacts and
+  /// points) proves its answer: a force solution leaving at most tolerance / 2 of slack (all
+  /// motionless), or an optimal basis (for more than one object, the unique one) whose
+  /// residuals are clear of the tolerance. The decisions are CLP's (the certificates are
   /// checked on the LP's own coefficients); the residuals and contact forces are those of the
-  /// certified solution. Off when max_iterations > 0.
+  /// certified solution. An LP of one object that no basis decides starts CLP's dual simplex
+  /// from the first basis that maps onto it (its optimum, the residual, is unique). Off when
+  /// max_iterations > 0.
   bool reuse_bases = true;
   /// Only the motionless verdicts are wanted (with reuse_bases): a component of several
   /// objects whose LP no cached basis decides is first bounded object by object. The LP of
