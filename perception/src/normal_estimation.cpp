@@ -242,7 +242,8 @@ __attribute__((target("avx2"))) void selectMoments2Avx2(const double* x, const d
     c = _mm256_add_pd(c, d);                                                    \
     ++n;                                                                        \
   }
-  // The squared distances of points j..j+3 from query q, as selectMomentsAvx2 computes them.
+  // Which of the points at..at+3 lie within the radius of q (bit k: point at + k), their
+  // squared distances computed as selectMomentsAvx2 computes them.
   auto near4 = [&](const double* q, std::size_t at) __attribute__((target("avx2"))) {
     const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(x + at), _mm256_set1_pd(q[0]));
     const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(y + at), _mm256_set1_pd(q[1]));
@@ -432,13 +433,8 @@ class CellGrid {
       selectMoments2Avx2(x_.data(), y_.data(), z_.data(), xyz1_.data(), cell.begin, cell.end,
                          qa3, qb3, r2, state_a, state_b, &na, &nb);
     });
-    auto unpack = [](const double* state, double* m) {
-      const double r[9] = {state[3], state[7], state[8], state[0], state[1],
-                           state[2], state[4], state[5], state[6]};
-      std::copy(r, r + 9, m);
-    };
-    unpack(state_a, ma);
-    unpack(state_b, mb);
+    unpackMoments(state_a, ma);
+    unpackMoments(state_b, mb);
     *count_a = na;
     *count_b = nb;
   }
@@ -469,14 +465,19 @@ class CellGrid {
       count += selectMomentsAvx2(x_.data(), y_.data(), z_.data(), xyz1_.data(), cell.begin,
                                  cell.end, q3, r2, state);
     });
-    // state: a = (m00, m01, m02, s0), b = (m11, m12, m22, s1), s2.
-    const double r[9] = {state[3], state[7], state[8], state[0], state[1],
-                         state[2], state[4], state[5], state[6]};
-    std::copy(r, r + 9, m);
+    unpackMoments(state, m);
     return count;
   }
 
   std::size_t size() const { return key_.size(); }
+
+  // selectMomentsAvx2's state (a = (m00, m01, m02, s0), b = (m11, m12, m22, s1), s2) as
+  // momentsAvx2's out.
+  static void unpackMoments(const double* state, double* m) {
+    const double r[9] = {state[3], state[7], state[8], state[0], state[1],
+                         state[2], state[4], state[5], state[6]};
+    std::copy(r, r + 9, m);
+  }
   const double* xyz1() const { return xyz1_.data(); }
 
  private:
