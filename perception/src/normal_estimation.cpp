@@ -71,6 +71,19 @@ std::size_t selectWithinSse2(const double* x, const double* y, const double* z, 
   return k;
 }
 
+// Bit k set: point at + k of (x, y, z) is within the radius of q (squared distance < r2; the
+// sum as Eigen's squaredNorm). q and r2 broadcast.
+__attribute__((target("avx2"), always_inline)) inline unsigned nearMask4(
+    const double* x, const double* y, const double* z, std::size_t at, __m256d qx, __m256d qy,
+    __m256d qz, __m256d rr) {
+  const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(x + at), qx);
+  const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(y + at), qy);
+  const __m256d ez = _mm256_sub_pd(_mm256_loadu_pd(z + at), qz);
+  const __m256d d2 = _mm256_add_pd(
+      _mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)), _mm256_mul_pd(ez, ez));
+  return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rr, _CMP_LT_OQ)));
+}
+
 __attribute__((target("avx2"))) std::size_t selectWithinAvx2(const double* x, const double* y,
                                                               const double* z, std::size_t b,
                                                               std::size_t e, const double* q,
@@ -79,16 +92,8 @@ __attribute__((target("avx2"))) std::size_t selectWithinAvx2(const double* x, co
   const __m256d rr = _mm256_set1_pd(r2);
   std::size_t k = 0, j = b;
   for (; j + 4 <= e; j += 4) {
-    const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(x + j), qx);
-    const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(y + j), qy);
-    const __m256d ez = _mm256_sub_pd(_mm256_loadu_pd(z + j), qz);
-    const __m256d d2 = _mm256_add_pd(
-        _mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)), _mm256_mul_pd(ez, ez));
-    unsigned mask = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rr, _CMP_LT_OQ)));
-    while (mask != 0) {
+    for (unsigned mask = nearMask4(x, y, z, j, qx, qy, qz, rr); mask != 0; mask &= mask - 1)
       out[k++] = static_cast<int>(j) + __builtin_ctz(mask);
-      mask &= mask - 1;
-    }
   }
   for (; j < e; ++j) {
     const double ex = x[j] - q[0], ey = y[j] - q[1], ez = z[j] - q[2];
@@ -154,6 +159,31 @@ __attribute__((target("avx2"))) void momentsAvx2(const double* xyz1, const int* 
   std::copy(r, r + 9, out);
 }
 
+// Writes a query's sums back to its state (a, b: the vectors; s2 in lane 2 of c).
+__attribute__((target("avx2"), always_inline)) inline void storeMomentState(__m256d a, __m256d b,
+                                                                            __m256d c,
+                                                                            double* state) {
+  _mm256_storeu_pd(state, a);
+  _mm256_storeu_pd(state + 4, b);
+  double cv[4];
+  _mm256_storeu_pd(cv, c);
+  state[8] = cv[2];
+}
+
+// The moments' step of point i (of xyz1, offset by q4) into one query's sums a, bq, c and its
+// count n (a macro: a lambda would not be compiled for AVX2).
+#define CAIRN_ADD_MOMENTS(i, q4, a, bq, c, n)                                   \
+  {                                                                             \
+    const __m256d d = _mm256_sub_pd(_mm256_loadu_pd(xyz1 + 4 * (i)), q4);       \
+    const __m256d d0 = _mm256_permute4x64_pd(d, 0x00); /* d0 d0 d0 d0 */        \
+    const __m256d u = _mm256_permute4x64_pd(d, 0x65);  /* d1 d1 d2 d1 */        \
+    const __m256d v = _mm256_permute4x64_pd(d, 0xE9);  /* d1 d2 d2 1 */         \
+    a = _mm256_add_pd(a, _mm256_mul_pd(d0, d));                                 \
+    bq = _mm256_add_pd(bq, _mm256_mul_pd(u, v));                                \
+    c = _mm256_add_pd(c, d); /* lane 2: s2 + d2 */                             \
+    ++n;                                                                        \
+  }
+
 // selectWithinAvx2 and momentsAvx2 in one pass: the moments of the offsets from q of the points
 // of [b, e) within the radius, added to state (a = (m00, m01, m02, s0), b = (m11, m12, m22, s1),
 // s2: the vectors of momentsAvx2 and its scalar, carried over the calls of one query) in the
@@ -173,40 +203,15 @@ __attribute__((target("avx2"))) std::size_t selectMomentsAvx2(const double* x, c
   // sums as an _mm_add_sd of the low lane of d's upper half; the other lanes are not used.
   __m256d c = _mm256_set_pd(0.0, state[8], 0.0, 0.0);
   std::size_t count = 0, j = b;
-// The moments' step for point i (a macro: a lambda would not be compiled for AVX2).
-#define CAIRN_ADD_MOMENTS(i)                                                    \
-  {                                                                             \
-    const __m256d d = _mm256_sub_pd(_mm256_loadu_pd(xyz1 + 4 * (i)), q4);       \
-    const __m256d d0 = _mm256_permute4x64_pd(d, 0x00); /* d0 d0 d0 d0 */        \
-    const __m256d u = _mm256_permute4x64_pd(d, 0x65);  /* d1 d1 d2 d1 */        \
-    const __m256d v = _mm256_permute4x64_pd(d, 0xE9);  /* d1 d2 d2 1 */         \
-    a = _mm256_add_pd(a, _mm256_mul_pd(d0, d));                                 \
-    bb = _mm256_add_pd(bb, _mm256_mul_pd(u, v));                                \
-    c = _mm256_add_pd(c, d); /* lane 2: s2 + d2 */                             \
-    ++count;                                                                    \
-  }
   for (; j + 4 <= e; j += 4) {
-    const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(x + j), qx);
-    const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(y + j), qy);
-    const __m256d ez = _mm256_sub_pd(_mm256_loadu_pd(z + j), qz);
-    const __m256d d2 = _mm256_add_pd(
-        _mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)), _mm256_mul_pd(ez, ez));
-    unsigned mask = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rr, _CMP_LT_OQ)));
-    while (mask != 0) {
-      CAIRN_ADD_MOMENTS(j + static_cast<std::size_t>(__builtin_ctz(mask)))
-      mask &= mask - 1;
-    }
+    for (unsigned mask = nearMask4(x, y, z, j, qx, qy, qz, rr); mask != 0; mask &= mask - 1)
+      CAIRN_ADD_MOMENTS(j + static_cast<std::size_t>(__builtin_ctz(mask)), q4, a, bb, c, count)
   }
   for (; j < e; ++j) {
     const double ex = x[j] - q[0], ey = y[j] - q[1], ez = z[j] - q[2];
-    if ((ex * ex + ey * ey) + ez * ez < r2) CAIRN_ADD_MOMENTS(j)
+    if ((ex * ex + ey * ey) + ez * ez < r2) CAIRN_ADD_MOMENTS(j, q4, a, bb, c, count)
   }
-#undef CAIRN_ADD_MOMENTS
-  _mm256_storeu_pd(state, a);
-  _mm256_storeu_pd(state + 4, bb);
-  double cv[4];
-  _mm256_storeu_pd(cv, c);
-  state[8] = cv[2];
+  storeMomentState(a, bb, c, state);
   return count;
 }
 
@@ -223,6 +228,10 @@ __attribute__((target("avx2"))) void selectMoments2Avx2(const double* x, const d
                                                         double* state_b, std::size_t* count_a,
                                                         std::size_t* count_b) {
   const __m256d rr = _mm256_set1_pd(r2);
+  const __m256d qax = _mm256_set1_pd(qa[0]), qay = _mm256_set1_pd(qa[1]),
+                qaz = _mm256_set1_pd(qa[2]);
+  const __m256d qbx = _mm256_set1_pd(qb[0]), qby = _mm256_set1_pd(qb[1]),
+                qbz = _mm256_set1_pd(qb[2]);
   const double q4a_[4] = {qa[0], qa[1], qa[2], 0.0}, q4b_[4] = {qb[0], qb[1], qb[2], 0.0};
   const __m256d q4a = _mm256_loadu_pd(q4a_), q4b = _mm256_loadu_pd(q4b_);
   __m256d aa = _mm256_loadu_pd(state_a), ba = _mm256_loadu_pd(state_a + 4);
@@ -230,60 +239,32 @@ __attribute__((target("avx2"))) void selectMoments2Avx2(const double* x, const d
   __m256d ca = _mm256_set_pd(0.0, state_a[8], 0.0, 0.0);
   __m256d cb = _mm256_set_pd(0.0, state_b[8], 0.0, 0.0);
   std::size_t na = 0, nb = 0, j = b;
-// One point's step into one query's sums (as CAIRN_ADD_MOMENTS).
-#define CAIRN_ADD_MOMENTS_TO(i, q4, a, bq, c, n)                                \
-  {                                                                             \
-    const __m256d d = _mm256_sub_pd(_mm256_loadu_pd(xyz1 + 4 * (i)), q4);       \
-    const __m256d d0 = _mm256_permute4x64_pd(d, 0x00);                          \
-    const __m256d u = _mm256_permute4x64_pd(d, 0x65);                           \
-    const __m256d v = _mm256_permute4x64_pd(d, 0xE9);                           \
-    a = _mm256_add_pd(a, _mm256_mul_pd(d0, d));                                 \
-    bq = _mm256_add_pd(bq, _mm256_mul_pd(u, v));                                \
-    c = _mm256_add_pd(c, d);                                                    \
-    ++n;                                                                        \
-  }
-  // Which of the points at..at+3 lie within the radius of q (bit k: point at + k), their
-  // squared distances computed as selectMomentsAvx2 computes them.
-  auto near4 = [&](const double* q, std::size_t at) __attribute__((target("avx2"))) {
-    const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(x + at), _mm256_set1_pd(q[0]));
-    const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(y + at), _mm256_set1_pd(q[1]));
-    const __m256d ez = _mm256_sub_pd(_mm256_loadu_pd(z + at), _mm256_set1_pd(q[2]));
-    const __m256d d2 = _mm256_add_pd(
-        _mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)), _mm256_mul_pd(ez, ez));
-    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, rr, _CMP_LT_OQ)));
-  };
   for (; j + 4 <= e; j += 4) {
-    unsigned mask_a = near4(qa, j), mask_b = near4(qb, j);
+    unsigned mask_a = nearMask4(x, y, z, j, qax, qay, qaz, rr);
+    unsigned mask_b = nearMask4(x, y, z, j, qbx, qby, qbz, rr);
     while (mask_a != 0 && mask_b != 0) {  // interleaved: independent chains
-      CAIRN_ADD_MOMENTS_TO(j + static_cast<std::size_t>(__builtin_ctz(mask_a)), q4a, aa, ba, ca, na)
-      CAIRN_ADD_MOMENTS_TO(j + static_cast<std::size_t>(__builtin_ctz(mask_b)), q4b, ab, bb, cb, nb)
+      CAIRN_ADD_MOMENTS(j + static_cast<std::size_t>(__builtin_ctz(mask_a)), q4a, aa, ba, ca, na)
+      CAIRN_ADD_MOMENTS(j + static_cast<std::size_t>(__builtin_ctz(mask_b)), q4b, ab, bb, cb, nb)
       mask_a &= mask_a - 1;
       mask_b &= mask_b - 1;
     }
     for (; mask_a != 0; mask_a &= mask_a - 1)
-      CAIRN_ADD_MOMENTS_TO(j + static_cast<std::size_t>(__builtin_ctz(mask_a)), q4a, aa, ba, ca, na)
+      CAIRN_ADD_MOMENTS(j + static_cast<std::size_t>(__builtin_ctz(mask_a)), q4a, aa, ba, ca, na)
     for (; mask_b != 0; mask_b &= mask_b - 1)
-      CAIRN_ADD_MOMENTS_TO(j + static_cast<std::size_t>(__builtin_ctz(mask_b)), q4b, ab, bb, cb, nb)
+      CAIRN_ADD_MOMENTS(j + static_cast<std::size_t>(__builtin_ctz(mask_b)), q4b, ab, bb, cb, nb)
   }
   for (; j < e; ++j) {
     const double exa = x[j] - qa[0], eya = y[j] - qa[1], eza = z[j] - qa[2];
-    if ((exa * exa + eya * eya) + eza * eza < r2) CAIRN_ADD_MOMENTS_TO(j, q4a, aa, ba, ca, na)
+    if ((exa * exa + eya * eya) + eza * eza < r2) CAIRN_ADD_MOMENTS(j, q4a, aa, ba, ca, na)
     const double exb = x[j] - qb[0], eyb = y[j] - qb[1], ezb = z[j] - qb[2];
-    if ((exb * exb + eyb * eyb) + ezb * ezb < r2) CAIRN_ADD_MOMENTS_TO(j, q4b, ab, bb, cb, nb)
+    if ((exb * exb + eyb * eyb) + ezb * ezb < r2) CAIRN_ADD_MOMENTS(j, q4b, ab, bb, cb, nb)
   }
-#undef CAIRN_ADD_MOMENTS_TO
-  _mm256_storeu_pd(state_a, aa);
-  _mm256_storeu_pd(state_a + 4, ba);
-  _mm256_storeu_pd(state_b, ab);
-  _mm256_storeu_pd(state_b + 4, bb);
-  double cv[4];
-  _mm256_storeu_pd(cv, ca);
-  state_a[8] = cv[2];
-  _mm256_storeu_pd(cv, cb);
-  state_b[8] = cv[2];
+  storeMomentState(aa, ba, ca, state_a);
+  storeMomentState(ab, bb, cb, state_b);
   *count_a += na;
   *count_b += nb;
 }
+#undef CAIRN_ADD_MOMENTS
 
 MomentsFn moments() {
   static const MomentsFn fn = cpuHasAvx2() ? momentsAvx2 : momentsScalar;
