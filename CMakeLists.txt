@@ -15,6 +15,19 @@ option(CAIRN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The linker. gold (binutils, installed with build-essential) links cairn's libraries and test
+# programs with a fraction of GNU ld's CPU time (user+sys: checker_test 0.86 -> 0.08 s,
+# libcairn_perception.so 1.71 -> 0.72 s; lld: 0.11 and 0.35 s); empty: the compiler's default.
+set(CAIRN_LINKER gold CACHE STRING "linker for -fuse-ld= (gold, lld, bfd; empty: the default)")
+if(CAIRN_LINKER)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=${CAIRN_LINKER} CAIRN_LINKER_${CAIRN_LINKER}_WORKS)
+  if(CAIRN_LINKER_${CAIRN_LINKER}_WORKS)
+    add_link_options(-fuse-ld=${CAIRN_LINKER})
+  else()
+    message(STATUS "cairn: -fuse-ld=${CAIRN_LINKER} does not work here; using the default linker")
+  endif()
+endif()
 if(CAIRN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -27,16 +40,23 @@ if(CAIRN_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
+# Installed programs and libraries find cairn's libraries relative to themselves (bin/../lib,
+# lib/../lib), wherever the install prefix is; the build tree keeps its own build RPATH.
+file(RELATIVE_PATH _cairn_bin_to_lib ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${_cairn_bin_to_lib}")
+include(cmake/CairnLibrary.cmake)
 include(cmake/Dependencies.cmake)
 
 add_subdirectory(core)
 add_subdirectory(perception)
 add_subdirectory(synthetic)
 add_subdirectory(reasoning)
+add_subdirectory(eval)
 add_subdirectory(planner)
 add_subdirectory(checker)
 add_subdirectory(idl)
 add_subdirectory(dds)
+add_subdirectory(components)
 add_subdirectory(recording)
 add_subdirectory(apps)
 
@@ -49,3 +69,4 @@ if(CAIRN_BUILD_BENCH)
 endif()
 
 include(cmake/Install.cmake)
+include(cmake/Package.cmake)

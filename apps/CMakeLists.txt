@@ -10,25 +10,25 @@ add_executable(cairn
   cairn/plan_command.cpp
   cairn/bringup_command.cpp
 )
-target_link_libraries(cairn PRIVATE cairn::core cairn::perception cairn::reasoning cairn::synthetic CLI11::CLI11 Threads::Threads)
+target_link_libraries(cairn PRIVATE cairn::core cairn::perception cairn::reasoning cairn::eval cairn::synthetic CLI11::CLI11 Threads::Threads)
 target_link_libraries(cairn PRIVATE cairn::planner)
-install(TARGETS cairn)
+install(TARGETS cairn COMPONENT runtime)
 
 # Makes examples/scene.pcd (see the file comment); not installed.
 add_executable(cairn_make_example tools/make_example_scene.cpp)
 target_link_libraries(cairn_make_example PRIVATE cairn::core cairn::perception cairn::synthetic)
 
-# DDS components (cairn::dds). Each is one process; `cairn bringup` runs them in one.
+# DDS components (cairn::components). Each is one process; `cairn bringup` runs them in one.
 add_library(cairn_component_cli STATIC dds/component_cli.cpp)
-target_link_libraries(cairn_component_cli PUBLIC cairn::dds CLI11::CLI11)
+target_link_libraries(cairn_component_cli PUBLIC cairn::components CLI11::CLI11)
 add_executable(cairn-perception cairn-perception/main.cpp)
 target_link_libraries(cairn-perception PRIVATE cairn_component_cli)
 add_executable(cairn-reasoning cairn-reasoning/main.cpp)
 target_link_libraries(cairn-reasoning PRIVATE cairn_component_cli)
-install(TARGETS cairn-perception cairn-reasoning)
+install(TARGETS cairn-perception cairn-reasoning COMPONENT runtime)
 add_executable(cairn-planner cairn-planner/main.cpp)
 target_link_libraries(cairn-planner PRIVATE cairn_component_cli)
-install(TARGETS cairn-planner)
+install(TARGETS cairn-planner COMPONENT runtime)
 target_link_libraries(cairn PRIVATE cairn_component_cli)
 target_compile_definitions(cairn PRIVATE CAIRN_EXAMPLE_SCENE="${PROJECT_SOURCE_DIR}/examples/scene.pcd")
 

@@ -13,7 +13,7 @@ target_link_libraries(removal_benchmark PRIVATE cairn::reasoning cairn::percepti
 target_include_directories(removal_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # Issue 7: support-graph topic latency (cairn vs raw Fast DDS, SHM and UDP), cloud -> plan.
 add_executable(dds_benchmark dds_benchmark.cpp)
-target_link_libraries(dds_benchmark PRIVATE cairn::dds benchmark::benchmark)
+target_link_libraries(dds_benchmark PRIVATE cairn::components benchmark::benchmark)
 target_compile_definitions(dds_benchmark PRIVATE CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Issue 8: grasp planning time per step and for a 16-object schedule (goal <= 1 s).
 add_executable(planner_benchmark planner_benchmark.cpp)

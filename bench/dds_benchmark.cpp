@@ -46,14 +46,14 @@
 #include <unistd.h>
 #include <vector>
 
+#include "cairn/components/log.h"
+#include "cairn/components/perception_component.h"
+#include "cairn/components/reasoning_component.h"
 #include "cairn/dds/cloud_conversion.h"
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/graph_wire.h"
-#include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
-#include "cairn/dds/perception_component.h"
 #include "cairn/dds/plan_conversion.h"
-#include "cairn/dds/reasoning_component.h"
 #include "cairn/perception/pcd_io.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"

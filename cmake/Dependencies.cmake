@@ -13,6 +13,7 @@ add_library(cairn_pcl INTERFACE)
 target_include_directories(cairn_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
 target_link_libraries(cairn_pcl INTERFACE ${PCL_LIBRARIES})
 target_compile_definitions(cairn_pcl INTERFACE ${PCL_DEFINITIONS})
+cairn_internal_target(cairn_pcl)
 
 find_package(fcl REQUIRED)
 
@@ -21,6 +22,7 @@ find_package(ompl REQUIRED)
 add_library(cairn_ompl INTERFACE)
 target_include_directories(cairn_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(cairn_ompl INTERFACE ${OMPL_LIBRARIES})
+cairn_internal_target(cairn_ompl)
 
 # Fast DDS: only the DDS edge (idl/, dds/, apps/) links it; targets fastcdr and fastrtps.
 find_package(fastcdr REQUIRED)

@@ -1,7 +1,15 @@
+# The export set cairnTargets (every cairn_add_library target; the internal wrappers too in a
+# static build) and the package files find_package(cairn) reads.
 include(CMakePackageConfigHelpers)
-install(DIRECTORY core/include/ perception/include/ reasoning/include/ planner/include/ synthetic/include/
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
+install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn
+        COMPONENT development)
+# cairnConfig.cmake finds what the exported targets link: the public dependencies always, the
+# private ones too when the libraries are static (their users link them).
+if(BUILD_SHARED_LIBS)
+  set(CAIRN_STATIC_LIBRARIES OFF)
+else()
+  set(CAIRN_STATIC_LIBRARIES ON)
+endif()
 configure_package_config_file(cmake/cairnConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/cairnConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
@@ -9,4 +17,4 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cairnConfigVersion.
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cairnConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/cairnConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn COMPONENT development)

@@ -54,10 +54,15 @@ add_custom_command(
   COMMENT "fastddsgen: the IDL files of idl/dds"
   VERBATIM)
 
-add_library(cairn_msgs ${generated_sources})
-add_library(cairn::msgs ALIAS cairn_msgs)
-set_target_properties(cairn_msgs PROPERTIES EXPORT_NAME msgs OUTPUT_NAME cairn_msgs)
-target_include_directories(cairn_msgs SYSTEM PUBLIC $<BUILD_INTERFACE:${CAIRN_IDL_OUT}>)
-target_link_libraries(cairn_msgs PUBLIC fastcdr fastrtps)
+cairn_add_library(msgs SOURCES
+  ${generated_sources}
+  PUBLIC fastcdr fastrtps
+)
+# The generated headers are installed to include/cairn/idl/ (not include/: they hold ROS 2
+# package folders such as std_msgs/ that a ROS 2 install has too).
+target_include_directories(cairn_msgs SYSTEM PUBLIC $<BUILD_INTERFACE:${CAIRN_IDL_OUT}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cairn/idl>)
+install(DIRECTORY ${CAIRN_IDL_OUT}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cairn/idl
+  COMPONENT development FILES_MATCHING PATTERN "*.h")
 # Generated code is not ours to keep warning-free.
 target_compile_options(cairn_msgs PRIVATE -w)

@@ -1,5 +1,5 @@
 # PCL is used only inside these .cpp files (PRIVATE); public headers are PCL-free.
-add_library(cairn_perception
+cairn_add_library(perception SOURCES
   src/primitive_distribution.cpp
   src/probabilistic_scene.cpp
   src/depth_image.cpp
@@ -17,14 +17,9 @@ add_library(cairn_perception
   src/table_fitter.cpp
   src/scene_loader.cpp
   src/segmentation.cpp
-  src/segmentation_matching.cpp
+  PUBLIC cairn::core
+  PRIVATE cairn_pcl Threads::Threads
 )
-add_library(cairn::perception ALIAS cairn_perception)
-set_target_properties(cairn_perception PROPERTIES EXPORT_NAME perception OUTPUT_NAME cairn_perception)
-target_include_directories(cairn_perception PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(cairn_perception PUBLIC cairn::core PRIVATE cairn_pcl Threads::Threads)
-install(TARGETS cairn_perception EXPORT cairnTargets)
 # The scoring and fit kernels vectorize only without errno on sqrt and with non-trapping compares (both
 # leave every computed value unchanged; no reassociation).
 set_source_files_properties(src/primitive_scoring.cpp src/fit_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -14,7 +14,10 @@ if [ "${1:-}" = "--sanitize" ]; then
   # readers through a base of another size (libfastrtps). Every other ASan check stays on.
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:alloc_dealloc_mismatch=0:new_delete_type_mismatch=0}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-  "$ROOT/scripts/build.sh" -DCAIRN_SANITIZE=ON -DCAIRN_BUILD_BENCH=OFF
+  # -g1 (line tables: ASan's stack traces keep file:line) instead of -g: pcd_io.cpp compiles in
+  # 12.1 instead of 16.5 s CPU, with half the object size to link.
+  "$ROOT/scripts/build.sh" -DCAIRN_SANITIZE=ON -DCAIRN_BUILD_BENCH=OFF \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
 else
   export BUILD_DIR=${BUILD_DIR:-"$ROOT/build"}
   "$ROOT/scripts/build.sh"

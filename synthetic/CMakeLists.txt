@@ -14,20 +14,16 @@ add_library(cairn_bullet_double INTERFACE)
 target_include_directories(cairn_bullet_double SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS})
 target_compile_definitions(cairn_bullet_double INTERFACE BT_USE_DOUBLE_PRECISION)
 target_link_libraries(cairn_bullet_double INTERFACE ${_cairn_bullet64_libs})
+cairn_internal_target(cairn_bullet_double)
 
-add_library(cairn_synthetic
+cairn_add_library(synthetic SOURCES
   src/camera.cpp
   src/ray_cast.cpp
   src/renderer.cpp
-  src/test_scenes.cpp
+  src/scene_builder.cpp
   src/physics.cpp
   src/physics_world.cpp
   src/scene_generator.cpp
+  PUBLIC cairn::core cairn::perception
+  PRIVATE cairn_bullet_double
 )
-add_library(cairn::synthetic ALIAS cairn_synthetic)
-set_target_properties(cairn_synthetic PROPERTIES EXPORT_NAME synthetic OUTPUT_NAME cairn_synthetic)
-target_include_directories(cairn_synthetic PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(cairn_synthetic PUBLIC cairn::core cairn::perception
-  PRIVATE cairn_bullet_double)
-install(TARGETS cairn_synthetic EXPORT cairnTargets)

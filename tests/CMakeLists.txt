@@ -1,21 +1,44 @@
-# cairn_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable, discovered by CTest.
-# Tests run with the source tree's examples/ and ../shared (when present) reachable through
-# CAIRN_SOURCE_DIR and CAIRN_SHARED_DIR.
+# Test labels, one per test program: `ctest -L unit` (in-process, seconds), `-L process` (runs the
+# cairn programs of the build), `-L network` (DDS participants: components, security, network
+# namespaces, recordings). A program not listed here is a unit test; cairn_add_test(... LABELS X)
+# overrides the lists.
+set(CAIRN_PROCESS_TESTS lp_failure_test plan_command_test synth_command_test eval_command_test
+    check_plan_command_test fit_analyze_command_test)
+set(CAIRN_NETWORK_TESTS dds_guarded_type_test dds_components_test dds_shared_participant_test
+    dds_planner_component_test dds_two_hosts_test dds_security_test dds_bringup_security_test
+    record_replay_test)
+
+# cairn_add_test(NAME SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable, discovered by
+# CTest, labelled as above. Tests run with the source tree's examples/ and ../shared (when
+# present) reachable through CAIRN_SOURCE_DIR and CAIRN_SHARED_DIR.
 function(cairn_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_LABELS)
+    if(name IN_LIST CAIRN_NETWORK_TESTS)
+      set(T_LABELS network)
+    elseif(name IN_LIST CAIRN_PROCESS_TESTS)
+      set(T_LABELS process)
+    else()
+      set(T_LABELS unit)
+    endif()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CAIRN_BIN_DIR=${PROJECT_BINARY_DIR}/apps")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES
+    ENVIRONMENT "CAIRN_BIN_DIR=${PROJECT_BINARY_DIR}/apps" LABELS "${T_LABELS}")
 endfunction()
 
-add_library(cairn_test_support INTERFACE)
-target_include_directories(cairn_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+# The shared test fixtures: the scene, plan and CLI fixture headers of tests/*/ and the process
+# harness of the DDS tests (dds/process_harness.h), built once.
+add_library(cairn_test_support STATIC dds/process_harness.cpp)
+target_include_directories(cairn_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cairn_test_support PUBLIC cairn::components cairn::synthetic)
 
 cairn_add_test(core_test SOURCES core/primitive_test.cpp core/json_test.cpp core/process_memory_test.cpp LIBS cairn::core)
-cairn_add_test(support_metrics_test SOURCES reasoning/support_metrics_test.cpp LIBS cairn::reasoning)
+cairn_add_test(support_metrics_test SOURCES eval/support_metrics_test.cpp LIBS cairn::eval)
 cairn_add_test(contact_detector_test SOURCES reasoning/contact_detector_test.cpp LIBS cairn::reasoning)
 cairn_add_test(equilibrium_check_test SOURCES reasoning/equilibrium_check_test.cpp LIBS cairn::reasoning)
 cairn_add_test(equilibrium_relaxation_test SOURCES reasoning/equilibrium_relaxation_test.cpp LIBS cairn::reasoning)
@@ -24,7 +47,7 @@ cairn_add_test(support_graph_test SOURCES reasoning/support_graph_test.cpp LIBS 
 cairn_add_test(sample_edge_sets_test SOURCES reasoning/sample_edge_sets_test.cpp LIBS cairn::reasoning)
 cairn_add_test(lp_failure_test SOURCES reasoning/lp_failure_test.cpp LIBS cairn::reasoning cairn::synthetic cairn_test_support)
 add_dependencies(lp_failure_test cairn)
-cairn_add_test(support_mapping_test SOURCES reasoning/support_mapping_test.cpp LIBS cairn::reasoning)
+cairn_add_test(support_mapping_test SOURCES eval/support_mapping_test.cpp LIBS cairn::eval)
 cairn_add_test(synthetic_renderer_test SOURCES synthetic/renderer_test.cpp LIBS cairn::synthetic)
 cairn_add_test(removal_plan_test SOURCES reasoning/removal_plan_test.cpp LIBS cairn::reasoning)
 cairn_add_test(removal_planner_test SOURCES reasoning/removal_search_test.cpp reasoning/removal_planner_test.cpp LIBS cairn::reasoning cairn::synthetic cairn_test_support)
@@ -37,9 +60,9 @@ cairn_add_test(perception_fit_test SOURCES perception/primitive_fitter_test.cpp 
 target_include_directories(perception_fit_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
 cairn_add_test(perception_normals_test SOURCES perception/normal_estimation_test.cpp LIBS cairn::perception)
 target_include_directories(perception_normals_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
-cairn_add_test(perception_segmentation_test SOURCES perception/segmentation_test.cpp LIBS cairn::perception cairn::synthetic)
+cairn_add_test(perception_segmentation_test SOURCES perception/segmentation_test.cpp LIBS cairn::perception cairn::eval cairn::synthetic)
 cairn_add_test(synthetic_scene_generator_test SOURCES synthetic/scene_generator_test.cpp LIBS cairn::synthetic)
-cairn_add_test(synth_command_test SOURCES apps/synth_command_test.cpp LIBS cairn::reasoning cairn::perception cairn_test_support)
+cairn_add_test(synth_command_test SOURCES apps/synth_command_test.cpp LIBS cairn::eval cairn::perception cairn_test_support)
 add_dependencies(synth_command_test cairn)
 cairn_add_test(eval_command_test SOURCES apps/eval_command_test.cpp LIBS cairn::perception cairn::synthetic cairn_test_support)
 add_dependencies(eval_command_test cairn)
@@ -49,20 +72,20 @@ cairn_add_test(planner_test
   LIBS cairn::planner cairn::synthetic cairn_test_support fcl)
 cairn_add_test(dds_conversion_test SOURCES dds/conversion_test.cpp LIBS cairn::dds)
 cairn_add_test(dds_graph_wire_test SOURCES dds/graph_wire_test.cpp LIBS cairn::dds)
-cairn_add_test(dds_guarded_type_test SOURCES dds/guarded_type_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
+cairn_add_test(dds_guarded_type_test SOURCES dds/guarded_type_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support)
 cairn_add_test(dds_msg_idl_sync_test SOURCES dds/msg_idl_sync_test.cpp)
-cairn_add_test(dds_components_test SOURCES dds/components_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
+cairn_add_test(dds_components_test SOURCES dds/components_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_components_test cairn-perception cairn-reasoning)
-cairn_add_test(dds_shared_participant_test SOURCES dds/shared_participant_test.cpp dds/process_harness.cpp
-  LIBS cairn::dds cairn::synthetic)
-cairn_add_test(dds_planner_component_test SOURCES dds/planner_component_test.cpp dds/process_harness.cpp
+cairn_add_test(dds_shared_participant_test SOURCES dds/shared_participant_test.cpp
+  LIBS cairn::dds cairn::synthetic cairn_test_support)
+cairn_add_test(dds_planner_component_test SOURCES dds/planner_component_test.cpp
   LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_planner_component_test cairn-perception cairn-reasoning cairn-planner)
 cairn_add_test(checker_test SOURCES checker/plan_checker_test.cpp LIBS cairn::checker cairn_test_support)
 cairn_add_test(recording_file_test SOURCES recording/recording_file_test.cpp LIBS cairn::recording cairn::checker cairn::synthetic cairn_test_support)
 cairn_add_test(check_plan_command_test SOURCES apps/check_plan_command_test.cpp LIBS cairn::recording cairn::checker cairn::synthetic cairn_test_support)
 add_dependencies(check_plan_command_test cairn)
-cairn_add_test(record_replay_test SOURCES recording/record_replay_test.cpp dds/process_harness.cpp LIBS cairn::recording cairn::checker cairn::synthetic cairn_test_support)
+cairn_add_test(record_replay_test SOURCES recording/record_replay_test.cpp LIBS cairn::recording cairn::checker cairn::synthetic cairn_test_support)
 add_dependencies(record_replay_test cairn)
 cairn_add_test(perception_fit_mosd_test SOURCES perception/fit_mosd_test.cpp LIBS cairn::perception)
 cairn_add_test(removal_rendered_test SOURCES reasoning/removal_rendered_test.cpp LIBS cairn::reasoning cairn::perception cairn::synthetic cairn_test_support)
@@ -70,9 +93,9 @@ cairn_add_test(perception_degenerate_test SOURCES perception/fitter_degenerate_t
 cairn_add_test(fit_analyze_command_test SOURCES apps/fit_analyze_command_test.cpp LIBS cairn::perception cairn::synthetic cairn_test_support)
 add_dependencies(fit_analyze_command_test cairn)
 # Issue 7, tests 5 and 7: two hosts (network namespaces) and DDS Security, real processes.
-cairn_add_test(dds_two_hosts_test SOURCES dds/two_hosts_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
+cairn_add_test(dds_two_hosts_test SOURCES dds/two_hosts_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_two_hosts_test cairn-perception cairn-reasoning)
-cairn_add_test(dds_security_test SOURCES dds/security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
+cairn_add_test(dds_security_test SOURCES dds/security_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
-cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
+cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_bringup_security_test cairn)

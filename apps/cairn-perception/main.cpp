@@ -4,11 +4,11 @@
 // or configuration, 1 a DDS failure.
 #include <iostream>
 
+#include "cairn/components/log.h"
+#include "cairn/components/perception_component.h"
 #include "cairn/core/error.h"
 #include "cairn/core/process_memory.h"
-#include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
-#include "cairn/dds/perception_component.h"
 #include "../dds/component_cli.h"
 
 int main(int argc, char** argv) {

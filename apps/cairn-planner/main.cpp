@@ -4,11 +4,11 @@
 #include <iostream>
 
 #include "../dds/component_cli.h"
+#include "cairn/components/log.h"
+#include "cairn/components/planner_component.h"
 #include "cairn/core/error.h"
 #include "cairn/core/process_memory.h"
-#include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
-#include "cairn/dds/planner_component.h"
 #include "cairn/planner/motion_planner.h"
 
 int main(int argc, char** argv) {

@@ -3,11 +3,11 @@
 // SIGINT / SIGTERM. Exit codes: 0 ok, 2 unusable input or configuration, 1 a DDS failure.
 #include <iostream>
 
+#include "cairn/components/log.h"
+#include "cairn/components/reasoning_component.h"
 #include "cairn/core/error.h"
 #include "cairn/core/process_memory.h"
-#include "cairn/dds/log.h"
 #include "cairn/dds/participant.h"
-#include "cairn/dds/reasoning_component.h"
 #include "../dds/component_cli.h"
 
 int main(int argc, char** argv) {

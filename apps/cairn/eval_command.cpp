@@ -14,16 +14,16 @@
 #include <sstream>
 
 #include "cairn/core/error.h"
+#include "cairn/eval/segmentation_matching.h"
+#include "cairn/eval/support_ground_truth.h"
+#include "cairn/eval/support_mapping.h"
+#include "cairn/eval/support_metrics.h"
 #include "cairn/perception/pcd_io.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
 #include "cairn/perception/segmentation.h"
-#include "cairn/perception/segmentation_matching.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_graph.h"
-#include "cairn/reasoning/support_ground_truth.h"
-#include "cairn/reasoning/support_mapping.h"
-#include "cairn/reasoning/support_metrics.h"
 #include "command.h"
 #include "common.h"
 

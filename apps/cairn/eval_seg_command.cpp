@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "cairn/core/error.h"
+#include "cairn/eval/segmentation_matching.h"
 #include "cairn/perception/pcd_io.h"
 #include "cairn/perception/scene_loader.h"
 #include "cairn/perception/segmentation.h"
-#include "cairn/perception/segmentation_matching.h"
 #include "command.h"
 #include "common.h"
 

@@ -14,8 +14,8 @@
 #include <mutex>
 
 #include "../dds/component_cli.h"
+#include "cairn/components/shutdown.h"
 #include "cairn/core/error.h"
-#include "cairn/dds/shutdown.h"
 #include "cairn/recording/recorder.h"
 #include "command.h"
 #include "common.h"

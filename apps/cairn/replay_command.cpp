@@ -11,8 +11,8 @@
 #include <memory>
 
 #include "../dds/component_cli.h"
+#include "cairn/components/shutdown.h"
 #include "cairn/core/error.h"
-#include "cairn/dds/shutdown.h"
 #include "cairn/recording/recorder.h"
 #include "cairn/recording/recording_file.h"
 #include "command.h"

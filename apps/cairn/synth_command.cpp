@@ -11,8 +11,8 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/json.h"
+#include "cairn/eval/support_ground_truth.h"
 #include "cairn/perception/pcd_io.h"
-#include "cairn/reasoning/support_ground_truth.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/renderer.h"
 #include "cairn/synthetic/scene_generator.h"

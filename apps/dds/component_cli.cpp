@@ -2,8 +2,8 @@
 
 #include <chrono>
 
+#include "cairn/components/shutdown.h"
 #include "cairn/core/error.h"
-#include "cairn/dds/shutdown.h"
 
 namespace cairn::apps {
 

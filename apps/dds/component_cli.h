@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cairn/dds/component_config.h"
+#include "cairn/components/component_config.h"
 
 namespace cairn::apps {
 

@@ -12,7 +12,7 @@
 #include "cairn/perception/pcd_io.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/renderer.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

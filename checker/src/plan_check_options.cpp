@@ -2,15 +2,9 @@
 
 #include <cmath>
 
+#include "cairn/core/validation.h"
+
 namespace cairn::checker {
-namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
-
-}  // namespace
 
 bool CollisionCheckOptions::isValid(std::string* why) const {
   if (!std::isfinite(max_translation_step) || max_translation_step <= 0.0) {

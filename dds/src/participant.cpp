@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "cairn/core/error.h"
+#include "cairn/dds/qos_file.h"
 #include "encapsulation.h"
 
 namespace cairn::dds {
@@ -89,7 +90,8 @@ void addSecurityProperties(const SecuritySettings& s, fdds::DomainParticipantQos
 
 }  // namespace
 
-void loadQosProfiles(const std::string& path) {
+void loadQosProfiles(const std::string& requested) {
+  const std::string path = requested.empty() ? defaultQosProfilesFile() : requested;
   static std::mutex mutex;
   static std::set<std::string> loaded;
   std::lock_guard<std::mutex> lock(mutex);

@@ -2,10 +2,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <functional>
 #include <iomanip>
 #include <limits>
@@ -16,6 +14,7 @@
 #include <thread>
 
 #include "cairn/core/error.h"
+#include "cairn/core/parallel_for.h"
 #include "extent_completion.h"
 #include "minimal_fits.h"
 #include "normal_estimation.h"
@@ -444,41 +443,6 @@ double weightedCount(const ObjectRun& run, double beta) {
       if (w >= kWeightCutoff) count += 1.0;
   }
   return count;
-}
-
-// Runs body(i) for i in [0, n) on `threads` workers, handing out the indices in the order
-// `order` (a permutation of [0, n); empty: ascending); the first exception is rethrown after all
-// workers stopped (the others stop taking work).
-void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body,
-                 const std::vector<std::size_t>& order = {}) {
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t slot = next.fetch_add(1);
-      if (slot >= n) return;
-      const std::size_t i = order.empty() ? slot : order[slot];
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (error) return;
-      }
-      try {
-        body(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (std::thread& t : pool) t.join();
-  }
-  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace

@@ -6,16 +6,12 @@
 #include <sstream>
 
 #include "cairn/core/error.h"
+#include "cairn/core/validation.h"
 
 namespace cairn::planner {
 namespace {
 
 bool finitePositive(double v) { return std::isfinite(v) && v > 0.0; }
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 // Home orientation: z_H = x_R (pointing forward), y_H = y_R, x_H = -z_R.
 Eigen::Isometry3d homeInR(const Eigen::Vector3d& p_R) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cairn/core/precondition.h"
+
 namespace cairn::planner {
 
 Eigen::Isometry3d interpolatePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
@@ -35,6 +37,8 @@ double pathLength(const std::vector<Eigen::Isometry3d>& waypoints, double radius
 
 std::vector<Eigen::Isometry3d> densifyPath(const std::vector<Eigen::Isometry3d>& waypoints,
                                            double radius, double max_step) {
+  requirePrecondition(max_step > 0.0, "densifyPath: max_step > 0");
+  requirePrecondition(radius >= 0.0, "densifyPath: radius >= 0");
   std::vector<Eigen::Isometry3d> out;
   if (waypoints.empty()) return out;
   out.push_back(waypoints.front());

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cairn/core/error.h"
+#include "cairn/core/validation.h"
 #include "convex_body.h"
 #include "narrow_phase.h"
 #include "polygon2d.h"
@@ -14,11 +15,6 @@ namespace {
 using detail::ConvexBody;
 using detail::Point2;
 using detail::Polygon2;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 // Projection of 3-D points onto the plane basis (t1, t2), convex hull, into *out (its storage
 // reused).

@@ -1,16 +1,13 @@
 #include "cairn/reasoning/equilibrium_model.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
-#include <exception>
 #include <map>
-#include <mutex>
-#include <thread>
 #include <unordered_map>
 
 #include "cairn/core/error.h"
+#include "cairn/core/parallel_for.h"
 
 namespace cairn {
 
@@ -172,28 +169,8 @@ EquilibriumModel::EquilibriumModel(std::vector<Scene> samples, const ContactOpti
   std::string why;
   if (!contact.isValid(&why)) throw InputError("equilibrium model: contact options: " + why);
   std::vector<std::vector<Contact>> contacts(samples_.size());
-  const int n =
-      threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&]() {
-    for (std::size_t s = next++; s < samples_.size(); s = next++) {
-      try {
-        contacts[s] = findContacts(samples_[s], contact);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(n, static_cast<int>(samples_.size())); ++t) {
-    pool.emplace_back(work);
-  }
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  parallelFor(samples_.size(), threads,
+              [&](std::size_t s) { contacts[s] = findContacts(samples_[s], contact); });
   init(std::move(contacts), equilibrium);
 }
 

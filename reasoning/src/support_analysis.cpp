@@ -8,17 +8,13 @@
 #include <string>
 
 #include "cairn/core/error.h"
+#include "cairn/core/validation.h"
 #include "convex_body.h"
 #include "object_index.h"
 #include "polygon2d.h"
 
 namespace cairn {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 class Analysis {
  public:

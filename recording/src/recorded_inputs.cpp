@@ -5,7 +5,7 @@
 #include "cairn/core/error.h"
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/plan_conversion.h"
-#include "cairn/recording/schedule_conversion.h"
+#include "cairn/dds/schedule_conversion.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
@@ -87,11 +87,11 @@ RecordedCheckInputs checkInputsFromRecording(const Recording& recording,
                               limits)
                      .plan;
     }
-    ScheduleContext context;
+    dds::ScheduleContext context;
     context.scene = planner::planningSceneFrom(out.graph.scene, inflation);
     context.plan = out.plan;
     const RecordedSample& s = recording.samples[schedule_index];
-    out.schedule = fromMsg(decode<cairn_msgs::msg::GraspSchedulePubSubType>(
+    out.schedule = dds::fromMsg(decode<cairn_msgs::msg::GraspSchedulePubSubType>(
                                s, static_cast<std::size_t>(schedule_index)),
                            limits, context)
                        .schedule;

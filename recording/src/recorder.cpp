@@ -9,8 +9,8 @@
 #include <mutex>
 #include <thread>
 
+#include "cairn/components/log.h"
 #include "cairn/core/error.h"
-#include "cairn/dds/log.h"
 #include "cairn/dds/message_header.h"
 #include "cairn/dds/participant.h"
 #include "cairn/recording/recorded_inputs.h"

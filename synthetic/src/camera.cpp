@@ -3,16 +3,9 @@
 #include <cmath>
 
 #include "cairn/core/error.h"
+#include "cairn/core/validation.h"
 
 namespace cairn::synthetic {
-namespace {
-
-bool fail(std::string* why, const std::string& reason) {
-  if (why != nullptr) *why = reason;
-  return false;
-}
-
-}  // namespace
 
 bool CameraIntrinsics::isValid(std::string* why) const {
   if (!std::isfinite(fx) || !std::isfinite(fy) || fx <= 0.0 || fy <= 0.0) {

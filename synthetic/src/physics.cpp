@@ -7,15 +7,11 @@
 #include <set>
 
 #include "cairn/core/error.h"
+#include "cairn/core/validation.h"
 #include "cairn/synthetic/physics_world.h"
 
 namespace cairn::synthetic {
 namespace {
-
-bool fail(std::string* why, const std::string& reason) {
-  if (why != nullptr) *why = reason;
-  return false;
-}
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 

@@ -7,17 +7,13 @@
 #include <set>
 
 #include "cairn/core/error.h"
+#include "cairn/core/validation.h"
 #include "cairn/synthetic/ray_cast.h"
 
 namespace cairn::synthetic {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-bool fail(std::string* why, const std::string& reason) {
-  if (why != nullptr) *why = reason;
-  return false;
-}
 
 bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 

@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "cairn/core/json.h"
+#include "cairn/eval/support_ground_truth.h"
 #include "cairn/perception/pcd_io.h"
-#include "cairn/reasoning/support_ground_truth.h"
 
 namespace cairn {
 namespace {

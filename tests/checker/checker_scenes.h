@@ -14,7 +14,7 @@
 #include "cairn/planner/grasp_scheduler.h"
 #include "cairn/planner/planning_scene.h"
 #include "cairn/reasoning/removal_plan.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 #include "reasoning/removal_scenes.h"
 
 namespace cairn::checker::testing {

@@ -16,7 +16,7 @@
 #include "cairn/planner/planning_scene.h"
 #include "cairn/reasoning/removal_planner.h"
 #include "cairn/reasoning/support_graph.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"

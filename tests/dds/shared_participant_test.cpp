@@ -10,11 +10,11 @@
 #include <mutex>
 #include <optional>
 
+#include "cairn/components/perception_component.h"
+#include "cairn/components/planner_component.h"
+#include "cairn/components/reasoning_component.h"
 #include "cairn/core/error.h"
 #include "cairn/dds/participant.h"
-#include "cairn/dds/perception_component.h"
-#include "cairn/dds/planner_component.h"
-#include "cairn/dds/reasoning_component.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "process_harness.h"

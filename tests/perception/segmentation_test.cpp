@@ -10,11 +10,11 @@
 #include <set>
 
 #include "cairn/core/error.h"
+#include "cairn/eval/segmentation_matching.h"
 #include "cairn/perception/scene_loader.h"
-#include "cairn/perception/segmentation_matching.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/renderer.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 
 namespace cairn {
 namespace {

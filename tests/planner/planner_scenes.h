@@ -11,7 +11,7 @@
 
 #include "cairn/planner/planning_scene.h"
 #include "cairn/reasoning/removal_plan.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 
 namespace cairn::planner::testing {
 

@@ -22,7 +22,7 @@
 #include "cairn/reasoning/equilibrium_model.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_edge_model.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 #include "reasoning/removal_scenes.h"
 
 namespace cairn {

@@ -8,7 +8,7 @@
 
 #include "cairn/core/scene.h"
 #include "cairn/perception/probabilistic_scene.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 
 namespace cairn::testing {
 

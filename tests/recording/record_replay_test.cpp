@@ -67,7 +67,7 @@ class LivePublisher {
     }
     return graphs_.write(dds::toMsg(live.graph, live.header)) &&
            plans_.write(dds::toMsg(live.plan, live.header, 7)) &&
-           schedules_.write(toMsg(schedule, live.header, 7)) &&
+           schedules_.write(dds::toMsg(schedule, live.header, 7)) &&
            graphs_.waitForAcknowledgments(kLong) && plans_.waitForAcknowledgments(kLong) &&
            schedules_.waitForAcknowledgments(kLong);
   }

@@ -12,10 +12,10 @@
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/message_header.h"
 #include "cairn/dds/plan_conversion.h"
+#include "cairn/dds/schedule_conversion.h"
 #include "cairn/reasoning/support_graph.h"
 #include "cairn/recording/recorded_inputs.h"
 #include "cairn/recording/recording_file.h"
-#include "cairn/recording/schedule_conversion.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
@@ -112,7 +112,7 @@ inline std::vector<RecordedSample> samplesOf(const LiveScene& live,
              t + 2000000),
       sample(dds::kScheduleTopic, kScheduleType,
              serialize<cairn_msgs::msg::GraspSchedulePubSubType>(
-                 toMsg(schedule ? *schedule : live.schedule, live.header, 7)),
+                 dds::toMsg(schedule ? *schedule : live.schedule, live.header, 7)),
              t + 3000000),
   };
 }

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "cairn/core/error.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 
 namespace cairn::synthetic {
 namespace {

@@ -11,7 +11,7 @@
 #include "cairn/core/error.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/ray_cast.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 
 namespace cairn::synthetic {
 namespace {

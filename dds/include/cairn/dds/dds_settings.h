@@ -39,7 +39,8 @@ struct SecuritySettings {
 struct DdsSettings {
   int domain_id = 0;                    ///< DDS domain, [0, 232]
   std::string topic_prefix = "cairn";   ///< topics are rt/<prefix>/<name>
-  /// Fast DDS XML profiles file; empty: the copy of config/cairn_qos.xml built into cairn.
+  /// Fast DDS XML profiles file; empty: $CAIRN_QOS_FILE, else the installed
+  /// share/cairn/cairn_qos.xml, else the copy built into cairn (see cairn/dds/qos_file.h).
   std::string qos_profiles;
   /// Participant profile of that file ("cairn", "cairn_lan_udp", "cairn_loopback", "cairn_udp").
   std::string participant_profile = "cairn";

@@ -46,8 +46,9 @@ class DdsError : public std::runtime_error {
 /// The text of config/cairn_qos.xml, built into cairn.
 const char* builtinQosProfiles();
 
-/// Loads QoS profiles once per process: the file `path`, or the built-in copy when `path` is
-/// empty. Loading the same source again does nothing.
+/// Loads QoS profiles once per process: the file `path`; when `path` is empty, the file of
+/// defaultQosProfilesFile() (cairn/dds/qos_file.h: $CAIRN_QOS_FILE or the installed copy), else
+/// the built-in copy. Loading the same source again does nothing.
 /// @throws InputError when the file is missing or Fast DDS rejects it.
 void loadQosProfiles(const std::string& path);
 

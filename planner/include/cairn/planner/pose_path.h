@@ -28,7 +28,7 @@ double pathLength(const std::vector<Eigen::Isometry3d>& waypoints, double radius
 
 /// The waypoints with poses inserted on each straight motion so that consecutive poses are at
 /// most `max_step` m apart in poseDisplacement(·, ·, radius). The original waypoints are kept.
-/// @pre max_step > 0, radius >= 0.
+/// @pre max_step > 0, radius >= 0 (checked: std::logic_error).
 std::vector<Eigen::Isometry3d> densifyPath(const std::vector<Eigen::Isometry3d>& waypoints,
                                            double radius, double max_step);
 

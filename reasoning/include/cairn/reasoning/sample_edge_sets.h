@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "cairn/core/precondition.h"
+
 namespace cairn {
 
 /// See the file comment.
@@ -41,8 +43,9 @@ class SampleEdgeSets {
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   /// True when no samples are recorded.
   bool empty() const { return offsets_.empty(); }
-  /// Sample i's edges. @pre i < size().
+  /// Sample i's edges. @pre i < size() (checked: std::logic_error).
   Sample operator[](std::size_t i) const {
+    requirePrecondition(i < size(), "SampleEdgeSets: sample index < size()");
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
   }
   /// Total number of (sample, edge) entries.

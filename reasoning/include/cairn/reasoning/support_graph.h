@@ -17,7 +17,7 @@
 #include "cairn/perception/probabilistic_scene.h"
 #include "cairn/reasoning/sample_edge_sets.h"
 #include "cairn/reasoning/support_analysis.h"
-#include "cairn/reasoning/support_metrics.h"
+#include "cairn/reasoning/support_probabilities.h"
 
 namespace cairn {
 
@@ -75,7 +75,7 @@ struct SupportGraph {
 
   /// P(SUPP(a, b)); 0 for absent pairs.
   double probability(int a, int b) const;
-  /// The edges as probabilities for support_metrics.h.
+  /// The edges as probabilities (for the evaluation, cairn/eval/support_metrics.h).
   SupportProbabilities probabilities() const;
   /// Sample i's edges as (supporter, supported) pairs, sorted. @pre i < sample_edges.size()
   /// and sample_edges.edgeBound() <= edges.size().

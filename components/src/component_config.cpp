@@ -1,0 +1,176 @@
+#include "cairn/components/component_config.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "cairn/core/error.h"
+#include "cairn/core/json.h"
+
+namespace cairn::dds {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <class T>
+void read(const nlohmann::json& j, const char* key, const std::string& where, T* out) {
+  if (!j.is_object() || !j.contains(key)) return;
+  try {
+    *out = j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(where + "." + key + ": wrong type");
+  }
+}
+
+const nlohmann::json& section(const nlohmann::json& j, const char* key, const std::string& where) {
+  static const nlohmann::json empty = nlohmann::json::object();
+  if (!j.contains(key)) return empty;
+  const nlohmann::json& s = j.at(key);
+  throwInputErrorUnless(s.is_object(), where + "." + key + ": not an object");
+  return s;
+}
+
+std::string resolve(const std::string& path, const std::string& base_dir) {
+  if (path.empty() || base_dir.empty() || fs::path(path).is_absolute()) return path;
+  return (fs::path(base_dir) / path).lexically_normal().string();
+}
+
+void readPerception(const nlohmann::json& p, const std::string& base_dir,
+                    PerceptionComponentOptions* o) {
+  const std::string w = "perception";
+  const nlohmann::json& in = section(p, "input", w);
+  PerceptionInput& input = o->input;
+  int kinds = 0;
+  if (in.contains("pcd")) {
+    input.kind = PerceptionInput::Kind::kPcdFile;
+    read(in, "pcd", w + ".input", &input.path);
+    input.path = resolve(input.path, base_dir);
+    ++kinds;
+  }
+  if (in.contains("directory")) {
+    input.kind = PerceptionInput::Kind::kPcdDirectory;
+    read(in, "directory", w + ".input", &input.path);
+    input.path = resolve(input.path, base_dir);
+    ++kinds;
+  }
+  if (in.contains("topic")) {
+    input.kind = PerceptionInput::Kind::kTopic;
+    read(in, "topic", w + ".input", &input.topic);
+    ++kinds;
+  }
+  throwInputErrorUnless(kinds <= 1, w + ".input: give one of pcd, directory, topic");
+  read(in, "loop", w + ".input", &input.loop);
+  read(in, "silence_timeout_s", w + ".input", &input.silence_timeout_s);
+  read(p, "rate_hz", w, &input.rate_hz);
+
+  std::string labels = toString(o->scene.labels);
+  read(p, "labels", w, &labels);
+  o->scene.labels = labelSchemeFromString(labels);
+  if (p.contains("gravity")) o->scene.gravity = vectorFromJson(p.at("gravity"), w + ".gravity", 3);
+  read(p, "first_sequence", w, &o->first_sequence);
+  read(p, "stats_period_s", w, &o->stats_period_s);
+
+  const nlohmann::json& f = section(p, "fitter", w);
+  const std::string wf = w + ".fitter";
+  FitterOptions& fit = o->fitter;
+  read(f, "iterations", wf, &fit.iterations);
+  read(f, "beta", wf, &fit.beta);
+  read(f, "inlier_threshold", wf, &fit.inlier_threshold);
+  read(f, "scoring_points", wf, &fit.scoring_points);
+  read(f, "completion_points", wf, &fit.completion_points);
+  read(f, "sample_pool", wf, &fit.sample_pool);
+  read(f, "min_points", wf, &fit.min_points);
+  read(f, "max_hidden_extension", wf, &fit.max_hidden_extension);
+  read(f, "table_snap_distance", wf, &fit.table_snap_distance);
+  read(f, "seed", wf, &fit.seed);
+  read(f, "threads", wf, &fit.threads);
+
+  const nlohmann::json& s = section(p, "support", w);
+  const std::string ws = w + ".support";
+  SupportGraphOptions& sup = o->support;
+  read(s, "samples", ws, &sup.samples);
+  read(s, "seed", ws, &sup.seed);
+  read(s, "threads", ws, &sup.threads);
+  std::string method = toString(sup.method);
+  read(s, "method", ws, &method);
+  const auto m = supportMethodFromString(method);
+  throwInputErrorUnless(m.has_value(), ws + ".method: unknown '" + method + "' (steq, steq-sp)");
+  sup.method = *m;
+}
+
+void readReasoning(const nlohmann::json& r, ReasoningComponentOptions* o) {
+  const std::string w = "reasoning";
+  if (r.contains("task")) {
+    const nlohmann::json& t = r.at("task");
+    if (t.is_null()) {
+      o->default_task.reset();
+    } else {
+      throwInputErrorUnless(t.is_object(), w + ".task: not an object or null");
+      std::string kind = "clear";
+      read(t, "kind", w + ".task", &kind);
+      if (kind == "clear") {
+        o->default_task = RemovalTask::clear();
+      } else if (kind == "retrieve") {
+        int target = -1;
+        read(t, "target", w + ".task", &target);
+        o->default_task = RemovalTask::retrieve(target);
+      } else {
+        throw InputError(w + ".task.kind: unknown '" + kind + "' (clear, retrieve)");
+      }
+    }
+  }
+  read(r, "model", w, &o->model);
+  read(r, "stats_period_s", w, &o->stats_period_s);
+  const nlohmann::json& p = section(r, "planner", w);
+  const std::string wp = w + ".planner";
+  read(p, "hands", wp, &o->planner.hands);
+  read(p, "epsilon", wp, &o->planner.epsilon);
+  read(p, "exact_max_objects", wp, &o->planner.exact_max_objects);
+  read(p, "best_first_budget", wp, &o->planner.best_first_budget);
+  read(p, "max_brace_candidates", wp, &o->planner.max_brace_candidates);
+}
+
+void readPlanner(const nlohmann::json& p, PlannerComponentOptions* o) {
+  const std::string w = "planner";
+  planner::GraspSchedulerOptions& s = o->scheduler;
+  read(p, "motion_planner", w, &s.motion.planner);
+  read(p, "seed", w, &s.seed);
+  read(p, "iteration_budget", w, &s.motion.iteration_budget);
+  read(p, "time_budget_s", w, &s.motion.time_budget);
+  read(p, "lift_height", w, &s.lift_height);
+  read(p, "max_planned_candidates", w, &s.max_planned_candidates);
+  read(p, "sigma", w, &o->inflation.sigma_multiplier);
+  read(p, "stats_period_s", w, &o->stats_period_s);
+}
+
+}  // namespace
+
+ComponentConfig componentConfigFromJson(const nlohmann::json& j, const std::string& base_dir) {
+  throwInputErrorUnless(j.is_object(), "config: not a JSON object");
+  ComponentConfig c;
+  c.dds = ddsSettingsFromJson(section(j, "dds", "config"), base_dir);
+  c.perception.dds = c.dds;
+  c.reasoning.dds = c.dds;
+  c.planner.dds = c.dds;
+  readPerception(section(j, "perception", "config"), base_dir, &c.perception);
+  readReasoning(section(j, "reasoning", "config"), &c.reasoning);
+  readPlanner(section(j, "planner", "config"), &c.planner);
+  return c;
+}
+
+ComponentConfig readComponentConfig(const std::string& path) {
+  std::ifstream in(path);
+  throwInputErrorUnless(in.good(), path + ": cannot be read");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  }
+  try {
+    return componentConfigFromJson(j, fs::absolute(path).parent_path().string());
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+}  // namespace cairn::dds

@@ -1,0 +1,378 @@
+#include "cairn/components/reasoning_component.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "cairn/core/error.h"
+#include "cairn/dds/graph_conversion.h"
+#include "cairn/dds/graph_wire.h"
+#include "cairn/dds/participant.h"
+#include "cairn/dds/plan_conversion.h"
+#include "cairn/reasoning/equilibrium_model.h"
+#include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
+#include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
+#include "component_participant.h"
+#include "component_worker.h"
+#include "endpoint_logging.h"
+#include "stats_period.h"
+#include "upstream_liveliness.h"
+
+namespace cairn::dds {
+
+using Clock = std::chrono::steady_clock;
+
+bool ReasoningComponentOptions::isValid(std::string* why) const {
+  if (!dds.isValid(why)) return false;
+  std::string w;
+  if (!planner.isValid(&w)) {
+    if (why) *why = "reasoning.planner: " + w;
+    return false;
+  }
+  if (model != "support-edges" && model != "equilibrium") {
+    if (why) *why = "reasoning.model: '" + model + "' (support-edges, equilibrium)";
+    return false;
+  }
+  if (default_task && default_task->kind == RemovalTask::Kind::kRetrieve &&
+      default_task->target <= kTableId) {
+    if (why) *why = "reasoning.task: a retrieval needs a target id >= 2";
+    return false;
+  }
+  if (!(stats_period_s >= 0.0)) {
+    if (why) *why = "reasoning.stats_period_s must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+nlohmann::json countersJson(const ReasoningCounters& c) {
+  return {{"graphs_received", c.graphs_received},   {"graphs_rejected", c.graphs_rejected},
+          {"graphs_stale", c.graphs_stale},         {"requests_received", c.requests_received},
+          {"requests_rejected", c.requests_rejected}, {"requests_stale", c.requests_stale},
+          {"plans_published", c.plans_published},   {"plans_failed", c.plans_failed},
+          {"plans_superseded", c.plans_superseded}, {"upstream_lost", c.upstream_lost},
+          {"deadline_missed", c.deadline_missed},   {"last_sequence", c.last_sequence}};
+}
+
+nlohmann::json taskJson(const RemovalTask& t) {
+  if (t.kind == RemovalTask::Kind::kClear) return {{"kind", "clear"}};
+  return {{"kind", "retrieve"}, {"target", t.target}};
+}
+
+// One plan to make: this request on this graph.
+struct Job {
+  std::shared_ptr<const GraphMessage> graph;
+  TaskRequest request;
+};
+
+}  // namespace
+
+class ReasoningComponent::Impl {
+ public:
+  Impl(ReasoningComponentOptions options, const Logger& logger, Participant* shared)
+      : options_(std::move(options)), log_(logger) {
+    std::string why;
+    if (!options_.isValid(&why)) throw InputError(why);
+    if (options_.default_task) {
+      TaskRequest standing;
+      standing.task = *options_.default_task;
+      standing_ = standing;
+    }
+    participant_ = &detail::componentParticipant(options_.dds, "cairn-reasoning", shared,
+                                                 &own_participant_);
+    EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_subscribers");
+    plan_writer_ = std::make_unique<Writer<cairn_msgs::msg::RemovalPlanPubSubType>>(
+        *participant_, options_.dds.topic(kPlanTopic), kResultWriterProfile, plan_events);
+
+    EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
+    graph_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
+    graph_events.deadline_missed = [this](int total) { onDeadlineMissed(total); };
+    // The wire type reads each graph straight from its payload, with fromMsg's checks.
+    graph_reader_ = std::make_unique<Reader<SupportGraphWireType>>(
+        *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
+        [this](GraphWireSample&& sample, const SampleMeta&) { onGraph(sample); }, graph_events,
+        std::make_unique<SupportGraphWireType>(options_.dds.limits));
+    EndpointEvents request_events = detail::loggedEndpointEvents(log_, "request", "");
+    request_events.payload_refused = [this](const std::string& reason) {
+      rejectRequest(reason, nlohmann::json::object());
+    };
+    request_reader_ = std::make_unique<Reader<cairn_msgs::msg::TaskRequestPubSubType>>(
+        *participant_, options_.dds.topic(kRequestTopic), kRequestReaderProfile,
+        [this](cairn_msgs::msg::TaskRequest&& msg, const SampleMeta&) { onRequest(msg); },
+        request_events);
+    log_.info("started", {{"domain_id", options_.dds.domain_id},
+                          {"graph_topic", options_.dds.topic(kGraphTopic)},
+                          {"plan_topic", options_.dds.topic(kPlanTopic)},
+                          {"request_topic", options_.dds.topic(kRequestTopic)},
+                          {"model", options_.model},
+                          {"default_task", options_.default_task ? taskJson(*options_.default_task)
+                                                                 : nlohmann::json()},
+                          {"security", options_.dds.security.enabled},
+                          {"participant", participant_->name()}});
+  }
+
+  ~Impl() { stop(); }
+
+  void start() {
+    worker_.start([this] { run(); });
+  }
+
+  void stop() {
+    worker_.stop(
+        [this] {
+          graph_reader_.reset();
+          request_reader_.reset();
+        },
+        [this] { log_.info("stopped", countersJson(counters_)); });
+  }
+
+  ReasoningCounters counters() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return counters_;
+  }
+
+ private:
+  // ---- listener threads
+  void onGraph(GraphWireSample& sample) {
+    // The graph is taken (kept as latest_ and by jobs): the wire type reads a later sample into
+    // it again only once none of them holds it.
+    const std::shared_ptr<GraphMessage> graph = std::move(sample.graph());
+    if (!graph) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++counters_.graphs_received;
+        ++counters_.graphs_rejected;
+      }
+      log_.warn("graph_rejected", {{"reason", sample.error()}, {"scene_seq", sample.sceneSeq()}});
+      return;
+    }
+    const std::uint64_t seq = graph->header.scene_seq;
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.graphs_received;
+    if (silent_) {
+      silent_ = false;
+      log_.info("graph_resumed", {{"scene_seq", seq}});
+    }
+    if (seq == 0 || (latest_ && seq <= latest_->header.scene_seq)) {
+      ++counters_.graphs_stale;
+      log_.warn("graph_stale",
+                {{"scene_seq", seq},
+                 {"latest_seq", latest_ ? latest_->header.scene_seq : std::uint64_t{0}}});
+      return;
+    }
+    latest_ = graph;
+    log_.info("graph_received", {{"scene_seq", seq},
+                                 {"source", graph->header.source},
+                                 {"objects", graph->graph.objects.size()},
+                                 {"edges", graph->graph.edges.size()}});
+    // Requests for scenes that can no longer arrive are stale.
+    for (auto it = pending_.begin(); it != pending_.end() && it->first < seq;) {
+      for (const TaskRequest& r : it->second) {
+        ++counters_.requests_stale;
+        log_.warn("request_stale",
+                  {{"request_id", r.request_id}, {"scene_seq", it->first}, {"latest_seq", seq}});
+      }
+      it = pending_.erase(it);
+    }
+    // Planning work for the new graph replaces queued work for older graphs.
+    jobs_.clear();
+    if (standing_) jobs_.push_back({graph, *standing_});
+    if (auto it = pending_.find(seq); it != pending_.end()) {
+      for (const TaskRequest& r : it->second) jobs_.push_back({graph, r});
+      pending_.erase(it);
+    }
+    cv_.notify_all();
+  }
+
+  // Listener thread: a request that cannot be used (a payload the type refused, or one that
+  // fails validation), counted and logged with the reason and what is known of it.
+  void rejectRequest(const std::string& reason, nlohmann::json fields) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.requests_received;
+      ++counters_.requests_rejected;
+    }
+    fields["reason"] = reason;
+    log_.warn("request_rejected", fields);
+  }
+
+  void onRequest(const cairn_msgs::msg::TaskRequest& msg) {
+    TaskRequest request;
+    try {
+      request = fromMsg(msg, options_.dds.limits);
+    } catch (const InputError& e) {
+      rejectRequest(e.what(), {{"request_id", msg.request_id()}});
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.requests_received;
+    const std::uint64_t seq = request.header.scene_seq;
+    const std::uint64_t latest = latest_ ? latest_->header.scene_seq : 0;
+    log_.info("request_received", {{"request_id", request.request_id},
+                                   {"task", taskJson(request.task)},
+                                   {"scene_seq", seq}});
+    if (seq == 0) {
+      standing_ = request;
+      if (latest_) jobs_.push_back({latest_, request});
+    } else if (seq == latest) {
+      jobs_.push_back({latest_, request});
+    } else if (seq > latest) {
+      pending_[seq].push_back(request);
+      return;
+    } else {
+      ++counters_.requests_stale;
+      log_.warn("request_stale",
+                {{"request_id", request.request_id}, {"scene_seq", seq}, {"latest_seq", latest}});
+      return;
+    }
+    cv_.notify_all();
+  }
+
+  void onLiveliness(int alive, int not_alive) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (upstream_.update(alive, not_alive)) ++counters_.upstream_lost;
+  }
+
+  void onDeadlineMissed(int total) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.deadline_missed;
+    if (!silent_ && latest_) {
+      silent_ = true;
+      log_.warn("graph_deadline_missed",
+                {{"topic", options_.dds.topic(kGraphTopic)}, {"total", total},
+                 {"latest_seq", latest_->header.scene_seq}});
+    }
+  }
+
+  // ---- worker thread
+  void run() {
+    detail::StatsTimer stats(options_.stats_period_s);
+    while (true) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait_until(lock, std::min(stats.next(), Clock::now() + std::chrono::seconds(1)),
+                       [&] { return worker_.stopping() || !jobs_.empty(); });
+        if (worker_.stopping()) break;
+        if (stats.due(Clock::now())) log_.info("stats", countersJson(counters_));
+        if (jobs_.empty()) continue;
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+      plan(job);
+    }
+  }
+
+  RemovalPlan makePlan(const SupportGraph& graph, const RemovalTask& task) const {
+    if (graph.objects.empty()) {
+      // Nothing on the table: clearing it is done; there is nothing to retrieve.
+      throwInputErrorUnless(task.kind == RemovalTask::Kind::kClear,
+                            "retrieve " + std::to_string(task.target) +
+                                ": the scene has no objects");
+      RemovalPlan plan;
+      plan.task = task;
+      plan.complete = true;
+      plan.epsilon = options_.planner.epsilon;
+      plan.hands = options_.planner.hands;
+      plan.samples = graph.samples;
+      plan.seed = graph.seed;
+      plan.model = options_.model;
+      return plan;
+    }
+    if (options_.model == "equilibrium") {
+      const EquilibriumModel model = equilibriumModelOf(graph);
+      RemovalPlan plan = planRemoval(model, task, options_.planner);
+      plan.seed = graph.seed;
+      return plan;
+    }
+    return planRemoval(graph, task, options_.planner);
+  }
+
+  void plan(const Job& job) {
+    const std::uint64_t seq = job.graph->header.scene_seq;
+    const auto t0 = Clock::now();
+    RemovalPlan plan;
+    try {
+      plan = makePlan(job.graph->graph, job.request.task);
+    } catch (const InputError& e) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++counters_.plans_failed;
+      }
+      log_.warn("plan_failed", {{"reason", e.what()},
+                                {"scene_seq", seq},
+                                {"request_id", job.request.request_id}});
+      return;
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!latest_ || latest_->header.scene_seq != seq) {
+        ++counters_.plans_superseded;
+        log_.info("plan_superseded",
+                  {{"scene_seq", seq}, {"latest_seq", latest_ ? latest_->header.scene_seq : 0}});
+        return;
+      }
+    }
+    // Written without the lock: on a participant shared with other components, write() runs
+    // their readers' callbacks on this thread (intra-process delivery). Only this thread
+    // writes plans, so a newer scene's plan still follows this one.
+    MessageHeader header = job.graph->header;  // stamp, frame, sequence and source of the scene
+    if (!plan_writer_->write(toMsg(plan, header, job.request.request_id))) {
+      log_.error("plan_write_failed", {{"scene_seq", seq}});
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.plans_published;
+      counters_.last_sequence = seq;
+    }
+    nlohmann::json order = nlohmann::json::array();
+    for (const RemovalStep& s : plan.steps) order.push_back(s.remove);
+    log_.info("plan_published", {{"scene_seq", seq},
+                                 {"request_id", job.request.request_id},
+                                 {"task", taskJson(plan.task)},
+                                 {"steps", plan.steps.size()},
+                                 {"order", order},
+                                 {"complete", plan.complete},
+                                 {"max_risk", plan.maxRisk()},
+                                 {"plan_s", seconds}});
+  }
+
+  ReasoningComponentOptions options_;
+  const Logger& log_;
+  std::unique_ptr<Participant> own_participant_;  // null on a shared participant
+  Participant* participant_ = nullptr;
+  std::unique_ptr<Writer<cairn_msgs::msg::RemovalPlanPubSubType>> plan_writer_;
+  std::unique_ptr<Reader<SupportGraphWireType>> graph_reader_;
+  std::unique_ptr<Reader<cairn_msgs::msg::TaskRequestPubSubType>> request_reader_;
+
+  detail::ComponentWorker worker_;
+  std::mutex& mutex_ = worker_.mutex();         // the component's state
+  std::condition_variable& cv_ = worker_.cv();  // wakes the worker
+  std::shared_ptr<const GraphMessage> latest_;
+  std::optional<TaskRequest> standing_;
+  std::map<std::uint64_t, std::vector<TaskRequest>> pending_;
+  std::deque<Job> jobs_;
+  ReasoningCounters counters_;
+  detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kGraphTopic)};
+  bool silent_ = false;
+};
+
+ReasoningComponent::ReasoningComponent(ReasoningComponentOptions options, const Logger& logger)
+    : impl_(std::make_unique<Impl>(std::move(options), logger, nullptr)) {}
+ReasoningComponent::ReasoningComponent(ReasoningComponentOptions options, const Logger& logger,
+                                       Participant& participant)
+    : impl_(std::make_unique<Impl>(std::move(options), logger, &participant)) {}
+ReasoningComponent::~ReasoningComponent() = default;
+void ReasoningComponent::start() { impl_->start(); }
+void ReasoningComponent::stop() { impl_->stop(); }
+ReasoningCounters ReasoningComponent::counters() const { return impl_->counters(); }
+
+}  // namespace cairn::dds
