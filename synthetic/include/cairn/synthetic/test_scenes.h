@@ -1,0 +1,3 @@
+// cairn-forward: moved to cairn/synthetic/scene_builder.h; remove after merge
+#pragma once
+#include "cairn/synthetic/scene_builder.h"
