@@ -183,7 +183,7 @@ EquilibriumResult EquilibriumCheck::check(const EquilibriumQuery& query) const {
   }
   auto movable = [&](int i) { return i >= 0 && !removed[i] && !fixed[i]; };
   auto isFixed = [&](int i) { return i < 0 ? !table_removed : (!removed[i] && fixed[i]); };
-  auto active = [&](const PreparedContact& c) {
+  auto active = [&](const detail::PreparedContact& c) {
     const bool a_present = c.a < 0 ? !table_removed : !removed[c.a];
     return a_present && !removed[c.b];
   };
