@@ -35,3 +35,8 @@ target_compile_definitions(cairn PRIVATE CAIRN_EXAMPLE_SCENE="${PROJECT_SOURCE_D
 # Offline plan checks and recording (cairn check-plan, cairn record, cairn replay).
 target_sources(cairn PRIVATE cairn/check_plan_command.cpp cairn/record_command.cpp cairn/replay_command.cpp)
 target_link_libraries(cairn PRIVATE cairn::checker cairn::recording)
+
+# The pages a person looks at (cairn report).
+target_sources(cairn PRIVATE cairn/report_command.cpp)
+target_link_libraries(cairn PRIVATE cairn::report)
+set_source_files_properties(cairn/report_command.cpp PROPERTIES COMPILE_DEFINITIONS CAIRN_VERSION="${PROJECT_VERSION}")

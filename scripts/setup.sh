@@ -7,7 +7,8 @@ PACKAGES="build-essential cmake pkg-config git
 libeigen3-dev nlohmann-json3-dev libcli11-dev
 libpcl-dev libfcl-dev libompl-dev coinor-libclp-dev libbullet-dev
 libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-libgtest-dev libgmock-dev libbenchmark-dev iproute2"
+libgtest-dev libgmock-dev libbenchmark-dev iproute2
+libjs-three chromium"
 
 missing=""
 for p in $PACKAGES; do

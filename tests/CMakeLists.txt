@@ -76,3 +76,10 @@ cairn_add_test(dds_security_test SOURCES dds/security_test.cpp dds/process_harne
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
 cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_bringup_security_test cairn)
+
+# The pages of cairn::report: the camera image and page text, and both pages in headless Chromium.
+cairn_add_test(report_camera_image_test SOURCES report/camera_image_test.cpp LIBS cairn::report cairn::synthetic)
+target_include_directories(report_camera_image_test PRIVATE ${PROJECT_SOURCE_DIR}/report/src)
+cairn_add_test(report_pages_test SOURCES report/report_pages_test.cpp LIBS cairn_test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(report_pages_test PRIVATE CAIRN_ARTEFACT_DIR="${PROJECT_BINARY_DIR}/test-artefacts")
+add_dependencies(report_pages_test cairn)
