@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -24,6 +25,7 @@
 #include "cairn/reasoning/support_ground_truth.h"
 #include "cairn/reasoning/support_mapping.h"
 #include "cairn/reasoning/support_metrics.h"
+#include "cairn/report/eval_page.h"
 #include "command.h"
 #include "common.h"
 
@@ -42,6 +44,7 @@ struct EvalArgs {
   bool segment = false;            // segment the clouds instead of using their labels
   std::string segmenter = "lccp";  // lccp or euclidean (with --segment)
   double min_fraction = 0.1;       // over/under-segmentation share (with --segment)
+  std::string html;                // --html: the evaluation as a page
 };
 
 const std::vector<std::string> kAllMethods = {"steq", "steq-sp", "prob"};
@@ -254,6 +257,8 @@ int runEval(const EvalArgs& args) {
   std::string first_failure;
   nlohmann::json scene_json = nlohmann::json::object();
   Progress progress("eval", static_cast<int>(todo.size()));
+  std::unique_ptr<report::EvalPage> page;
+  if (!args.html.empty()) page = std::make_unique<report::EvalPage>(methods, "cairn eval: " + args.gt);
   for (const SceneSupportTruth* t : todo) {
     const std::string& path = files.at(t->name);
     nlohmann::json sj = {{"category", t->category}};
@@ -294,6 +299,7 @@ int runEval(const EvalArgs& args) {
     }
     std::optional<ProbabilisticScene> scene;
     if (cloud_scene) scene = fitScene(*cloud_scene, fit);
+    if (page) page->addScene(*t, cloud_scene ? &*cloud_scene : nullptr);
     for (const auto& m : methods) {
       SupportProbabilities p;
       if (scene) {
@@ -317,6 +323,7 @@ int runEval(const EvalArgs& args) {
           p = graph.probabilities();
         }
       }
+      if (page) page->addResult(m, p);
       const SceneScore s = scoreScene(*t, p);
       scores[m].add(t->category, s);
       sj[m] = {{"edges", edgesJson(p)}, {"f1", s.all.f1()}, {"brier", s.all.brier()}};
@@ -353,6 +360,7 @@ int runEval(const EvalArgs& args) {
     out["scenes"] = scene_json;
     writeJsonFile(args.json, out);
   }
+  if (page) writeTextFile(args.html, page->html());
   return 0;
 }
 
@@ -373,6 +381,9 @@ void addEvalCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--seed", args->seed, "seed of fitting and sampling");
   cmd->add_option("--iterations", args->iterations, "RANSAC iterations per object");
   cmd->add_option("--json", args->json, "write the scores (and per-scene edges) as JSON");
+  cmd->add_option("--html", args->html,
+                  "write the evaluation as a page: table, per-category bars, reliability diagram, "
+                  "per-scene thumbnails with misses and false edges, worst first");
   CLI::Option* segment = cmd->add_flag("--segment", args->segment,
                 "ignore the clouds' labels: segment each cloud (as --labels none), analyse the "
                 "segments, and score each segment as the ground-truth object it overlaps most");
