@@ -192,5 +192,17 @@
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
+
+    <!-- visualization_msgs/MarkerArray for RViz 2 / Foxglove: RViz 2's default marker
+         subscription (reliable, volatile) matches; a late display gets the last array. -->
+    <data_writer profile_name="cairn_marker_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
   </profiles>
 </dds>

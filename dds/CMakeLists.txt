@@ -45,3 +45,6 @@ target_link_libraries(cairn_dds
 target_compile_definitions(cairn_dds PUBLIC CAIRN_QOS_FILE="${CAIRN_QOS_FILE}")
 # The grasp schedule's conversion and the planner component (cairn-planner).
 target_link_libraries(cairn_dds PUBLIC cairn::planner)
+
+# Live markers for RViz 2 / Foxglove (visualization_msgs/MarkerArray).
+target_sources(cairn_dds PRIVATE src/marker_options.cpp src/marker_conversion.cpp src/marker_writer.cpp)

@@ -27,6 +27,13 @@ set(CAIRN_IDL_FILES
   cairn_msgs/msg/RemovalPlan.idl
   cairn_msgs/msg/GraspAction.idl
   cairn_msgs/msg/GraspSchedule.idl
+  builtin_interfaces/msg/Duration.idl
+  std_msgs/msg/ColorRGBA.idl
+  sensor_msgs/msg/CompressedImage.idl
+  visualization_msgs/msg/UVCoordinate.idl
+  visualization_msgs/msg/MeshFile.idl
+  visualization_msgs/msg/Marker.idl
+  visualization_msgs/msg/MarkerArray.idl
 )
 
 set(all_idl)

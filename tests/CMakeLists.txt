@@ -83,3 +83,5 @@ target_include_directories(report_camera_image_test PRIVATE ${PROJECT_SOURCE_DIR
 cairn_add_test(report_pages_test SOURCES report/report_pages_test.cpp LIBS cairn_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(report_pages_test PRIVATE CAIRN_ARTEFACT_DIR="${PROJECT_BINARY_DIR}/test-artefacts")
 add_dependencies(report_pages_test cairn)
+cairn_add_test(dds_markers_test SOURCES dds/markers_test.cpp dds/process_harness.cpp
+  LIBS cairn::dds cairn::synthetic cairn_test_support)

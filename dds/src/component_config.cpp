@@ -142,6 +142,20 @@ void readPlanner(const nlohmann::json& p, PlannerComponentOptions* o) {
   read(p, "stats_period_s", w, &o->stats_period_s);
 }
 
+// The "markers" section, shared by perception and reasoning (marker_options.h).
+MarkerOptions readMarkers(const nlohmann::json& m) {
+  const std::string w = "markers";
+  MarkerOptions o;
+  read(m, "enabled", w, &o.enabled);
+  std::string frame = toString(o.frame);
+  read(m, "frame", w, &frame);
+  o.frame = markerFrameFromString(frame);
+  read(m, "table_frame_id", w, &o.table_frame_id);
+  std::string why;
+  throwInputErrorUnless(o.isValid(&why), why);
+  return o;
+}
+
 }  // namespace
 
 ComponentConfig componentConfigFromJson(const nlohmann::json& j, const std::string& base_dir) {
@@ -154,6 +168,7 @@ ComponentConfig componentConfigFromJson(const nlohmann::json& j, const std::stri
   readPerception(section(j, "perception", "config"), base_dir, &c.perception);
   readReasoning(section(j, "reasoning", "config"), &c.reasoning);
   readPlanner(section(j, "planner", "config"), &c.planner);
+  c.perception.markers = c.reasoning.markers = readMarkers(section(j, "markers", "config"));
   return c;
 }
 

@@ -18,6 +18,7 @@
 #include "cairn/dds/participant.h"
 #include "component_participant.h"
 #include "component_worker.h"
+#include "marker_writer.h"
 #include "endpoint_logging.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 #include "stats_period.h"
@@ -115,6 +116,8 @@ class PerceptionComponent::Impl {
     EndpointEvents writer_events = detail::loggedEndpointEvents(log_, "graph", "graph_subscribers");
     graph_writer_ = std::make_unique<Writer<SupportGraphWireType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultWriterProfile, writer_events);
+    scene_markers_ = detail::MarkerWriter::make(*participant_, options_.dds, kSceneMarkersTopic,
+                                                options_.markers, log_);
     if (options_.input.kind == PerceptionInput::Kind::kTopic) {
       cloud_topic_ = options_.input.topic.empty() ? options_.dds.topic(kCloudTopic)
                                                   : options_.input.topic;
@@ -341,6 +344,10 @@ class PerceptionComponent::Impl {
         ++counters_.graphs_published;
         counters_.last_sequence = header.scene_seq;
       }
+      if (scene_markers_) {
+        scene_markers_->publish([&] { return sceneMarkers(graph, header, options_.markers); },
+                                header.scene_seq);
+      }
       log_.info("graph_published",
                 {{"scene_seq", header.scene_seq},
                  {"source", header.source},
@@ -364,6 +371,7 @@ class PerceptionComponent::Impl {
   std::unique_ptr<Participant> own_participant_;  // null on a shared participant
   Participant* participant_ = nullptr;
   std::unique_ptr<Writer<SupportGraphWireType>> graph_writer_;
+  std::unique_ptr<detail::MarkerWriter> scene_markers_;  // null: markers disabled
   std::unique_ptr<Reader<sensor_msgs::msg::PointCloud2PubSubType>> cloud_reader_;
   std::string cloud_topic_;
 

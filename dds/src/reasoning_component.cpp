@@ -18,6 +18,7 @@
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
 #include "component_participant.h"
 #include "component_worker.h"
+#include "marker_writer.h"
 #include "endpoint_logging.h"
 #include "stats_period.h"
 #include "upstream_liveliness.h"
@@ -89,6 +90,8 @@ class ReasoningComponent::Impl {
     EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_subscribers");
     plan_writer_ = std::make_unique<Writer<cairn_msgs::msg::RemovalPlanPubSubType>>(
         *participant_, options_.dds.topic(kPlanTopic), kResultWriterProfile, plan_events);
+    plan_markers_ = detail::MarkerWriter::make(*participant_, options_.dds, kPlanMarkersTopic,
+                                               options_.markers, log_);
 
     EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
     graph_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
@@ -333,6 +336,10 @@ class ReasoningComponent::Impl {
       ++counters_.plans_published;
       counters_.last_sequence = seq;
     }
+    if (plan_markers_) {
+      plan_markers_->publish(
+          [&] { return planMarkers(plan, job.graph->graph, header, options_.markers); }, seq);
+    }
     nlohmann::json order = nlohmann::json::array();
     for (const RemovalStep& s : plan.steps) order.push_back(s.remove);
     log_.info("plan_published", {{"scene_seq", seq},
@@ -350,6 +357,7 @@ class ReasoningComponent::Impl {
   std::unique_ptr<Participant> own_participant_;  // null on a shared participant
   Participant* participant_ = nullptr;
   std::unique_ptr<Writer<cairn_msgs::msg::RemovalPlanPubSubType>> plan_writer_;
+  std::unique_ptr<detail::MarkerWriter> plan_markers_;  // null: markers disabled
   std::unique_ptr<Reader<SupportGraphWireType>> graph_reader_;
   std::unique_ptr<Reader<cairn_msgs::msg::TaskRequestPubSubType>> request_reader_;
 

@@ -29,7 +29,8 @@
 ///     "motion_planner": "RRTConnect", "seed": 1, "iteration_budget": 20000,
 ///     "time_budget_s": 2, "sigma": 2, "lift_height": 0.1, "max_planned_candidates": 6,
 ///     "stats_period_s": 30
-///   }
+///   },
+///   "markers": {"enabled": true, "frame": "camera", "table_frame_id": "cairn_table"}
 /// }
 /// ```
 /// Relative paths are resolved against the config file's directory.

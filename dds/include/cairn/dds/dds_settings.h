@@ -73,6 +73,8 @@ inline constexpr const char* kPlanTopic = "removal_plan";
 inline constexpr const char* kScheduleTopic = "grasp_schedule";
 inline constexpr const char* kRequestTopic = "task_request";
 inline constexpr const char* kCloudTopic = "cloud";
+inline constexpr const char* kSceneMarkersTopic = "markers/scene";  ///< perception's MarkerArray
+inline constexpr const char* kPlanMarkersTopic = "markers/plan";    ///< reasoning's MarkerArray
 
 /// Profile names of config/cairn_qos.xml.
 inline constexpr const char* kResultWriterProfile = "cairn_result_writer";
@@ -81,5 +83,6 @@ inline constexpr const char* kRequestWriterProfile = "cairn_request_writer";
 inline constexpr const char* kRequestReaderProfile = "cairn_request_reader";
 inline constexpr const char* kCloudWriterProfile = "cairn_cloud_writer";
 inline constexpr const char* kCloudReaderProfile = "cairn_cloud_reader";
+inline constexpr const char* kMarkerWriterProfile = "cairn_marker_writer";
 
 }  // namespace cairn::dds

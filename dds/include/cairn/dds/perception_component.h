@@ -17,6 +17,7 @@
 #include <string>
 
 #include "cairn/dds/dds_settings.h"
+#include "cairn/dds/marker_options.h"
 #include "cairn/dds/log.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
@@ -58,6 +59,9 @@ struct PerceptionComponentOptions {
   std::uint64_t first_sequence = 0;
   /// Counters are logged every this many seconds (0: only at shutdown).
   double stats_period_s = 30.0;
+  /// visualization_msgs/MarkerArray of each graph on rt/<prefix>/markers/scene
+  /// (marker_conversion.h); markers.enabled false: none.
+  MarkerOptions markers;
 
   /// True when usable; otherwise false with the reason in `*why` (if not null).
   bool isValid(std::string* why) const;

@@ -24,6 +24,7 @@
 
 #include "cairn/dds/dds_settings.h"
 #include "cairn/dds/log.h"
+#include "cairn/dds/marker_options.h"
 #include "cairn/reasoning/removal_planner.h"
 
 namespace cairn::dds {
@@ -42,6 +43,9 @@ struct ReasoningComponentOptions {
   std::string model = "support-edges";
   /// Counters are logged every this many seconds (0: only at shutdown).
   double stats_period_s = 30.0;
+  /// visualization_msgs/MarkerArray of each plan on rt/<prefix>/markers/plan
+  /// (marker_conversion.h); markers.enabled false: none.
+  MarkerOptions markers;
 
   /// True when usable; otherwise false with the reason in `*why` (if not null).
   bool isValid(std::string* why) const;
