@@ -25,3 +25,7 @@ foreach(benchmark synth_benchmark support_benchmark fit_benchmark removal_benchm
   target_sources(${benchmark} PRIVATE memory_policy.cpp)
   target_link_libraries(${benchmark} PRIVATE cairn::core)
 endforeach()
+# Issue 20: the scene report of a 16-object mOSD scene (goal < 1 s, < 5 MB).
+add_executable(report_benchmark report_benchmark.cpp memory_policy.cpp)
+target_link_libraries(report_benchmark PRIVATE cairn::report cairn::core benchmark::benchmark)
+target_compile_definitions(report_benchmark PRIVATE CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

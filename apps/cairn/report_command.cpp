@@ -161,7 +161,9 @@ int runReport(const ReportArgs& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::cout << "report of " << (graph.scene.source.empty() ? args.input : graph.scene.source)
+  // With the page on standard output, the table goes to standard error.
+  std::ostream& table = args.output == "-" ? std::cerr : std::cout;
+  table << "report of " << (graph.scene.source.empty() ? args.input : graph.scene.source)
             << " -> " << args.output << "\n"
             << "  objects    " << summary.objects << "\n"
             << "  edges      " << summary.edges << "\n"

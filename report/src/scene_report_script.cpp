@@ -120,13 +120,14 @@ const view = cairnCameraView(canvas, camera, colourOf);
 const ctx = canvas.getContext('2d');
 const wire = new Map(fitted.map((o) => [o.id, { best: cairnSegments(o.best),
                                                   samples: o.samples.map(cairnSegments) }]));
-const drawn = { outlines: 0, samples: 0 };
+const drawn = { outlines: 0, samples: 0, marked: 0 };
 function drawCamera() {
   ctx.fillStyle = '#fafafa';
   ctx.fillRect(0, 0, canvas.width, canvas.height);
   view.draw(ctx);
   drawn.outlines = 0;
   drawn.samples = 0;
+  drawn.marked = 0;
   for (const o of fitted) {
     const role = roleOf(o.id), w = wire.get(o.id);
     const rgb = roleColour[role] || [20, 20, 20];
@@ -135,7 +136,10 @@ function drawCamera() {
     for (const s of w.samples) if (cairnStroke(ctx, view.project, s) > 0) ++drawn.samples;
     ctx.lineWidth = role && role !== 'gone' ? 3 : 1.5;
     ctx.strokeStyle = cairnCss(rgb, role === 'gone' ? 0.25 : 0.95);
-    if (cairnStroke(ctx, view.project, w.best) > 0) ++drawn.outlines;
+    if (cairnStroke(ctx, view.project, w.best) > 0) {
+      ++drawn.outlines;
+      if (role && role !== 'gone') ++drawn.marked;
+    }
     const c = view.project(o.best.c);
     if (c) {
       ctx.font = 'bold 13px sans-serif';
@@ -272,11 +276,17 @@ function draw3d() {
 const svg = document.getElementById('graph-svg');
 let edgeCount = 0;
 (function buildGraph() {
-  // Level of an object: 1 on the table, else 1 + the highest level among its likely supporters;
-  // mutual supports (cycles) are cut where the walk meets an object it is still visiting.
+  // Level of an object: 1 on the table, else 1 + the highest level among its likely supporters
+  // whose centre is lower (height above the table), so a mutual support puts the lower object
+  // below; cycles are cut where the walk meets an object it is still visiting.
+  const heightOf = (c) => c[0] * D.table.normal[0] + c[1] * D.table.normal[1] + c[2] * D.table.normal[2] +
+                          D.table.offset;
+  const height = new Map(fitted.map((o) => [o.id, heightOf(o.best.c)]));
   const supporters = new Map(fitted.map((o) => [o.id, []]));
   for (const e of D.edges) {
-    if (e.p >= 0.5 && e.a !== 1 && supporters.has(e.a) && supporters.has(e.b)) supporters.get(e.b).push(e.a);
+    if (e.p >= 0.5 && height.has(e.a) && height.has(e.b) && height.get(e.a) < height.get(e.b)) {
+      supporters.get(e.b).push(e.a);
+    }
   }
   const level = new Map(), visiting = new Set();
   const levelOf = (id) => {
@@ -302,8 +312,9 @@ let edgeCount = 0;
     row.forEach((o, i) => pos.set(o.id, [W * (i + 0.5) / row.length, Hh - 30 - rowH * l]));
   }
   const defs = el('svg:defs');
-  const marker = el('svg:marker', { id: 'arrow', viewBox: '0 0 10 10', refX: 10, refY: 5, markerUnits: 'userSpaceOnUse', markerWidth: 12,
-                                    markerHeight: 12, orient: 'auto-start-reverse' });
+  const marker = el('svg:marker', { id: 'arrow', viewBox: '0 0 10 10', refX: 10, refY: 5,
+                                    markerUnits: 'userSpaceOnUse', markerWidth: 12, markerHeight: 12,
+                                    orient: 'auto-start-reverse' });
   marker.appendChild(el('svg:path', { d: 'M 0 0 L 10 5 L 0 10 z', fill: '#555' }));
   defs.appendChild(marker);
   svg.appendChild(defs);
@@ -316,8 +327,8 @@ let edgeCount = 0;
     const a = e.a === 1 ? [b[0], Hh - 28 + r] : pos.get(e.a);
     if (!a) continue;
     const dx = b[0] - a[0], dy = b[1] - a[1], len = Math.hypot(dx, dy) || 1;
-    // Both directions of a mutual support stay visible: each is moved to its own side.
-    const side = e.a < e.b ? 5 : -5, ox = -dy / len * side, oy = dx / len * side;
+    // Both directions of a mutual support stay visible: each line is moved 5 px to its right.
+    const ox = -dy / len * 5, oy = dx / len * 5;
     const g = el('svg:g', { class: 'edge' + (e.p > 0.2 && e.p < 0.8 ? ' uncertain' : ''),
                             'data-a': e.a, 'data-b': e.b });
     g.appendChild(el('svg:line', { x1: a[0] + dx / len * r + ox, y1: a[1] + dy / len * r + oy,
@@ -428,11 +439,17 @@ function select(k) {
   statusEl.dataset.selected = String(k);
 }
 
-select(-1);
+// "#step=K" in the address selects step K (0-based) when the page opens.
+const wanted = /step=(\d+)/.exec(location.hash);
+select(wanted && Number(wanted[1]) < D.steps.length ? Number(wanted[1]) : -1);
 if (!errors.length) {
   const s = { objects: drawn.outlines, edges: edgeCount, steps: list.querySelectorAll('li.step').length,
               actions: actionCount, points: three.points, samples: drawn.samples,
-              pixels: camera.points, webgl: three.ok ? 'yes' : 'no' };
+              pixels: camera.points, webgl: three.ok ? 'yes' : 'no', marked: drawn.marked,
+              removed: svg.querySelectorAll('.node.removed').length,
+              braced: svg.querySelectorAll('.node.braced').length,
+              atRisk: svg.querySelectorAll('.node.at-risk').length,
+              gone: svg.querySelectorAll('.node.gone').length };
   for (const k in s) statusEl.dataset[k] = String(s[k]);
   statusEl.textContent = 'drew ' + s.objects + ' objects, ' + s.edges + ' edges, ' + s.steps + ' steps, ' +
     s.actions + ' actions; camera view ' + s.pixels + ' pixels, ' + s.samples + ' sampled outlines; 3D view ' +

@@ -62,7 +62,17 @@ TEST_F(ReportPagesTest, ExampleSceneReportDrawsTheGraphAndThePlan) {
   fs::create_directories(artefacts);
   const fs::path png = artefacts / "report_example.png";
   fs::remove(png);
-  auto status = open("report.html", "--screenshot='" + png.string() + "' --window-size=1400,1900");
+  // Step 1 selected: what it removes, braces and puts at risk is marked, the rest is not.
+  auto status = open("report.html#step=0",
+                     "--screenshot='" + png.string() + "' --window-size=1400,1900");
+  const nlohmann::json& first = plan["steps"][0];
+  const std::size_t at_risk = first.value("at_risk", nlohmann::json::array()).size();
+  EXPECT_EQ(status["data-selected"], "0");
+  EXPECT_EQ(status["data-removed"], "1");
+  EXPECT_EQ(status["data-braced"], std::to_string(first["brace"].size()));
+  EXPECT_EQ(status["data-at-risk"], std::to_string(at_risk));
+  EXPECT_EQ(status["data-gone"], "0");
+  EXPECT_EQ(status["data-marked"], std::to_string(1 + first["brace"].size() + at_risk));
   EXPECT_EQ(status["data-objects"], std::to_string(graph["objects"].size()));
   EXPECT_EQ(status["data-edges"], std::to_string(graph["edges"].size()));
   EXPECT_EQ(status["data-steps"], std::to_string(plan["steps"].size()));

@@ -12,7 +12,10 @@
 ///    the braced ones and those at risk in both views and the graph;
 ///  - a header (scene, method, m, seed, cairn's version) and a status element (id "status") that
 ///    states what the page drew: data-objects, data-edges, data-steps, data-actions, data-points,
-///    data-samples, data-webgl.
+///    data-samples, data-pixels, data-webgl, and for the selected step (data-selected; "#step=K"
+///    in the address selects step K, 0-based) the objects marked in the camera view
+///    (data-marked) and the graph's nodes marked removed, braced, at risk and gone
+///    (data-removed, data-braced, data-at-risk, data-gone).
 /// All geometry is in the scene's frame C (camera frame, metres).
 
 #include <cstdint>
