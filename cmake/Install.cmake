@@ -1,5 +1,6 @@
 include(CMakePackageConfigHelpers)
 install(DIRECTORY core/include/ perception/include/ reasoning/include/ planner/include/ synthetic/include/
+        report/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
 configure_package_config_file(cmake/cairnConfig.cmake.in

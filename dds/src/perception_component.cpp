@@ -18,8 +18,8 @@
 #include "cairn/dds/participant.h"
 #include "component_participant.h"
 #include "component_worker.h"
-#include "marker_writer.h"
 #include "endpoint_logging.h"
+#include "marker_writer.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 #include "stats_period.h"
 

@@ -18,8 +18,8 @@
 #include "cairn_msgs/msg/TaskRequestPubSubTypes.h"
 #include "component_participant.h"
 #include "component_worker.h"
-#include "marker_writer.h"
 #include "endpoint_logging.h"
+#include "marker_writer.h"
 #include "stats_period.h"
 #include "upstream_liveliness.h"
 

@@ -104,7 +104,10 @@ void EvalPage::addResult(const std::string& method, const SupportProbabilities& 
 int EvalPage::scenes() const { return static_cast<int>(d_->scenes.size()); }
 
 std::string EvalPage::html() const {
-  const std::string& primary = d_->methods.front();
+  // The scenes are ranked, and their misses listed, by cairn's own method when it was evaluated.
+  const bool has_prob =
+      std::find(d_->methods.begin(), d_->methods.end(), "prob") != d_->methods.end();
+  const std::string primary = has_prob ? std::string("prob") : d_->methods.front();
   std::map<std::string, SceneScore> totals;
   std::map<std::string, std::map<std::string, SceneScore>> categories;
   std::map<std::string, Reliability> reliability;

@@ -17,8 +17,8 @@
 #include <string>
 
 #include "cairn/dds/dds_settings.h"
-#include "cairn/dds/marker_options.h"
 #include "cairn/dds/log.h"
+#include "cairn/dds/marker_options.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
 #include "cairn/reasoning/support_graph.h"

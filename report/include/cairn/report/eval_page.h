@@ -3,7 +3,8 @@
 /// The evaluation as a page (`cairn eval --html`): the scores table, per-category F1 bars, a
 /// reliability diagram (predicted P against the observed frequency of true edges, 10 equal-width
 /// bins over all candidate pairs), and per scene a thumbnail of its camera view with its missed
-/// and false edges, worst scenes first (lowest F1 of the first method). One self-contained HTML
+/// and false edges, worst scenes first (lowest F1 of "prob", else of the first method; misses
+/// and false edges are that method's). One self-contained HTML
 /// file, no script library. Scores follow cairn/reasoning/support_metrics.h.
 ///
 /// The page's status element (id "status") states what it drew: data-methods, data-scenes,
