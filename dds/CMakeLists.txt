@@ -31,3 +31,6 @@ cairn_add_library(dds SOURCES
 )
 # The grasp schedule's conversion.
 target_link_libraries(cairn_dds PUBLIC cairn::planner)
+
+# Live markers for RViz 2 / Foxglove (visualization_msgs/MarkerArray).
+target_sources(cairn_dds PRIVATE src/marker_options.cpp src/marker_conversion.cpp)

@@ -36,6 +36,7 @@ endfunction()
 add_library(cairn_test_support STATIC dds/process_harness.cpp)
 target_include_directories(cairn_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cairn_test_support PUBLIC cairn::components cairn::synthetic)
+target_compile_definitions(cairn_test_support PRIVATE CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 cairn_add_test(core_test SOURCES core/primitive_test.cpp core/json_test.cpp core/process_memory_test.cpp LIBS cairn::core)
 cairn_add_test(support_metrics_test SOURCES eval/support_metrics_test.cpp LIBS cairn::eval)
@@ -99,3 +100,13 @@ cairn_add_test(dds_security_test SOURCES dds/security_test.cpp LIBS cairn::dds c
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
 cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_bringup_security_test cairn)
+
+# The pages of cairn::report: the camera image and page text, and both pages in headless Chromium.
+cairn_add_test(report_camera_image_test SOURCES report/camera_image_test.cpp LIBS cairn::report cairn::synthetic)
+target_include_directories(report_camera_image_test PRIVATE ${PROJECT_SOURCE_DIR}/report/src)
+cairn_add_test(report_pages_test SOURCES report/report_pages_test.cpp LIBS cairn_test_support nlohmann_json::nlohmann_json
+  LABELS process)
+target_compile_definitions(report_pages_test PRIVATE CAIRN_ARTEFACT_DIR="${PROJECT_BINARY_DIR}/test-artefacts")
+add_dependencies(report_pages_test cairn)
+cairn_add_test(dds_markers_test SOURCES dds/markers_test.cpp
+  LIBS cairn::components cairn::synthetic cairn_test_support LABELS network)
