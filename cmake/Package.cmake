@@ -24,4 +24,7 @@ if(NOT BUILD_SHARED_LIBS)
   string(APPEND CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
          ", libpcl-dev, libfcl-dev, libompl-dev, coinor-libclp-dev, libbullet-dev, pkg-config")
 endif()
+# cpack (and `make install`) take what is built instead of building every target first: CI
+# packages after scripts/test.sh built everything; elsewhere build the programs first.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 include(CPack)

@@ -20,7 +20,9 @@ import json, re, sys
 TIMING = re.compile(r"(^|_)(seconds|ms|time|times|cpu|wall|elapsed|duration|rss)(_|$)")
 def clean(v):
     if isinstance(v, dict):
-        return {k: clean(x) for k, x in v.items() if not TIMING.search(k)}
+        # "source" is the input path: only its file name is compared.
+        return {k: (x.rsplit("/", 1)[-1] if k == "source" and isinstance(x, str) else clean(x))
+                for k, x in v.items() if not TIMING.search(k)}
     if isinstance(v, list):
         return [clean(x) for x in v]
     return v

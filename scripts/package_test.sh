@@ -10,7 +10,7 @@ BUILD_DIR=${BUILD_DIR:-"$ROOT/build"}
 if [ "$(id -u)" -eq 0 ]; then SUDO=""; else SUDO="sudo"; fi
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/cairn-deb.XXXXXX")
 remove() {
-  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get remove -y -qq cairn cairn-dev >/dev/null 2>&1 || true
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq cairn cairn-dev >/dev/null 2>&1 || true
   rm -rf "$WORK"
 }
 trap remove EXIT

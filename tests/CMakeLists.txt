@@ -36,6 +36,9 @@ endfunction()
 add_library(cairn_test_support STATIC dds/process_harness.cpp)
 target_include_directories(cairn_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cairn_test_support PUBLIC cairn::components cairn::synthetic)
+target_compile_definitions(cairn_test_support PRIVATE
+  CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
 cairn_add_test(core_test SOURCES core/primitive_test.cpp core/json_test.cpp core/process_memory_test.cpp LIBS cairn::core)
 cairn_add_test(support_metrics_test SOURCES eval/support_metrics_test.cpp LIBS cairn::eval)
@@ -99,3 +102,5 @@ cairn_add_test(dds_security_test SOURCES dds/security_test.cpp LIBS cairn::dds c
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
 cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_bringup_security_test cairn)
+# core: parallelFor, fail(why, msg) and checked preconditions.
+cairn_add_test(core_parallel_test SOURCES core/parallel_for_test.cpp core/validation_test.cpp LIBS cairn::core)
