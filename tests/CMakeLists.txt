@@ -1,12 +1,13 @@
 # Test labels, one per test program: `ctest -L unit` (in-process, seconds), `-L process` (runs the
 # cairn programs of the build), `-L network` (DDS participants: components, security, network
-# namespaces, recordings). A program not listed here is a unit test; cairn_add_test(... LABELS X)
-# overrides the lists.
+# namespaces, recordings), `-L data` (whole mOSD dataset from ../shared, skipped without it). A
+# program not listed here is a unit test; cairn_add_test(... LABELS X) overrides the lists.
 set(CAIRN_PROCESS_TESTS lp_failure_test plan_command_test synth_command_test eval_command_test
     check_plan_command_test fit_analyze_command_test)
 set(CAIRN_NETWORK_TESTS dds_guarded_type_test dds_components_test dds_shared_participant_test
     dds_planner_component_test dds_two_hosts_test dds_security_test dds_bringup_security_test
     record_replay_test)
+set(CAIRN_DATA_TESTS perception_fit_mosd_test)
 
 # cairn_add_test(NAME SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable, discovered by
 # CTest, labelled as above. Tests run with the source tree's examples/ and ../shared (when
@@ -18,6 +19,8 @@ function(cairn_add_test name)
       set(T_LABELS network)
     elseif(name IN_LIST CAIRN_PROCESS_TESTS)
       set(T_LABELS process)
+    elseif(name IN_LIST CAIRN_DATA_TESTS)
+      set(T_LABELS data)
     else()
       set(T_LABELS unit)
     endif()
