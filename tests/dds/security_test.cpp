@@ -211,7 +211,7 @@ TEST(SecurityTest, AnIdentityNotGrantedThePlanTopicCannotInjectAPlan) {
 <dds><permissions><grant name="rogue_forged">
   <subject_name>CN=rogue,O=cairn test,C=XX</subject_name>
   <validity><not_before>2020-01-01T00:00:00</not_before><not_after>2035-01-01T00:00:00</not_after></validity>
-  <allow_rule><domains><id_range><min>0</min><max>232</max></id_range></domains>
+  <allow_rule><domains><id_range><min>0</min><max>230</max></id_range></domains>
     <publish><topics><topic>*</topic></topics></publish>
     <subscribe><topics><topic>*</topic></topics></subscribe></allow_rule>
   <default>DENY</default>
