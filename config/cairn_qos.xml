@@ -15,11 +15,18 @@
     cairn_udp        like cairn_loopback without shared memory (benchmarks: data over UDP).
   Endpoints (writer/reader pairs; a reader's deadline and liveliness lease must be no shorter
   than its writer's, or they do not match):
-    graph, plan, schedule   RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a late joiner gets the latest.
-                            Deadline 10 s (a silent upstream is reported), AUTOMATIC liveliness
-                            with a 2 s lease (a dead upstream process is reported within ~2 s).
+    graph, plan, schedule   RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a late joiner gets the latest
+                            (heartbeats every 100 ms while a reader lacks a sample, so a late
+                            joiner of any vendor has it within ~0.1 s; Fast DDS's default is 3 s).
+                            Deadline 10 s (a silent upstream is reported), MANUAL_BY_TOPIC
+                            liveliness with a 2 s lease, asserted by cairn every 0.5 s per writer
+                            (a dead upstream process is reported within ~2 s). Not AUTOMATIC:
+                            Fast DDS 2.9's readers assert every AUTOMATIC writer at once on any
+                            participant's liveliness message, so a dead writer stayed "alive"
+                            (docs/dds.md, "Liveliness"). Readers requesting MANUAL_BY_TOPIC match
+                            only MANUAL_BY_TOPIC writers; ROS 2 readers (AUTOMATIC) match these.
     request                 RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, no deadline / liveliness (any
-                            client may send requests).
+                            client may send requests), heartbeats every 100 ms.
     cloud                   KEEP_LAST 1 (the latest cloud wins, no queue). The reader is
                             BEST_EFFORT and requests no deadline or liveliness, so it matches ROS 2
                             camera drivers (sensor-data QoS) and ROS 2 default publishers alike;
@@ -28,9 +35,16 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
+      <!-- UDP socket buffers sized for camera clouds: a best-effort 640 x 480 PointCloud2 (3-10 MB)
+           arrives as one burst of fragments and is lost when the receive buffer overflows (the
+           default is the kernel's 208 KiB). Linux caps a request at net.core.rmem_max /
+           wmem_max (and gives twice the capped value); the components check the caps at start
+           and warn (socket_buffer_capped). docs/dds.md says what to set. -->
       <transport_descriptor>
         <transport_id>cairn_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>8388608</sendBufferSize>
+        <receiveBufferSize>16777216</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
@@ -39,6 +53,8 @@
       <transport_descriptor>
         <transport_id>cairn_udp_any</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>8388608</sendBufferSize>
+        <receiveBufferSize>16777216</receiveBufferSize>
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
       <!-- Shared memory with room for a whole Kinect cloud (640 x 480 x 20 bytes = 6 MB): with
@@ -134,11 +150,14 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>10</sec></period></deadline>
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>2</sec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="cairn_result_reader">
       <topic>
@@ -149,7 +168,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>10</sec></period></deadline>
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>2</sec></lease_duration>
         </liveliness>
       </qos>
@@ -163,6 +182,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="cairn_request_reader">
       <topic>

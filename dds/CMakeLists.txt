@@ -33,6 +33,8 @@ add_library(cairn_dds
   src/upstream_liveliness.cpp
   src/component_worker.cpp
   src/component_participant.cpp
+  src/liveliness_assertion.cpp
+  src/socket_buffers.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cpp
 )
 add_library(cairn::dds ALIAS cairn_dds)

@@ -76,3 +76,6 @@ cairn_add_test(dds_security_test SOURCES dds/security_test.cpp dds/process_harne
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
 cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_bringup_security_test cairn)
+# Issue 22: liveliness with SIGKILLed processes and a foreign participant.
+cairn_add_test(dds_liveliness_test SOURCES dds/liveliness_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
+add_dependencies(dds_liveliness_test cairn-perception cairn-reasoning cairn-planner)

@@ -32,6 +32,7 @@
 #include "cairn/dds/planner_component.h"
 #include "cairn/dds/reasoning_component.h"
 #include "cairn/dds/shutdown.h"
+#include "cairn/dds/socket_buffers.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "command.h"
@@ -175,6 +176,7 @@ int runBringup(const BringupArgs& args) {
   std::optional<std::uint64_t> planned;  // scene of the last printed plan
   std::optional<std::uint64_t> scheduled;  // scene of the last printed schedule
   dds::Participant participant(c.dds, "cairn-bringup");
+  dds::logSocketBufferCaps(perception_log, participant);  // once, for the shared sockets
   const dds::MessageLimits limits = c.dds.limits;
   dds::Reader<dds::SupportGraphWireType> graphs(
       participant, c.dds.topic(dds::kGraphTopic), dds::kResultReaderProfile,

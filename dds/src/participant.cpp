@@ -28,6 +28,7 @@
 
 #include "cairn/core/error.h"
 #include "encapsulation.h"
+#include "liveliness_assertion.h"
 
 namespace cairn::dds {
 
@@ -220,9 +221,20 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic_name,
   writer_ = participant.publisher()->create_datawriter(topic, qos, listener_.get(),
                                                        fdds::StatusMask::all());
   if (!writer_) throw DdsError("cannot create the writer of " + topic_name);
+  const fdds::LivelinessQosPolicy& l = qos.liveliness();
+  auto ns = [](const eprosima::fastrtps::Duration_t& d) -> std::int64_t {
+    return d == eprosima::fastrtps::c_TimeInfinite ? -1 : d.to_ns();
+  };
+  const auto period = detail::LivelinessAssertion::periodFor(
+      l.kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS, ns(l.lease_duration),
+      ns(l.announcement_period));
+  if (period.count() > 0) {
+    liveliness_ = std::make_unique<detail::LivelinessAssertion>(writer_, period);
+  }
 }
 
 WriterBase::~WriterBase() {
+  liveliness_.reset();  // no assertion into a deleted writer
   if (writer_) {
     writer_->set_listener(nullptr);
     participant_.publisher()->delete_datawriter(writer_);

@@ -16,6 +16,7 @@
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/graph_wire.h"
 #include "cairn/dds/participant.h"
+#include "cairn/dds/socket_buffers.h"
 #include "component_participant.h"
 #include "component_worker.h"
 #include "endpoint_logging.h"
@@ -93,7 +94,8 @@ nlohmann::json countersJson(const PerceptionCounters& c) {
   return {{"clouds_received", c.clouds_received},   {"clouds_rejected", c.clouds_rejected},
           {"clouds_superseded", c.clouds_superseded}, {"scenes_failed", c.scenes_failed},
           {"graphs_published", c.graphs_published}, {"input_silences", c.input_silences},
-          {"last_sequence", c.last_sequence}};
+          {"last_sequence", c.last_sequence},       {"clouds_lost", c.clouds_lost},
+          {"datagrams_dropped", c.datagrams_dropped}};
 }
 
 }  // namespace
@@ -120,15 +122,15 @@ class PerceptionComponent::Impl {
                                                   : options_.input.topic;
       EndpointEvents reader_events =
           detail::loggedEndpointEvents(log_, "cloud", "cloud_publishers");
-      reader_events.sample_lost = [this](int total) {
-        log_.warn("cloud_samples_lost", {{"total", total}});
-      };
+      reader_events.sample_lost = [this](int total) { onCloudsLost(total); };
       reader_events.payload_refused = [this](const std::string& reason) { rejectCloud(reason); };
       cloud_reader_ = std::make_unique<Reader<sensor_msgs::msg::PointCloud2PubSubType>>(
           *participant_, cloud_topic_, kCloudReaderProfile,
           [this](sensor_msgs::msg::PointCloud2&& msg, const SampleMeta&) { onCloud(msg); },
           reader_events);
     }
+    if (own_participant_) logSocketBufferCaps(log_, *participant_);
+    drops_at_start_ = udpDropsOfThisProcess();
     log_.info("started",
               {{"domain_id", options_.dds.domain_id},
                {"graph_topic", options_.dds.topic(kGraphTopic)},
@@ -182,6 +184,34 @@ class PerceptionComponent::Impl {
       ++counters_.clouds_rejected;
     }
     log_.warn("cloud_rejected", {{"reason", reason}, {"topic", cloud_topic_}});
+  }
+
+  // Listener thread: Fast DDS found `total` clouds missing so far (sequence gaps).
+  void onCloudsLost(int total) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now_total = static_cast<std::uint64_t>(std::max(total, 0));
+    if (now_total <= counters_.clouds_lost) return;
+    const std::uint64_t lost = now_total - counters_.clouds_lost;
+    counters_.clouds_lost = now_total;
+    log_.warn("clouds_lost", {{"topic", cloud_topic_}, {"lost", lost}, {"total", now_total},
+                              {"clouds_received", counters_.clouds_received}});
+  }
+
+  // Worker thread, mutex_ held: the kernel's drops on this process's sockets, logged when they
+  // grew (they are where a cloud too large for the receive buffer goes, even when no cloud
+  // arrives at all to reveal a gap).
+  void checkDatagramDrops(Clock::time_point now) {
+    if (now < next_drop_check_) return;
+    next_drop_check_ = now + std::chrono::seconds(1);
+    const std::uint64_t drops = udpDropsOfThisProcess();
+    if (drops <= drops_at_start_ + counters_.datagrams_dropped) return;
+    const std::uint64_t total = drops - drops_at_start_;
+    log_.warn("datagrams_dropped",
+              {{"topic", cloud_topic_}, {"dropped", total - counters_.datagrams_dropped},
+               {"total", total}, {"clouds_received", counters_.clouds_received},
+               {"hint", "the kernel dropped datagrams of this process's UDP sockets (receive "
+                        "buffer full): clouds are lost; raise net.core.rmem_max (docs/dds.md)"}});
+    counters_.datagrams_dropped = total;
   }
 
   // Listener thread: validate, then put into the one-cloud slot (the latest wins).
@@ -241,6 +271,7 @@ class PerceptionComponent::Impl {
         const auto now = Clock::now();
         if (stats.due(now)) log_.info("stats", countersJson(counters_));
         if (options_.input.kind == PerceptionInput::Kind::kTopic) {
+          checkDatagramDrops(now);
           if (slot_) {
             cloud = std::move(slot_);
             slot_.reset();
@@ -374,6 +405,8 @@ class PerceptionComponent::Impl {
   PerceptionCounters counters_;
   Clock::time_point last_cloud_ = Clock::now();
   bool silent_ = false;
+  std::uint64_t drops_at_start_ = 0;        // udpDropsOfThisProcess() at the start
+  Clock::time_point next_drop_check_ = Clock::now();
   std::atomic<bool> input_done_{false};
   std::uint64_t next_sequence_ = 1;  // worker thread only
 };

@@ -14,6 +14,7 @@
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/graph_wire.h"
 #include "cairn/dds/participant.h"
+#include "cairn/dds/socket_buffers.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/dds/schedule_conversion.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
@@ -138,6 +139,7 @@ class PlannerComponent::Impl {
         *participant_, options_.dds.topic(kPlanTopic), kResultReaderProfile,
         [this](cairn_msgs::msg::RemovalPlan&& msg, const SampleMeta&) { onPlan(msg); },
         plan_events);
+    if (own_participant_) logSocketBufferCaps(log_, *participant_);
     log_.info("started", {{"domain_id", options_.dds.domain_id},
                           {"graph_topic", options_.dds.topic(kGraphTopic)},
                           {"plan_topic", options_.dds.topic(kPlanTopic)},

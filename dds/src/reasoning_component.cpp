@@ -12,6 +12,7 @@
 #include "cairn/dds/graph_conversion.h"
 #include "cairn/dds/graph_wire.h"
 #include "cairn/dds/participant.h"
+#include "cairn/dds/socket_buffers.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/reasoning/equilibrium_model.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
@@ -106,6 +107,7 @@ class ReasoningComponent::Impl {
         *participant_, options_.dds.topic(kRequestTopic), kRequestReaderProfile,
         [this](cairn_msgs::msg::TaskRequest&& msg, const SampleMeta&) { onRequest(msg); },
         request_events);
+    if (own_participant_) logSocketBufferCaps(log_, *participant_);
     log_.info("started", {{"domain_id", options_.dds.domain_id},
                           {"graph_topic", options_.dds.topic(kGraphTopic)},
                           {"plan_topic", options_.dds.topic(kPlanTopic)},

@@ -37,6 +37,10 @@ class DataReader;
 
 namespace cairn::dds {
 
+namespace detail {
+class LivelinessAssertion;
+}  // namespace detail
+
 /// A DDS entity could not be created (ports taken, profile unknown, security files rejected).
 class DdsError : public std::runtime_error {
  public:
@@ -149,7 +153,9 @@ template <class PubSubType>
 using EndpointType = std::conditional_t<detail::ValidatesPayload<PubSubType>::value, PubSubType,
                                         GuardedType<PubSubType>>;
 
-/// Untyped writer (see Writer).
+/// Untyped writer (see Writer). A writer whose profile has MANUAL_BY_TOPIC liveliness with a
+/// finite lease (cairn_result_writer) is asserted by a thread of its own every announcement
+/// period while it exists, so it is alive exactly while its process runs.
 class WriterBase {
  public:
   WriterBase(Participant& participant, const std::string& topic_name,
@@ -176,6 +182,8 @@ class WriterBase {
   std::string topic_name_;
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  /// Asserts a MANUAL_BY_TOPIC writer's liveliness periodically (liveliness_assertion.h).
+  std::unique_ptr<detail::LivelinessAssertion> liveliness_;
 };
 
 /// A typed writer on a generated type (`PubSubType` is the generated XPubSubType).

@@ -71,6 +71,12 @@ struct PerceptionCounters {
   std::uint64_t scenes_failed = 0;      ///< accepted clouds that could not be processed
   std::uint64_t graphs_published = 0;
   std::uint64_t input_silences = 0;     ///< times the cloud topic fell silent
+  /// Clouds lost on the way (a gap in a writer's sequence numbers: never arrived, or arrived
+  /// incomplete and was dropped); logged as `clouds_lost`.
+  std::uint64_t clouds_lost = 0;
+  /// Datagrams the kernel dropped on this process's UDP sockets since the start (a receive
+  /// buffer overflow: fragments of clouds); logged as `datagrams_dropped`.
+  std::uint64_t datagrams_dropped = 0;
   std::uint64_t last_sequence = 0;      ///< sequence number of the last published graph
 };
 
