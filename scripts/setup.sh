@@ -8,6 +8,8 @@ libeigen3-dev nlohmann-json3-dev libcli11-dev
 libpcl-dev libfcl-dev libompl-dev coinor-libclp-dev libbullet-dev
 libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
 libgtest-dev libgmock-dev libbenchmark-dev iproute2"
+# Eclipse Cyclone DDS (libddsc, idlc, security plugins): the interop peer of tests/interop (issue 22).
+PACKAGES="$PACKAGES cyclonedds-dev cyclonedds-tools"
 
 missing=""
 for p in $PACKAGES; do

@@ -79,3 +79,5 @@ add_dependencies(dds_bringup_security_test cairn)
 # Issue 22: liveliness with SIGKILLed processes and a foreign participant.
 cairn_add_test(dds_liveliness_test SOURCES dds/liveliness_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_liveliness_test cairn-perception cairn-reasoning cairn-planner)
+# Issue 22: interop with Eclipse Cyclone DDS (built only where Cyclone DDS is installed).
+add_subdirectory(interop)
