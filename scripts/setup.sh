@@ -10,6 +10,8 @@ libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
 libgtest-dev libgmock-dev libbenchmark-dev iproute2"
 # Eclipse Cyclone DDS (libddsc, idlc, security plugins): the interop peer of tests/interop (issue 22).
 PACKAGES="$PACKAGES cyclonedds-dev cyclonedds-tools"
+# node and npm for the independent MCAP reader of the tests (skipped where some node is installed).
+if ! command -v npm >/dev/null 2>&1; then PACKAGES="$PACKAGES nodejs npm"; fi
 
 missing=""
 for p in $PACKAGES; do
@@ -18,8 +20,22 @@ for p in $PACKAGES; do
   fi
 done
 
+# The independent MCAP reader of the tests (tests/mcap_reader: @mcap/core, pinned in its
+# package-lock.json), installed with npm into tests/mcap_reader/node_modules (not in git).
+setup_mcap_reader() {
+  dir="$(cd "$(dirname "$0")/.." && pwd)/tests/mcap_reader"
+  if [ -d "$dir/node_modules/@mcap/core" ]; then return 0; fi
+  if ! command -v npm >/dev/null 2>&1; then
+    echo "setup: npm not found; the MCAP reader test will be skipped (install nodejs and npm)" >&2
+    return 0
+  fi
+  echo "setup: npm ci in $dir"
+  (cd "$dir" && npm ci --no-audit --no-fund)
+}
+
 if [ -z "$missing" ]; then
   echo "setup: all dependencies are installed"
+  setup_mcap_reader
   exit 0
 fi
 
@@ -37,3 +53,4 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 # shellcheck disable=SC2086
 $SUDO apt-get install -y -qq --no-install-recommends $missing
+setup_mcap_reader

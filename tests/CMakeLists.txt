@@ -81,3 +81,5 @@ cairn_add_test(dds_liveliness_test SOURCES dds/liveliness_test.cpp dds/process_h
 add_dependencies(dds_liveliness_test cairn-perception cairn-reasoning cairn-planner)
 # Issue 22: interop with Eclipse Cyclone DDS (built only where Cyclone DDS is installed).
 add_subdirectory(interop)
+# Issue 22: MCAP recordings, read back and by @mcap/core (node; tests/mcap_reader).
+cairn_add_test(recording_mcap_test SOURCES recording/mcap_file_test.cpp LIBS cairn::recording cairn::checker cairn::synthetic cairn_test_support)

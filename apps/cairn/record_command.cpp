@@ -1,7 +1,7 @@
 // cairn record --out FILE: subscribes to cairn's topics (by default the support graph, removal
 // plan and grasp schedule) and writes every sample with its time stamps and its serialized bytes
-// to a cairn-recording/1 file (docs/recording.md), until --duration has passed, --count samples
-// were recorded, or SIGINT / SIGTERM.
+// to an MCAP file (a ".rec" name: the older cairn-recording/1 format; docs/recording.md), until
+// --duration has passed, --count samples were recorded, or SIGINT / SIGTERM.
 // Exit codes: 0 recorded (the file is complete), 1 --count was given and fewer samples arrived,
 // 2 unusable input (unknown topic, unwritable file, bad DDS settings).
 #include <atomic>
@@ -121,9 +121,11 @@ void addRecordCommand(CLI::App& app, Runner& runner) {
   CLI::App* cmd = app.add_subcommand(
       "record",
       "Record cairn's DDS topics (every sample, time stamps and serialized bytes) to a "
-      "cairn-recording/1 file until --duration, --count or SIGINT. Exit 0: recorded, 1: fewer "
+      "file until --duration, --count or SIGINT: MCAP (ros2 profile, as ros2 bag and Foxglove "
+      "read it), or cairn-recording/1 for a .rec name. Exit 0: recorded, 1: fewer "
       "than --count samples, 2: bad input.");
-  cmd->add_option("-o,--out", args->out, "the recording file to write")->required();
+  cmd->add_option("-o,--out", args->out, "the recording file to write (.mcap; .rec: the old format)")
+      ->required();
   cmd->add_option("--duration", args->duration_s, "seconds to record (0: until SIGINT / SIGTERM)")
       ->capture_default_str();
   cmd->add_option("--topics", args->topics,

@@ -138,10 +138,17 @@ std::string typeNameOfTopic(const std::string& topic) {
   return t->type;
 }
 
+namespace {
+bool usesOldFormat(const std::string& path) {
+  return path.size() >= 4 && path.compare(path.size() - 4, 4, ".rec") == 0;
+}
+}  // namespace
+
 struct Recorder::Impl {
   std::unique_ptr<dds::Participant> participant;
   std::vector<std::unique_ptr<dds::ReaderBase>> readers;
-  std::unique_ptr<RecordingWriter> file;
+  std::unique_ptr<RecordingWriter> file;  // a ".rec" path: cairn-recording/1
+  std::unique_ptr<McapWriter> mcap;       // otherwise: MCAP
   std::mutex mutex;
   std::atomic<std::uint64_t> count{0};
   Callback callback;
@@ -166,7 +173,11 @@ Recorder::Recorder(const dds::DdsSettings& settings, const std::vector<std::stri
   header.domain_id = settings.domain_id;
   header.topic_prefix = settings.topic_prefix;
   for (const TopicInfo* info : infos) header.topics.push_back(settings.topic(info->name));
-  impl_->file = std::make_unique<RecordingWriter>(path, header);
+  if (usesOldFormat(path)) {
+    impl_->file = std::make_unique<RecordingWriter>(path, header);
+  } else {
+    impl_->mcap = std::make_unique<McapWriter>(path, header);
+  }
   impl_->callback = std::move(callback);
 
   impl_->participant = std::make_unique<dds::Participant>(settings, "cairn-record");
@@ -188,9 +199,10 @@ Recorder::Recorder(const dds::DdsSettings& settings, const std::vector<std::stri
           s.writer = meta.writer;
           s.payload = std::move(static_cast<detail::RawSample*>(data)->bytes);
           std::lock_guard<std::mutex> lock(impl->mutex);
-          if (!impl->file) return;
+          if (!impl->file && !impl->mcap) return;
           try {
-            impl->file->write(s);
+            if (impl->file) impl->file->write(s);
+            if (impl->mcap) impl->mcap->write(s);
             ++impl->count;
           } catch (const InputError& e) {
             if (impl->error.empty()) impl->error = e.what();
@@ -217,6 +229,10 @@ void Recorder::close() {
   if (impl_->file) {
     std::unique_ptr<RecordingWriter> file = std::move(impl_->file);
     file->close();
+  }
+  if (impl_->mcap) {
+    std::unique_ptr<McapWriter> mcap = std::move(impl_->mcap);
+    mcap->close();
   }
   if (!impl_->error.empty()) {
     const std::string e = impl_->error;

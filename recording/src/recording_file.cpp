@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cairn/core/error.h"
+#include "cairn/recording/mcap_file.h"
 
 namespace cairn::recording {
 namespace {
@@ -162,6 +163,7 @@ void RecordingWriter::close() {
 }
 
 Recording readRecording(const std::string& path) {
+  if (isMcapFile(path)) return readMcap(path);
   std::ifstream in(path, std::ios::binary);
   throwInputErrorUnless(in.good(), path + ": cannot be read");
   const std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)),

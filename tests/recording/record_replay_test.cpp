@@ -112,7 +112,7 @@ class RecordReplayTest : public ::testing::Test {
                             const planner::GraspSchedule& schedule, int expected_code) {
     // Live: publish while `cairn record` runs.
     {
-      std::vector<std::string> rec_args = {"record",   "--out", file("live.rec"), "--count", "3",
+      std::vector<std::string> rec_args = {"record",   "--out", file("live.mcap"), "--count", "3",
                                            "--duration", "90",  "--json", file("record.json")};
       for (const auto& a : ddsArgs(domain)) rec_args.push_back(a);
       Process recorder(cairn(), rec_args, file("record.log"));
@@ -129,7 +129,7 @@ class RecordReplayTest : public ::testing::Test {
                                            "3",      "--duration", "90", "-q"};
       for (const auto& a : ddsArgs(domain + 1)) rec_args.push_back(a);
       Process recorder(cairn(), rec_args, file("record2.log"));
-      std::vector<std::string> play_args = {"replay", file("live.rec"), "--rate",  "0",
+      std::vector<std::string> play_args = {"replay", file("live.mcap"), "--rate",  "0",
                                             "--min-readers", "1", "--wait", "60", "--hold",
                                             "0.5"};
       for (const auto& a : ddsArgs(domain + 1)) play_args.push_back(a);
@@ -139,7 +139,7 @@ class RecordReplayTest : public ::testing::Test {
     }
 
     // Nothing lost: the replayed samples are the recorded bytes.
-    const Recording a = readRecording(file("live.rec"));
+    const Recording a = readRecording(file("live.mcap"));
     const Recording b = readRecording(file("replayed.rec"));
     ASSERT_EQ(a.samples.size(), 3u);
     ASSERT_EQ(b.samples.size(), 3u);
@@ -156,7 +156,7 @@ class RecordReplayTest : public ::testing::Test {
                             file("schedule.json") + "'",
                         "files.json"),
               expected_code);
-    EXPECT_EQ(checkPlan("--log '" + file("live.rec") + "'", "live.json"), expected_code)
+    EXPECT_EQ(checkPlan("--log '" + file("live.mcap") + "'", "live.json"), expected_code)
         << readFile(file("live.json.err"));
     EXPECT_EQ(checkPlan("--log '" + file("replayed.rec") + "'", "replayed.json"), expected_code)
         << readFile(file("replayed.json.err"));

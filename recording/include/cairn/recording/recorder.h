@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "cairn/dds/dds_settings.h"
+#include "cairn/recording/mcap_file.h"
 #include "cairn/recording/recording_file.h"
 
 namespace cairn::recording {
@@ -43,7 +44,9 @@ class Recorder {
   /// Called for each sample after it was written (on a DDS listener thread).
   using Callback = std::function<void(const RecordedSample&)>;
 
-  /// Creates the file and subscribes to `topics` (relative names, see knownTopics()).
+  /// Creates the file and subscribes to `topics` (relative names, see knownTopics()). The file
+  /// is MCAP (mcap_file.h) unless `path` ends in ".rec", which keeps the cairn-recording/1
+  /// format (recording_file.h); readRecording() reads both.
   /// @throws InputError for an unknown topic, invalid settings or an unwritable file;
   ///         dds::DdsError when Fast DDS refuses an entity.
   Recorder(const dds::DdsSettings& settings, const std::vector<std::string>& topics,

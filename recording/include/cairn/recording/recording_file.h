@@ -81,7 +81,8 @@ class RecordingWriter {
   bool closed_ = false;
 };
 
-/// Reads and verifies a whole recording.
+/// Reads and verifies a whole recording: an MCAP file (mcap_file.h: readMcap) when it starts
+/// with the MCAP magic, otherwise a "cairn-recording/1" file as below.
 /// @throws InputError naming the file and the byte offset when the file is not a
 ///         "cairn-recording/1" recording, a header or record CRC does not match (tampered), a
 ///         length is out of bounds, the file ends inside a record or without its trailer
