@@ -186,23 +186,28 @@ class PerceptionComponent::Impl {
     log_.warn("cloud_rejected", {{"reason", reason}, {"topic", cloud_topic_}});
   }
 
-  // Listener thread: Fast DDS found `total` clouds missing so far (sequence gaps).
+  // Listener thread: Fast DDS found `total` clouds missing so far (sequence gaps); the worker
+  // logs them (checkLosses).
   void onCloudsLost(int total) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto now_total = static_cast<std::uint64_t>(std::max(total, 0));
-    if (now_total <= counters_.clouds_lost) return;
-    const std::uint64_t lost = now_total - counters_.clouds_lost;
-    counters_.clouds_lost = now_total;
-    log_.warn("clouds_lost", {{"topic", cloud_topic_}, {"lost", lost}, {"total", now_total},
-                              {"clouds_received", counters_.clouds_received}});
+    counters_.clouds_lost =
+        std::max(counters_.clouds_lost, static_cast<std::uint64_t>(std::max(total, 0)));
   }
 
-  // Worker thread, mutex_ held: the kernel's drops on this process's sockets, logged when they
-  // grew (they are where a cloud too large for the receive buffer goes, even when no cloud
-  // arrives at all to reveal a gap).
-  void checkDatagramDrops(Clock::time_point now) {
-    if (now < next_drop_check_) return;
-    next_drop_check_ = now + std::chrono::seconds(1);
+  // Worker thread, mutex_ held, at most once a second: the clouds lost since the last report
+  // (`clouds_lost`), and the kernel's drops on this process's sockets (`datagrams_dropped`:
+  // where a cloud too large for the receive buffer goes, even when no cloud arrives at all to
+  // reveal a gap).
+  void checkLosses(Clock::time_point now) {
+    if (now < next_loss_check_) return;
+    next_loss_check_ = now + std::chrono::seconds(1);
+    if (counters_.clouds_lost > lost_logged_) {
+      log_.warn("clouds_lost", {{"topic", cloud_topic_},
+                                {"lost", counters_.clouds_lost - lost_logged_},
+                                {"total", counters_.clouds_lost},
+                                {"clouds_received", counters_.clouds_received}});
+      lost_logged_ = counters_.clouds_lost;
+    }
     const std::uint64_t drops = udpDropsOfThisProcess();
     if (drops <= drops_at_start_ + counters_.datagrams_dropped) return;
     const std::uint64_t total = drops - drops_at_start_;
@@ -271,7 +276,7 @@ class PerceptionComponent::Impl {
         const auto now = Clock::now();
         if (stats.due(now)) log_.info("stats", countersJson(counters_));
         if (options_.input.kind == PerceptionInput::Kind::kTopic) {
-          checkDatagramDrops(now);
+          checkLosses(now);
           if (slot_) {
             cloud = std::move(slot_);
             slot_.reset();
@@ -406,7 +411,8 @@ class PerceptionComponent::Impl {
   Clock::time_point last_cloud_ = Clock::now();
   bool silent_ = false;
   std::uint64_t drops_at_start_ = 0;        // udpDropsOfThisProcess() at the start
-  Clock::time_point next_drop_check_ = Clock::now();
+  std::uint64_t lost_logged_ = 0;           // clouds_lost at the last report
+  Clock::time_point next_loss_check_ = Clock::now();
   std::atomic<bool> input_done_{false};
   std::uint64_t next_sequence_ = 1;  // worker thread only
 };

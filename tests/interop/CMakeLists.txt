@@ -37,12 +37,18 @@ target_include_directories(cyclone_peer PRIVATE ${out} ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(cyclone_peer PRIVATE CycloneDDS::ddsc)
 set_target_properties(cyclone_peer PROPERTIES C_STANDARD 99 C_EXTENSIONS ON)
 
-add_executable(interop_test interop_test.cpp message_json.cpp ../dds/process_harness.cpp)
-target_include_directories(interop_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(interop_test PRIVATE cairn::dds cairn::synthetic GTest::gtest_main)
-target_compile_definitions(interop_test PRIVATE
-  CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-  CAIRN_CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>")
+add_library(cairn_interop_support STATIC cloud_file.cpp message_json.cpp ../dds/process_harness.cpp)
+target_include_directories(cairn_interop_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(cairn_interop_support PUBLIC cairn::dds cairn::synthetic)
+target_compile_definitions(cairn_interop_support PUBLIC CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The cloud file of the synthetic test scene or a PCD (scripts/cloud_stream_measure.sh).
+add_executable(write_cloud_file write_cloud_file.cpp)
+target_link_libraries(write_cloud_file PRIVATE cairn_interop_support)
+
+add_executable(interop_test interop_test.cpp)
+target_link_libraries(interop_test PRIVATE cairn_interop_support GTest::gtest_main)
+target_compile_definitions(interop_test PRIVATE CAIRN_CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>")
 add_dependencies(interop_test cyclone_peer cairn-perception cairn-reasoning cairn-planner)
 gtest_discover_tests(interop_test DISCOVERY_TIMEOUT 60 PROPERTIES
   LABELS network

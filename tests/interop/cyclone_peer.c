@@ -388,7 +388,10 @@ int main(int argc, char **argv) {
       if (got > 0) fprintf(stderr, "cyclone_peer: received %d topic(s), expected none\n", got);
     } else if (got < 3) {
       for (int s = 0; s < 3; ++s) {
-        if (!subs[s].done) fprintf(stderr, "cyclone_peer: no %s within %.0f s\n", subs[s].name, timeout);
+        if (!subs[s].done) {
+          fprintf(stderr, "cyclone_peer: no %s within %.0f s (%s)\n", subs[s].name, timeout,
+                  subs[s].matched_at > 0 ? "its writer matched" : "no writer matched");
+        }
       }
       failed = 1;
     }

@@ -12,6 +12,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 
@@ -21,6 +22,7 @@
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "cairn_msgs/msg/SupportGraphPubSubTypes.h"
 #include "dds/process_harness.h"
+#include "cloud_file.h"
 #include "message_json.h"
 
 namespace cairn::dds {
@@ -40,40 +42,6 @@ std::string peerBinary() {
 }
 
 std::string bin(const std::string& name) { return testing::binDir() + "/" + name; }
-
-// The cloud file of cyclone_peer.c: the PointCloud2 of `cloud` as cairn's toMsg makes it.
-void writeCloudFile(const PointCloud& cloud, const std::string& path) {
-  MessageHeader header;
-  header.frame_id = "camera";
-  const sensor_msgs::msg::PointCloud2 m = toMsg(cloud, header);
-  std::ofstream out(path, std::ios::binary);
-  auto u32 = [&](std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) out.put(static_cast<char>((v >> (8 * i)) & 0xff));
-  };
-  auto str = [&](const std::string& s) {
-    u32(static_cast<std::uint32_t>(s.size()));
-    out.write(s.data(), static_cast<std::streamsize>(s.size()));
-  };
-  out.write("CAIRNPC2", 8);
-  u32(m.height());
-  u32(m.width());
-  u32(m.point_step());
-  u32(m.row_step());
-  out.put(m.is_bigendian() ? 1 : 0);
-  out.put(m.is_dense() ? 1 : 0);
-  u32(static_cast<std::uint32_t>(m.fields().size()));
-  for (const auto& f : m.fields()) {
-    str(f.name());
-    u32(f.offset());
-    out.put(static_cast<char>(f.datatype()));
-    u32(f.count());
-  }
-  str(m.header().frame_id());
-  const std::uint64_t n = m.data().size();
-  u32(static_cast<std::uint32_t>(n & 0xffffffffu));
-  u32(static_cast<std::uint32_t>(n >> 32));
-  out.write(reinterpret_cast<const char*>(m.data().data()), static_cast<std::streamsize>(n));
-}
 
 json readJson(const std::string& path) {
   std::ifstream in(path);
@@ -171,7 +139,7 @@ TEST_F(InteropTest, CloudAndRequestFromCycloneAndLateJoinerDecodeEveryValue) {
   const std::string cloud_file = dir_ + "/cloud.bin";
   const PointCloud cloud = testing::testSceneCloud();
   ASSERT_TRUE(cloud.isOrganized());
-  writeCloudFile(cloud, cloud_file);
+  interop::writeCloudFile(cloud, cloud_file);
   Observer observer(testing::loopbackSettings(kDomain));
   Process perception(bin("cairn-perception"),
                      args(kDomain, {"--topic", "rt/" + testing::testPrefix() + "/cloud",
@@ -262,11 +230,21 @@ TEST_F(InteropTest, SecureCyclonePeerReadsAndUnauthenticatedPeerReadsNothing) {
   ASSERT_TRUE(testing::waitUntil([&] { return observer.schedules() >= 1; }, kLong))
       << "no schedule; see " << dir_;
 
-  Process secure(peerBinary(), peerArgs(kDomain, {"--read", dir_ + "/secure.json", "--timeout",
-                                                  "60", "--security", pki, "--identity",
-                                                  "dashboard"}),
-                 dir_ + "/secure.log");
-  ASSERT_EQ(secure.wait(kLong), 0) << "the authenticated peer read nothing; see " << dir_;
+  // One retry with a new participant: Fast DDS 2.9.1 races in security handshakes with
+  // several participants at once and can leave a pair matched but not delivering (about one
+  // start in thirty among its own participants, docs/dds.md "Security"); the second peer
+  // handshakes afresh. The retry is printed.
+  int code = -1;
+  for (int attempt = 1; attempt <= 2 && code != 0; ++attempt) {
+    const std::string log = dir_ + "/secure" + std::to_string(attempt) + ".log";
+    Process secure(peerBinary(), peerArgs(kDomain, {"--read", dir_ + "/secure.json", "--timeout",
+                                                    "30", "--security", pki, "--identity",
+                                                    "dashboard"}),
+                   log);
+    code = secure.wait(kLong);
+    if (code != 0) std::cout << "secure peer attempt " << attempt << " failed; see " << log << "\n";
+  }
+  ASSERT_EQ(code, 0) << "the authenticated peer did not read all three topics; see " << dir_;
   expectSameValues(readJson(dir_ + "/secure.json"), observer, dir_ + "/secure.json");
 
   Process outsider(peerBinary(), peerArgs(kDomain, {"--read", dir_ + "/outsider.json",
