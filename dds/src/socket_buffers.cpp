@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -97,8 +98,8 @@ std::uint64_t dropsIn(const char* table, const std::set<std::uint64_t>& inodes) 
     std::vector<std::string> fields;
     while (row >> field) fields.push_back(field);
     if (fields.size() < 13) continue;
-    const std::uint64_t inode = std::stoull(fields[9]);
-    if (inodes.count(inode)) drops += std::stoull(fields.back());
+    const std::uint64_t inode = std::strtoull(fields[9].c_str(), nullptr, 10);
+    if (inodes.count(inode)) drops += std::strtoull(fields.back().c_str(), nullptr, 10);
   }
   return drops;
 }

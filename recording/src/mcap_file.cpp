@@ -151,11 +151,14 @@ struct ReadState {
   bool header_seen = false;
 };
 
-std::array<std::uint8_t, 16> parseGuid(const std::string& h) {
+std::array<std::uint8_t, 16> parseGuid(const std::string& h, const std::string& where) {
+  throwInputErrorUnless(h.size() == 32 && h.find_first_not_of("0123456789abcdefABCDEF") ==
+                                              std::string::npos,
+                        where + ": channel metadata dds_writer '" + h +
+                            "' is not a GUID of 32 hex digits");
   std::array<std::uint8_t, 16> g{};
-  if (h.size() != 32) return g;
   for (std::size_t i = 0; i < 16; ++i) {
-    g[i] = static_cast<std::uint8_t>(std::stoul(h.substr(2 * i, 2), nullptr, 16));
+    g[i] = static_cast<std::uint8_t>(std::strtoul(h.substr(2 * i, 2).c_str(), nullptr, 16));
   }
   return g;
 }
@@ -190,7 +193,7 @@ void readRecord(std::uint8_t op, Cursor& c, ReadState* st, const std::string& wh
       for (const auto& [k, v] : meta) {
         if (k == "dds_topic") info.topic = v;
         if (k == "dds_type") info.type_name = v;
-        if (k == "dds_writer") info.writer = parseGuid(v);
+        if (k == "dds_writer") info.writer = parseGuid(v, where);
       }
       st->channels[id] = std::move(info);
       break;
