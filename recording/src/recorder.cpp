@@ -26,7 +26,9 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 
-// The recorder's readers: the components' reader QoS with KEEP_ALL history (recorder.h).
+// The recorder's readers: the components' reader QoS with KEEP_ALL history (recorder.h); its
+// liveliness request stays AUTOMATIC (not the components' MANUAL_BY_TOPIC) so that it matches
+// writers of any liveliness kind, and it watches no liveliness.
 constexpr const char* kRecordProfiles = R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
