@@ -52,7 +52,7 @@ echo "reasoning killed -> planner upstream_lost after $(report_ms "$t" "$OUT/pla
 "$BUILD/apps/cairn-reasoning" "${A[@]}" 2> "$OUT/reasoning2.log" &
 R=$!
 sleep 8  # past the dead participants' 5 s lease
-echo "planner: upstream_lost $(grep -c '"event":"upstream_lost"' "$OUT/planner.log" || true) (1 expected), upstream_alive $(grep -c '"event":"upstream_alive"' "$OUT/planner.log" || true) (2 expected)"
+echo "planner: upstream_lost $(grep -c '"event":"upstream_lost"' "$OUT/planner.log" || true) (2 expected: graph, plan), upstream_alive $(grep -c '"event":"upstream_alive"' "$OUT/planner.log" || true) (3 expected: graph, plan, new plan)"
 echo "reasoning: upstream_lost $(grep -c '"event":"upstream_lost"' "$OUT/reasoning.log" || true) (1 expected), upstream_alive $(grep -c '"event":"upstream_alive"' "$OUT/reasoning.log" || true) (1 expected)"
 kill -TERM $R $L ${PEER:+$PEER} 2>/dev/null || true
 wait $R $L 2>/dev/null || true

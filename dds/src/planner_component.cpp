@@ -125,6 +125,10 @@ class PlannerComponent::Impl {
         *participant_, options_.dds.topic(kScheduleTopic), kResultWriterProfile, schedule_events);
 
     EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
+    graph_events.liveliness = [this](int alive, int not_alive) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (graph_upstream_.update(alive, not_alive)) ++counters_.upstream_lost;
+    };
     // The wire type reads each graph straight from its payload, with fromMsg's checks.
     graph_reader_ = std::make_unique<Reader<SupportGraphWireType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
@@ -406,6 +410,7 @@ class PlannerComponent::Impl {
   std::deque<Job> jobs_;
   PlannerCounters counters_;
   detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kPlanTopic)};
+  detail::UpstreamLiveliness graph_upstream_{log_, options_.dds.topic(kGraphTopic)};
 };
 
 PlannerComponent::PlannerComponent(PlannerComponentOptions options, const Logger& logger)

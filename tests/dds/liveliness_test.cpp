@@ -69,6 +69,16 @@ class ForeignParticipant {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
+// Log lines of `event` about `topic` (relative name, e.g. "removal_plan").
+int countOf(const Process& p, const std::string& event, const std::string& topic) {
+  int n = 0;
+  const std::string full = "rt/" + testing::testPrefix() + "/" + topic;
+  for (const auto& line : p.logLines()) {
+    if (line.value("event", "") == event && line.value("topic", "") == full) ++n;
+  }
+  return n;
+}
+
 // Milliseconds from `since` to the log line's "time" (ISO 8601 UTC with milliseconds).
 long long msSince(Clock::time_point since, const nlohmann::json& line) {
   std::tm tm{};
@@ -89,7 +99,8 @@ TEST(LivelinessTest, EachKilledUpstreamIsLostOnceAndItsReplacementAliveOnce) {
   const std::string dir = testing::tempDir("liveliness");
   ForeignParticipant foreign(kDomain);
   // A perception that never writes (no cloud arrives on its topic), a reasoning that never
-  // plans (no graph) and a planner: the writers' liveliness alone must tell them apart.
+  // plans (no graph) and a planner: the writers' liveliness alone must tell them apart. The
+  // pairs: perception -> reasoning and planner (graph), reasoning -> planner (plan).
   auto perception = std::make_unique<Process>(
       bin("cairn-perception"), args({"--topic", "rt/" + testing::testPrefix() + "/no_camera"}),
       dir + "/perception.log");
@@ -98,8 +109,14 @@ TEST(LivelinessTest, EachKilledUpstreamIsLostOnceAndItsReplacementAliveOnce) {
   Process planner(bin("cairn-planner"), args(), dir + "/planner.log");
   ASSERT_FALSE(reasoning->waitForLog(isEvent("upstream_alive"), kWait).is_null())
       << "reasoning never saw perception's graph writer alive; see " << dir;
-  ASSERT_FALSE(planner.waitForLog(isEvent("upstream_alive"), kWait).is_null())
-      << "planner never saw reasoning's plan writer alive; see " << dir;
+  ASSERT_TRUE(testing::waitUntil(
+      [&] {
+        return countOf(planner, "upstream_alive", "removal_plan") == 1 &&
+               countOf(planner, "upstream_alive", "support_graph") == 1;
+      },
+      kWait))
+      << "planner never saw reasoning's plan writer and perception's graph writer alive; see "
+      << dir;
 
   // Healthy: longer than the 2 s lease, with nothing written, and no alarm.
   std::this_thread::sleep_for(3s);
@@ -112,15 +129,24 @@ TEST(LivelinessTest, EachKilledUpstreamIsLostOnceAndItsReplacementAliveOnce) {
   const nlohmann::json lost_graph = reasoning->waitForLog(isEvent("upstream_lost"), kWait);
   ASSERT_FALSE(lost_graph.is_null()) << "reasoning never reported the killed perception; see "
                                      << dir;
+  ASSERT_TRUE(testing::waitUntil(
+      [&] { return countOf(planner, "upstream_lost", "support_graph") == 1; }, kWait))
+      << "planner never reported the killed perception; see " << dir;
 
   const auto reasoning_killed = Clock::now();
   reasoning->signal(SIGKILL);
   ASSERT_EQ(reasoning->wait(30s), 128 + SIGKILL);
-  const nlohmann::json lost_plan = planner.waitForLog(isEvent("upstream_lost"), kWait);
+  const std::string plan_topic = "rt/" + testing::testPrefix() + "/removal_plan";
+  const nlohmann::json lost_plan = planner.waitForLog(
+      [&](const nlohmann::json& l) {
+        return isEvent("upstream_lost")(l) && l.value("topic", "") == plan_topic;
+      },
+      kWait);
   ASSERT_FALSE(lost_plan.is_null()) << "planner never reported the killed reasoning; see " << dir;
 
   Process second(bin("cairn-reasoning"), args(), dir + "/reasoning2.log");
-  ASSERT_TRUE(testing::waitUntil([&] { return planner.countEvent("upstream_alive") >= 2; }, kWait))
+  ASSERT_TRUE(testing::waitUntil(
+      [&] { return countOf(planner, "upstream_alive", "removal_plan") == 2; }, kWait))
       << "planner never saw the new reasoning alive; see " << dir;
   std::cout << "perception killed -> reasoning's upstream_lost: "
             << msSince(perception_killed, lost_graph) << " ms\n"
@@ -131,8 +157,11 @@ TEST(LivelinessTest, EachKilledUpstreamIsLostOnceAndItsReplacementAliveOnce) {
   // second loss, no spurious return.
   std::this_thread::sleep_for(6s);
   const std::string the_log = dir + "/reasoning.log";
-  EXPECT_EQ(planner.countEvent("upstream_lost"), 1) << "see " << dir;
-  EXPECT_EQ(planner.countEvent("upstream_alive"), 2) << "see " << dir;
+  EXPECT_EQ(countOf(planner, "upstream_lost", "removal_plan"), 1) << "see " << dir;
+  EXPECT_EQ(countOf(planner, "upstream_lost", "support_graph"), 1) << "see " << dir;
+  EXPECT_EQ(countOf(planner, "upstream_alive", "removal_plan"), 2) << "see " << dir;
+  EXPECT_EQ(countOf(planner, "upstream_alive", "support_graph"), 1) << "see " << dir;
+  EXPECT_EQ(planner.countEvent("upstream_lost"), 2) << "see " << dir;
   EXPECT_EQ(second.countEvent("upstream_lost"), 0) << "see " << dir;
   // The killed reasoning's log ends with its one report of the killed perception.
   EXPECT_EQ(reasoning->countEvent("upstream_lost"), 1) << "see " << the_log;
@@ -144,7 +173,7 @@ TEST(LivelinessTest, EachKilledUpstreamIsLostOnceAndItsReplacementAliveOnce) {
   EXPECT_EQ(second.wait(30s), 0);
   const nlohmann::json stopped = planner.waitForLog(isEvent("stopped"), 1s);
   ASSERT_FALSE(stopped.is_null());
-  EXPECT_EQ(stopped["upstream_lost"].get<int>(), 1);
+  EXPECT_EQ(stopped["upstream_lost"].get<int>(), 2);  // the graph's writer and the plan's
 }
 
 // cairn bringup (every component on one participant) with the foreign participant present:
@@ -189,7 +218,8 @@ TEST(LivelinessTest, BringupReportsNoFalseLossWithAForeignParticipant) {
     if (j.value("event", "") == "upstream_alive") ++alive;
   }
   EXPECT_EQ(lost, 0) << "false alarm; see " << components_log;
-  EXPECT_EQ(alive, 2) << "reasoning's graph writer and planner's plan writer, once each; see "
+  EXPECT_EQ(alive, 3) << "the graph writer for reasoning and planner, the plan writer for "
+                         "planner, once each; see "
                       << components_log;
 }
 

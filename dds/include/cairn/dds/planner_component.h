@@ -19,8 +19,8 @@
 /// - A schedule is only published if no newer graph arrived before or while it was planned
 ///   (otherwise it is superseded and counted). Schedules with unplanned steps (unreachable, no collision-free
 ///   grasp, time budget) are published too (complete = false) and counted as incomplete.
-/// - The plan writer's liveliness is watched: a dead reasoning is logged (upstream_lost) and
-///   counted; the component keeps running.
+/// - The plan and graph writers' liveliness is watched: a dead reasoning or perception is
+///   logged (upstream_lost, naming the topic) and counted; the component keeps running.
 
 #include <cstdint>
 #include <memory>
@@ -58,7 +58,7 @@ struct PlannerCounters {
   std::uint64_t schedules_published = 0;
   std::uint64_t schedules_incomplete = 0;  ///< published with a step that could not be planned
   std::uint64_t schedules_superseded = 0;  ///< a newer graph arrived before it was published
-  std::uint64_t upstream_lost = 0;         ///< the plan writer's liveliness was lost
+  std::uint64_t upstream_lost = 0;         ///< a plan or graph writer's liveliness was lost
   std::uint64_t last_sequence = 0;         ///< sequence of the last published schedule
 };
 
