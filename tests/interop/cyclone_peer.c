@@ -20,7 +20,6 @@
  * for happened, 1 when not (timeout), 2 on bad arguments or a DDS failure.
  */
 #include <errno.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -14,9 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
-#include <sstream>
 
-#include "cairn/dds/cloud_conversion.h"
 #include "cairn/dds/participant.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
