@@ -13,10 +13,11 @@ PREFIX=soak_$$
 OUT=$(mktemp -d /tmp/cairn_liveliness_soak.XXXXXX)
 A=(--domain "$DOMAIN" --profile cairn_loopback --prefix "$PREFIX")
 now_ms() { date +%s%3N; }
-# ms from $1 (ms since the epoch) to the first line of event $3 in log $2 (waits up to 30 s)
+# ms from $1 (ms since the epoch) to the first line of event $3 about topic $4 (relative) in
+# log $2 (waits up to 30 s)
 report_ms() {
   for _ in $(seq 300); do
-    t=$(grep "\"event\":\"$3\"" "$2" | head -1 | python3 -c '
+    t=$(grep "\"event\":\"$3\"" "$2" | grep "\"topic\":\"rt/$PREFIX/$4\"" | head -1 | python3 -c '
 import json, sys, datetime
 l = sys.stdin.read().strip()
 if l:
@@ -46,9 +47,10 @@ echo "healthy run: $SECONDS_ s (logs in $OUT)"
 sleep "$SECONDS_"
 echo "false alarms: reasoning $(grep -c '"event":"upstream_lost"' "$OUT/reasoning.log" || true), planner $(grep -c '"event":"upstream_lost"' "$OUT/planner.log" || true)"
 t=$(now_ms); kill -9 $P
-echo "perception killed -> reasoning upstream_lost after $(report_ms "$t" "$OUT/reasoning.log" upstream_lost) ms"
+echo "perception killed -> reasoning upstream_lost after $(report_ms "$t" "$OUT/reasoning.log" upstream_lost support_graph) ms"
+echo "perception killed -> planner upstream_lost after $(report_ms "$t" "$OUT/planner.log" upstream_lost support_graph) ms"
 t=$(now_ms); kill -9 $R
-echo "reasoning killed -> planner upstream_lost after $(report_ms "$t" "$OUT/planner.log" upstream_lost) ms"
+echo "reasoning killed -> planner upstream_lost after $(report_ms "$t" "$OUT/planner.log" upstream_lost removal_plan) ms"
 "$BUILD/apps/cairn-reasoning" "${A[@]}" 2> "$OUT/reasoning2.log" &
 R=$!
 sleep 8  # past the dead participants' 5 s lease
