@@ -14,6 +14,7 @@ cairn_add_library(components SOURCES
   src/component_worker.cpp
   src/component_participant.cpp
   src/marker_writer.cpp
+  src/socket_buffers.cpp
   PUBLIC cairn::dds cairn::core cairn::perception cairn::reasoning cairn::planner
     nlohmann_json::nlohmann_json
   PRIVATE Threads::Threads

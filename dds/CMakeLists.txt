@@ -25,6 +25,7 @@ cairn_add_library(dds SOURCES
   src/participant.cpp
   src/qos_file.cpp
   src/schedule_conversion.cpp
+  src/liveliness_assertion.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cpp
   PUBLIC cairn::msgs cairn::core cairn::perception cairn::reasoning nlohmann_json::nlohmann_json
   PRIVATE Threads::Threads

@@ -117,3 +117,12 @@ cairn_add_test(dds_markers_test SOURCES dds/markers_test.cpp
   LIBS cairn::components cairn::synthetic cairn_test_support LABELS network)
 # core: parallelFor, fail(why, msg) and checked preconditions.
 cairn_add_test(core_parallel_test SOURCES core/parallel_for_test.cpp core/validation_test.cpp LIBS cairn::core)
+# Issue 22: liveliness with SIGKILLed processes and a foreign participant.
+cairn_add_test(dds_liveliness_test SOURCES dds/liveliness_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support
+  LABELS network)
+add_dependencies(dds_liveliness_test cairn-perception cairn-reasoning cairn-planner)
+# Issue 22: interop with Eclipse Cyclone DDS (built only where Cyclone DDS is installed).
+add_subdirectory(interop)
+# Issue 22: MCAP recordings, read back and by @mcap/core (node; tests/mcap_reader).
+cairn_add_test(recording_mcap_test SOURCES recording/mcap_file_test.cpp LIBS cairn::recording cairn::checker cairn::synthetic cairn_test_support
+  LABELS process)

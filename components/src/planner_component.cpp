@@ -16,6 +16,7 @@
 #include "cairn/dds/participant.h"
 #include "cairn/dds/plan_conversion.h"
 #include "cairn/dds/schedule_conversion.h"
+#include "cairn/components/socket_buffers.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
 #include "component_participant.h"
@@ -124,6 +125,10 @@ class PlannerComponent::Impl {
         *participant_, options_.dds.topic(kScheduleTopic), kResultWriterProfile, schedule_events);
 
     EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
+    graph_events.liveliness = [this](int alive, int not_alive) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (graph_upstream_.update(alive, not_alive)) ++counters_.upstream_lost;
+    };
     // The wire type reads each graph straight from its payload, with fromMsg's checks.
     graph_reader_ = std::make_unique<Reader<SupportGraphWireType>>(
         *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
@@ -138,6 +143,7 @@ class PlannerComponent::Impl {
         *participant_, options_.dds.topic(kPlanTopic), kResultReaderProfile,
         [this](cairn_msgs::msg::RemovalPlan&& msg, const SampleMeta&) { onPlan(msg); },
         plan_events);
+    if (own_participant_) logSocketBufferCaps(log_, *participant_);
     log_.info("started", {{"domain_id", options_.dds.domain_id},
                           {"graph_topic", options_.dds.topic(kGraphTopic)},
                           {"plan_topic", options_.dds.topic(kPlanTopic)},
@@ -404,6 +410,7 @@ class PlannerComponent::Impl {
   std::deque<Job> jobs_;
   PlannerCounters counters_;
   detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kPlanTopic)};
+  detail::UpstreamLiveliness graph_upstream_{log_, options_.dds.topic(kGraphTopic)};
 };
 
 PlannerComponent::PlannerComponent(PlannerComponentOptions options, const Logger& logger)
