@@ -26,6 +26,12 @@ if(CAIRN_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+# libFuzzer targets (fuzz/, docs/fuzzing.md): clang only; every library gets the fuzzer's coverage.
+option(CAIRN_FUZZ "Build the libFuzzer targets in fuzz/ (clang, with CAIRN_SANITIZE)" OFF)
+if(CAIRN_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 
@@ -46,6 +52,9 @@ if(CAIRN_BUILD_TESTS)
 endif()
 if(CAIRN_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CAIRN_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 include(cmake/Install.cmake)

@@ -1,6 +1,7 @@
 add_executable(cairn
   cairn/main.cpp
   cairn/common.cpp
+  cairn/option_checks.cpp
   cairn/fit_command.cpp
   cairn/eval_seg_command.cpp
   cairn/synth_command.cpp
@@ -35,3 +36,7 @@ target_compile_definitions(cairn PRIVATE CAIRN_EXAMPLE_SCENE="${PROJECT_SOURCE_D
 # Offline plan checks and recording (cairn check-plan, cairn record, cairn replay).
 target_sources(cairn PRIVATE cairn/check_plan_command.cpp cairn/record_command.cpp cairn/replay_command.cpp)
 target_link_libraries(cairn PRIVATE cairn::checker cairn::recording)
+
+# Digests of what the PCD reader makes of files (scripts/compare_pcd_loads.sh); not installed.
+add_executable(cairn_pcd_digest tools/pcd_digest.cpp)
+target_link_libraries(cairn_pcd_digest PRIVATE cairn::perception)

@@ -4,6 +4,7 @@
 add_library(cairn_checker
   src/plan_check_options.cpp
   src/schedule_steps.cpp
+  src/schedule_plan_match.cpp
   src/path_collision_check.cpp
   src/schedule_risk.cpp
   src/removal_simulation.cpp

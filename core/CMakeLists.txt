@@ -4,6 +4,9 @@ add_library(cairn_core
   src/scene.cpp
   src/json.cpp
   src/process_memory.cpp
+  src/limits.cpp
+  src/json_read.cpp
+  src/output_file.cpp
 )
 add_library(cairn::core ALIAS cairn_core)
 set_target_properties(cairn_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cairn_core)

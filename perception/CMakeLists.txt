@@ -14,6 +14,9 @@ add_library(cairn_perception
   src/primitive_fitter.cpp
   src/label_scheme.cpp
   src/pcd_io.cpp
+  src/pcd_header.cpp
+  src/pcd_tokens.cpp
+  src/lzf.cpp
   src/table_fitter.cpp
   src/scene_loader.cpp
   src/segmentation.cpp

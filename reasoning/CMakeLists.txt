@@ -14,6 +14,7 @@ add_library(cairn_reasoning
   src/support_graph_io.cpp
   src/support_mapping.cpp
   src/removal_plan.cpp
+  src/removal_plan_objects.cpp
   src/stability_model.cpp
   src/support_edge_model.cpp
   src/equilibrium_model.cpp

@@ -8,6 +8,8 @@ libeigen3-dev nlohmann-json3-dev libcli11-dev
 libpcl-dev libfcl-dev libompl-dev coinor-libclp-dev libbullet-dev
 libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
 libgtest-dev libgmock-dev libbenchmark-dev iproute2"
+# The fuzz targets and the clang sanitizer builds (scripts/fuzz.sh, scripts/tsan.sh).
+PACKAGES="$PACKAGES clang libclang-rt-14-dev"
 
 missing=""
 for p in $PACKAGES; do

@@ -76,3 +76,9 @@ cairn_add_test(dds_security_test SOURCES dds/security_test.cpp dds/process_harne
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
 cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_bringup_security_test cairn)
+
+# Issue 23: hard input limits and cross-checks in every reader, and the CLI's bad-input classes.
+cairn_add_test(hardening_test SOURCES core/limits_test.cpp perception/pcd_strict_test.cpp reasoning/reader_limits_test.cpp checker/schedule_intake_test.cpp recording/recording_limits_test.cpp
+  LIBS cairn::recording cairn::checker cairn::synthetic cairn_test_support)
+cairn_add_test(hardening_command_test SOURCES apps/hardening_command_test.cpp LIBS cairn::perception cairn::synthetic cairn_test_support)
+add_dependencies(hardening_command_test cairn)

@@ -14,6 +14,7 @@
 #include "cairn/reasoning/support_graph_io.h"
 #include "command.h"
 #include "common.h"
+#include "option_checks.h"
 
 namespace cairn::cli {
 namespace {
@@ -45,7 +46,7 @@ SupportAnalysisOptions analysisOptions(const AnalyzeArgs& args) {
 }
 
 ProbabilisticScene loadProbabilisticScene(const AnalyzeArgs& args) {
-  const std::string ext = std::filesystem::path(args.scene).extension().string();
+  const std::string ext = lowerExtension(args.scene);
   if (ext == ".json") {
     const nlohmann::json j = readJsonFile(args.scene);
     ProbabilisticScene scene;
@@ -87,7 +88,7 @@ int runAnalyze(const AnalyzeArgs& args) {
   const auto method = supportMethodFromString(args.method);
   throwInputErrorUnless(prob || method.has_value(),
                         "--method: unknown method \"" + args.method + "\" (steq, steq-sp, prob)");
-  throwInputErrorUnless(args.samples >= 1, "-m must be at least 1");
+  requireSamples(args.samples);
   throwInputErrorUnless(args.threads >= 0, "--threads must be >= 0");
   const ProbabilisticScene scene = loadProbabilisticScene(args);
   const auto fitted = std::count_if(scene.objects.begin(), scene.objects.end(),
@@ -101,7 +102,14 @@ int runAnalyze(const AnalyzeArgs& args) {
     options.seed = args.seed;
     options.threads = args.threads;
     options.analysis = analysisOptions(args);
-    graph = estimateSupportGraph(scene, options);
+    graph = estimateSupportGraphWithProgress(scene, options);
+    // No sample analysed: the graph would claim "no support edges" about a scene nothing was
+    // learnt of (as steq and plan, this is unusable input).
+    throwInputErrorUnless(graph.samples == 0 || graph.failed_samples < graph.samples, [&] {
+      return args.scene + ": none of the m = " + std::to_string(graph.samples) +
+             " sampled scenes could be analysed" +
+             (graph.warnings.empty() ? std::string() : " (" + graph.warnings.front() + ")");
+    });
   } else {
     SupportAnalysisOptions options = analysisOptions(args);
     options.method = *method;
@@ -148,7 +156,9 @@ void addAnalyzeCommand(CLI::App& app, Runner& runner) {
                   "label scheme of a .pcd: mosd, plain, or none (segment the raw cloud)")
       ->check(CLI::IsMember({"mosd", "plain", "none"}))
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seed of fitting and sampling")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of fitting and sampling")
+      ->check(unsignedInteger())
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
       ->capture_default_str();
   cmd->add_option("--iterations", args->iterations, ".pcd: RANSAC iterations per object")

@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "cairn/checker/plan_checker.h"
+#include "cairn/checker/schedule_plan_match.h"
 #include "cairn/core/error.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
@@ -25,6 +26,7 @@
 #include "cairn/recording/recording_file.h"
 #include "command.h"
 #include "common.h"
+#include "option_checks.h"
 
 namespace cairn::cli {
 namespace {
@@ -54,7 +56,7 @@ struct CheckPlanArgs {
 
 /// The probabilistic scene of --scene.
 ProbabilisticScene loadCheckScene(const CheckPlanArgs& args, std::uint64_t schedule_seed) {
-  const std::string ext = std::filesystem::path(args.scene).extension().string();
+  const std::string ext = lowerExtension(args.scene);
   if (ext == ".json") {
     const nlohmann::json j = readJsonFile(args.scene);
     const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
@@ -101,12 +103,14 @@ int runCheckPlan(const CheckPlanArgs& args) {
   throwInputErrorUnless(files != !args.log.empty(),
                         "give either --scene and --schedule, or --log (not both)");
   throwInputErrorUnless(args.scene_seq >= -1, "--scene-seq must be >= 0");
+  throwInputErrorUnless(args.fit_seed >= -1, "--fit-seed must be >= 0");
   throwInputErrorUnless(args.scene_seq < 0 || !args.log.empty(), "--scene-seq needs --log");
   if (files) {
     throwInputErrorUnless(!args.scene.empty(), "--schedule needs --scene");
     throwInputErrorUnless(!args.schedule.empty(), "--scene needs --schedule");
   }
 
+  requireSamples(args.samples);
   checker::PlanCheckOptions options;
   options.samples = args.samples;
   options.seed = args.seed;
@@ -136,6 +140,7 @@ int runCheckPlan(const CheckPlanArgs& args) {
     recording::RecordedCheckInputs in;
     try {
       in = recording::checkInputsFromRecording(rec, seq, {}, options.collision.inflation);
+      if (in.plan) checker::checkScheduleMatchesPlan(in.schedule, *in.plan);
     } catch (const InputError& e) {
       throw InputError(args.log + ": " + e.what());
     }
@@ -205,7 +210,9 @@ void addCheckPlanCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--physics-samples", args->physics_samples,
                   "samples simulated in Bullet (-1: M)")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seed of the scene samples")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the scene samples")
+      ->check(unsignedInteger())
+      ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "per-step risk bound")->capture_default_str();
   cmd->add_option("--physics-epsilon", args->physics_epsilon,
                   "per-step bound of the fraction of simulated samples in which something falls "

@@ -8,9 +8,12 @@
 #include <sstream>
 
 #include "cairn/core/error.h"
+#include "cairn/core/json_read.h"
+#include "cairn/core/output_file.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
 #include "cairn/reasoning/support_graph_io.h"
+#include "option_checks.h"
 
 namespace cairn::cli {
 
@@ -19,26 +22,16 @@ void writeTextFile(const std::string& path, const std::string& text) {
     std::cout << text;
     return;
   }
-  std::ofstream out(path);
-  throwInputErrorUnless(static_cast<bool>(out), path + ": cannot open for writing");
-  out << text;
-  out.close();
-  throwInputErrorUnless(static_cast<bool>(out), path + ": write failed");
+  OutputFile out(path);  // replaces `path` only when the whole text was written
+  out.stream() << text;
+  out.commit();
 }
 
 void writeJsonFile(const std::string& path, const nlohmann::json& j) {
   writeTextFile(path, j.dump(2) + "\n");
 }
 
-nlohmann::json readJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  throwInputErrorUnless(static_cast<bool>(in), path + ": cannot open");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON (" + e.what() + ")");
-  }
-}
+nlohmann::json readJsonFile(const std::string& path) { return cairn::readJsonFile(path); }
 
 Progress::Progress(std::string label, int total)
     : label_(std::move(label)), total_(total), tty_(isatty(STDERR_FILENO) != 0) {}
@@ -77,7 +70,12 @@ ProbabilisticScene fitPcd(const std::string& path, const std::string& labels, in
   fit.threads = threads;
   std::string why;
   if (!fit.isValid(&why)) throw InputError("fitter options: " + why);
-  ProbabilisticScene scene = fitScene(cloud, fit);
+  Progress progress("fitting " + std::to_string(cloud.objects.size()) + " objects",
+                    static_cast<int>(cloud.objects.size()));
+  ProbabilisticScene scene = fitScene(cloud, fit, nullptr, [&](const ObjectFitSummary& s) {
+    progress.step("object " + std::to_string(s.id));
+  });
+  progress.done();
   requireFitted(scene, path);
   return scene;
 }
@@ -95,7 +93,7 @@ void requireFitted(const ProbabilisticScene& scene, const std::string& what) {
 
 SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
                               int samples, std::uint64_t seed, int threads) {
-  const std::string ext = std::filesystem::path(path).extension().string();
+  const std::string ext = lowerExtension(path);
   SupportGraphOptions options;
   options.samples = samples;
   options.seed = seed;
@@ -111,7 +109,7 @@ SupportGraph loadSupportGraph(const std::string& path, const std::string& labels
                             "neither a support graph (" + std::string(SupportGraph::kFormat) +
                                 ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
                                 ")");
-      return estimateSupportGraph(probabilisticSceneFromJson(j), options);
+      return estimateSupportGraphWithProgress(probabilisticSceneFromJson(j), options);
     } catch (const InputError& e) {
       throw InputError(path + ": " + e.what());
     }
@@ -119,7 +117,18 @@ SupportGraph loadSupportGraph(const std::string& path, const std::string& labels
   throwInputErrorUnless(ext == ".pcd", path +
                                            ": expected a .pcd cloud, a support graph .json or a "
                                            "probabilistic scene .json");
-  return estimateSupportGraph(fitPcd(path, labels, iterations, seed, threads), options);
+  return estimateSupportGraphWithProgress(fitPcd(path, labels, iterations, seed, threads),
+                                          options);
+}
+
+SupportGraph estimateSupportGraphWithProgress(const ProbabilisticScene& scene,
+                                              SupportGraphOptions options) {
+  Progress progress("support graph: m = " + std::to_string(options.samples) + " samples",
+                    options.samples);
+  options.progress = [&](int, int) { progress.step(); };
+  SupportGraph graph = estimateSupportGraph(scene, options);
+  progress.done();
+  return graph;
 }
 
 std::string idList(const std::vector<int>& ids) {

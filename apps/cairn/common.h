@@ -56,6 +56,10 @@ ProbabilisticScene fitPcd(const std::string& path, const std::string& labels, in
 SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
                               int samples, std::uint64_t seed, int threads);
 
+/// estimateSupportGraph with a progress line per 10 % of the samples on stderr.
+SupportGraph estimateSupportGraphWithProgress(const ProbabilisticScene& scene,
+                                              SupportGraphOptions options);
+
 /// "1,2,5" ("-" when empty): object ids in a table cell or a message.
 std::string idList(const std::vector<int>& ids);
 

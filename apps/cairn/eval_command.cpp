@@ -26,6 +26,7 @@
 #include "cairn/reasoning/support_metrics.h"
 #include "command.h"
 #include "common.h"
+#include "option_checks.h"
 
 namespace cairn::cli {
 namespace {
@@ -215,7 +216,7 @@ int runEval(const EvalArgs& args) {
                           "--method: unknown method \"" + m + "\" (steq, steq-sp, prob, all)");
     if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
   }
-  throwInputErrorUnless(args.samples >= 1, "-m must be at least 1");
+  requireSamples(args.samples);
   throwInputErrorUnless(args.min_fraction > 0 && args.min_fraction <= 1,
                         "--min-fraction must be in (0, 1]");
   SceneLoadOptions segment_load;  // --segment: the cloud's labels are ignored
@@ -370,7 +371,8 @@ void addEvalCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--method", args->methods, "steq, steq-sp, prob or all (repeatable)");
   cmd->add_option("--scene", args->scenes, "evaluate only these scenes (repeatable)");
   cmd->add_option("-m,--samples", args->samples, "sampled scenes per support graph");
-  cmd->add_option("--seed", args->seed, "seed of fitting and sampling");
+  cmd->add_option("--seed", args->seed, "seed of fitting and sampling")
+      ->check(unsignedInteger());
   cmd->add_option("--iterations", args->iterations, "RANSAC iterations per object");
   cmd->add_option("--json", args->json, "write the scores (and per-scene edges) as JSON");
   CLI::Option* segment = cmd->add_flag("--segment", args->segment,

@@ -12,6 +12,7 @@
 #include "cairn/perception/scene_loader.h"
 #include "command.h"
 #include "common.h"
+#include "option_checks.h"
 
 namespace cairn::cli {
 namespace {
@@ -194,6 +195,7 @@ void addFitCommand(CLI::App& app, Runner& runner) {
                   "inlier distance and SSE truncation, m")
       ->capture_default_str();
   cmd->add_option("--seed", args->fitter.seed, "random seed (object o uses splitSeed(seed, o))")
+      ->check(unsignedInteger())
       ->capture_default_str();
   cmd->add_option("--threads", args->fitter.threads, "worker threads (0: all cores)")
       ->capture_default_str();

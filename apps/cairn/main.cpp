@@ -1,5 +1,6 @@
 // cairn: offline tool for the perception -> support reasoning -> planning pipeline.
 #include <exception>
+#include <new>
 #include <iostream>
 
 #include "cairn/core/error.h"
@@ -34,6 +35,12 @@ int main(int argc, char** argv) {
     return runner ? runner() : 2;
   } catch (const cairn::InputError& e) {
     std::cerr << "cairn: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // Every reader and option checks its sizes against cairn/core/limits.h before allocating,
+    // so this is an input within those limits that still does not fit this machine's memory.
+    std::cerr << "cairn: error: out of memory: the input or the options ask for more memory "
+                 "than this machine has (try fewer samples, points or objects)\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "cairn: internal error: " << e.what() << "\n";

@@ -21,6 +21,7 @@
 #include "cairn/reasoning/support_graph.h"
 #include "command.h"
 #include "common.h"
+#include "option_checks.h"
 
 namespace cairn::cli {
 namespace {
@@ -94,8 +95,7 @@ int runPlan(const PlanArgs& args) {
   options.allow_carrying = args.allow_carrying;
   std::string why;
   if (!options.isValid(&why)) throw InputError("planner options: " + why);
-  throwInputErrorUnless(args.target != kTableId,
-                        "--target 1: the table cannot be retrieved (object ids start at 2)");
+  requireTarget(args.target);
 
   const SupportGraph graph = loadSupportGraph(args.input, args.labels, args.iterations,
                                               args.samples, args.seed, args.threads);
@@ -174,7 +174,9 @@ void addPlanCommand(CLI::App& app, Runner& runner) {
                   "label scheme of a .pcd: mosd, plain, or none (segment the raw cloud)")
       ->check(CLI::IsMember({"mosd", "plain", "none"}))
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seed of fitting and sampling")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of fitting and sampling")
+      ->check(unsignedInteger())
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
       ->capture_default_str();
   cmd->add_option("--iterations", args->iterations, ".pcd: RANSAC iterations per object")

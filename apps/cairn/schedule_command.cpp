@@ -16,10 +16,12 @@
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/planner/grasp_scheduler.h"
 #include "cairn/planner/planning_scene.h"
+#include "cairn/reasoning/removal_plan_objects.h"
 #include "cairn/reasoning/removal_planner.h"
 #include "cairn/reasoning/support_graph.h"
 #include "command.h"
 #include "common.h"
+#include "option_checks.h"
 
 namespace cairn::cli {
 namespace {
@@ -82,8 +84,7 @@ void printSchedule(const planner::GraspSchedule& s, const RemovalPlan& plan) {
 
 int runSchedule(const ScheduleArgs& args) {
   throwInputErrorUnless(args.threads >= 0, "--threads must be >= 0");
-  throwInputErrorUnless(args.target != kTableId,
-                        "--target 1: the table cannot be retrieved (object ids start at 2)");
+  requireTarget(args.target);
   planner::GraspSchedulerOptions options;
   options.seed = args.seed;
   options.motion.planner = args.planner;
@@ -115,6 +116,7 @@ int runSchedule(const ScheduleArgs& args) {
   if (!args.plan.empty()) {
     try {
       plan = removalPlanFromJson(readJsonFile(args.plan));
+      checkPlanObjects(plan, graph.objects);
     } catch (const InputError& e) {
       throw InputError(args.plan + ": " + e.what());
     }
@@ -156,6 +158,7 @@ void addScheduleCommand(CLI::App& app, Runner& runner) {
       ->check(CLI::IsMember({"mosd", "plain", "none"}))
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of fitting, sampling and motion planning")
+      ->check(unsignedInteger())
       ->capture_default_str();
   cmd->add_option("--json", args->json,
                   "write the schedule (cairn-grasp-schedule/1 JSON; - stdout)");

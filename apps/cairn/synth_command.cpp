@@ -18,6 +18,7 @@
 #include "cairn/synthetic/scene_generator.h"
 #include "command.h"
 #include "common.h"
+#include "option_checks.h"
 
 namespace cairn::cli {
 namespace {
@@ -248,7 +249,9 @@ void addSynthCommand(CLI::App& app, Runner& runner) {
       "of mOSD's support.json) and DIR/support_transitive.json. The same seed gives the same "
       "files. Prints a JSON summary.");
   cmd->add_option("--scenes", args->scenes, "number of scenes (>= 1)")->required();
-  cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "random seed")
+      ->check(unsignedInteger())
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "output directory (created if missing)")->required();
   cmd->add_option("--objects", args->objects, "objects per scene: MIN..MAX or N")
       ->capture_default_str();

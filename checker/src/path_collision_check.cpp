@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cairn/core/error.h"
+#include "cairn/core/limits.h"
 #include "cairn/planner/pose_path.h"
 
 namespace cairn::checker {
@@ -130,17 +131,36 @@ std::vector<Eigen::Isometry3d> densePoses(const std::vector<Eigen::Isometry3d>& 
                                           const CollisionCheckOptions& options) {
   std::vector<Eigen::Isometry3d> out;
   if (path.empty()) return out;
-  out.push_back(path.front());
-  for (std::size_t k = 1; k < path.size(); ++k) {
+  // Count first, then allocate: a waypoint 1000 km away at 5 mm steps would be 2e8 poses.
+  limits::requireAtMost(path.size(), limits::kMaxPathWaypoints, "kMaxPathWaypoints",
+                        "path waypoints");
+  auto partsOf = [&](std::size_t k) {
     const Eigen::Isometry3d& a = path[k - 1];
     const Eigen::Isometry3d& b = path[k];
     const double dp = (b.translation() - a.translation()).norm();
     const double dr = planner::rotationAngle(a, b);
-    const double parts = std::max({1.0, std::ceil(dp / options.max_translation_step - 1e-12),
-                                   std::ceil(dr / options.max_rotation_step - 1e-12)});
-    const int n = static_cast<int>(std::min(parts, 1e7));
-    for (int i = 1; i < n; ++i) out.push_back(planner::interpolatePose(a, b, double(i) / n));
-    out.push_back(b);
+    return std::max({1.0, std::ceil(dp / options.max_translation_step - 1e-12),
+                     std::ceil(dr / options.max_rotation_step - 1e-12)});
+  };
+  double total = 1.0;
+  for (std::size_t k = 1; k < path.size(); ++k) total += partsOf(k);
+  if (!(total <= static_cast<double>(limits::kMaxDensePoses))) {
+    throw InputError("a path of " + std::to_string(path.size()) + " waypoints needs " +
+                     (std::isfinite(total) ? std::to_string(static_cast<long long>(std::min(
+                                                 total, 9.2e18)))
+                                           : std::string("infinitely many")) +
+                     " checked poses at the collision step, more than the limit of " +
+                     std::to_string(limits::kMaxDensePoses) +
+                     " (cairn::limits::kMaxDensePoses): a waypoint far off, or a tiny --step-mm");
+  }
+  out.reserve(static_cast<std::size_t>(total));
+  out.push_back(path.front());
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const int n = static_cast<int>(partsOf(k));
+    for (int i = 1; i < n; ++i) {
+      out.push_back(planner::interpolatePose(path[k - 1], path[k], double(i) / n));
+    }
+    out.push_back(path[k]);
   }
   return out;
 }
@@ -213,7 +233,12 @@ std::vector<ActionCollision> checkScheduleCollisions(const planner::GraspSchedul
                         .transformed(a.path.front().inverse());
       }
 
-      const std::vector<Eigen::Isometry3d> poses = densePoses(a.path, options);
+      std::vector<Eigen::Isometry3d> poses;
+      try {
+        poses = densePoses(a.path, options);
+      } catch (const InputError& e) {
+        throw InputError("schedule action " + std::to_string(ai) + ": " + e.what());
+      }
       double along = 0.0;
       for (std::size_t k = 0; k < poses.size() && result.free; ++k) {
         const Eigen::Isometry3d& X = poses[k];

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "cairn/core/limits.h"
+
 namespace cairn::checker {
 namespace {
 
@@ -33,6 +35,10 @@ bool CollisionCheckOptions::isValid(std::string* why) const {
 
 bool PlanCheckOptions::isValid(std::string* why) const {
   if (samples < 1) return fail(why, "samples must be at least 1");
+  if (static_cast<std::uint64_t>(samples) > limits::kMaxSamples) {
+    return fail(why, "samples " + std::to_string(samples) + " exceeds the limit of " +
+                         std::to_string(limits::kMaxSamples) + " (cairn::limits::kMaxSamples)");
+  }
   if (!std::isfinite(epsilon) || epsilon < 0.0 || epsilon > 1.0) {
     return fail(why, "epsilon must be in [0, 1]");
   }

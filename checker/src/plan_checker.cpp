@@ -72,7 +72,11 @@ planner::HandModel scheduleHands(const ProbabilisticScene& scene,
   return hands;
 }
 
-/// Every grasp / brace pose lies at its object (see plan_checker.h).
+/// How far an action's pose may be from its path's end (start for lift / release), m and rad:
+/// the JSON round trip of a pose (a renormalized quaternion) changes it by ~1e-16.
+constexpr double kPoseTolerance = 1e-6;
+
+/// Every grasp / brace pose lies at its object and at its path's end (see plan_checker.h).
 void checkPosesAtObjects(const planner::GraspSchedule& schedule,
                          const planner::PlanningScene& planning,
                          const planner::HandModel& hands) {
@@ -80,6 +84,19 @@ void checkPosesAtObjects(const planner::GraspSchedule& schedule,
   for (std::size_t i = 0; i < schedule.actions.size(); ++i) {
     const GraspAction& a = schedule.actions[i];
     if (!a.planned) break;
+    if (!a.path.empty()) {
+      // Brace and grasp paths end at the action's pose; lift and release paths leave from it.
+      const bool ends = a.kind == GraspActionKind::kGrasp || a.kind == GraspActionKind::kBrace;
+      const Eigen::Isometry3d& at = ends ? a.path.back() : a.path.front();
+      const double gap = (at.translation() - a.pose.translation()).norm();
+      const double turn = planner::rotationAngle(at, a.pose);
+      throwInputErrorUnless(gap <= kPoseTolerance && turn <= kPoseTolerance, [&] {
+        return "schedule " + describeAction(a, static_cast<int>(i)) + ": its pose is " +
+               fmt(gap) + " m and " + fmt(turn * 180.0 / 3.14159265358979323846, 1) +
+               " deg from the " + (ends ? "end" : "start") +
+               " of its path (they must coincide; an edited schedule?)";
+      });
+    }
     if (a.kind != GraspActionKind::kGrasp && a.kind != GraspActionKind::kBrace) continue;
     const int k = planning.indexOf(a.object_id);
     if (k < 0) continue;  // reported by scheduleSteps
@@ -117,6 +134,12 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
     throwInputErrorUnless(theirs == ids, "the schedule was made for objects " + idList(theirs) +
                                              " but " + where + " has " + idList(ids) +
                                              " (a schedule of another scene?)");
+  }
+  if (schedule.task.kind == RemovalTask::Kind::kRetrieve) {
+    throwInputErrorUnless(std::binary_search(ids.begin(), ids.end(), schedule.task.target), [&] {
+      return "the schedule retrieves object " + std::to_string(schedule.task.target) +
+             " but " + where + " has " + idList(ids) + " (a schedule of another scene?)";
+    });
   }
   const ScheduleSteps steps = scheduleSteps(schedule, ids);
   const planner::HandModel hands = scheduleHands(scene, schedule, options.hands);

@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "cairn/core/error.h"
+#include "cairn/core/json_read.h"
+#include "cairn/core/limits.h"
 
 namespace cairn {
 namespace {
@@ -134,11 +136,11 @@ Scene sceneFromJson(const nlohmann::json& j) {
   s.gravity = vectorFromJson(jsonField(j, "gravity", "scene"), "scene gravity", 3);
   const auto& objects = jsonField(j, "objects", "scene");
   throwInputErrorUnless(objects.is_array(), "scene objects is not an array");
+  requireJsonSizeAtMost(objects, limits::kMaxObjects, "kMaxObjects", "scene objects");
   for (const auto& o : objects) {
     SceneObject obj;
     const auto& id = jsonField(o, "id", "scene object");
-    throwInputErrorUnless(id.is_number_integer(), "scene object id is not an integer");
-    obj.id = id.get<int>();
+    obj.id = static_cast<int>(jsonInteger(id, "scene object id", 0, limits::kMaxObjectId));
     throwInputErrorUnless(obj.id != kTableId && obj.id >= 0,
                           "scene object id " + std::to_string(obj.id) + " is reserved");
     throwInputErrorUnless(s.indexOf(obj.id) < 0,

@@ -2,9 +2,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <type_traits>
 
 #include "cairn/core/error.h"
 #include "cairn/core/json.h"
+#include "cairn/core/json_read.h"
 
 namespace cairn::dds {
 namespace {
@@ -15,7 +18,21 @@ template <class T>
 void read(const nlohmann::json& j, const char* key, const std::string& where, T* out) {
   if (!j.is_object() || !j.contains(key)) return;
   try {
-    *out = j.at(key).get<T>();
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      // Without narrowing: 4294967297 is not 1, 2.5 is not 2.
+      const std::string what = where + "." + key;
+      if constexpr (std::is_unsigned_v<T>) {
+        const std::uint64_t v = jsonUnsigned(j.at(key), what);
+        throwInputErrorUnless(v <= std::numeric_limits<T>::max(),
+                              what + " = " + std::to_string(v) + " is too large");
+        *out = static_cast<T>(v);
+      } else {
+        *out = static_cast<T>(jsonInteger(j.at(key), what, std::numeric_limits<T>::min(),
+                                          std::numeric_limits<T>::max()));
+      }
+    } else {
+      *out = j.at(key).get<T>();
+    }
   } catch (const nlohmann::json::exception&) {
     throw InputError(where + "." + key + ": wrong type");
   }
@@ -158,14 +175,7 @@ ComponentConfig componentConfigFromJson(const nlohmann::json& j, const std::stri
 }
 
 ComponentConfig readComponentConfig(const std::string& path) {
-  std::ifstream in(path);
-  throwInputErrorUnless(in.good(), path + ": cannot be read");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json j = readJsonFile(path);  // bounded; a directory is refused
   try {
     return componentConfigFromJson(j, fs::absolute(path).parent_path().string());
   } catch (const InputError& e) {

@@ -2,8 +2,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <type_traits>
 
 #include "cairn/core/error.h"
+#include "cairn/core/json_read.h"
 
 namespace cairn::dds {
 namespace {
@@ -17,7 +20,21 @@ template <class T>
 void read(const nlohmann::json& j, const char* key, const std::string& where, T* out) {
   if (!j.contains(key)) return;
   try {
-    *out = j.at(key).get<T>();
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      // Without narrowing: 4294967297 is not 1, 2.5 is not 2.
+      const std::string what = where + "." + key;
+      if constexpr (std::is_unsigned_v<T>) {
+        const std::uint64_t v = jsonUnsigned(j.at(key), what);
+        throwInputErrorUnless(v <= std::numeric_limits<T>::max(),
+                              what + " = " + std::to_string(v) + " is too large");
+        *out = static_cast<T>(v);
+      } else {
+        *out = static_cast<T>(jsonInteger(j.at(key), what, std::numeric_limits<T>::min(),
+                                          std::numeric_limits<T>::max()));
+      }
+    } else {
+      *out = j.at(key).get<T>();
+    }
   } catch (const nlohmann::json::exception&) {
     throw InputError(where + "." + key + ": wrong type");
   }

@@ -15,306 +15,28 @@
 #include <system_error>
 
 #include "cairn/core/error.h"
+#include "cairn/core/output_file.h"
+#include "lzf.h"
+#include "pcd_header.h"
+#include "pcd_tokens.h"
 
 namespace cairn {
 namespace {
 
-// Limits on what a header may declare; all checked before anything is allocated.
-constexpr std::size_t kMaxHeaderBytes = 1 << 20;   // the header must end within 1 MiB
-constexpr std::size_t kMaxFields = 1024;           // FIELDS entries
-constexpr std::uint64_t kMaxFieldCount = 1 << 20;  // COUNT of one field
-constexpr std::uint64_t kMaxPointStep = 1 << 20;   // bytes of one point record
-// LZF encodes at most 264 output bytes in 3 input bytes, so no valid stream expands beyond 88x.
-constexpr std::uint64_t kMaxLzfRatio = 88;
+using pcd::DataKind;
+using pcd::fail;
+using pcd::Field;
+using pcd::Header;
+using pcd::parseDouble;
+using pcd::parseFloat;
+using pcd::parseSigned;
+using pcd::parseUnsigned;
+using pcd::quoted;
+using pcd::splitTokens;
+
 // Binary data is read in chunks of this many points so the raw body is never held in full.
 constexpr std::uint64_t kChunkPoints = 1 << 16;
 
-[[noreturn]] void fail(const std::string& path, const std::string& problem) {
-  throw InputError(path + ": " + problem);
-}
-
-enum class DataKind { kAscii, kBinary, kBinaryCompressed };
-
-struct Field {
-  std::string name;
-  char type = 'F';           // 'F', 'I' or 'U'
-  int size = 4;              // bytes of one element
-  std::uint64_t count = 1;   // elements
-  std::uint64_t offset = 0;  // bytes from the start of a record (binary layout)
-  std::uint64_t bytes() const { return static_cast<std::uint64_t>(size) * count; }
-};
-
-struct Header {
-  std::vector<Field> fields;
-  std::uint64_t width = 0;
-  std::uint64_t height = 0;
-  std::uint64_t points = 0;
-  std::uint64_t point_step = 0;
-  std::uint64_t values_per_point = 0;  // sum of COUNT (ASCII tokens per line)
-  DataKind data = DataKind::kAscii;
-  std::uint64_t data_offset = 0;                       // byte offset of the body in the file
-  int x = -1, y = -1, z = -1, color = -1, label = -1;  // field indices
-};
-
-std::vector<std::string_view> splitTokens(std::string_view line) {
-  std::vector<std::string_view> tokens;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
-  }
-  return tokens;
-}
-
-std::optional<std::uint64_t> parseUnsigned(std::string_view token) {
-  std::uint64_t value = 0;
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return value;
-}
-
-std::optional<std::int64_t> parseSigned(std::string_view token) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  std::int64_t value = 0;
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return value;
-}
-
-std::optional<double> parseDouble(std::string_view token) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  double value = 0;
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ptr != end || ec != std::errc()) return std::nullopt;  // includes out of range
-  return value;
-}
-
-std::optional<float> parseFloat(std::string_view token) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  float value = 0;
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ptr == end && ec == std::errc()) return value;
-  // Out of float range (e.g. 1e-50 or 1e39): go through double, saturating.
-  const auto d = parseDouble(token);
-  if (!d) return std::nullopt;
-  constexpr double kMax = std::numeric_limits<float>::max();
-  if (*d > kMax) return std::numeric_limits<float>::infinity();
-  if (*d < -kMax) return -std::numeric_limits<float>::infinity();
-  return static_cast<float>(*d);
-}
-
-std::string quoted(std::string_view s) {
-  std::string out = "'";
-  for (char c : s.substr(0, 40)) out += (c >= 32 && c < 127) ? c : '?';
-  if (s.size() > 40) out += "...";
-  return out + "'";
-}
-
-// ---------------------------------------------------------------------------------------------
-// Header
-
-Header parseHeader(const std::string& path, std::ifstream& in, std::uint64_t file_size) {
-  const std::size_t to_read =
-      static_cast<std::size_t>(std::min<std::uint64_t>(file_size, kMaxHeaderBytes));
-  std::string buffer(to_read, '\0');
-  in.read(buffer.data(), static_cast<std::streamsize>(to_read));
-  if (static_cast<std::size_t>(in.gcount()) != to_read) fail(path, "cannot read the file");
-
-  std::optional<std::vector<std::string_view>> fields, sizes, types, counts, viewpoint;
-  std::optional<std::uint64_t> width, height, points;
-  std::optional<std::string_view> version, data;
-  Header header;
-  std::size_t pos = 0;
-  int line_number = 0;
-  while (!data) {
-    if (pos >= buffer.size()) {
-      if (buffer.size() >= kMaxHeaderBytes) fail(path, "no DATA line in the first 1 MiB");
-      fail(path, file_size == 0 ? "empty file" : "header ends without a DATA line");
-    }
-    std::size_t end = buffer.find('\n', pos);
-    if (end == std::string::npos) {
-      if (buffer.size() >= kMaxHeaderBytes) fail(path, "header line longer than 1 MiB");
-      end = buffer.size();  // the last line of a file without a trailing newline
-    }
-    const std::string_view line(buffer.data() + pos, end - pos);
-    pos = std::min(end + 1, buffer.size());
-    ++line_number;
-    const auto where = [&] { return "header line " + std::to_string(line_number) + ": "; };
-    auto tokens = splitTokens(line);
-    if (tokens.empty() || tokens.front().front() == '#') continue;
-    for (std::string_view t : tokens) {
-      for (char c : t) {
-        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) {
-          fail(path, where() + "not a PCD header (binary garbage)");
-        }
-      }
-    }
-    const std::string_view key = tokens.front();
-    std::vector<std::string_view> values(tokens.begin() + 1, tokens.end());
-    auto once = [&](auto& slot, auto value) {
-      if (slot) fail(path, where() + std::string(key) + " appears twice");
-      slot = value;
-    };
-    auto single_unsigned = [&]() -> std::uint64_t {
-      if (values.size() != 1) fail(path, where() + std::string(key) + " needs one value");
-      const auto v = parseUnsigned(values[0]);
-      if (!v) fail(path, where() + std::string(key) + " " + quoted(values[0]) + " is not a count");
-      return *v;
-    };
-    if (key == "VERSION") {
-      if (values.size() != 1) fail(path, where() + "VERSION needs one value");
-      static const std::array<std::string_view, 6> known = {"0.7", ".7", "0.6", ".6", "0.5", ".5"};
-      if (std::find(known.begin(), known.end(), values[0]) == known.end()) {
-        fail(path, where() + "unsupported VERSION " + quoted(values[0]));
-      }
-      once(version, values[0]);
-    } else if (key == "FIELDS" || key == "COLUMNS") {
-      if (values.empty()) fail(path, where() + "FIELDS lists no field");
-      if (values.size() > kMaxFields) fail(path, where() + "more than 1024 FIELDS");
-      once(fields, values);
-    } else if (key == "SIZE") {
-      once(sizes, values);
-    } else if (key == "TYPE") {
-      once(types, values);
-    } else if (key == "COUNT") {
-      once(counts, values);
-    } else if (key == "WIDTH") {
-      once(width, single_unsigned());
-    } else if (key == "HEIGHT") {
-      once(height, single_unsigned());
-    } else if (key == "POINTS") {
-      once(points, single_unsigned());
-    } else if (key == "VIEWPOINT") {
-      if (values.size() != 7) fail(path, where() + "VIEWPOINT needs 7 numbers");
-      for (std::string_view v : values) {
-        const auto d = parseDouble(v);
-        if (!d || !std::isfinite(*d)) fail(path, where() + "VIEWPOINT value " + quoted(v));
-      }
-      once(viewpoint, values);
-    } else if (key == "DATA") {
-      if (values.size() != 1) fail(path, where() + "DATA needs one value");
-      if (values[0] == "ascii") {
-        header.data = DataKind::kAscii;
-      } else if (values[0] == "binary") {
-        header.data = DataKind::kBinary;
-      } else if (values[0] == "binary_compressed") {
-        header.data = DataKind::kBinaryCompressed;
-      } else {
-        fail(path, where() + "unknown DATA encoding " + quoted(values[0]));
-      }
-      data = values[0];
-    } else {
-      fail(path, where() + "unknown header keyword " + quoted(key));
-    }
-  }
-  header.data_offset = pos;
-
-  if (!fields) fail(path, "missing FIELDS header line");
-  const std::size_t n = fields->size();
-  auto check_len = [&](const auto& list, const char* name) {
-    if (list && list->size() != n) {
-      fail(path, std::string(name) + " has " + std::to_string(list->size()) +
-                     " entries but FIELDS has " + std::to_string(n));
-    }
-  };
-  check_len(sizes, "SIZE");
-  check_len(types, "TYPE");
-  check_len(counts, "COUNT");
-  std::uint64_t offset = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    Field f;
-    f.name = std::string((*fields)[i]);
-    if (sizes) {
-      const auto s = parseUnsigned((*sizes)[i]);
-      if (!s || (*s != 1 && *s != 2 && *s != 4 && *s != 8)) {
-        fail(path, "field " + f.name + ": SIZE " + quoted((*sizes)[i]) + " is not 1, 2, 4 or 8");
-      }
-      f.size = static_cast<int>(*s);
-    }
-    if (types) {
-      const std::string_view t = (*types)[i];
-      if (t.size() != 1 || (t[0] != 'F' && t[0] != 'I' && t[0] != 'U')) {
-        fail(path, "field " + f.name + ": TYPE " + quoted(t) + " is not F, I or U");
-      }
-      f.type = t[0];
-    }
-    if (f.type == 'F' && f.size != 4 && f.size != 8) {
-      fail(path, "field " + f.name + ": TYPE F needs SIZE 4 or 8, not " + std::to_string(f.size));
-    }
-    if (counts) {
-      const auto c = parseUnsigned((*counts)[i]);
-      if (!c || *c < 1 || *c > kMaxFieldCount) {
-        fail(path, "field " + f.name + ": COUNT " + quoted((*counts)[i]) + " is not in 1..2^20");
-      }
-      f.count = *c;
-    }
-    f.offset = offset;
-    offset += f.bytes();
-    if (offset > kMaxPointStep) fail(path, "a point record is larger than 1 MiB");
-    header.values_per_point += f.count;
-    header.fields.push_back(std::move(f));
-  }
-  header.point_step = offset;
-
-  // Point layout. Older files may give only POINTS or only WIDTH.
-  if (height && !width) fail(path, "HEIGHT given without WIDTH");
-  if (!width && !points) fail(path, "missing WIDTH and POINTS header lines");
-  if (!width) {
-    width = *points;
-    height = 1;
-  }
-  if (!height) height = 1;
-  if (*width > std::numeric_limits<std::uint32_t>::max() ||
-      *height > std::numeric_limits<std::uint32_t>::max()) {
-    fail(path, "WIDTH or HEIGHT larger than 2^32-1");
-  }
-  const std::uint64_t product = *width * *height;  // both < 2^32: no overflow
-  if (!points) points = product;
-  if (*points != product) {
-    fail(path, "POINTS " + std::to_string(*points) +
-                   " != WIDTH*HEIGHT = " + std::to_string(*width) + "*" + std::to_string(*height));
-  }
-  if (*points > kMaxPcdPoints) {
-    fail(path, "POINTS " + std::to_string(*points) + " exceeds the limit of " +
-                   std::to_string(kMaxPcdPoints) + " points");
-  }
-  if (*points == 0) fail(path, "the cloud has no points (POINTS 0)");
-  header.width = *width;
-  header.height = *height;
-  header.points = *points;
-
-  for (std::size_t i = 0; i < n; ++i) {
-    const Field& f = header.fields[i];
-    int* slot = nullptr;
-    if (f.name == "x") slot = &header.x;
-    if (f.name == "y") slot = &header.y;
-    if (f.name == "z") slot = &header.z;
-    if (f.name == "label") slot = &header.label;
-    if (f.name == "rgb" || f.name == "rgba") {
-      if (header.color >= 0) fail(path, "more than one rgb/rgba field");
-      if (f.size != 4) fail(path, "field " + f.name + " must have SIZE 4");
-      slot = &header.color;
-    }
-    if (!slot) continue;
-    if (*slot >= 0) fail(path, "field " + f.name + " appears twice");
-    if (f.count != 1) fail(path, "field " + f.name + " must have COUNT 1");
-    *slot = static_cast<int>(i);
-  }
-  if (header.x < 0 || header.y < 0 || header.z < 0) {
-    fail(path, std::string("no ") +
-                   (header.x < 0   ? "x"
-                    : header.y < 0 ? "y"
-                                   : "z") +
-                   " field: x, y and z are required");
-  }
-  return header;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Values
@@ -622,10 +344,19 @@ PointCloud readAscii(const std::string& path, std::ifstream& in, const Header& h
 
 PointCloud readBinary(const std::string& path, std::ifstream& in, const Header& h,
                       std::uint64_t body_bytes) {
+  // The body must be exactly POINTS records, as an ASCII body must be POINTS lines: a longer
+  // one means the header's layout (SIZE, COUNT, FIELDS) does not describe the data.
   const std::uint64_t need = h.points * h.point_step;
-  if (body_bytes < need) {
-    fail(path, "truncated binary data: the header needs " + std::to_string(need) +
-                   " bytes, the file has " + std::to_string(body_bytes));
+  if (body_bytes != need) {
+    const std::uint64_t whole = body_bytes / h.point_step;
+    const std::uint64_t rest = body_bytes % h.point_step;
+    fail(path, std::string(body_bytes < need ? "truncated" : "misaligned or oversized") +
+                   " binary data: the header declares POINTS " + std::to_string(h.points) +
+                   " x " + std::to_string(h.point_step) + "-byte records = " +
+                   std::to_string(need) + " bytes, the body has " + std::to_string(body_bytes) +
+                   " (" + std::to_string(whole) + " records" +
+                   (rest ? " and " + std::to_string(rest) + " bytes: not a whole record" : "") +
+                   ")");
   }
   CloudBuilder builder(path, h);
   const std::uint64_t chunk = std::min(h.points, kChunkPoints);
@@ -645,66 +376,6 @@ PointCloud readBinary(const std::string& path, std::ifstream& in, const Header& 
   return builder.finish();
 }
 
-// Decompresses LZF `data` into `out` (expected_size bytes, fully written on success).
-void lzfDecompressInto(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
-                       std::size_t expected_size) {
-  std::size_t ip = 0;
-  std::size_t op = 0;
-  while (ip < size) {
-    const unsigned ctrl = data[ip++];
-    if (ctrl < 32) {
-      const std::size_t n = ctrl + 1;
-      if (n > size - ip) throw InputError("LZF literal run goes past the end of the input");
-      if (n > expected_size - op)
-        throw InputError("LZF data decompresses to more bytes than expected");
-      if (ip + 32 <= size && op + 32 <= expected_size) {
-        std::memcpy(out + op, data + ip, 32);  // fixed size: no call; the excess is rewritten
-      } else {
-        std::memcpy(out + op, data + ip, n);
-      }
-      ip += n;
-      op += n;
-    } else {
-      std::size_t len = ctrl >> 5;
-      std::size_t back = (ctrl & 0x1F) << 8;
-      if (ip >= size) throw InputError("LZF back reference cut off at the end of the input");
-      if (len == 7) {
-        len += data[ip++];
-        if (ip >= size) throw InputError("LZF back reference cut off at the end of the input");
-      }
-      back += data[ip++];
-      len += 2;
-      if (back + 1 > op) throw InputError("LZF back reference before the start of the output");
-      if (len > expected_size - op)
-        throw InputError("LZF data decompresses to more bytes than expected");
-      std::uint8_t* o = out + op;
-      const std::uint8_t* r = o - back - 1;
-      op += len;
-      const std::size_t d = back + 1;  // distance: o[k] = o[k - d]
-      if (op + 8 > expected_size) {
-        for (std::size_t k = 0; k < len; ++k) o[k] = r[k];  // at the very end: byte by byte
-      } else if (d >= 8) {
-        // 8-byte steps: each reads only bytes written before it (d >= 8). The last one may
-        // write up to 7 bytes past this copy, still inside the output; later data overwrites
-        // them.
-        for (std::size_t k = 0; k < len; k += 8) std::memcpy(o + k, r + k, 8);
-      } else {
-        // A short period d (e.g. a repeated 4-byte NaN): the first 8 bytes one by one, then
-        // 8-byte steps from D = the smallest multiple of d that is >= 8 back, which holds the
-        // same bytes because the output has period d from r on.
-        const std::size_t head = std::min<std::size_t>(len, 8);
-        for (std::size_t k = 0; k < head; ++k) o[k] = r[k];
-        const std::size_t D = d * ((8 + d - 1) / d);
-        for (std::size_t k = 8; k < len; k += 8) std::memcpy(o + k, o + k - D, 8);
-      }
-    }
-  }
-  if (op != expected_size) {
-    throw InputError("LZF data decompresses to " + std::to_string(op) + " bytes, expected " +
-                     std::to_string(expected_size));
-  }
-}
-
 PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, const Header& h,
                                 std::uint64_t body_bytes) {
   if (body_bytes < 8) fail(path, "truncated binary_compressed data: no size fields");
@@ -717,6 +388,11 @@ PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, cons
   if (compressed > body_bytes - 8) {
     fail(path, "truncated binary_compressed data: compressed size " + std::to_string(compressed) +
                    " but only " + std::to_string(body_bytes - 8) + " bytes follow");
+  }
+  if (compressed < body_bytes - 8) {
+    fail(path, "binary_compressed body has " + std::to_string(body_bytes - 8 - compressed) +
+                   " bytes after the " + std::to_string(compressed) +
+                   " compressed bytes its size field declares");
   }
   if (uncompressed != expected) {
     fail(path, "binary_compressed uncompressed size " + std::to_string(uncompressed) +
@@ -785,71 +461,6 @@ const char* toString(PcdEncoding encoding) {
   return "?";
 }
 
-std::vector<std::uint8_t> lzfCompress(const std::uint8_t* data, std::size_t size) {
-  constexpr std::size_t kHashBits = 16;
-  constexpr std::size_t kMaxLiteral = 32;
-  constexpr std::size_t kMaxOffset = 1 << 13;  // offset - 1 fits 13 bits
-  constexpr std::size_t kMaxMatch = 264;       // 2 + 7 + 255
-  std::vector<std::uint8_t> out;
-  out.reserve(size + size / 32 + 16);
-  std::vector<std::int64_t> table(std::size_t{1} << kHashBits, -1);
-  auto hash = [&](std::size_t i) {
-    const std::uint32_t v =
-        (std::uint32_t{data[i]} << 16) | (std::uint32_t{data[i + 1]} << 8) | data[i + 2];
-    return static_cast<std::size_t>((v * 2654435761u) >> (32 - kHashBits));
-  };
-  std::size_t literal_start = 0;
-  auto flush_literals = [&](std::size_t end) {
-    while (literal_start < end) {
-      const std::size_t n = std::min(kMaxLiteral, end - literal_start);
-      out.push_back(static_cast<std::uint8_t>(n - 1));
-      out.insert(out.end(), data + literal_start, data + literal_start + n);
-      literal_start += n;
-    }
-  };
-  std::size_t i = 0;
-  while (i < size) {
-    if (i + 2 < size) {
-      const std::size_t h = hash(i);
-      const std::int64_t ref = table[h];
-      table[h] = static_cast<std::int64_t>(i);
-      if (ref >= 0 && i - static_cast<std::size_t>(ref) - 1 < kMaxOffset &&
-          std::memcmp(data + ref, data + i, 3) == 0) {
-        const auto r = static_cast<std::size_t>(ref);
-        const std::size_t max_len = std::min(kMaxMatch, size - i);
-        std::size_t len = 3;
-        while (len < max_len && data[r + len] == data[i + len]) ++len;
-        flush_literals(i);
-        const std::size_t off = i - r - 1;
-        const std::size_t l = len - 2;
-        if (l < 7) {
-          out.push_back(static_cast<std::uint8_t>((l << 5) | (off >> 8)));
-        } else {
-          out.push_back(static_cast<std::uint8_t>((7 << 5) | (off >> 8)));
-          out.push_back(static_cast<std::uint8_t>(l - 7));
-        }
-        out.push_back(static_cast<std::uint8_t>(off & 0xFF));
-        for (std::size_t j = i + 1; j < i + len && j + 2 < size; ++j) {
-          table[hash(j)] = static_cast<std::int64_t>(j);
-        }
-        i += len;
-        literal_start = i;
-        continue;
-      }
-    }
-    ++i;
-  }
-  flush_literals(size);
-  return out;
-}
-
-std::vector<std::uint8_t> lzfDecompress(const std::uint8_t* data, std::size_t size,
-                                        std::size_t expected_size) {
-  std::vector<std::uint8_t> out(expected_size);
-  lzfDecompressInto(data, size, out.data(), expected_size);
-  return out;
-}
-
 PointCloud readPcd(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -861,7 +472,7 @@ PointCloud readPcd(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open the file");
 
-  const Header header = parseHeader(path, in, file_size);
+  const Header header = pcd::parseHeader(path, in, file_size);
   in.clear();
   in.seekg(static_cast<std::streamoff>(header.data_offset));
   if (!in) fail(path, "cannot seek to the data");
@@ -912,8 +523,8 @@ void writePcd(const std::string& path, const PointCloud& cloud, PcdEncoding enco
          << "POINTS " << n << "\n"
          << "DATA " << toString(encoding) << "\n";
 
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail(path, "cannot open for writing");
+  OutputFile file(path);  // replaces `path` only once the whole cloud is written
+  std::ofstream& out = file.stream();
   const std::string head = header.str();
   out.write(head.data(), static_cast<std::streamsize>(head.size()));
 
@@ -981,8 +592,7 @@ void writePcd(const std::string& path, const PointCloud& cloud, PcdEncoding enco
     out.write(reinterpret_cast<const char*>(packed.data()),
               static_cast<std::streamsize>(packed.size()));
   }
-  out.close();
-  if (!out) fail(path, "write failed");
+  file.commit();
 }
 
 }  // namespace cairn

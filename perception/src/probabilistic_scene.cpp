@@ -5,6 +5,8 @@
 #include <string>
 
 #include "cairn/core/error.h"
+#include "cairn/core/json_read.h"
+#include "cairn/core/limits.h"
 #include "cairn/core/json.h"
 
 namespace cairn {
@@ -172,6 +174,7 @@ ProbabilisticScene probabilisticSceneFromJson(const nlohmann::json& j) {
   throwInputErrorUnless(s.gravity.norm() > 0.0, where + ": gravity is zero");
   const nlohmann::json& objects = jsonField(j, "objects", where);
   if (!objects.is_array()) throw InputError(where + ": objects is not an array");
+  requireJsonSizeAtMost(objects, limits::kMaxObjects, "kMaxObjects", where + " objects");
   for (std::size_t i = 0; i < objects.size(); ++i)
     s.objects.push_back(objectFromJson(objects[i], where + " " + objectName(objects[i], i)));
   std::sort(s.objects.begin(), s.objects.end(),

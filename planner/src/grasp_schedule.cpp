@@ -4,6 +4,8 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/json.h"
+#include "cairn/core/json_read.h"
+#include "cairn/core/limits.h"
 
 namespace cairn::planner {
 namespace {
@@ -30,9 +32,10 @@ double nonNegative(const json& j, const std::string& what) {
   return v;
 }
 
-int integer(const json& j, const std::string& what) {
-  throwInputErrorUnless(j.is_number_integer(), what + " is not an integer");
-  return j.get<int>();
+/// A count or step index in [0, limits::kMaxSteps], read without narrowing.
+int stepCount(const json& j, const std::string& what) {
+  return static_cast<int>(
+      jsonInteger(j, what, 0, static_cast<std::int64_t>(limits::kMaxSteps)));
 }
 
 bool boolean(const json& j, const std::string& what) {
@@ -47,9 +50,10 @@ std::string text(const json& j, const std::string& what) {
 
 std::vector<int> ids(const json& j, const std::string& what) {
   throwInputErrorUnless(j.is_array(), what + " is not an array of object ids");
+  requireJsonSizeAtMost(j, limits::kMaxObjects, "kMaxObjects", what);
   std::vector<int> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
-    out.push_back(integer(j[i], what + "[" + std::to_string(i) + "]"));
+    out.push_back(jsonObjectId(j[i], what + "[" + std::to_string(i) + "]"));
   }
   return out;
 }
@@ -174,9 +178,7 @@ GraspSchedule graspScheduleFromJson(const json& j) {
   if (j.contains("source")) s.source = text(j["source"], what + ".source");
   if (j.contains("X_CR")) s.X_CR = poseFromJson(j["X_CR"], what + ".X_CR");
   if (j.contains("seed")) {
-    throwInputErrorUnless(j["seed"].is_number_unsigned() || j["seed"].is_number_integer(),
-                          what + ".seed is not an integer");
-    s.seed = j["seed"].get<std::uint64_t>();
+    s.seed = jsonUnsigned(j["seed"], what + ".seed");
   }
   if (j.contains("planner")) s.planner = text(j["planner"], what + ".planner");
   if (j.contains("objects")) s.objects = ids(j["objects"], what + ".objects");
@@ -187,22 +189,22 @@ GraspSchedule graspScheduleFromJson(const json& j) {
       s.task = RemovalTask::clear();
     } else if (kind == "retrieve") {
       s.task =
-          RemovalTask::retrieve(integer(field(t, "target", what + ".task"), what + ".task.target"));
+          RemovalTask::retrieve(jsonObjectId(field(t, "target", what + ".task"), what + ".task.target"));
     } else {
       throw InputError(what + ".task.kind: unknown value \"" + kind + "\"");
     }
   }
   const json& actions = field(j, "actions", what);
   throwInputErrorUnless(actions.is_array(), what + ".actions is not an array");
+  requireJsonSizeAtMost(actions, limits::kMaxSteps, "kMaxSteps", what + ".actions");
   for (std::size_t i = 0; i < actions.size(); ++i) {
     const std::string w = what + ".actions[" + std::to_string(i) + "]";
     const json& a = actions[i];
     GraspAction out;
-    out.step = integer(field(a, "step", w), w + ".step");
-    throwInputErrorUnless(out.step >= 0, w + ".step is negative");
+    out.step = stepCount(field(a, "step", w), w + ".step");
     out.hand = enumFromString(field(a, "hand", w), w + ".hand", kHands);
     out.kind = enumFromString(field(a, "action", w), w + ".action", kKinds);
-    out.object_id = integer(field(a, "object", w), w + ".object");
+    out.object_id = jsonObjectId(field(a, "object", w), w + ".object");
     if (a.contains("grasp")) out.grasp = enumFromString(a["grasp"], w + ".grasp", kGraspKinds);
     out.planned = boolean(field(a, "planned", w), w + ".planned");
     if (a.contains("failure")) {
@@ -215,6 +217,7 @@ GraspSchedule graspScheduleFromJson(const json& j) {
     if (a.contains("opening")) out.opening = nonNegative(a["opening"], w + ".opening");
     const json& path = field(a, "path", w);
     throwInputErrorUnless(path.is_array(), w + ".path is not an array");
+    requireJsonSizeAtMost(path, limits::kMaxPathWaypoints, "kMaxPathWaypoints", w + ".path");
     for (std::size_t k = 0; k < path.size(); ++k) {
       out.path.push_back(poseFromJson(path[k], w + ".path[" + std::to_string(k) + "]"));
     }
@@ -231,8 +234,8 @@ GraspSchedule graspScheduleFromJson(const json& j) {
   }
   s.complete = boolean(field(j, "complete", what), what + ".complete");
   if (j.contains("steps_planned"))
-    s.steps_planned = integer(j["steps_planned"], what + ".steps_planned");
-  if (j.contains("steps_total")) s.steps_total = integer(j["steps_total"], what + ".steps_total");
+    s.steps_planned = stepCount(j["steps_planned"], what + ".steps_planned");
+  if (j.contains("steps_total")) s.steps_total = stepCount(j["steps_total"], what + ".steps_total");
   if (j.contains("held_at_end")) s.held_at_end = ids(j["held_at_end"], what + ".held_at_end");
   if (j.contains("planning_time")) {
     s.planning_time = nonNegative(j["planning_time"], what + ".planning_time");

@@ -5,6 +5,8 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/json.h"
+#include "cairn/core/json_read.h"
+#include "cairn/core/limits.h"
 
 namespace cairn {
 namespace {
@@ -17,13 +19,11 @@ double probability(const nlohmann::json& j, const std::string& what) {
   return v;
 }
 
-int objectId(const nlohmann::json& j, const std::string& what) {
-  throwInputErrorUnless(j.is_number_integer(), what + " is not an integer object id");
-  return j.get<int>();
-}
+int objectId(const nlohmann::json& j, const std::string& what) { return jsonObjectId(j, what); }
 
 std::vector<int> ids(const nlohmann::json& j, const std::string& what) {
   throwInputErrorUnless(j.is_array(), what + " is not an array of object ids");
+  requireJsonSizeAtMost(j, limits::kMaxObjects, "kMaxObjects", what);
   std::vector<int> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     out.push_back(objectId(j[i], what + "[" + std::to_string(i) + "]"));
@@ -33,6 +33,7 @@ std::vector<int> ids(const nlohmann::json& j, const std::string& what) {
 
 std::vector<double> probabilities(const nlohmann::json& j, const std::string& what) {
   throwInputErrorUnless(j.is_array(), what + " is not an array of probabilities");
+  requireJsonSizeAtMost(j, limits::kMaxObjects, "kMaxObjects", what);
   std::vector<double> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     out.push_back(probability(j[i], what + "[" + std::to_string(i) + "]"));
@@ -126,21 +127,15 @@ RemovalPlan removalPlanFromJson(const nlohmann::json& j) {
   if (j.contains("objects")) plan.objects = ids(j["objects"], what + ".objects");
   if (j.contains("epsilon")) plan.epsilon = probability(j["epsilon"], what + ".epsilon");
   if (j.contains("hands")) {
-    throwInputErrorUnless(j["hands"].is_number_integer() && j["hands"].get<int>() >= 1,
-                          what + ".hands is not an integer >= 1");
-    plan.hands = j["hands"].get<int>();
+    // Bounded by the objects a hand could brace: more hands than objects brace nothing more.
+    plan.hands = static_cast<int>(
+        jsonInteger(j["hands"], what + ".hands", 1, static_cast<std::int64_t>(limits::kMaxObjects)));
   }
   if (j.contains("samples")) {
-    throwInputErrorUnless(j["samples"].is_number_integer() && j["samples"].get<long>() >= 0,
-                          what + ".samples is not a non-negative integer");
-    plan.samples = j["samples"].get<int>();
+    plan.samples = static_cast<int>(jsonInteger(j["samples"], what + ".samples", 0,
+                                                static_cast<std::int64_t>(limits::kMaxSamples)));
   }
-  if (j.contains("seed")) {
-    throwInputErrorUnless(j["seed"].is_number_unsigned() ||
-                              (j["seed"].is_number_integer() && j["seed"].get<long long>() >= 0),
-                          what + ".seed is not a non-negative integer");
-    plan.seed = j["seed"].get<std::uint64_t>();
-  }
+  if (j.contains("seed")) plan.seed = jsonUnsigned(j["seed"], what + ".seed");
   if (j.contains("model")) {
     throwInputErrorUnless(j["model"].is_string(), what + ".model is not a string");
     plan.model = j["model"].get<std::string>();
@@ -153,6 +148,7 @@ RemovalPlan removalPlanFromJson(const nlohmann::json& j) {
 
   const nlohmann::json& steps = jsonField(j, "steps", what);
   throwInputErrorUnless(steps.is_array(), what + ".steps is not an array");
+  requireJsonSizeAtMost(steps, limits::kMaxSteps, "kMaxSteps", what + ".steps");
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const std::string where = what + ".steps[" + std::to_string(i) + "]";
     const nlohmann::json& s = steps[i];

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cairn/core/error.h"
+#include "cairn/core/limits.h"
 
 namespace cairn {
 namespace {
@@ -87,6 +88,11 @@ void checkSceneFrame(const ProbabilisticScene& scene) {
 
 bool SupportGraphOptions::isValid(std::string* why) const {
   if (samples < 1) return fail(why, "support graph samples (m) must be >= 1");
+  if (static_cast<std::uint64_t>(samples) > limits::kMaxSamples) {
+    return fail(why, "support graph samples (m) " + std::to_string(samples) +
+                         " exceeds the limit of " + std::to_string(limits::kMaxSamples) +
+                         " (cairn::limits::kMaxSamples)");
+  }
   if (threads < 0) return fail(why, "support graph threads must be >= 0");
   return analysis.isValid(why);
 }
@@ -156,6 +162,8 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   std::atomic<int> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
+  std::mutex progress_mutex;
+  int done = 0;
   auto worker = [&] {
     for (int i = next++; i < m; i = next++) {
       SampleOutcome& out = outcomes[i];
@@ -172,6 +180,10 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
         next = m;
+      }
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(++done, m);
       }
     }
   };

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "cairn/core/error.h"
 #include "cairn/core/json.h"
+#include "cairn/core/json_read.h"
+#include "cairn/core/limits.h"
 
 namespace cairn {
 namespace {
@@ -83,7 +86,8 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
                             "\" is unknown or contradicts "
                             "sample_method");
   g.probabilistic = m == "prob";
-  g.samples = integerIn(field(j, "samples"), "samples", 1, 2147483647);
+  g.samples = integerIn(field(j, "samples"), "samples", 1,
+                        static_cast<long long>(limits::kMaxSamples));
   const nlohmann::json& seed = field(j, "seed");
   throwInputErrorUnless(
       seed.is_number_unsigned() || (seed.is_number_integer() && seed.get<long long>() >= 0),
@@ -97,6 +101,7 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
   }
   const nlohmann::json& objects = field(j, "objects");
   throwInputErrorUnless(objects.is_array(), "support graph objects is not an array");
+  requireJsonSizeAtMost(objects, limits::kMaxObjects, "kMaxObjects", "support graph objects");
   std::set<int> known;
   for (const auto& o : objects) {
     const int id = integerIn(o, "object id", 2, 2147483647);
@@ -106,6 +111,21 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
   }
   std::sort(g.objects.begin(), g.objects.end());
   g.scene = probabilisticSceneFromJson(field(j, "scene"));
+  {
+    std::set<int> fitted;
+    for (const ObjectDistribution& o : g.scene.objects) {
+      if (o.fit) fitted.insert(o.id);
+    }
+    throwInputErrorUnless(fitted == known, [&] {
+      auto list = [](const std::set<int>& ids) {
+        std::string s;
+        for (int id : ids) s += (s.empty() ? "" : ",") + std::to_string(id);
+        return s.empty() ? std::string("none") : s;
+      };
+      return "support graph objects (" + list(known) + ") are not its scene's fitted objects (" +
+             list(fitted) + ")";
+    });
+  }
   auto checkPair = [&](int a, int b, const std::string& what) {
     throwInputErrorUnless(
         a == kTableId || known.count(a),
@@ -116,6 +136,8 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
   };
   const nlohmann::json& edges = field(j, "edges");
   throwInputErrorUnless(edges.is_array(), "support graph edges is not an array");
+  requireJsonSizeAtMost(edges, limits::kMaxEdges, "kMaxEdges", "support graph edges");
+  const int analysed = g.samples - g.failed_samples;
   std::set<std::pair<int, int>> seen;
   for (size_t i = 0; i < edges.size(); ++i) {
     const std::string what = "edges[" + std::to_string(i) + "]";
@@ -132,8 +154,17 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
     throwInputErrorUnless(
         std::isfinite(edge.probability) && edge.probability >= 0.0 && edge.probability <= 1.0,
         "support graph " + what + " p is not in [0, 1]");
-    edge.count = e.contains("count") ? integerIn(e["count"], what + " count", 0, g.samples)
-                                     : static_cast<int>(std::lround(edge.probability * g.samples));
+    edge.count = e.contains("count") ? integerIn(e["count"], what + " count", 0, analysed)
+                                     : static_cast<int>(std::lround(edge.probability * analysed));
+    // P is count / analysed samples (as estimateSupportGraph writes it).
+    throwInputErrorUnless(!g.probabilistic || analysed <= 0 ||
+                              std::abs(edge.probability - double(edge.count) / analysed) <= 1e-9,
+                          [&] {
+                            return "support graph " + what + " p = " +
+                                   std::to_string(edge.probability) + " contradicts its count " +
+                                   std::to_string(edge.count) + " of " + std::to_string(analysed) +
+                                   " analysed samples";
+                          });
     throwInputErrorUnless(seen.insert({edge.supporter, edge.supported}).second,
                           "support graph " + what + " repeats an edge");
     g.edges.push_back(edge);
@@ -170,6 +201,18 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
       per_sample.push_back(std::move(one));
     }
     g.setSampleEdges(per_sample);  // each edge must be one of "edges"
+    std::map<std::pair<int, int>, int> counted;
+    for (const auto& one : per_sample) {
+      for (const auto& pair : one) ++counted[pair];
+    }
+    for (const SupportGraphEdge& e : g.edges) {
+      const int n = counted[{e.supporter, e.supported}];
+      throwInputErrorUnless(n == e.count, [&] {
+        return "support graph edge " + std::to_string(e.supporter) + " -> " +
+               std::to_string(e.supported) + " has count " + std::to_string(e.count) + " but " +
+               std::to_string(n) + " of its sample_edges have it";
+      });
+    }
   }
   return g;
 }

@@ -166,11 +166,11 @@ Recorder::Recorder(const dds::DdsSettings& settings, const std::vector<std::stri
   header.domain_id = settings.domain_id;
   header.topic_prefix = settings.topic_prefix;
   for (const TopicInfo* info : infos) header.topics.push_back(settings.topic(info->name));
-  impl_->file = std::make_unique<RecordingWriter>(path, header);
-  impl_->callback = std::move(callback);
-
+  // The participant first: a bad profile or QoS file is refused before `path` is touched.
   impl_->participant = std::make_unique<dds::Participant>(settings, "cairn-record");
   loadRecordProfiles();
+  impl_->file = std::make_unique<RecordingWriter>(path, header);
+  impl_->callback = std::move(callback);
   for (const TopicInfo* info : infos) {
     const std::string topic = settings.topic(info->name);
     const std::string type = info->type;

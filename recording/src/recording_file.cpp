@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cairn/core/error.h"
+#include "cairn/core/json_read.h"
 
 namespace cairn::recording {
 namespace {
@@ -59,6 +60,7 @@ class BodyReader {
     at_ += len;
   }
   bool done() const { return at_ == n_; }
+  std::size_t left() const { return n_ - at_; }
 
  private:
   void need(std::size_t len) {
@@ -162,10 +164,14 @@ void RecordingWriter::close() {
 }
 
 Recording readRecording(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  throwInputErrorUnless(in.good(), path + ": cannot be read");
-  const std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)),
-                                       std::istreambuf_iterator<char>());
+  const std::string bytes =
+      readInputFile(path, limits::kMaxRecordingFileBytes, "kMaxRecordingFileBytes");
+  struct Bytes {  // the file's bytes, viewed as unsigned
+    const std::uint8_t* p;
+    std::size_t n;
+    std::size_t size() const { return n; }
+    const std::uint8_t& operator[](std::size_t i) const { return p[i]; }
+  } const data{reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()};
   const std::string what = path + " (cairn recording)";
 
   // Header line.
@@ -173,7 +179,7 @@ Recording readRecording(const std::string& path) {
   while (eol < data.size() && eol < kMaxHeaderLine && data[eol] != '\n') ++eol;
   throwInputErrorUnless(eol < data.size() && data[eol] == '\n',
                         what + ": no header line (not a recording, or truncated)");
-  const std::string line(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(eol));
+  const std::string line(bytes, 0, eol);
   const std::string prefix = std::string(RecordingHeader::kFormat) + ' ';
   throwInputErrorUnless(line.compare(0, prefix.size(), prefix) == 0 &&
                             line.size() > prefix.size() + 9 && line[prefix.size() + 8] == ' ',
@@ -232,12 +238,25 @@ Recording readRecording(const std::string& path) {
       break;
     }
     RecordedSample s;
-    s.topic = r.string(r.get(2));
-    s.type_name = r.string(r.get(2));
+    const auto name = [&](const char* field) {
+      const std::uint64_t len = r.get(2);
+      throwInputErrorUnless(len <= kMaxNameBytes, [&] {
+        return where + ": " + field + " name of " + std::to_string(len) +
+               " bytes exceeds the limit of " + std::to_string(kMaxNameBytes) +
+               " (cairn::limits::kMaxNameBytes)";
+      });
+      return r.string(len);
+    };
+    s.topic = name("topic");
+    s.type_name = name("type");
     s.receive_time_ns = static_cast<std::int64_t>(r.get(8));
     s.source_time_ns = static_cast<std::int64_t>(r.get(8));
     r.bytes(s.writer.data(), s.writer.size());
     const std::uint64_t n = r.get(4);
+    throwInputErrorUnless(n == r.left(), [&] {  // before allocating: a forged length
+      return where + ": payload length " + std::to_string(n) + " but " +
+             std::to_string(r.left()) + " bytes are left in the record";
+    });
     s.payload.resize(n);
     r.bytes(s.payload.data(), n);
     throwInputErrorUnless(r.done(), where + ": bytes left over in the record");

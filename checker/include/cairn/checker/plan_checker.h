@@ -26,7 +26,10 @@
 /// schedule's `objects` must be the scene's fitted objects, every action's object one of them, the
 /// actions a well-formed sequence (scheduleSteps), the schedule's robot frame X_CR must stand on
 /// the scene's table, and every grasp or brace pose must lie at its object (the TCP within
-/// max_opening / 2 + finger_thickness + 5 cm of the object's mean surface).
+/// max_opening / 2 + finger_thickness + 5 cm of the object's mean surface), every action's pose
+/// must be where its path ends (brace, grasp) or starts (lift, release) within 1e-6 m and rad,
+/// a retrieve task's target must be a scene object, and no path may need more than
+/// limits::kMaxDensePoses checked poses (cairn/core/limits.h).
 
 #include "cairn/checker/plan_check_options.h"
 #include "cairn/checker/plan_check_report.h"

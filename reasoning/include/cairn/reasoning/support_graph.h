@@ -10,6 +10,7 @@
 /// into the graph's edge list (sample_edge_sets.h).
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +37,9 @@ struct SupportGraphOptions {
   /// replaced by `method` above, `report_motionless` is turned off and
   /// `equilibrium.verdicts_only` on (the samples keep only their edges).
   SupportAnalysisOptions analysis;
+  /// Called after each sample with (samples done, m), from the worker threads one call at a
+  /// time; may be empty; must not throw.
+  std::function<void(int done, int total)> progress;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/limits.h"
+
 namespace cairn::recording {
 
 /// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320, initial and final XOR 0xFFFFFFFF) of
@@ -50,7 +52,8 @@ struct Recording {
 
 /// Upper bounds the reader enforces (a larger value means a damaged or hostile file).
 inline constexpr std::uint32_t kMaxRecordBytes = 256u << 20;  ///< body of one record
-inline constexpr std::uint32_t kMaxNameBytes = 4096;           ///< topic or type name
+inline constexpr std::uint32_t kMaxNameBytes =
+    static_cast<std::uint32_t>(limits::kMaxNameBytes);  ///< topic or type name (4096)
 
 /// Writes a recording record by record; every record is flushed at once so that a recorder that
 /// dies loses at most the record being written (the file then lacks its trailer and reads as

@@ -1,0 +1,129 @@
+// check-plan's intake of a schedule: an action's pose must be where its path ends (brace, grasp)
+// or starts (lift, release); a waypoint far away (or a tiny step) is refused before the dense
+// poses are built; a retrieve task must name a scene object. All are InputError (exit 2), not a
+// verdict.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+
+#include "cairn/checker/path_collision_check.h"
+#include "cairn/checker/plan_checker.h"
+#include "cairn/checker/schedule_plan_match.h"
+#include "cairn/core/error.h"
+#include "checker/checker_scenes.h"
+
+namespace cairn::checker {
+namespace {
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct Stack {
+  ProbabilisticScene scene = testing::stackScene();
+  planner::GraspSchedule schedule = testing::stackSchedule(scene);
+};
+
+const Stack& stack() {
+  static const Stack s;
+  return s;
+}
+
+PlanCheckOptions fewSamples() {
+  PlanCheckOptions o;
+  o.samples = 10;
+  o.threads = 1;
+  return o;
+}
+
+std::size_t firstOf(const planner::GraspSchedule& s, planner::GraspActionKind kind) {
+  for (std::size_t i = 0; i < s.actions.size(); ++i) {
+    if (s.actions[i].kind == kind) return i;
+  }
+  return s.actions.size();
+}
+
+TEST(ScheduleIntakeTest, PoseMustBeAtItsPathEnd) {
+  const Stack& in = stack();
+  ASSERT_TRUE(in.schedule.complete);
+  EXPECT_TRUE(checkPlan(in.scene, in.schedule, fewSamples()).safe);
+
+  planner::GraspSchedule rotated = in.schedule;
+  const std::size_t g = firstOf(rotated, planner::GraspActionKind::kGrasp);
+  ASSERT_LT(g, rotated.actions.size());
+  rotated.actions[g].pose.linear() =
+      rotated.actions[g].pose.linear() *
+      Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const std::string e1 = errorOf([&] { checkPlan(in.scene, rotated, fewSamples()); });
+  EXPECT_NE(e1.find("180.0 deg from the end of its path"), std::string::npos) << e1;
+
+  planner::GraspSchedule shifted = in.schedule;
+  const std::size_t l = firstOf(shifted, planner::GraspActionKind::kLift);
+  ASSERT_LT(l, shifted.actions.size());
+  shifted.actions[l].pose.translation().x() += 0.05;
+  const std::string e2 = errorOf([&] { checkPlan(in.scene, shifted, fewSamples()); });
+  EXPECT_NE(e2.find("0.050 m and 0.0 deg from the start of its path"), std::string::npos) << e2;
+}
+
+TEST(ScheduleIntakeTest, FarWaypointIsRefusedBeforeAllocating) {
+  const Stack& in = stack();
+  planner::GraspSchedule far = in.schedule;
+  // 1000 km at 5 mm steps would be 2e8 dense poses (25 GB); refused from the count alone.
+  const std::size_t g = firstOf(far, planner::GraspActionKind::kGrasp);
+  auto& path = far.actions[g].path;
+  Eigen::Isometry3d X = path.back();
+  X.translation().x() = 1e6;
+  path.insert(path.end() - 1, X);
+  const std::string e = errorOf([&] { checkPlan(in.scene, far, fewSamples()); });
+  EXPECT_NE(e.find("schedule action " + std::to_string(g) + ": a path of"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("cairn::limits::kMaxDensePoses"), std::string::npos) << e;
+
+  // The same bound for a tiny step on a real path (--step-mm 1e-6).
+  CollisionCheckOptions tiny;
+  tiny.max_translation_step = 1e-9;
+  EXPECT_NE(errorOf([&] { densePoses(in.schedule.actions[g].path, tiny); })
+                .find("kMaxDensePoses"),
+            std::string::npos);
+}
+
+TEST(ScheduleIntakeTest, RetrieveTargetMustBeASceneObject) {
+  const Stack& in = stack();
+  planner::GraspSchedule s = in.schedule;
+  s.task = RemovalTask::retrieve(99);
+  EXPECT_NE(errorOf([&] { checkPlan(in.scene, s, fewSamples()); })
+                .find("the schedule retrieves object 99"),
+            std::string::npos);
+}
+
+TEST(ScheduleIntakeTest, ScheduleMustCarryOutItsPlan) {
+  const Stack& in = stack();
+  using testing::removalStep;
+  const RemovalPlan plan = testing::plan(in.scene, RemovalTask::clear(),
+                                         {removalStep(3), removalStep(2), removalStep(4)});
+  EXPECT_NO_THROW(checkScheduleMatchesPlan(in.schedule, plan));
+  const RemovalPlan other = testing::plan(in.scene, RemovalTask::clear(),
+                                          {removalStep(3), removalStep(4), removalStep(2)});
+  EXPECT_NE(errorOf([&] { checkScheduleMatchesPlan(in.schedule, other); })
+                .find("lifts it in step 1, where the plan removes object 4"),
+            std::string::npos);
+  RemovalPlan shorter = plan;
+  shorter.steps.pop_back();
+  EXPECT_NE(errorOf([&] { checkScheduleMatchesPlan(in.schedule, shorter); })
+                .find("step 2 but the plan has 2 steps"),
+            std::string::npos);
+  RemovalPlan retrieve = plan;
+  retrieve.task = RemovalTask::retrieve(4);
+  EXPECT_NE(errorOf([&] { checkScheduleMatchesPlan(in.schedule, retrieve); })
+                .find("is not its plan's (retrieve object 4)"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace cairn::checker
