@@ -389,11 +389,9 @@ PointCloud readBinaryCompressed(const std::string& path, std::ifstream& in, cons
     fail(path, "truncated binary_compressed data: compressed size " + std::to_string(compressed) +
                    " but only " + std::to_string(body_bytes - 8) + " bytes follow");
   }
-  if (compressed < body_bytes - 8) {
-    fail(path, "binary_compressed body has " + std::to_string(body_bytes - 8 - compressed) +
-                   " bytes after the " + std::to_string(compressed) +
-                   " compressed bytes its size field declares");
-  }
+  // Bytes after the compressed stream are padding, not data: its two sizes say where the data
+  // ends and what it holds (PCL-written files carry them: every mOSD scene ends with 3888 or
+  // 3889 bytes after its stream).
   if (uncompressed != expected) {
     fail(path, "binary_compressed uncompressed size " + std::to_string(uncompressed) +
                    " != POINTS*record size = " + std::to_string(expected));

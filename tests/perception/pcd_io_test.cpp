@@ -491,7 +491,7 @@ TEST_F(PcdIoTest, CorruptCompressedFiles) {
   std::memcpy(&compressed, &shorter[body], 4);
   compressed -= 3;
   std::memcpy(&shorter[body], &compressed, 4);
-  expectReadError(writeFile("shorter.pcd", shorter), "bytes after the");
+  expectReadError(writeFile("shorter.pcd", shorter), "corrupt binary_compressed");
 }
 
 // Every truncation and many byte flips of valid files: an InputError or a cloud, never a crash.

@@ -1,6 +1,6 @@
 // The PCD reader holds binary bodies to their header exactly, as it holds ASCII ones: a body
 // longer than POINTS records (a shifted field, a wrong SIZE) is refused and named as misaligned,
-// a binary_compressed body with bytes after its compressed data is refused; and writePcd replaces
+// a binary_compressed body may carry padding after its stream (as PCL writes); and writePcd replaces
 // an existing file only once the new one is complete.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -76,7 +76,10 @@ TEST_F(PcdStrictTest, BinaryBodyMustMatchTheHeaderExactly) {
   EXPECT_NE(e3.find("truncated binary data"), std::string::npos) << e3;
 }
 
-TEST_F(PcdStrictTest, CompressedBodyMustEndWithItsCompressedData) {
+// Unlike a binary body, a compressed one says itself where its data ends (its two size fields):
+// bytes after the stream are padding. PCL writes such padding (every mOSD scene has 3888-3889
+// bytes of it), so it is accepted and the cloud is the same.
+TEST_F(PcdStrictTest, CompressedBodyMayBePaddedAfterItsStream) {
   PointCloud cloud;
   cloud.width = 5;
   cloud.height = 1;
@@ -86,8 +89,12 @@ TEST_F(PcdStrictTest, CompressedBodyMustEndWithItsCompressedData) {
   EXPECT_EQ(readPcd(good).points.size(), 5u);
   std::ifstream in(good, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string e = errorOf(write("tail.pcd", bytes + "junk"));
-  EXPECT_NE(e.find("binary_compressed body has 4 bytes after the"), std::string::npos) << e;
+  const PointCloud padded = readPcd(write("padded.pcd", bytes + std::string(3889, '\0')));
+  ASSERT_EQ(padded.points.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(padded.points[i], cloud.points[i]) << i;
+  // A stream cut short is still refused.
+  const std::string e = errorOf(write("cut.pcd", bytes.substr(0, bytes.size() - 1)));
+  EXPECT_NE(e.find("truncated binary_compressed data"), std::string::npos) << e;
 }
 
 TEST_F(PcdStrictTest, WriterLeavesTheOldFileWhenItFails) {
