@@ -1,0 +1,15 @@
+// The removal plan reader (cairn-removal-plan/1) and its cross-check against a scene's objects.
+#include "cairn/reasoning/removal_plan.h"
+#include "cairn/reasoning/removal_plan_objects.h"
+#include "fuzz_input.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto j = cairn::fuzz::jsonOf(data, size);
+  if (!j) return 0;
+  cairn::fuzz::expectValueOrInputError([&] {
+    const cairn::RemovalPlan plan = cairn::removalPlanFromJson(*j);
+    cairn::removalPlanFromJson(cairn::toJson(plan));  // what it wrote reads back
+    cairn::checkPlanObjects(plan, {2, 3, 4});
+  });
+  return 0;
+}

@@ -1,0 +1,30 @@
+#!/bin/sh
+# ThreadSanitizer over cairn's threaded code: the fitter's object workers (fitScene), the support
+# graph's sample workers (estimateSupportGraph), the equilibrium model, the plan checker's
+# sample threads and the DDS components (listener threads, workers, shutdown).
+#   scripts/tsan.sh              build (clang -fsanitize=thread, build-tsan/) and run the tests
+#   scripts/tsan.sh TEST_REGEX   only the tests matching the ctest regex
+# Fails when TSan reports a race (halt_on_error) or a test fails. Suppressions for races inside
+# Debian's uninstrumented libraries, none in cairn's code: scripts/tsan.supp (docs/fuzzing.md).
+set -eu
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BUILD_DIR=${TSAN_BUILD_DIR:-"$ROOT/build-tsan"}
+JOBS=${JOBS:-2}
+TESTS=${1:-"^(perception_fit_test|support_graph_test|equilibrium_check_test|checker_test|dds_components_test|dds_planner_component_test)$"}
+
+"$ROOT/scripts/setup.sh"
+LAUNCHER=""
+if command -v ccache >/dev/null 2>&1; then LAUNCHER="-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"; fi
+cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS=-fsanitize=thread -fno-omit-frame-pointer" \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
+  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread" "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread" \
+  -DCAIRN_BUILD_BENCH=OFF $LAUNCHER >/dev/null
+# The test executables the regex names (ctest names are the executables' names).
+targets=$(echo "$TESTS" | sed 's/[\^$()]//g; s/|/ /g')
+# shellcheck disable=SC2086
+cmake --build "$BUILD_DIR" -j"$JOBS" --target $targets
+
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp}
+cd "$BUILD_DIR"
+ctest --output-on-failure -j1 --timeout 1800 -R "$TESTS"
