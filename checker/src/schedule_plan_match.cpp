@@ -1,12 +1,15 @@
 #include "cairn/checker/schedule_plan_match.h"
 
 #include <string>
+#include <vector>
 
 #include "cairn/core/error.h"
 
 namespace cairn::checker {
 
-void checkScheduleMatchesPlan(const planner::GraspSchedule& schedule, const RemovalPlan& plan) {
+std::vector<std::string> scheduleDeviationsFromPlan(const planner::GraspSchedule& schedule,
+                                                    const RemovalPlan& plan) {
+  std::vector<std::string> deviations;
   const RemovalTask& a = schedule.task;
   const RemovalTask& b = plan.task;
   throwInputErrorUnless(a.kind == b.kind && (a.kind == RemovalTask::Kind::kClear || a.target == b.target),
@@ -31,11 +34,12 @@ void checkScheduleMatchesPlan(const planner::GraspSchedule& schedule, const Remo
     });
     if (x.kind != planner::GraspActionKind::kLift) continue;
     const int remove = plan.steps[static_cast<std::size_t>(x.step)].remove;
-    throwInputErrorUnless(x.object_id == remove, [&] {
-      return who + ": lifts it in step " + std::to_string(x.step) + ", where the plan removes object " +
-             std::to_string(remove);
-    });
+    if (x.object_id != remove) {
+      deviations.push_back(who + ": lifts it in step " + std::to_string(x.step) +
+                           ", where the plan removes object " + std::to_string(remove));
+    }
   }
+  return deviations;
 }
 
 }  // namespace cairn::checker

@@ -102,25 +102,27 @@ TEST(ScheduleIntakeTest, RetrieveTargetMustBeASceneObject) {
             std::string::npos);
 }
 
-TEST(ScheduleIntakeTest, ScheduleMustCarryOutItsPlan) {
+TEST(ScheduleIntakeTest, ScheduleIsComparedWithItsPlan) {
   const Stack& in = stack();
   using testing::removalStep;
   const RemovalPlan plan = testing::plan(in.scene, RemovalTask::clear(),
                                          {removalStep(3), removalStep(2), removalStep(4)});
-  EXPECT_NO_THROW(checkScheduleMatchesPlan(in.schedule, plan));
+  EXPECT_TRUE(scheduleDeviationsFromPlan(in.schedule, plan).empty());
+  // Another order: reported (check-plan warns), not refused; the verdict is the schedule's.
   const RemovalPlan other = testing::plan(in.scene, RemovalTask::clear(),
                                           {removalStep(3), removalStep(4), removalStep(2)});
-  EXPECT_NE(errorOf([&] { checkScheduleMatchesPlan(in.schedule, other); })
-                .find("lifts it in step 1, where the plan removes object 4"),
-            std::string::npos);
+  const std::vector<std::string> d = scheduleDeviationsFromPlan(in.schedule, other);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NE(d[0].find("lifts it in step 1, where the plan removes object 4"), std::string::npos)
+      << d[0];
   RemovalPlan shorter = plan;
   shorter.steps.pop_back();
-  EXPECT_NE(errorOf([&] { checkScheduleMatchesPlan(in.schedule, shorter); })
+  EXPECT_NE(errorOf([&] { scheduleDeviationsFromPlan(in.schedule, shorter); })
                 .find("step 2 but the plan has 2 steps"),
             std::string::npos);
   RemovalPlan retrieve = plan;
   retrieve.task = RemovalTask::retrieve(4);
-  EXPECT_NE(errorOf([&] { checkScheduleMatchesPlan(in.schedule, retrieve); })
+  EXPECT_NE(errorOf([&] { scheduleDeviationsFromPlan(in.schedule, retrieve); })
                 .find("is not its plan's (retrieve object 4)"),
             std::string::npos);
 }

@@ -178,7 +178,7 @@ TEST_F(RecordingFileTest, RemovedDuplicatedOrAppendedRecordsAreDetected) {
   // Not a recording at all.
   put(path("json.rec"), std::vector<std::uint8_t>{'{', '}', '\n'});
   EXPECT_NE(readError(path("json.rec")).find("not a cairn-recording/1"), std::string::npos);
-  EXPECT_NE(readError(path("missing.rec")).find("cannot be read"), std::string::npos);
+  EXPECT_NE(readError(path("missing.rec")).find("no such file"), std::string::npos);
 }
 
 TEST_F(RecordingFileTest, WriterRejectsOversizedNames) {
