@@ -4,8 +4,8 @@
 /// place. Every reader and every options struct checks sizes, counts and ids against these
 /// *before* allocating, and rejects a larger value with an InputError that names the input (file,
 /// field or option), the value and the limit (requireAtMost). The limits are far above any real
-/// table-top scene (mOSD: <= 30 objects, <= 307 200 points, m <= 1000) and low enough that
-/// reaching every one of them together stays within a few GB.
+/// table-top scene (mOSD: <= 30 objects, <= 307 200 points, m <= 1000); they bound what one
+/// small input can make cairn allocate (a 1e6 m waypoint, a forged length, -m 2^31).
 
 #include <cstdint>
 #include <string>
