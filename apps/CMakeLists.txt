@@ -1,6 +1,7 @@
 add_executable(cairn
   cairn/main.cpp
   cairn/common.cpp
+  cairn/option_checks.cpp
   cairn/fit_command.cpp
   cairn/eval_seg_command.cpp
   cairn/synth_command.cpp
@@ -40,3 +41,6 @@ target_link_libraries(cairn PRIVATE cairn::checker cairn::recording)
 target_sources(cairn PRIVATE cairn/report_command.cpp)
 target_link_libraries(cairn PRIVATE cairn::report)
 set_source_files_properties(cairn/report_command.cpp PROPERTIES COMPILE_DEFINITIONS CAIRN_VERSION="${PROJECT_VERSION}")
+# Digests of what the PCD reader makes of files (scripts/compare_pcd_loads.sh); not installed.
+add_executable(cairn_pcd_digest tools/pcd_digest.cpp)
+target_link_libraries(cairn_pcd_digest PRIVATE cairn::perception)

@@ -4,6 +4,9 @@ cairn_add_library(core SOURCES
   src/scene.cpp
   src/json.cpp
   src/process_memory.cpp
+  src/limits.cpp
+  src/json_read.cpp
+  src/output_file.cpp
   src/parallel_for.cpp
   src/validation.cpp
   src/precondition.cpp

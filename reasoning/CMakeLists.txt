@@ -12,6 +12,7 @@ cairn_add_library(reasoning SOURCES
   src/support_graph.cpp
   src/support_graph_io.cpp
   src/removal_plan.cpp
+  src/removal_plan_objects.cpp
   src/stability_model.cpp
   src/support_edge_model.cpp
   src/equilibrium_model.cpp

@@ -13,6 +13,8 @@ libjs-three chromium"
 PACKAGES="$PACKAGES cyclonedds-dev cyclonedds-tools"
 # node and npm for the independent MCAP reader of the tests (skipped where some node is installed).
 if ! command -v npm >/dev/null 2>&1; then PACKAGES="$PACKAGES nodejs npm"; fi
+# The fuzz targets and the clang sanitizer builds (scripts/fuzz.sh, scripts/tsan.sh).
+PACKAGES="$PACKAGES clang libclang-rt-14-dev"
 
 missing=""
 for p in $PACKAGES; do

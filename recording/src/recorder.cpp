@@ -175,15 +175,15 @@ Recorder::Recorder(const dds::DdsSettings& settings, const std::vector<std::stri
   header.domain_id = settings.domain_id;
   header.topic_prefix = settings.topic_prefix;
   for (const TopicInfo* info : infos) header.topics.push_back(settings.topic(info->name));
+  // The participant first: a bad profile or QoS file is refused before `path` is touched.
+  impl_->participant = std::make_unique<dds::Participant>(settings, "cairn-record");
+  loadRecordProfiles();
   if (usesOldFormat(path)) {
     impl_->file = std::make_unique<RecordingWriter>(path, header);
   } else {
     impl_->mcap = std::make_unique<McapWriter>(path, header);
   }
   impl_->callback = std::move(callback);
-
-  impl_->participant = std::make_unique<dds::Participant>(settings, "cairn-record");
-  loadRecordProfiles();
   for (const TopicInfo* info : infos) {
     const std::string topic = settings.topic(info->name);
     const std::string type = info->type;
