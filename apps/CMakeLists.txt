@@ -11,7 +11,7 @@ add_executable(cairn
   cairn/bringup_command.cpp
 )
 target_link_libraries(cairn PRIVATE cairn::core cairn::perception cairn::reasoning cairn::synthetic CLI11::CLI11 Threads::Threads)
-target_link_libraries(cairn PRIVATE cairn::planner)
+target_link_libraries(cairn PRIVATE cairn::planner cairn::pipeline)
 install(TARGETS cairn)
 
 # Makes examples/scene.pcd (see the file comment); not installed.
@@ -35,3 +35,7 @@ target_compile_definitions(cairn PRIVATE CAIRN_EXAMPLE_SCENE="${PROJECT_SOURCE_D
 # Offline plan checks and recording (cairn check-plan, cairn record, cairn replay).
 target_sources(cairn PRIVATE cairn/check_plan_command.cpp cairn/record_command.cpp cairn/replay_command.cpp)
 target_link_libraries(cairn PRIVATE cairn::checker cairn::recording)
+
+# Clearing trials (cairn trial).
+target_sources(cairn PRIVATE cairn/trial_command.cpp)
+target_link_libraries(cairn PRIVATE cairn::eval)

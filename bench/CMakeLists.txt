@@ -2,7 +2,7 @@
 add_executable(synth_benchmark synth_benchmark.cpp)
 target_link_libraries(synth_benchmark PRIVATE cairn::synthetic benchmark::benchmark)
 add_executable(support_benchmark support_benchmark.cpp)
-target_link_libraries(support_benchmark PRIVATE cairn::reasoning cairn::perception benchmark::benchmark)
+target_link_libraries(support_benchmark PRIVATE cairn::pipeline benchmark::benchmark)
 target_compile_definitions(support_benchmark PRIVATE CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_executable(fit_benchmark fit_benchmark.cpp)
 target_link_libraries(fit_benchmark PRIVATE cairn::perception cairn::synthetic cairn_pcl benchmark::benchmark)
@@ -25,3 +25,6 @@ foreach(benchmark synth_benchmark support_benchmark fit_benchmark removal_benchm
   target_sources(${benchmark} PRIVATE memory_policy.cpp)
   target_link_libraries(${benchmark} PRIVATE cairn::core)
 endforeach()
+# Issue 18: a step's re-perception reusing unchanged fits against a fresh perception.
+add_executable(reperception_benchmark reperception_benchmark.cpp memory_policy.cpp)
+target_link_libraries(reperception_benchmark PRIVATE cairn::eval cairn::pipeline cairn::core benchmark::benchmark)

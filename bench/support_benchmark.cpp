@@ -10,8 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include "cairn/perception/primitive_fitter.h"
-#include "cairn/perception/scene_loader.h"
+#include "cairn/pipeline/pipeline.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_graph.h"
 
@@ -196,39 +195,38 @@ void BM_MosdEndToEnd(benchmark::State& state) {
     state.SkipWithError(("dataset not found: " + path).c_str());
     return;
   }
-  cairn::FitterOptions fit;
-  fit.threads = 2;
-  cairn::SupportGraphOptions graph;
-  graph.samples = static_cast<int>(state.range(0));
-  graph.threads = 2;
+  cairn::pipeline::PipelineOptions stages;
+  stages.fit.threads = 2;
+  stages.graph.samples = static_cast<int>(state.range(0));
+  stages.graph.threads = 2;
   double load_ms = 0, fit_ms = 0, graph_ms = 0;
   double load_cpu = 0, fit_cpu = 0, graph_cpu = 0;
   size_t objects = 0;
   {
     auto t0 = std::chrono::steady_clock::now();
-    const cairn::PointCloudScene scene = cairn::loadScene(path, cairn::SceneLoadOptions{});
+    const cairn::PointCloudScene scene = cairn::pipeline::loadCloud(path, stages);
     state.counters["cold_load_ms"] = millisecondsSince(t0);
     t0 = std::chrono::steady_clock::now();
-    const cairn::ProbabilisticScene p = cairn::fitScene(scene, fit);
+    const cairn::ProbabilisticScene p = cairn::pipeline::fit(scene, stages);
     state.counters["cold_fit_ms"] = millisecondsSince(t0);
     t0 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, graph).edges.data());
+    benchmark::DoNotOptimize(cairn::pipeline::graph(p, stages).edges.data());
     state.counters["cold_graph_ms"] = millisecondsSince(t0);
   }
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     double c0 = processCpuMs();
-    const cairn::PointCloudScene scene = cairn::loadScene(path, cairn::SceneLoadOptions{});
+    const cairn::PointCloudScene scene = cairn::pipeline::loadCloud(path, stages);
     load_ms += millisecondsSince(t0);
     load_cpu += processCpuMs() - c0;
     t0 = std::chrono::steady_clock::now();
     c0 = processCpuMs();
-    const cairn::ProbabilisticScene p = cairn::fitScene(scene, fit);
+    const cairn::ProbabilisticScene p = cairn::pipeline::fit(scene, stages);
     fit_ms += millisecondsSince(t0);
     fit_cpu += processCpuMs() - c0;
     t0 = std::chrono::steady_clock::now();
     c0 = processCpuMs();
-    const cairn::SupportGraph g = cairn::estimateSupportGraph(p, graph);
+    const cairn::SupportGraph g = cairn::pipeline::graph(p, stages);
     graph_ms += millisecondsSince(t0);
     graph_cpu += processCpuMs() - c0;
     objects = g.objects.size();

@@ -76,3 +76,5 @@ cairn_add_test(dds_security_test SOURCES dds/security_test.cpp dds/process_harne
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
 cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_bringup_security_test cairn)
+# Issue 18: clearing trials on small rendered scenes.
+cairn_add_test(clearing_trial_test SOURCES eval/clearing_trial_test.cpp LIBS cairn::eval cairn_test_support)

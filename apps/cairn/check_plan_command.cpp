@@ -18,9 +18,7 @@
 #include "cairn/checker/plan_checker.h"
 #include "cairn/core/error.h"
 #include "cairn/perception/primitive_fitter.h"
-#include "cairn/perception/scene_loader.h"
-#include "cairn/reasoning/support_graph.h"
-#include "cairn/reasoning/support_graph_io.h"
+#include "cairn/pipeline/pipeline.h"
 #include "cairn/recording/recorded_inputs.h"
 #include "cairn/recording/recording_file.h"
 #include "command.h"
@@ -52,37 +50,16 @@ struct CheckPlanArgs {
   bool quiet = false;
 };
 
-/// The probabilistic scene of --scene.
+/// The probabilistic scene of --scene (a .pcd fitted as `cairn schedule` fits it).
 ProbabilisticScene loadCheckScene(const CheckPlanArgs& args, std::uint64_t schedule_seed) {
-  const std::string ext = std::filesystem::path(args.scene).extension().string();
-  if (ext == ".json") {
-    const nlohmann::json j = readJsonFile(args.scene);
-    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
-    try {
-      if (format == SupportGraph::kFormat) return supportGraphFromJson(j).scene;
-      throwInputErrorUnless(format == ProbabilisticScene::kFormat,
-                            "neither a support graph (" + std::string(SupportGraph::kFormat) +
-                                ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
-                                ")");
-      return probabilisticSceneFromJson(j);
-    } catch (const InputError& e) {
-      throw InputError(args.scene + ": " + e.what());
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(args.scene + ": " + e.what());
-    }
+  pipeline::PipelineOptions options;
+  options.fit.iterations = args.iterations;
+  options.fit.seed = args.fit_seed >= 0 ? static_cast<std::uint64_t>(args.fit_seed) : schedule_seed;
+  options.fit.threads = args.threads;
+  if (std::filesystem::path(args.scene).extension() == ".pcd") {
+    std::cerr << "check-plan: fitting " << args.scene << "\n";
   }
-  throwInputErrorUnless(ext == ".pcd", args.scene +
-                                           ": expected a .pcd cloud, a support graph .json or a "
-                                           "probabilistic scene .json");
-  std::cerr << "check-plan: fitting " << args.scene << "\n";
-  const PointCloudScene cloud = loadScene(args.scene, SceneLoadOptions{});
-  FitterOptions fit;
-  fit.iterations = args.iterations;
-  fit.seed = args.fit_seed >= 0 ? static_cast<std::uint64_t>(args.fit_seed) : schedule_seed;
-  fit.threads = args.threads;
-  std::string why;
-  if (!fit.isValid(&why)) throw InputError("fitter options: " + why);
-  return fitScene(cloud, fit);
+  return pipeline::loadProbabilisticScene(args.scene, options);
 }
 
 planner::GraspSchedule loadSchedule(const std::string& path) {

@@ -22,5 +22,6 @@ void addBringupCommand(CLI::App& app, Runner& runner);
 void addRecordCommand(CLI::App& app, Runner& runner);
 void addReplayCommand(CLI::App& app, Runner& runner);
 void addCheckPlanCommand(CLI::App& app, Runner& runner);
+void addTrialCommand(CLI::App& app, Runner& runner);
 
 }  // namespace cairn::cli

@@ -2,15 +2,13 @@
 
 #include <unistd.h>
 
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "cairn/core/error.h"
-#include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
-#include "cairn/reasoning/support_graph_io.h"
+#include "cairn/pipeline/pipeline.h"
 
 namespace cairn::cli {
 
@@ -66,18 +64,24 @@ void Progress::done() {
   if (tty_ && total_ > 0) std::cerr << "\n";
 }
 
+pipeline::PipelineOptions pipelineOptions(const std::string& labels, int iterations, int samples,
+                                          std::uint64_t seed, int threads) {
+  pipeline::PipelineOptions options;
+  options.load.labels = labelSchemeFromString(labels);
+  options.fit.iterations = iterations;
+  options.fit.seed = seed;
+  options.fit.threads = threads;
+  options.graph.samples = samples;
+  options.graph.seed = seed;
+  options.graph.threads = threads;
+  return options;
+}
+
 ProbabilisticScene fitPcd(const std::string& path, const std::string& labels, int iterations,
                           std::uint64_t seed, int threads) {
-  SceneLoadOptions load;
-  load.labels = labelSchemeFromString(labels);
-  const PointCloudScene cloud = loadScene(path, load);
-  FitterOptions fit;
-  fit.iterations = iterations;
-  fit.seed = seed;
-  fit.threads = threads;
-  std::string why;
-  if (!fit.isValid(&why)) throw InputError("fitter options: " + why);
-  ProbabilisticScene scene = fitScene(cloud, fit);
+  const pipeline::PipelineOptions options =
+      pipelineOptions(labels, iterations, SupportGraphOptions{}.samples, seed, threads);
+  ProbabilisticScene scene = pipeline::fit(pipeline::loadCloud(path, options), options);
   requireFitted(scene, path);
   return scene;
 }
@@ -95,31 +99,10 @@ void requireFitted(const ProbabilisticScene& scene, const std::string& what) {
 
 SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
                               int samples, std::uint64_t seed, int threads) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  SupportGraphOptions options;
-  options.samples = samples;
-  options.seed = seed;
-  options.threads = threads;
-  std::string why;
-  if (!options.isValid(&why)) throw InputError("support graph options: " + why);
-  if (ext == ".json") {
-    const nlohmann::json j = readJsonFile(path);
-    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
-    try {
-      if (format == SupportGraph::kFormat) return supportGraphFromJson(j);
-      throwInputErrorUnless(format == ProbabilisticScene::kFormat,
-                            "neither a support graph (" + std::string(SupportGraph::kFormat) +
-                                ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
-                                ")");
-      return estimateSupportGraph(probabilisticSceneFromJson(j), options);
-    } catch (const InputError& e) {
-      throw InputError(path + ": " + e.what());
-    }
-  }
-  throwInputErrorUnless(ext == ".pcd", path +
-                                           ": expected a .pcd cloud, a support graph .json or a "
-                                           "probabilistic scene .json");
-  return estimateSupportGraph(fitPcd(path, labels, iterations, seed, threads), options);
+  SupportGraph graph = pipeline::loadSupportGraph(
+      path, pipelineOptions(labels, iterations, samples, seed, threads));
+  requireFitted(graph.scene, path);
+  return graph;
 }
 
 std::string idList(const std::vector<int>& ids) {

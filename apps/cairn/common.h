@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cairn/perception/probabilistic_scene.h"
+#include "cairn/pipeline/pipeline_options.h"
 #include "cairn/reasoning/support_graph.h"
 
 namespace cairn::cli {
@@ -40,6 +41,12 @@ class Progress {
 /// Names the objects of `scene` that were not fitted on stderr.
 /// @throws InputError (naming `what`) when no object was fitted.
 void requireFitted(const ProbabilisticScene& scene, const std::string& what);
+
+/// Pipeline options (cairn/pipeline/) with the CLI's common settings: the label scheme (mosd,
+/// plain or none), RANSAC iterations, support-graph samples, one seed for fitting and sampling,
+/// and the threads of both. @throws InputError for an unknown label scheme.
+pipeline::PipelineOptions pipelineOptions(const std::string& labels, int iterations, int samples,
+                                          std::uint64_t seed, int threads);
 
 /// The probabilistic scene of a .pcd cloud: loaded with the label scheme `labels` (mosd, plain
 /// or none) and fitted (FitterOptions defaults with these iterations, seed and threads). Objects

@@ -19,6 +19,7 @@
 #include "cairn/perception/scene_loader.h"
 #include "cairn/perception/segmentation.h"
 #include "cairn/perception/segmentation_matching.h"
+#include "cairn/pipeline/pipeline.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_graph.h"
 #include "cairn/reasoning/support_ground_truth.h"
@@ -238,12 +239,11 @@ int runEval(const EvalArgs& args) {
   }
   throwInputErrorUnless(!todo.empty(), args.gt + ": no scene to evaluate");
 
-  SceneLoadOptions load;
-  FitterOptions fit;
-  fit.iterations = args.iterations;
-  fit.seed = args.seed;
+  // Labelled clouds: mosd labels; fitting and sampling share --seed.
+  const pipeline::PipelineOptions stages =
+      pipelineOptions("mosd", args.iterations, args.samples, args.seed, 0);
   std::string why;
-  if (!fit.isValid(&why)) throw InputError("fitter options: " + why);
+  if (!stages.isValid(&why)) throw InputError(why);
 
   SceneLoadOptions truth_load;  // --segment: the labelled objects the segments are matched to
   truth_load.min_object_points = 0;
@@ -260,7 +260,7 @@ int runEval(const EvalArgs& args) {
     std::optional<PointCloudScene> cloud_scene;
     std::map<int, int> segment_to_object;
     if (!args.segment) {
-      cloud_scene = loadScene(path, load);
+      cloud_scene = pipeline::loadCloud(path, stages);
     } else {
       const PointCloud cloud = readPcd(path);
       const PointCloudScene truth_scene = makeScene(cloud, path, truth_load);
@@ -293,16 +293,13 @@ int runEval(const EvalArgs& args) {
       }
     }
     std::optional<ProbabilisticScene> scene;
-    if (cloud_scene) scene = fitScene(*cloud_scene, fit);
+    if (cloud_scene) scene = pipeline::fit(*cloud_scene, stages);
     for (const auto& m : methods) {
       SupportProbabilities p;
       if (scene) {
         SupportGraph graph;
         if (m == "prob") {
-          SupportGraphOptions g;
-          g.samples = args.samples;
-          g.seed = args.seed;
-          graph = estimateSupportGraph(*scene, g);
+          graph = pipeline::graph(*scene, stages);
         } else {
           SupportAnalysisOptions a;
           a.method =

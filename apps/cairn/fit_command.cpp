@@ -10,6 +10,7 @@
 #include "cairn/core/error.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
+#include "cairn/pipeline/pipeline.h"
 #include "command.h"
 #include "common.h"
 
@@ -97,20 +98,21 @@ void describe(const ObjectDistribution& o, std::string* primitive, std::string* 
 }
 
 int runFit(const FitArgs& args) {
-  SceneLoadOptions load;
-  load.labels = labelSchemeFromString(args.labels);
-  if (!args.gravity.empty()) load.gravity = parseGravity(args.gravity);
+  pipeline::PipelineOptions options;
+  options.load.labels = labelSchemeFromString(args.labels);
+  if (!args.gravity.empty()) options.load.gravity = parseGravity(args.gravity);
+  options.fit = args.fitter;
   std::string why;
-  if (!args.fitter.isValid(&why)) throw InputError("fitter options: " + why);
+  if (!options.fit.isValid(&why)) throw InputError("fitter options: " + why);
   SceneLoadReport report;
-  const PointCloudScene scene = loadScene(args.scene, load, &report);
+  const PointCloudScene scene = pipeline::loadCloud(args.scene, options, &report);
   for (const std::string& w : report.warnings) std::cerr << "cairn fit: warning: " << w << "\n";
 
   Progress progress("fitting " + std::to_string(scene.objects.size()) + " objects",
                     static_cast<int>(scene.objects.size()));
   FitSummary summary;
   const ProbabilisticScene fit =
-      fitScene(scene, args.fitter, &summary,
+      pipeline::fit(scene, options, &summary,
                [&](const ObjectFitSummary& s) { progress.step("object " + std::to_string(s.id)); });
   progress.done();
 

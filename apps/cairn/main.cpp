@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cairn::cli::addRecordCommand(app, runner);
   cairn::cli::addReplayCommand(app, runner);
   cairn::cli::addCheckPlanCommand(app, runner);
+  cairn::cli::addTrialCommand(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

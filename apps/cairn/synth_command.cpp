@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <regex>
+#include <sstream>
 
 #include "cairn/core/error.h"
 #include "cairn/core/json.h"
@@ -32,8 +33,32 @@ struct SynthArgs {
   std::string objects = "2..8";
   std::string prefix = "synth";
   std::string summary = "-";
+  std::string weights;  // "single=W,stacked=W,..." (empty: the generator's defaults)
   bool noise = true;
 };
+
+/// Sets the structure weights named in "single=W,stacked=W,bridge=W,leaning=W,top-down=W"
+/// (unnamed ones keep their values). @throws InputError for an unknown name or a bad number.
+void parseWeights(const std::string& text, synthetic::SceneGeneratorOptions* options) {
+  const std::map<std::string, double*> fields = {{"single", &options->weight_single},
+                                                 {"stacked", &options->weight_stacked},
+                                                 {"bridge", &options->weight_bridge},
+                                                 {"leaning", &options->weight_leaning},
+                                                 {"top-down", &options->weight_top_down}};
+  static const std::regex kItem(R"(\s*([a-z-]+)\s*=\s*([0-9]*\.?[0-9]+)\s*)");
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::smatch m;
+    throwInputErrorUnless(std::regex_match(item, m, kItem),
+                          "--weights: \"" + item + "\" is not NAME=W (W a number >= 0)");
+    const auto it = fields.find(m[1].str());
+    throwInputErrorUnless(it != fields.end(),
+                          "--weights: unknown structure \"" + m[1].str() +
+                              "\" (single, stacked, bridge, leaning, top-down)");
+    *it->second = std::stod(m[2].str());
+  }
+}
 
 /// "MIN..MAX" or "N". @throws InputError.
 std::pair<int, int> parseRange(const std::string& text) {
@@ -87,6 +112,9 @@ int runSynth(const SynthArgs& args) {
   synthetic::SceneGeneratorOptions options;
   options.min_objects = min_objects;
   options.max_objects = max_objects;
+  if (!args.weights.empty()) parseWeights(args.weights, &options);
+  std::string why;
+  throwInputErrorUnless(options.isValid(&why), "generator options: " + why);
   synthetic::RenderOptions render;
   render.noise = args.noise;
   render.quantize = args.noise;
@@ -201,6 +229,12 @@ int runSynth(const SynthArgs& args) {
                               {"seed", args.seed},
                               {"scenes", args.scenes},
                               {"objects", {min_objects, max_objects}},
+                              {"weights",
+                               {{"single", options.weight_single},
+                                {"stacked", options.weight_stacked},
+                                {"bridge", options.weight_bridge},
+                                {"leaning", options.weight_leaning},
+                                {"top-down", options.weight_top_down}}},
                               {"noise", args.noise}};
   nlohmann::json transitive_json = toJson(transitive);
   for (const auto& [name, note] : notes) {
@@ -256,6 +290,10 @@ void addSynthCommand(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   cmd->add_option("--summary", args->summary, "where to write the JSON summary (- = stdout)")
       ->capture_default_str();
+  cmd->add_option("--weights", args->weights,
+                  "relative frequencies of the structures, e.g. "
+                  "single=0.1,stacked=0.3,bridge=0.2,leaning=0.2,top-down=0.2 (unnamed: default "
+                  "0.40/0.25/0.12/0.12/0.11)");
   cmd->add_flag("!--no-noise", args->noise, "render exact depth (no noise, no quantization)");
   cmd->callback([args, &runner] { runner = [args] { return runSynth(*args); }; });
 }

@@ -1,0 +1,440 @@
+#include "cairn/eval/clearing_trial.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+#include "cairn/core/error.h"
+#include "cairn/core/json.h"
+#include "cairn/core/random.h"
+#include "cairn/eval/step_execution.h"
+#include "cairn/perception/scene_loader.h"
+#include "cairn/perception/segmentation_matching.h"
+#include "cairn/pipeline/pipeline.h"
+#include "cairn/reasoning/removal_planner.h"
+#include "cairn/reasoning/support_edge_model.h"
+#include "cairn/reasoning/support_graph.h"
+
+namespace cairn::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+/// Streams of one scene: render noise per step, the random policy per step, the target.
+enum Stream : std::uint64_t { kRender = 0, kRandomPolicy = 1, kTarget = 2 };
+std::uint64_t streamSeed(std::uint64_t seed, int scene_index, Stream stream, int step = 0) {
+  return splitSeed(splitSeed(splitSeed(seed, static_cast<std::uint64_t>(scene_index)), stream),
+                   static_cast<std::uint64_t>(step));
+}
+
+/// What perception made of one world state. Ids are perceived ids (renderer labels: the true
+/// ids; segmenter: segment ids, mapped by `to_true`).
+struct Perception {
+  bool ok = false;
+  std::string problem;
+  ProbabilisticScene scene;
+  std::map<int, int> to_true;
+  std::map<int, double> top;  ///< fitted objects: highest point above the table, m
+  double seconds = 0.0;
+
+  int perceivedId(int true_id) const {
+    for (const auto& [p, t] : to_true) {
+      if (t == true_id) return p;
+    }
+    return -1;
+  }
+};
+
+struct TimedGraph {
+  SupportGraph graph;
+  double seconds = 0.0;
+};
+
+struct TimedTruth {
+  synthetic::RemovalSupportTruth truth;
+  double seconds = 0.0;
+};
+
+/// A policy's choice of the next step, in perceived ids (the oracle's are true ids).
+struct Decision {
+  bool refuse = false;
+  std::string reason;
+  int remove = -1;
+  std::vector<int> brace;
+  std::vector<int> keep;  ///< braces the plan's next step still holds
+  bool claimed_safe = true;
+  double risk = 0.0;
+  std::vector<int> would_move;  ///< without a brace, as the policy's model says
+  double planning_seconds = 0.0;
+};
+
+/// The trial of one scene: caches shared by the policies.
+class SceneContext {
+ public:
+  SceneContext(const TrialScene& scene, int scene_index, const TrialOptions& options)
+      : scene_(scene), index_(scene_index), options_(options) {
+    stages_ = options.pipeline;
+    stages_.load.labels = options.labels;
+  }
+
+  static std::string worldKey(const Scene& world) { return toJson(world).dump(); }
+
+  const Perception& perceive(const Scene& world, int step) {
+    const std::string key = std::to_string(step) + worldKey(world);
+    auto it = perception_.find(key);
+    if (it != perception_.end()) return it->second;
+    Perception& p = perception_[key];
+    Rng rng(streamSeed(options_.seed, index_, kRender, step));
+    PointCloud cloud =
+        synthetic::renderScene(world, scene_.X_WC, scene_.intrinsics, options_.render, rng);
+    const auto start = Clock::now();
+    PointCloudScene cs;
+    try {
+      if (options_.labels == LabelScheme::kNone) {
+        SceneLoadOptions truth_load;
+        truth_load.min_object_points = 0;
+        const PointCloudScene truth = makeScene(cloud, scene_.name, truth_load);
+        cs = pipeline::sceneFromCloud(std::move(cloud), scene_.name, stages_);
+        p.to_true = matchSegmentsToGroundTruth(cs.objects, truth.objects);
+      } else {
+        cs = pipeline::sceneFromCloud(std::move(cloud), scene_.name, stages_);
+        for (const ObjectPoints& o : cs.objects) p.to_true[o.id] = o.id;
+      }
+      p.scene = pipeline::fit(cs, stages_);
+    } catch (const InputError& e) {
+      p.problem = e.what();
+      p.seconds = since(start);
+      return p;
+    }
+    p.seconds = since(start);
+    for (const ObjectPoints& o : cs.objects) {
+      const auto d = std::find_if(p.scene.objects.begin(), p.scene.objects.end(),
+                                  [&](const ObjectDistribution& x) { return x.id == o.id; });
+      if (d == p.scene.objects.end() || !d->fit) continue;
+      double top = -1e9;
+      for (const Eigen::Vector3f& q : o.points) {
+        top = std::max(top, cs.table.height(q.cast<double>()));
+      }
+      p.top[o.id] = top;
+    }
+    p.ok = !p.top.empty();
+    if (!p.ok) p.problem = "no object could be fitted";
+    return p;
+  }
+
+  const TimedGraph& graph(const Scene& world, int step, TrialPolicy policy, const Perception& p) {
+    const std::string key = std::string(toString(policy)) + std::to_string(step) + worldKey(world);
+    auto it = graphs_.find(key);
+    if (it != graphs_.end()) return it->second;
+    TimedGraph& g = graphs_[key];
+    const auto start = Clock::now();
+    if (policy == TrialPolicy::kProb) {
+      g.graph = pipeline::graph(p.scene, stages_);
+    } else {
+      SupportAnalysisOptions analysis = stages_.graph.analysis;
+      analysis.method = policy == TrialPolicy::kSteq ? SupportMethod::kStaticEquilibrium
+                                                     : SupportMethod::kSupportPolygon;
+      g.graph = deterministicSupportGraph(p.scene, analysis);
+    }
+    g.seconds = since(start);
+    return g;
+  }
+
+  const TimedTruth& truth(const Scene& world) {
+    const std::string key = worldKey(world);
+    auto it = truths_.find(key);
+    if (it != truths_.end()) return it->second;
+    TimedTruth& t = truths_[key];
+    const auto start = Clock::now();
+    t.truth = synthetic::supportByRemoval(world, options_.physics);
+    t.seconds = since(start);
+    return t;
+  }
+
+  /// The oracle's step: the planner on the true support edges of `world`.
+  Decision oracle(const Scene& world, const RemovalTask& task, int hands) {
+    const TimedTruth& t = truth(world);
+    const auto start = Clock::now();
+    SampleSupport sample;
+    std::vector<int> ids;
+    for (const SceneObject& o : world.objects) ids.push_back(o.id);
+    for (const auto& [a, b] : t.truth.direct) {
+      if (a == kTableId) continue;
+      sample.edges.push_back({a, b});
+      const int ia = world.indexOf(a), ib = world.indexOf(b);
+      if (world.table.height(world.objects[ib].primitive.center()) >
+          world.table.height(world.objects[ia].primitive.center())) {
+        sample.rests_on.push_back({a, b});
+      }
+    }
+    const SupportEdgeModel model(ids, {sample});
+    RemovalPlannerOptions planner = stages_.plan;
+    planner.hands = hands;
+    Decision d = fromPlan(planRemoval(model, task, planner));
+    d.planning_seconds = t.seconds + since(start);
+    return d;
+  }
+
+  Decision planned(const SupportGraph& graph, const RemovalTask& task, int hands) const {
+    RemovalPlannerOptions planner = stages_.plan;
+    planner.hands = hands;
+    return fromPlan(planRemoval(graph, task, planner));
+  }
+
+  const TrialOptions& options() const { return options_; }
+  int index() const { return index_; }
+
+ private:
+  static Decision fromPlan(const RemovalPlan& plan) {
+    Decision d;
+    if (plan.steps.empty()) {
+      d.refuse = true;
+      d.reason = "the planner found nothing to do";
+      return d;
+    }
+    const RemovalStep& s = plan.steps.front();
+    d.remove = s.remove;
+    d.brace = s.brace;
+    d.claimed_safe = s.safe;
+    d.risk = s.risk;
+    d.reason = s.reason;
+    d.would_move = s.would_move;
+    d.refuse = !s.safe;
+    // Braces the plan still holds after its first step: into the next step, or to the end.
+    for (int b : s.brace) {
+      const bool kept = plan.steps.size() > 1
+                            ? b == plan.steps[1].remove || contains(plan.steps[1].brace, b)
+                            : contains(plan.held_at_end, b);
+      if (kept) d.keep.push_back(b);
+    }
+    return d;
+  }
+
+  const TrialScene& scene_;
+  int index_;
+  const TrialOptions& options_;
+  pipeline::PipelineOptions stages_;
+  std::map<std::string, Perception> perception_;
+  std::map<std::string, TimedGraph> graphs_;
+  std::map<std::string, TimedTruth> truths_;
+};
+
+/// The cause of object m's motion when r was removed (see the header).
+std::string causeOf(int m, int r, const synthetic::RemovalSupportTruth& truth, TrialPolicy policy,
+                    const Decision& d, const std::vector<int>& would_move_true) {
+  const bool truly_moves = std::binary_search(truth.lost_state.begin(), truth.lost_state.end(),
+                                              std::make_pair(r, m));
+  if (!truly_moves) return "physics";
+  if (!plans(policy)) return "no reasoning";
+  if (!contains(would_move_true, m)) return "missed edge";
+  if (d.risk > 0.0) return "risk bound";
+  return "wrong edge";
+}
+
+SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& run,
+                   int target) {
+  const TrialOptions& options = ctx.options();
+  SceneRun out;
+  out.run = run;
+  if (options.task == RemovalTask::Kind::kRetrieve && target < 0) {
+    out.end = "no target";
+    return out;
+  }
+  Scene world = scene.scene_W;
+  std::vector<int> held;  // true ids held since the last step
+  const int max_steps = options.max_steps > 0
+                            ? options.max_steps
+                            : 2 * static_cast<int>(world.objects.size()) + 2;
+  for (int k = 0;; ++k) {
+    if (world.objects.empty()) {
+      out.task_done = options.task == RemovalTask::Kind::kClear;
+      out.end = out.task_done ? "done" : "target lost";
+      return out;
+    }
+    if (k >= max_steps) {
+      out.end = "step limit";
+      return out;
+    }
+    const Perception& p = ctx.perceive(world, k);
+    TrialStep step;
+    step.index = k;
+    step.perception_seconds = p.seconds;
+    if (!p.ok) {
+      out.end = "nothing perceived (" + p.problem + ")";
+      return out;
+    }
+    Decision d;
+    std::map<int, int> to_true = p.to_true;
+    if (run.policy == TrialPolicy::kOracle) {
+      for (const SceneObject& o : world.objects) to_true[o.id] = o.id;
+      d = ctx.oracle(world,
+                     target >= 0 ? RemovalTask::retrieve(target) : RemovalTask::clear(),
+                     run.hands);
+    } else if (plans(run.policy)) {
+      const TimedGraph& g = ctx.graph(world, k, run.policy, p);
+      const auto start = Clock::now();
+      const int seen_target = target >= 0 ? p.perceivedId(target) : -1;
+      const bool planned_target = seen_target >= 0 && contains(g.graph.objects, seen_target);
+      // An unseen target: the policy uncovers it (plans the clear task).
+      const RemovalTask task =
+          planned_target ? RemovalTask::retrieve(seen_target) : RemovalTask::clear();
+      d = ctx.planned(g.graph, task, run.hands);
+      d.planning_seconds = g.seconds + since(start);
+    } else {
+      const auto start = Clock::now();
+      if (run.policy == TrialPolicy::kHeight) {
+        d.remove = std::max_element(p.top.begin(), p.top.end(),
+                                    [](const auto& a, const auto& b) { return a.second < b.second; })
+                       ->first;
+      } else {
+        Rng rng(streamSeed(options.seed, ctx.index(), kRandomPolicy, k));
+        auto it = p.top.begin();
+        std::advance(it, static_cast<long>(rng() % p.top.size()));
+        d.remove = it->first;
+      }
+      d.planning_seconds = since(start);
+    }
+    step.planning_seconds = d.planning_seconds;
+    step.reason = d.reason;
+    step.claimed_safe = d.claimed_safe;
+    step.risk = d.risk;
+    if (!d.refuse && !to_true.count(d.remove)) {
+      d.refuse = true;
+      d.reason = "the chosen segment matches no object";
+      step.reason = d.reason;
+    }
+    if (d.refuse) {
+      step.refused = true;
+      if (run.policy != TrialPolicy::kOracle) {
+        const Decision o = ctx.oracle(
+            world, target >= 0 ? RemovalTask::retrieve(target) : RemovalTask::clear(), run.hands);
+        step.over_cautious = !o.refuse;
+      }
+      out.steps.push_back(step);
+      out.end = "refused";
+      return out;
+    }
+    step.remove = to_true.at(d.remove);
+    for (int b : d.brace) {
+      if (to_true.count(b) && to_true.at(b) != step.remove) step.brace.push_back(to_true.at(b));
+    }
+    std::sort(step.brace.begin(), step.brace.end());
+    step.brace.erase(std::unique(step.brace.begin(), step.brace.end()), step.brace.end());
+    std::vector<int> would_move_true;
+    for (int w : d.would_move) {
+      if (to_true.count(w)) would_move_true.push_back(to_true.at(w));
+    }
+    StepCommand command;
+    command.held = held;
+    command.remove = step.remove;
+    command.brace = step.brace;
+    for (int b : d.keep) {
+      if (to_true.count(b) && contains(step.brace, to_true.at(b))) {
+        command.keep.push_back(to_true.at(b));
+      }
+    }
+    const StepOutcome outcome = executeStep(world, command, options.physics);
+    held = outcome.held;
+    step.disturbed = outcome.disturbed;
+    step.fell_off = outcome.fell_off;
+    if (step.collapse()) {
+      const synthetic::RemovalSupportTruth& truth = ctx.truth(world).truth;
+      for (int m : step.disturbed) {
+        step.causes.push_back(causeOf(m, step.remove, truth, run.policy, d, would_move_true));
+      }
+    }
+    out.steps.push_back(step);
+    world = outcome.after;
+    if (target >= 0) {
+      if (step.remove == target) {
+        out.task_done = true;
+        out.end = "done";
+        return out;
+      }
+      if (world.indexOf(target) < 0) {
+        out.end = "target lost";
+        return out;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+bool TrialOptions::isValid(std::string* why) const {
+  auto fail = [&](const std::string& reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  std::string reason;
+  if (!pipeline.isValid(&reason)) return fail(reason);
+  if (!render.isValid(&reason)) return fail("render options: " + reason);
+  if (!physics.isValid(&reason)) return fail("physics options: " + reason);
+  if (labels == LabelScheme::kPlain) return fail("labels: mosd (renderer) or none (segmenter)");
+  if (max_steps < 0) return fail("max_steps must be >= 0");
+  return true;
+}
+
+int SceneRun::collapses() const {
+  return static_cast<int>(
+      std::count_if(steps.begin(), steps.end(), [](const TrialStep& s) { return s.collapse(); }));
+}
+int SceneRun::removals() const {
+  return static_cast<int>(
+      std::count_if(steps.begin(), steps.end(), [](const TrialStep& s) { return !s.refused; }));
+}
+int SceneRun::braces() const {
+  int n = 0;
+  for (const TrialStep& s : steps) n += static_cast<int>(s.brace.size());
+  return n;
+}
+int SceneRun::disturbed() const {
+  int n = 0;
+  for (const TrialStep& s : steps) n += static_cast<int>(s.disturbed.size());
+  return n;
+}
+
+int drawRetrieveTarget(const TrialScene& scene, const synthetic::PhysicsOptions& physics,
+                       std::uint64_t seed) {
+  const synthetic::RemovalSupportTruth truth = synthetic::supportByRemoval(scene.scene_W, physics);
+  std::set<int> supporters;
+  for (const auto& [a, b] : truth.direct) {
+    if (a != kTableId) supporters.insert(a);
+  }
+  if (supporters.empty()) return -1;
+  Rng rng(seed);
+  auto it = supporters.begin();
+  std::advance(it, static_cast<long>(rng() % supporters.size()));
+  return *it;
+}
+
+SceneTrial runSceneTrial(const TrialScene& scene, int scene_index,
+                         const std::vector<PolicyRun>& runs, const TrialOptions& options) {
+  std::string why;
+  if (!options.isValid(&why)) throw InputError("trial options: " + why);
+  SceneTrial out;
+  out.name = scene.name;
+  out.category = scene.category;
+  out.objects = static_cast<int>(scene.scene_W.objects.size());
+  if (options.task == RemovalTask::Kind::kRetrieve && options.retrieve_target >= 0) {
+    throwInputErrorUnless(scene.scene_W.indexOf(options.retrieve_target) >= 0,
+                          scene.name + ": no object " + std::to_string(options.retrieve_target) +
+                              " to retrieve");
+    out.target = options.retrieve_target;
+  } else if (options.task == RemovalTask::Kind::kRetrieve) {
+    out.target = drawRetrieveTarget(scene, options.physics,
+                                    streamSeed(options.seed, scene_index, kTarget));
+  }
+  SceneContext ctx(scene, scene_index, options);
+  for (const PolicyRun& run : runs) out.runs.push_back(runPolicy(ctx, scene, run, out.target));
+  return out;
+}
+
+}  // namespace cairn::eval

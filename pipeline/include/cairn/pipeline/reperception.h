@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// Re-perception after a removal: what did not change keeps its fit. An object of the new cloud
+/// keeps its previous ObjectDistribution when the previous cloud saw it on exactly the same
+/// pixels (organized clouds of one camera, ObjectPoints::pixel) and every pixel's depth agrees
+/// within the sensor's noise:
+///     |z_new - z_old| <= noise_sigmas * sqrt(2) * sigma(z) + 2 q(z),
+/// sigma the Kinect v1 axial noise (cairn/perception/depth_image.h), q(z) = k z^2 the
+/// disparity quantization step (k = quantization_k; 0 turns it off). Every other object (one the
+/// removal uncovered, moved, or one not seen before) is fitted again with the fitter options; the
+/// fitter's per-object seeds (splitSeed(seed, id)) make a refitted object's result the one a
+/// fresh fit of the whole cloud would give. Kept fits were made against the previous cloud's
+/// table and free space (the removed object no longer hides anything behind it; such an object's
+/// visible points are unchanged by definition here).
+///
+/// Frames: camera frame C, metres.
+
+#include <string>
+#include <vector>
+
+#include "cairn/perception/point_cloud_scene.h"
+#include "cairn/perception/probabilistic_scene.h"
+#include "cairn/pipeline/pipeline_options.h"
+
+namespace cairn::pipeline {
+
+/// When an object's points count as unchanged (see the file comment).
+struct ReperceptionOptions {
+  double noise_sigmas = 4.0;        ///< > 0
+  double quantization_k = 2.85e-3;  ///< 1/m, >= 0 (the Kinect's inverse-depth step)
+
+  /// True when usable; otherwise false with the reason in *why (if not null).
+  bool isValid(std::string* why) const;
+};
+
+/// Which objects kept their fit.
+struct ReperceptionReport {
+  std::vector<int> kept;       ///< ids whose previous fit was kept (ascending)
+  std::vector<int> refitted;   ///< ids fitted again (ascending)
+  double fit_seconds = 0.0;    ///< wall time of fitting the refitted objects
+};
+
+/// The probabilistic scene of `cloud` reusing `previous` (the fit of `previous_cloud`) where the
+/// points did not change (see the file comment); the table and gravity are the new cloud's.
+/// @throws InputError for invalid fitter or reperception options.
+ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& previous_cloud,
+                         const ProbabilisticScene& previous, const PipelineOptions& options,
+                         const ReperceptionOptions& reuse = {},
+                         ReperceptionReport* report = nullptr);
+
+}  // namespace cairn::pipeline

@@ -1,0 +1,160 @@
+#include "cairn/pipeline/pipeline.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cairn/core/error.h"
+#include "cairn/planner/grasp_scheduler.h"
+#include "cairn/planner/planning_scene.h"
+#include "cairn/reasoning/removal_planner.h"
+#include "cairn/reasoning/support_graph_io.h"
+
+namespace cairn::pipeline {
+namespace {
+
+template <typename Options>
+void requireValid(const Options& options, const char* what) {
+  std::string why;
+  if (!options.isValid(&why)) throw InputError(std::string(what) + " options: " + why);
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  throwInputErrorUnless(static_cast<bool>(in), path + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+std::string extension(const std::string& path) {
+  return std::filesystem::path(path).extension().string();
+}
+
+/// Seconds since `start`.
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+PointCloudScene loadCloud(const std::string& pcd_path, const PipelineOptions& options,
+                          SceneLoadReport* report) {
+  requireValid(options.load, "scene load");
+  return loadScene(pcd_path, options.load, report);
+}
+
+PointCloudScene sceneFromCloud(PointCloud cloud, std::string source,
+                               const PipelineOptions& options, SceneLoadReport* report) {
+  requireValid(options.load, "scene load");
+  return makeScene(std::move(cloud), std::move(source), options.load, report);
+}
+
+ProbabilisticScene fit(const PointCloudScene& cloud, const PipelineOptions& options,
+                       FitSummary* summary,
+                       const std::function<void(const ObjectFitSummary&)>& on_object) {
+  requireValid(options.fit, "fitter");
+  return fitScene(cloud, options.fit, summary, on_object);
+}
+
+SupportGraph graph(const ProbabilisticScene& scene, const PipelineOptions& options) {
+  requireValid(options.graph, "support graph");
+  return estimateSupportGraph(scene, options.graph);
+}
+
+RemovalPlan plan(const SupportGraph& graph, const RemovalTask& task,
+                 const PipelineOptions& options) {
+  requireValid(options.plan, "removal planner");
+  return planRemoval(graph, task, options.plan);
+}
+
+planner::GraspSchedule schedule(const SupportGraph& graph, const RemovalPlan& plan,
+                                const PipelineOptions& options) {
+  requireValid(options.inflation, "uncertainty inflation");
+  requireValid(options.schedule, "grasp planner");
+  const planner::PlanningScene scene = planner::planningSceneFrom(graph.scene, options.inflation);
+  return planner::scheduleGrasps(scene, plan, options.schedule);
+}
+
+ProbabilisticScene loadProbabilisticScene(const std::string& path,
+                                          const PipelineOptions& options) {
+  const std::string ext = extension(path);
+  if (ext == ".json") {
+    const nlohmann::json j = readJson(path);
+    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
+    try {
+      if (format == SupportGraph::kFormat) return supportGraphFromJson(j).scene;
+      throwInputErrorUnless(format == ProbabilisticScene::kFormat,
+                            "neither a support graph (" + std::string(SupportGraph::kFormat) +
+                                ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
+                                ")");
+      return probabilisticSceneFromJson(j);
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(path + ": " + e.what());
+    }
+  }
+  throwInputErrorUnless(ext == ".pcd", path +
+                                           ": expected a .pcd cloud, a support graph .json or a "
+                                           "probabilistic scene .json");
+  ProbabilisticScene scene = fit(loadCloud(path, options), options);
+  std::string unfit;
+  for (const ObjectDistribution& o : scene.objects) {
+    if (o.fit) return scene;
+    unfit += (unfit.empty() ? "" : "; ") + ("object " + std::to_string(o.id) + ": " + o.problem);
+  }
+  throw InputError(path + ": no object could be fitted" + (unfit.empty() ? "" : " (" + unfit + ")"));
+}
+
+SupportGraph loadSupportGraph(const std::string& path, const PipelineOptions& options) {
+  requireValid(options.graph, "support graph");
+  if (extension(path) == ".json") {
+    const nlohmann::json j = readJson(path);
+    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
+    if (format == SupportGraph::kFormat) {
+      try {
+        return supportGraphFromJson(j);
+      } catch (const InputError& e) {
+        throw InputError(path + ": " + e.what());
+      }
+    }
+  }
+  const ProbabilisticScene scene = loadProbabilisticScene(path, options);
+  try {
+    return graph(scene, options);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+PipelineResult run(const std::string& pcd_path, const RemovalTask& task,
+                   const PipelineOptions& options, Stage last) {
+  PipelineResult r;
+  auto start = std::chrono::steady_clock::now();
+  r.cloud = loadCloud(pcd_path, options);
+  r.seconds.load = since(start);
+  if (last == Stage::kLoad) return r;
+  start = std::chrono::steady_clock::now();
+  r.scene = fit(r.cloud, options);
+  r.seconds.fit = since(start);
+  if (last == Stage::kFit) return r;
+  start = std::chrono::steady_clock::now();
+  r.graph = graph(r.scene, options);
+  r.seconds.graph = since(start);
+  if (last == Stage::kGraph) return r;
+  start = std::chrono::steady_clock::now();
+  r.plan = plan(r.graph, task, options);
+  r.seconds.plan = since(start);
+  if (last == Stage::kPlan) return r;
+  throwInputErrorUnless(!r.plan.steps.empty(), pcd_path + ": the removal planner found nothing to do");
+  start = std::chrono::steady_clock::now();
+  r.schedule = schedule(r.graph, r.plan, options);
+  r.seconds.schedule = since(start);
+  return r;
+}
+
+}  // namespace cairn::pipeline

@@ -1,0 +1,85 @@
+#include "cairn/pipeline/reperception.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "cairn/core/error.h"
+#include "cairn/perception/depth_image.h"
+#include "cairn/pipeline/pipeline.h"
+
+namespace cairn::pipeline {
+namespace {
+
+/// Same pixels, depths within the noise bound.
+bool unchanged(const ObjectPoints& now, const ObjectPoints& before, const ReperceptionOptions& o) {
+  if (now.points.size() != before.points.size() || now.pixel != before.pixel) return false;
+  for (std::size_t i = 0; i < now.points.size(); ++i) {
+    if (now.pixel[i] < 0) return false;  // unorganized: no pixel to compare by
+    const double z0 = before.points[i].z(), z1 = now.points[i].z();
+    const double bound = o.noise_sigmas * std::sqrt(2.0) * kinectAxialNoise(z0) +
+                         2.0 * o.quantization_k * z0 * z0;
+    if (!(std::abs(z1 - z0) <= bound)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ReperceptionOptions::isValid(std::string* why) const {
+  if (!(noise_sigmas > 0.0) || !std::isfinite(noise_sigmas)) {
+    if (why) *why = "noise_sigmas must be positive and finite";
+    return false;
+  }
+  if (!(quantization_k >= 0.0) || !std::isfinite(quantization_k)) {
+    if (why) *why = "quantization_k must be >= 0 and finite";
+    return false;
+  }
+  return true;
+}
+
+ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& previous_cloud,
+                         const ProbabilisticScene& previous, const PipelineOptions& options,
+                         const ReperceptionOptions& reuse, ReperceptionReport* report) {
+  std::string why;
+  if (!reuse.isValid(&why)) throw InputError("reperception options: " + why);
+  std::map<int, const ObjectPoints*> before;
+  for (const ObjectPoints& o : previous_cloud.objects) before[o.id] = &o;
+  std::map<int, const ObjectDistribution*> fitted;
+  for (const ObjectDistribution& o : previous.objects) fitted[o.id] = &o;
+
+  ReperceptionReport r;
+  PointCloudScene todo = cloud;  // the whole cloud (free space); only changed objects to fit
+  todo.objects.clear();
+  std::map<int, ObjectDistribution> result;
+  for (const ObjectPoints& o : cloud.objects) {
+    const auto b = before.find(o.id);
+    const auto f = fitted.find(o.id);
+    if (b != before.end() && f != fitted.end() && unchanged(o, *b->second, reuse)) {
+      result[o.id] = *f->second;
+      r.kept.push_back(o.id);
+    } else {
+      todo.objects.push_back(o);
+      r.refitted.push_back(o.id);
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  ProbabilisticScene out;
+  if (todo.objects.empty()) {
+    out.source = cloud.source;
+    out.table = cloud.table;
+    out.gravity = cloud.gravity;
+  } else {
+    out = fit(todo, options);
+  }
+  r.fit_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (ObjectDistribution& o : out.objects) result[o.id] = std::move(o);
+  out.objects.clear();
+  for (auto& [id, o] : result) out.objects.push_back(std::move(o));
+  if (report) *report = std::move(r);
+  return out;
+}
+
+}  // namespace cairn::pipeline

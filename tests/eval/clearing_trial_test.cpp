@@ -1,0 +1,147 @@
+// Clearing trials on small scenes with known outcomes (cairn/eval/clearing_trial.h): rendered
+// with Kinect noise, perceived, planned, executed in Bullet.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cairn/core/error.h"
+#include "cairn/eval/clearing_trial.h"
+#include "cairn/eval/step_execution.h"
+#include "cairn/eval/trial_report.h"
+#include "cairn/synthetic/camera.h"
+#include "cairn/synthetic/physics.h"
+#include "cairn/synthetic/test_scenes.h"
+#include "reasoning/removal_scenes.h"
+
+namespace cairn::eval {
+namespace {
+
+std::string describe(const SceneRun& run) {
+  std::string s = run.run.key() + " end " + run.end + ":";
+  for (const TrialStep& step : run.steps) {
+    s += " [" + (step.refused ? "refused " + step.reason : "remove " + std::to_string(step.remove));
+    for (int b : step.brace) s += " brace " + std::to_string(b);
+    for (int m : step.disturbed) s += " MOVED " + std::to_string(m);
+    s += "]";
+  }
+  return s;
+}
+
+TrialScene trialScene(const Scene& scene_W, const Eigen::Vector3d& eye_W,
+                      const Eigen::Vector3d& target_W) {
+  TrialScene t;
+  t.name = "test";
+  bool at_rest = false;
+  t.scene_W = synthetic::settle(scene_W, synthetic::PhysicsOptions{}, &at_rest);
+  EXPECT_TRUE(at_rest);
+  t.X_WC = synthetic::lookAt(eye_W, target_W);
+  return t;
+}
+
+// Fig. 5: a board overhanging its support, held down by a can on its other end (cairn synth's
+// "top-down" structure), seen from the front-left and above.
+TrialScene fig5Scene(const testing::Fig5& f) {
+  return trialScene(f.scene, Eigen::Vector3d(0.25, -0.7, 0.6), Eigen::Vector3d(0.05, 0.0, 0.1));
+}
+
+TrialOptions smallOptions() {
+  TrialOptions o;
+  o.pipeline.graph.samples = 100;
+  o.seed = 3;
+  return o;
+}
+
+TEST(ClearingTrialTest, AStackIsClearedTopFirst) {
+  synthetic::SceneBuilder b;
+  const int bottom = b.addBoxOnTable({0.12, 0.12, 0.08}, 0.0, 0.0);
+  const int middle = b.addBoxOn(bottom, {0.10, 0.10, 0.06});
+  const int top = b.addBoxOn(middle, {0.08, 0.08, 0.05});
+  const TrialScene scene =
+      trialScene(b.scene(), Eigen::Vector3d(0.0, -0.6, 0.6), Eigen::Vector3d(0.0, 0.0, 0.1));
+  const SceneTrial trial = runSceneTrial(scene, 0, {{TrialPolicy::kProb, 2}}, smallOptions());
+  const SceneRun& run = trial.runs.at(0);
+  SCOPED_TRACE(describe(run));
+  EXPECT_TRUE(run.completedNoCollapse());
+  ASSERT_EQ(run.steps.size(), 3u);
+  EXPECT_EQ(run.steps[0].remove, top);
+  EXPECT_EQ(run.steps[1].remove, middle);
+  EXPECT_EQ(run.steps[2].remove, bottom);
+}
+
+TEST(ClearingTrialTest, Fig5RetrieveBracesWithTwoHandsAndRefusesWithOne) {
+  const testing::Fig5 f = testing::fig5();
+  TrialOptions options = smallOptions();
+  options.task = RemovalTask::Kind::kRetrieve;
+  options.retrieve_target = f.can;
+  const SceneTrial trial = runSceneTrial(
+      fig5Scene(f), 0, {{TrialPolicy::kProb, 2}, {TrialPolicy::kProb, 1}, {TrialPolicy::kHeight, 1}},
+      options);
+  const SceneRun& two = trial.runs.at(0);
+  const SceneRun& one = trial.runs.at(1);
+  const SceneRun& height = trial.runs.at(2);
+  SCOPED_TRACE(describe(two) + "\n" + describe(one) + "\n" + describe(height));
+  // Two hands: the board is braced while the can comes off; nothing moves.
+  EXPECT_TRUE(two.completedNoCollapse());
+  ASSERT_EQ(two.steps.size(), 1u);
+  EXPECT_EQ(two.steps[0].remove, f.can);
+  EXPECT_EQ(two.steps[0].brace, std::vector<int>{f.board});
+  // One hand: the step is refused rather than taken; the oracle cannot do it either.
+  ASSERT_EQ(one.steps.size(), 1u);
+  EXPECT_TRUE(one.steps[0].refused);
+  EXPECT_FALSE(one.steps[0].over_cautious);
+  EXPECT_EQ(one.collapses(), 0);
+  EXPECT_FALSE(one.task_done);
+  // The naive pick takes the can without a brace and the board tips.
+  ASSERT_FALSE(height.steps.empty());
+  EXPECT_EQ(height.steps[0].remove, f.can);
+  EXPECT_TRUE(height.steps[0].collapse());
+  EXPECT_EQ(height.steps[0].disturbed, std::vector<int>{f.board});
+}
+
+TEST(ClearingTrialTest, HeightCollapsesOnFig5WhereProbClearsIt) {
+  const testing::Fig5 f = testing::fig5();
+  const TrialOptions options = smallOptions();
+  const std::vector<PolicyRun> runs = {{TrialPolicy::kProb, 2}, {TrialPolicy::kHeight, 1}};
+  const SceneTrial trial = runSceneTrial(fig5Scene(f), 0, runs, options);
+  const SceneRun& prob = trial.runs.at(0);
+  const SceneRun& height = trial.runs.at(1);
+  SCOPED_TRACE(describe(prob) + "\n" + describe(height));
+  EXPECT_TRUE(prob.completedNoCollapse());
+  ASSERT_FALSE(prob.steps.empty());
+  EXPECT_EQ(prob.steps[0].brace, std::vector<int>{f.board});
+  EXPECT_GT(height.collapses(), 0);
+  EXPECT_FALSE(height.completedNoCollapse());
+
+  // The same seed gives the same trial.
+  const SceneTrial again = runSceneTrial(fig5Scene(f), 0, runs, options);
+  EXPECT_EQ(toJson(summarize({trial}, runs), {trial}, options)["scenes"],
+            toJson(summarize({again}, runs), {again}, options)["scenes"]);
+}
+
+TEST(StepExecutionTest, ABraceKeptIntoTheNextStepHoldsTheBoard) {
+  const testing::Fig5 f = testing::fig5();
+  synthetic::SettleSummary settled;
+  const Scene world = synthetic::settle(f.scene, synthetic::PhysicsOptions{}, &settled);
+  ASSERT_TRUE(settled.at_rest);
+  // The can off with the board braced and kept: nothing moves; released: the board tips.
+  StepOutcome kept = executeStep(world, {{}, f.can, {f.board}, {f.board}}, {});
+  EXPECT_TRUE(kept.disturbed.empty());
+  EXPECT_EQ(kept.held, std::vector<int>{f.board});
+  StepOutcome released = executeStep(world, {{}, f.can, {f.board}, {}}, {});
+  EXPECT_EQ(released.disturbed, std::vector<int>{f.board});
+  EXPECT_TRUE(released.held.empty());
+  // The kept board is then lifted: the support stays.
+  StepOutcome next = executeStep(kept.after, {kept.held, f.board, {}, {}}, {});
+  EXPECT_TRUE(next.disturbed.empty());
+  EXPECT_EQ(next.after.objects.size(), 1u);
+}
+
+TEST(StepExecutionTest, RejectsUnknownObjects) {
+  const testing::Fig5 f = testing::fig5();
+  EXPECT_THROW(executeStep(f.scene, {{}, 99, {}, {}}, {}), InputError);
+  EXPECT_THROW(executeStep(f.scene, {{}, f.can, {f.can}, {}}, {}), InputError);
+  EXPECT_THROW(executeStep(f.scene, {{}, f.can, {}, {f.board}}, {}), InputError);
+}
+
+}  // namespace
+}  // namespace cairn::eval
