@@ -73,6 +73,30 @@ struct Decision {
   double risk = 0.0;
   std::vector<int> would_move;  ///< without a brace, as the policy's model says
   double planning_seconds = 0.0;
+  std::vector<Decision> rest;  ///< the plan's later steps (planning policies)
+
+  /// The decision in true ids (ids without a true object are dropped; `remove` becomes -1).
+  Decision mapped(const std::map<int, int>& to_true) const {
+    Decision d = *this;
+    const auto map = [&](const std::vector<int>& ids) {
+      std::vector<int> out;
+      for (int id : ids) {
+        const auto it = to_true.find(id);
+        if (it != to_true.end() && !contains(out, it->second)) out.push_back(it->second);
+      }
+      return out;
+    };
+    const auto r = to_true.find(remove);
+    d.remove = r == to_true.end() ? -1 : r->second;
+    d.brace = map(brace);
+    d.brace.erase(std::remove(d.brace.begin(), d.brace.end(), d.remove), d.brace.end());
+    std::sort(d.brace.begin(), d.brace.end());
+    d.keep = map(keep);
+    d.would_move = map(would_move);
+    d.rest.clear();
+    for (const Decision& x : rest) d.rest.push_back(x.mapped(to_true));
+    return d;
+  }
 };
 
 /// The trial of one scene: caches shared by the policies.
@@ -133,7 +157,7 @@ class SceneContext {
     const std::string key = std::string(toString(policy)) + std::to_string(step) + worldKey(world);
     auto it = graphs_.find(key);
     if (it != graphs_.end()) return it->second;
-    TimedGraph& g = graphs_[key];
+    TimedGraph g;
     const auto start = Clock::now();
     if (policy == TrialPolicy::kProb) {
       g.graph = pipeline::graph(p.scene, stages_);
@@ -144,7 +168,7 @@ class SceneContext {
       g.graph = deterministicSupportGraph(p.scene, analysis);
     }
     g.seconds = since(start);
-    return g;
+    return graphs_[key] = std::move(g);
   }
 
   const TimedTruth& truth(const Scene& world) {
@@ -192,29 +216,37 @@ class SceneContext {
   int index() const { return index_; }
 
  private:
+  /// The plan's first step, with the rest of the plan in `rest` (to follow while holding).
   static Decision fromPlan(const RemovalPlan& plan) {
-    Decision d;
     if (plan.steps.empty()) {
+      Decision d;
       d.refuse = true;
       d.reason = "the planner found nothing to do";
       return d;
     }
-    const RemovalStep& s = plan.steps.front();
-    d.remove = s.remove;
-    d.brace = s.brace;
-    d.claimed_safe = s.safe;
-    d.risk = s.risk;
-    d.reason = s.reason;
-    d.would_move = s.would_move;
-    d.refuse = !s.safe;
-    // Braces the plan still holds after its first step: into the next step, or to the end.
-    for (int b : s.brace) {
-      const bool kept = plan.steps.size() > 1
-                            ? b == plan.steps[1].remove || contains(plan.steps[1].brace, b)
-                            : contains(plan.held_at_end, b);
-      if (kept) d.keep.push_back(b);
+    std::vector<Decision> steps;
+    for (std::size_t k = 0; k < plan.steps.size(); ++k) {
+      const RemovalStep& s = plan.steps[k];
+      Decision d;
+      d.remove = s.remove;
+      d.brace = s.brace;
+      d.claimed_safe = s.safe;
+      d.risk = s.risk;
+      d.reason = s.reason;
+      d.would_move = s.would_move;
+      d.refuse = !s.safe;
+      // Braces the plan still holds after this step: into the next step, or to the end.
+      for (int b : s.brace) {
+        const bool kept = k + 1 < plan.steps.size()
+                              ? b == plan.steps[k + 1].remove || contains(plan.steps[k + 1].brace, b)
+                              : contains(plan.held_at_end, b);
+        if (kept) d.keep.push_back(b);
+      }
+      steps.push_back(std::move(d));
     }
-    return d;
+    Decision first = steps.front();
+    first.rest.assign(steps.begin() + 1, steps.end());
+    return first;
   }
 
   const TrialScene& scene_;
@@ -226,16 +258,63 @@ class SceneContext {
   std::map<std::string, TimedTruth> truths_;
 };
 
-/// The cause of object m's motion when r was removed (see the header).
+/// The cause of object m's motion when r was removed (see the header); `d` in true ids.
 std::string causeOf(int m, int r, const synthetic::RemovalSupportTruth& truth, TrialPolicy policy,
-                    const Decision& d, const std::vector<int>& would_move_true) {
+                    const Decision& d, const StepOutcome& outcome) {
+  if (contains(outcome.disturbed_on_release, m)) return "release";
   const bool truly_moves = std::binary_search(truth.lost_state.begin(), truth.lost_state.end(),
                                               std::make_pair(r, m));
   if (!truly_moves) return "physics";
   if (!plans(policy)) return "no reasoning";
-  if (!contains(would_move_true, m)) return "missed edge";
+  if (!contains(d.would_move, m)) return "missed edge";
   if (d.risk > 0.0) return "risk bound";
   return "wrong edge";
+}
+
+/// The policy's next step in true ids (perceives and plans).
+Decision decide(SceneContext& ctx, const Scene& world, int k, const PolicyRun& run, int target,
+                const Perception& p) {
+  const TrialOptions& options = ctx.options();
+  const RemovalTask true_task = target >= 0 ? RemovalTask::retrieve(target) : RemovalTask::clear();
+  if (run.policy == TrialPolicy::kOracle) return ctx.oracle(world, true_task, run.hands);
+  Decision d;
+  if (plans(run.policy)) {
+    try {
+      const TimedGraph& g = ctx.graph(world, k, run.policy, p);
+      const auto start = Clock::now();
+      const int seen_target = target >= 0 ? p.perceivedId(target) : -1;
+      const bool planned_target = seen_target >= 0 && contains(g.graph.objects, seen_target);
+      // An unseen target: the policy uncovers it (plans the clear task).
+      const RemovalTask task =
+          planned_target ? RemovalTask::retrieve(seen_target) : RemovalTask::clear();
+      d = ctx.planned(g.graph, task, run.hands);
+      d.planning_seconds = g.seconds + since(start);
+    } catch (const InputError& e) {
+      // The perceived scene cannot be reasoned about (e.g. every sample failed).
+      d.refuse = true;
+      d.reason = e.what();
+    }
+  } else {
+    const auto start = Clock::now();
+    if (run.policy == TrialPolicy::kHeight) {
+      d.remove = std::max_element(p.top.begin(), p.top.end(),
+                                  [](const auto& a, const auto& b) { return a.second < b.second; })
+                     ->first;
+    } else {
+      Rng rng(streamSeed(options.seed, ctx.index(), kRandomPolicy, k));
+      auto it = p.top.begin();
+      std::advance(it, static_cast<long>(rng() % p.top.size()));
+      d.remove = it->first;
+    }
+    d.planning_seconds = since(start);
+  }
+  const bool refused = d.refuse;
+  d = d.mapped(p.to_true);
+  if (!refused && d.remove < 0) {
+    d.refuse = true;
+    d.reason = "the chosen segment matches no object";
+  }
+  return d;
 }
 
 SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& run,
@@ -248,7 +327,8 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
     return out;
   }
   Scene world = scene.scene_W;
-  std::vector<int> held;  // true ids held since the last step
+  std::vector<int> held;          // true ids held since the last step
+  std::vector<Decision> pending;  // the rest of the plan followed while something is held
   const int max_steps = options.max_steps > 0
                             ? options.max_steps
                             : 2 * static_cast<int>(world.objects.size()) + 2;
@@ -262,54 +342,30 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
       out.end = "step limit";
       return out;
     }
-    const Perception& p = ctx.perceive(world, k);
     TrialStep step;
     step.index = k;
-    step.perception_seconds = p.seconds;
-    if (!p.ok) {
-      out.end = "nothing perceived (" + p.problem + ")";
-      return out;
-    }
     Decision d;
-    std::map<int, int> to_true = p.to_true;
-    if (run.policy == TrialPolicy::kOracle) {
-      for (const SceneObject& o : world.objects) to_true[o.id] = o.id;
-      d = ctx.oracle(world,
-                     target >= 0 ? RemovalTask::retrieve(target) : RemovalTask::clear(),
-                     run.hands);
-    } else if (plans(run.policy)) {
-      const TimedGraph& g = ctx.graph(world, k, run.policy, p);
-      const auto start = Clock::now();
-      const int seen_target = target >= 0 ? p.perceivedId(target) : -1;
-      const bool planned_target = seen_target >= 0 && contains(g.graph.objects, seen_target);
-      // An unseen target: the policy uncovers it (plans the clear task).
-      const RemovalTask task =
-          planned_target ? RemovalTask::retrieve(seen_target) : RemovalTask::clear();
-      d = ctx.planned(g.graph, task, run.hands);
-      d.planning_seconds = g.seconds + since(start);
+    // While a hand holds an object the robot goes on with its plan (the planner does not know
+    // about holds); otherwise it perceives and plans again.
+    const bool follow = !held.empty() && !pending.empty() &&
+                        world.indexOf(pending.front().remove) >= 0;
+    if (follow) {
+      d = pending.front();
+      pending.erase(pending.begin());
     } else {
-      const auto start = Clock::now();
-      if (run.policy == TrialPolicy::kHeight) {
-        d.remove = std::max_element(p.top.begin(), p.top.end(),
-                                    [](const auto& a, const auto& b) { return a.second < b.second; })
-                       ->first;
-      } else {
-        Rng rng(streamSeed(options.seed, ctx.index(), kRandomPolicy, k));
-        auto it = p.top.begin();
-        std::advance(it, static_cast<long>(rng() % p.top.size()));
-        d.remove = it->first;
+      const Perception& p = ctx.perceive(world, k);
+      step.perception_seconds = p.seconds;
+      if (!p.ok) {
+        out.end = "nothing perceived (" + p.problem + ")";
+        return out;
       }
-      d.planning_seconds = since(start);
+      d = decide(ctx, world, k, run, target, p);
+      pending = d.rest;
     }
     step.planning_seconds = d.planning_seconds;
     step.reason = d.reason;
     step.claimed_safe = d.claimed_safe;
     step.risk = d.risk;
-    if (!d.refuse && !to_true.count(d.remove)) {
-      d.refuse = true;
-      d.reason = "the chosen segment matches no object";
-      step.reason = d.reason;
-    }
     if (d.refuse) {
       step.refused = true;
       if (run.policy != TrialPolicy::kOracle) {
@@ -321,24 +377,14 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
       out.end = "refused";
       return out;
     }
-    step.remove = to_true.at(d.remove);
-    for (int b : d.brace) {
-      if (to_true.count(b) && to_true.at(b) != step.remove) step.brace.push_back(to_true.at(b));
-    }
-    std::sort(step.brace.begin(), step.brace.end());
-    step.brace.erase(std::unique(step.brace.begin(), step.brace.end()), step.brace.end());
-    std::vector<int> would_move_true;
-    for (int w : d.would_move) {
-      if (to_true.count(w)) would_move_true.push_back(to_true.at(w));
-    }
+    step.remove = d.remove;
+    step.brace = d.brace;
     StepCommand command;
     command.held = held;
     command.remove = step.remove;
     command.brace = step.brace;
     for (int b : d.keep) {
-      if (to_true.count(b) && contains(step.brace, to_true.at(b))) {
-        command.keep.push_back(to_true.at(b));
-      }
+      if (contains(step.brace, b)) command.keep.push_back(b);
     }
     const StepOutcome outcome = executeStep(world, command, options.physics);
     held = outcome.held;
@@ -347,7 +393,7 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
     if (step.collapse()) {
       const synthetic::RemovalSupportTruth& truth = ctx.truth(world).truth;
       for (int m : step.disturbed) {
-        step.causes.push_back(causeOf(m, step.remove, truth, run.policy, d, would_move_true));
+        step.causes.push_back(causeOf(m, step.remove, truth, run.policy, d, outcome));
       }
     }
     out.steps.push_back(step);

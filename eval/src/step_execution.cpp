@@ -95,6 +95,7 @@ StepOutcome executeStep(const Scene& world, const StepCommand& command,
     b.fixed = held.count(o.id) > 0;
     bodies.push_back(b);
   }
+  StepOutcome out;
   std::vector<Body> start = bodies;
   Motion motion{std::vector<double>(bodies.size(), 0.0), std::vector<double>(bodies.size(), 0.0)};
   std::vector<Primitive> shapes;
@@ -107,7 +108,20 @@ StepOutcome executeStep(const Scene& world, const StepCommand& command,
       released = true;
     }
   }
-  if (released) simulate(world, &bodies, start, options, &motion, &shapes);
+  // Objects first disturbed while holds were let go (parts 0 and 2).
+  std::set<int> on_release;
+  const auto disturbedNow = [&](std::set<int>* into, const std::set<int>& except) {
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      if ((motion.moved[i] > options.move_threshold || motion.turned[i] > options.turn_threshold) &&
+          !except.count(bodies[i].id)) {
+        into->insert(bodies[i].id);
+      }
+    }
+  };
+  if (released) {
+    simulate(world, &bodies, start, options, &motion, &shapes);
+    disturbedNow(&on_release, {});
+  }
   // 1. The removed object is taken out with the braces fixed.
   if (remove >= 0) {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -128,10 +142,17 @@ StepOutcome executeStep(const Scene& world, const StepCommand& command,
         released = true;
       }
     }
-    if (released) simulate(world, &bodies, start, options, &motion, &shapes);
+    std::set<int> on_removal;
+    disturbedNow(&on_removal, on_release);
+    if (released) {
+      simulate(world, &bodies, start, options, &motion, &shapes);
+      std::set<int> known = on_release;
+      known.insert(on_removal.begin(), on_removal.end());
+      disturbedNow(&on_release, known);
+    }
   }
+  out.disturbed_on_release.assign(on_release.begin(), on_release.end());
 
-  StepOutcome out;
   out.after.table = world.table;
   out.after.gravity = world.gravity;
   for (std::size_t i = 0; i < bodies.size(); ++i) {

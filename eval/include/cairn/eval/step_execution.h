@@ -31,6 +31,8 @@ struct StepOutcome {
   std::vector<int> disturbed;  ///< ids of remaining objects that moved or turned (ascending)
   std::vector<int> fell_off;   ///< ids of objects that left the table (ascending; disturbed too)
   std::vector<int> held;       ///< ids still held after the step (the kept braces, ascending)
+  /// Of `disturbed`, those that first moved while holds were let go (parts 0 and 2), ascending.
+  std::vector<int> disturbed_on_release;
   double max_displacement = 0.0;  ///< m, largest motion of any remaining object
   double max_rotation = 0.0;      ///< rad, largest turn of any remaining object
 };
