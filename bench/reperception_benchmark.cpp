@@ -3,7 +3,8 @@
 // perceived and planned (a) fresh: fit every object, graph, plan; (b) reusing the fits of the
 // objects whose points did not change, then graph and plan. Printed: both times, their ratio
 // (goal: (b) <= 40 % of a fresh perception), the objects kept, and the largest difference of an
-// edge probability between the two graphs (Monte Carlo error at m = 200: ~0.035 per edge).
+// edge probability between the two graphs, next to the one between two fresh perceptions of the
+// same world under different sensor noise (Monte Carlo error at m = 200: ~0.035 per edge).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -27,7 +28,7 @@ double ms(Clock::time_point start) {
 
 struct Fixture {
   cairn::pipeline::PipelineOptions stages;
-  cairn::PointCloudScene before, after;
+  cairn::PointCloudScene before, after, after_other_noise;
   cairn::ProbabilisticScene fitted_before;
   int removed = -1;
 };
@@ -51,11 +52,13 @@ const Fixture& fixture() {
     const cairn::eval::StepOutcome step =
         cairn::eval::executeStep(g.scene_W, {{}, x.removed, {}, {}}, gen.physics);
     const cairn::synthetic::CameraIntrinsics intrinsics;
-    cairn::Rng r0(1), r1(2);
+    cairn::Rng r0(1), r1(2), r2(3);
     x.before = cairn::pipeline::sceneFromCloud(
         cairn::synthetic::renderScene(g.scene_W, g.X_WC, intrinsics, {}, r0), "before", x.stages);
     x.after = cairn::pipeline::sceneFromCloud(
         cairn::synthetic::renderScene(step.after, g.X_WC, intrinsics, {}, r1), "after", x.stages);
+    x.after_other_noise = cairn::pipeline::sceneFromCloud(
+        cairn::synthetic::renderScene(step.after, g.X_WC, intrinsics, {}, r2), "after", x.stages);
     x.fitted_before = cairn::pipeline::fit(x.before, x.stages);
     return x;
   }();
@@ -105,6 +108,12 @@ void BM_StepPerception(benchmark::State& state) {
   state.counters["reuse_vs_fresh_fit"] = fresh_fit_ms > 0 ? reuse_ms / fresh_fit_ms : 0.0;
   state.counters["reuse_vs_fresh_step"] = fresh_ms > 0 ? reuse_ms / fresh_ms : 0.0;
   state.counters["max_edge_dp"] = diff;
+  // For scale: the same world seen with other sensor noise, perceived fresh.
+  const cairn::SupportGraph g_fresh =
+      cairn::pipeline::graph(cairn::pipeline::fit(f.after, f.stages), f.stages);
+  const cairn::SupportGraph g_noise =
+      cairn::pipeline::graph(cairn::pipeline::fit(f.after_other_noise, f.stages), f.stages);
+  state.counters["noise_max_edge_dp"] = largestDifference(g_fresh, g_noise);
 }
 BENCHMARK(BM_StepPerception)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 

@@ -12,17 +12,26 @@
 namespace cairn::pipeline {
 namespace {
 
-/// Same pixels, depths within the noise bound.
+/// Nearly the same pixels, and nearly all common pixels' depths within the noise bound.
 bool unchanged(const ObjectPoints& now, const ObjectPoints& before, const ReperceptionOptions& o) {
-  if (now.points.size() != before.points.size() || now.pixel != before.pixel) return false;
+  std::map<std::int64_t, float> depth_before;
+  for (std::size_t i = 0; i < before.points.size(); ++i) {
+    if (before.pixel[i] < 0) return false;  // unorganized: no pixel to compare by
+    depth_before[before.pixel[i]] = before.points[i].z();
+  }
+  std::size_t common = 0, agree = 0;
   for (std::size_t i = 0; i < now.points.size(); ++i) {
-    if (now.pixel[i] < 0) return false;  // unorganized: no pixel to compare by
-    const double z0 = before.points[i].z(), z1 = now.points[i].z();
+    const auto it = depth_before.find(now.pixel[i]);
+    if (it == depth_before.end()) continue;
+    ++common;
+    const double z0 = it->second, z1 = now.points[i].z();
     const double bound = o.noise_sigmas * std::sqrt(2.0) * kinectAxialNoise(z0) +
                          2.0 * o.quantization_k * z0 * z0;
-    if (!(std::abs(z1 - z0) <= bound)) return false;
+    agree += std::abs(z1 - z0) <= bound ? 1 : 0;
   }
-  return true;
+  const std::size_t all = now.points.size() + before.points.size() - common;
+  return all > 0 && static_cast<double>(common) >= o.min_pixel_overlap * static_cast<double>(all) &&
+         static_cast<double>(agree) >= o.min_depth_agreement * static_cast<double>(common);
 }
 
 }  // namespace
@@ -30,6 +39,11 @@ bool unchanged(const ObjectPoints& now, const ObjectPoints& before, const Reperc
 bool ReperceptionOptions::isValid(std::string* why) const {
   if (!(noise_sigmas > 0.0) || !std::isfinite(noise_sigmas)) {
     if (why) *why = "noise_sigmas must be positive and finite";
+    return false;
+  }
+  if (!(min_pixel_overlap > 0.0 && min_pixel_overlap <= 1.0) ||
+      !(min_depth_agreement > 0.0 && min_depth_agreement <= 1.0)) {
+    if (why) *why = "min_pixel_overlap and min_depth_agreement must be in (0, 1]";
     return false;
   }
   if (!(quantization_k >= 0.0) || !std::isfinite(quantization_k)) {

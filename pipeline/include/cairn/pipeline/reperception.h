@@ -1,17 +1,17 @@
 #pragma once
 /// @file
 /// Re-perception after a removal: what did not change keeps its fit. An object of the new cloud
-/// keeps its previous ObjectDistribution when the previous cloud saw it on exactly the same
-/// pixels (organized clouds of one camera, ObjectPoints::pixel) and every pixel's depth agrees
-/// within the sensor's noise:
+/// keeps its previous ObjectDistribution when the previous cloud saw it on nearly the same pixels
+/// (organized clouds of one camera, ObjectPoints::pixel: the pixel sets' intersection is at
+/// least min_pixel_overlap of their union) and nearly every common pixel's depth agrees within
+/// the sensor's noise (a fraction min_depth_agreement of them):
 ///     |z_new - z_old| <= noise_sigmas * sqrt(2) * sigma(z) + 2 q(z),
 /// sigma the Kinect v1 axial noise (cairn/perception/depth_image.h), q(z) = k z^2 the
 /// disparity quantization step (k = quantization_k; 0 turns it off). Every other object (one the
 /// removal uncovered, moved, or one not seen before) is fitted again with the fitter options; the
 /// fitter's per-object seeds (splitSeed(seed, id)) make a refitted object's result the one a
 /// fresh fit of the whole cloud would give. Kept fits were made against the previous cloud's
-/// table and free space (the removed object no longer hides anything behind it; such an object's
-/// visible points are unchanged by definition here).
+/// table and free space.
 ///
 /// Frames: camera frame C, metres.
 
@@ -28,6 +28,8 @@ namespace cairn::pipeline {
 struct ReperceptionOptions {
   double noise_sigmas = 4.0;        ///< > 0
   double quantization_k = 2.85e-3;  ///< 1/m, >= 0 (the Kinect's inverse-depth step)
+  double min_pixel_overlap = 0.98;    ///< in (0, 1]: |common pixels| / |union|
+  double min_depth_agreement = 0.99;  ///< in (0, 1]: common pixels within the bound
 
   /// True when usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
