@@ -74,6 +74,7 @@ struct Decision {
   std::vector<int> would_move;  ///< without a brace, as the policy's model says
   double planning_seconds = 0.0;
   std::vector<Decision> rest;  ///< the plan's later steps (planning policies)
+  std::vector<int> perceived;  ///< true ids of the objects the policy saw as fitted objects
 
   /// The decision in true ids (ids without a true object are dropped; `remove` becomes -1).
   Decision mapped(const std::map<int, int>& to_true) const {
@@ -175,11 +176,11 @@ class SceneContext {
     const std::string key = worldKey(world);
     auto it = truths_.find(key);
     if (it != truths_.end()) return it->second;
-    TimedTruth& t = truths_[key];
+    TimedTruth t;
     const auto start = Clock::now();
     t.truth = synthetic::supportByRemoval(world, options_.physics);
     t.seconds = since(start);
-    return t;
+    return truths_[key] = std::move(t);
   }
 
   /// The oracle's step: the planner on the true support edges of `world`.
@@ -265,6 +266,7 @@ std::string causeOf(int m, int r, const synthetic::RemovalSupportTruth& truth, T
   const bool truly_moves = std::binary_search(truth.lost_state.begin(), truth.lost_state.end(),
                                               std::make_pair(r, m));
   if (!truly_moves) return "physics";
+  if (!contains(d.perceived, m)) return "not perceived";
   if (!plans(policy)) return "no reasoning";
   if (!contains(d.would_move, m)) return "missed edge";
   if (d.risk > 0.0) return "risk bound";
@@ -276,7 +278,12 @@ Decision decide(SceneContext& ctx, const Scene& world, int k, const PolicyRun& r
                 const Perception& p) {
   const TrialOptions& options = ctx.options();
   const RemovalTask true_task = target >= 0 ? RemovalTask::retrieve(target) : RemovalTask::clear();
-  if (run.policy == TrialPolicy::kOracle) return ctx.oracle(world, true_task, run.hands);
+  if (run.policy == TrialPolicy::kOracle) {
+    Decision d = ctx.oracle(world, true_task, run.hands);
+    for (const SceneObject& o : world.objects) d.perceived.push_back(o.id);
+    for (Decision& x : d.rest) x.perceived = d.perceived;
+    return d;
+  }
   Decision d;
   if (plans(run.policy)) {
     try {
@@ -310,6 +317,11 @@ Decision decide(SceneContext& ctx, const Scene& world, int k, const PolicyRun& r
   }
   const bool refused = d.refuse;
   d = d.mapped(p.to_true);
+  for (const auto& [id, top] : p.top) {
+    const auto t = p.to_true.find(id);
+    if (t != p.to_true.end() && !contains(d.perceived, t->second)) d.perceived.push_back(t->second);
+  }
+  for (Decision& x : d.rest) x.perceived = d.perceived;
   if (!refused && d.remove < 0) {
     d.refuse = true;
     d.reason = "the chosen segment matches no object";
@@ -347,8 +359,10 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
     Decision d;
     // While a hand holds an object the robot goes on with its plan (the planner does not know
     // about holds); otherwise it perceives and plans again.
-    const bool follow = !held.empty() && !pending.empty() &&
-                        world.indexOf(pending.front().remove) >= 0;
+    const bool follow =
+        !held.empty() && !pending.empty() && world.indexOf(pending.front().remove) >= 0 &&
+        std::all_of(pending.front().brace.begin(), pending.front().brace.end(),
+                    [&](int b) { return world.indexOf(b) >= 0; });
     if (follow) {
       d = pending.front();
       pending.erase(pending.begin());

@@ -14,7 +14,8 @@
 ///     task on what it perceives and takes the plan's first step, and *refuses* when that step is
 ///     not safe under its own model (risk > epsilon) or the planner finds nothing to do; while a
 ///     hand still holds an object (below) the robot follows the rest of that plan instead (the
-///     planner knows nothing of holds), as long as the plan's next object is on the table;
+///     planner knows nothing of holds), as long as the objects of the plan's next step are on
+///     the table;
 ///  3. the step is executed in the true world (cairn/eval/step_execution.h), a brace kept held
 ///     into the next step when the plan's second step still needs it, or to the end when the
 ///     plan ends holding it (held_at_end; the plan's execution model); a run that ends holding
@@ -31,7 +32,8 @@
 /// collapsed. Failure cause of a collapse, per disturbed object m after removing r (as far as it
 /// can be told): "release" when m first moved as a hold was let go; "physics" when the true removal of r alone from the world before the step does
 /// not move m (ground truth by removal: release of a brace, friction, several supports gone);
-/// else "no reasoning" for height and random; "missed edge" when the policy's model did not
+/// "not perceived" when m was not among the fitted objects the policy saw (unseen, unfit, or
+/// with the segmenter merged into another segment); else "no reasoning" for height and random; "missed edge" when the policy's model did not
 /// expect m to move without a brace (its graph missed a true support); "risk bound" when it
 /// expected m might move but took the risk (<= epsilon); otherwise "wrong edge" (its graph
 /// braced the wrong object).
