@@ -78,3 +78,5 @@ cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp d
 add_dependencies(dds_bringup_security_test cairn)
 # Issue 18: clearing trials on small rendered scenes.
 cairn_add_test(clearing_trial_test SOURCES eval/clearing_trial_test.cpp LIBS cairn::eval cairn_test_support)
+cairn_add_test(trial_command_test SOURCES apps/trial_command_test.cpp LIBS cairn::core cairn_test_support)
+add_dependencies(trial_command_test cairn)

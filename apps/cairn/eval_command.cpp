@@ -223,7 +223,7 @@ int runEval(const EvalArgs& args) {
   segment_load.labels = LabelScheme::kNone;
   segment_load.segmentation.method = segmentationMethodFromString(args.segmenter);
   std::string load_why;
-  throwInputErrorUnless(segment_load.isValid(&load_why), "segmentation options: " + load_why);
+  if (!segment_load.isValid(&load_why)) throw InputError("segmentation options: " + load_why);
   const SupportGroundTruth truth = supportGroundTruthFromJson(readJsonFile(args.gt));
   const auto files = indexPcdFiles(args.dataset);
 

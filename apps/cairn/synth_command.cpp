@@ -107,14 +107,13 @@ int runSynth(const SynthArgs& args) {
   throwInputErrorUnless(!args.out.empty(), "--out: empty directory name");
   throwInputErrorUnless(std::regex_match(args.prefix, std::regex("[A-Za-z][A-Za-z0-9_-]*")),
                         "--prefix: \"" + args.prefix + "\" is not a simple name");
-  prepareDirectory(args.out);
-
   synthetic::SceneGeneratorOptions options;
   options.min_objects = min_objects;
   options.max_objects = max_objects;
   if (!args.weights.empty()) parseWeights(args.weights, &options);
   std::string why;
-  throwInputErrorUnless(options.isValid(&why), "generator options: " + why);
+  if (!options.isValid(&why)) throw InputError("generator options: " + why);
+  prepareDirectory(args.out);
   synthetic::RenderOptions render;
   render.noise = args.noise;
   render.quantize = args.noise;

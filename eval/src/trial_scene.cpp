@@ -56,7 +56,7 @@ TrialScene trialSceneFromJson(const nlohmann::json& j, const std::string& path) 
     throw InputError(path + ": " + e.what());
   }
   std::string why;
-  throwInputErrorUnless(s.intrinsics.isValid(&why), path + ": intrinsics: " + why);
+  if (!s.intrinsics.isValid(&why)) throw InputError(path + ": intrinsics: " + why);
   throwInputErrorUnless(!s.scene_W.objects.empty(), path + ": the scene has no objects");
   return s;
 }
