@@ -43,11 +43,10 @@ const Fixture& fixture() {
     cairn::Rng rng(18);
     const cairn::synthetic::GeneratedScene g = cairn::synthetic::generateScene(gen, rng);
     // The highest object comes off (nothing rests on it).
-    const auto top = std::max_element(
-        g.scene_W.objects.begin(), g.scene_W.objects.end(),
-        [](const cairn::SceneObject& a, const cairn::SceneObject& b) {
-          return a.primitive.center().z() < b.primitive.center().z();
-        });
+    const auto top = std::max_element(g.scene_W.objects.begin(), g.scene_W.objects.end(),
+                                      [](const cairn::SceneObject& a, const cairn::SceneObject& b) {
+                                        return a.primitive.center().z() < b.primitive.center().z();
+                                      });
     x.removed = top->id;
     const cairn::eval::StepOutcome step =
         cairn::eval::executeStep(g.scene_W, {{}, x.removed, {}, {}}, gen.physics);
@@ -67,8 +66,10 @@ const Fixture& fixture() {
 
 double largestDifference(const cairn::SupportGraph& a, const cairn::SupportGraph& b) {
   double d = 0.0;
-  for (const auto& e : a.edges) d = std::max(d, std::abs(e.probability - b.probability(e.supporter, e.supported)));
-  for (const auto& e : b.edges) d = std::max(d, std::abs(e.probability - a.probability(e.supporter, e.supported)));
+  for (const auto& e : a.edges)
+    d = std::max(d, std::abs(e.probability - b.probability(e.supporter, e.supported)));
+  for (const auto& e : b.edges)
+    d = std::max(d, std::abs(e.probability - a.probability(e.supporter, e.supported)));
   return d;
 }
 

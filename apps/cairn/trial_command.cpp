@@ -61,8 +61,8 @@ int runTrial(const TrialArgs& args) {
   eval::TrialOptions options;
   options.task = args.task == "retrieve" ? RemovalTask::Kind::kRetrieve : RemovalTask::Kind::kClear;
   options.labels = labelSchemeFromString(args.labels);
-  options.pipeline = pipelineOptions(args.labels, args.iterations, args.samples, args.seed,
-                                     args.threads);
+  options.pipeline =
+      pipelineOptions(args.labels, args.iterations, args.samples, args.seed, args.threads);
   options.pipeline.plan.epsilon = args.epsilon;
   options.seed = args.seed;
   std::string why;
@@ -81,23 +81,28 @@ int runTrial(const TrialArgs& args) {
                 << scenes[i].scene_W.objects.size() << " objects):";
       for (const eval::SceneRun& r : trials.back().runs) {
         std::cerr << " " << r.run.key() << " "
-                  << (r.completedNoCollapse() ? "ok" : r.collapses() > 0 ? "collapse" : r.end);
+                  << (r.completedNoCollapse() ? "ok"
+                      : r.collapses() > 0     ? "collapse"
+                                              : r.end);
       }
       std::cerr << "\n";
     }
   }
   const std::vector<eval::PolicySummary> summaries = eval::summarize(trials, runs);
-  std::cout << args.dataset << ": " << scenes.size() << " scenes, task " << args.task
-            << ", labels " << args.labels << ", m = " << args.samples << ", epsilon "
-            << args.epsilon << ", seed " << args.seed << "\n\n"
+  std::cout << args.dataset << ": " << scenes.size() << " scenes, task " << args.task << ", labels "
+            << args.labels << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
+            << args.seed << "\n\n"
             << eval::trialTable(summaries, trials);
   if (!args.json.empty()) {
     nlohmann::json j = eval::toJson(summaries, trials, options);
     j["dataset"] = args.dataset;
-    j["settings"] = {{"samples", args.samples}, {"iterations", args.iterations},
-                     {"epsilon", args.epsilon}, {"seed", args.seed},
-                     {"execution", "braces fixed, removed object taken out at once (no lift), "
-                                   "simulated to rest; braces released, simulated to rest"}};
+    j["settings"] = {{"samples", args.samples},
+                     {"iterations", args.iterations},
+                     {"epsilon", args.epsilon},
+                     {"seed", args.seed},
+                     {"execution",
+                      "braces fixed, removed object taken out at once (no lift), "
+                      "simulated to rest; braces released, simulated to rest"}};
     writeJsonFile(args.json, j);
   }
   for (const eval::PolicySummary& s : summaries) {
@@ -140,8 +145,9 @@ void addTrialCommand(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of noise, fitting, sampling, random, target")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "worker threads (0: all cores; results do not "
-                                              "depend on it)")
+  cmd->add_option("--threads", args->threads,
+                  "worker threads (0: all cores; results do not "
+                  "depend on it)")
       ->capture_default_str();
   cmd->add_option("--scenes", args->max_scenes, "only the first N scenes (0: all)")
       ->capture_default_str();

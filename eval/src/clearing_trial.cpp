@@ -25,7 +25,9 @@ double since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 /// Streams of one scene: render noise per step, the random policy per step, the target.
 enum Stream : std::uint64_t { kRender = 0, kRandomPolicy = 1, kTarget = 2 };
@@ -238,9 +240,9 @@ class SceneContext {
       d.refuse = !s.safe;
       // Braces the plan still holds after this step: into the next step, or to the end.
       for (int b : s.brace) {
-        const bool kept = k + 1 < plan.steps.size()
-                              ? b == plan.steps[k + 1].remove || contains(plan.steps[k + 1].brace, b)
-                              : contains(plan.held_at_end, b);
+        const bool kept = k + 1 < plan.steps.size() ? b == plan.steps[k + 1].remove ||
+                                                          contains(plan.steps[k + 1].brace, b)
+                                                    : contains(plan.held_at_end, b);
         if (kept) d.keep.push_back(b);
       }
       steps.push_back(std::move(d));
@@ -263,8 +265,8 @@ class SceneContext {
 std::string causeOf(int m, int r, const synthetic::RemovalSupportTruth& truth, TrialPolicy policy,
                     const Decision& d, const StepOutcome& outcome) {
   if (contains(outcome.disturbed_on_release, m)) return "release";
-  const bool truly_moves = std::binary_search(truth.lost_state.begin(), truth.lost_state.end(),
-                                              std::make_pair(r, m));
+  const bool truly_moves =
+      std::binary_search(truth.lost_state.begin(), truth.lost_state.end(), std::make_pair(r, m));
   if (!truly_moves) return "physics";
   if (!contains(d.perceived, m)) return "not perceived";
   if (!plans(policy)) return "no reasoning";
@@ -304,9 +306,9 @@ Decision decide(SceneContext& ctx, const Scene& world, int k, const PolicyRun& r
   } else {
     const auto start = Clock::now();
     if (run.policy == TrialPolicy::kHeight) {
-      d.remove = std::max_element(p.top.begin(), p.top.end(),
-                                  [](const auto& a, const auto& b) { return a.second < b.second; })
-                     ->first;
+      d.remove = std::max_element(p.top.begin(), p.top.end(), [](const auto& a, const auto& b) {
+                   return a.second < b.second;
+                 })->first;
     } else {
       Rng rng(streamSeed(options.seed, ctx.index(), kRandomPolicy, k));
       auto it = p.top.begin();
@@ -329,8 +331,7 @@ Decision decide(SceneContext& ctx, const Scene& world, int k, const PolicyRun& r
   return d;
 }
 
-SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& run,
-                   int target) {
+SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& run, int target) {
   const TrialOptions& options = ctx.options();
   SceneRun out;
   out.run = run;
@@ -341,9 +342,8 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
   Scene world = scene.scene_W;
   std::vector<int> held;          // true ids held since the last step
   std::vector<Decision> pending;  // the rest of the plan followed while something is held
-  const int max_steps = options.max_steps > 0
-                            ? options.max_steps
-                            : 2 * static_cast<int>(world.objects.size()) + 2;
+  const int max_steps =
+      options.max_steps > 0 ? options.max_steps : 2 * static_cast<int>(world.objects.size()) + 2;
   for (int k = 0;; ++k) {
     if (world.objects.empty()) {
       out.task_done = options.task == RemovalTask::Kind::kClear;
@@ -359,10 +359,10 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
     Decision d;
     // While a hand holds an object the robot goes on with its plan (the planner does not know
     // about holds); otherwise it perceives and plans again.
-    const bool follow =
-        !held.empty() && !pending.empty() && world.indexOf(pending.front().remove) >= 0 &&
-        std::all_of(pending.front().brace.begin(), pending.front().brace.end(),
-                    [&](int b) { return world.indexOf(b) >= 0; });
+    const bool follow = !held.empty() && !pending.empty() &&
+                        world.indexOf(pending.front().remove) >= 0 &&
+                        std::all_of(pending.front().brace.begin(), pending.front().brace.end(),
+                                    [&](int b) { return world.indexOf(b) >= 0; });
     if (follow) {
       d = pending.front();
       pending.erase(pending.begin());
@@ -484,13 +484,13 @@ SceneTrial runSceneTrial(const TrialScene& scene, int scene_index,
   out.category = scene.category;
   out.objects = static_cast<int>(scene.scene_W.objects.size());
   if (options.task == RemovalTask::Kind::kRetrieve && options.retrieve_target >= 0) {
-    throwInputErrorUnless(scene.scene_W.indexOf(options.retrieve_target) >= 0,
-                          scene.name + ": no object " + std::to_string(options.retrieve_target) +
-                              " to retrieve");
+    throwInputErrorUnless(
+        scene.scene_W.indexOf(options.retrieve_target) >= 0,
+        scene.name + ": no object " + std::to_string(options.retrieve_target) + " to retrieve");
     out.target = options.retrieve_target;
   } else if (options.task == RemovalTask::Kind::kRetrieve) {
-    out.target = drawRetrieveTarget(scene, options.physics,
-                                    streamSeed(options.seed, scene_index, kTarget));
+    out.target =
+        drawRetrieveTarget(scene, options.physics, streamSeed(options.seed, scene_index, kTarget));
   }
   SceneContext ctx(scene, scene_index, options);
   for (const PolicyRun& run : runs) out.runs.push_back(runPolicy(ctx, scene, run, out.target));

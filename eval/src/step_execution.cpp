@@ -25,7 +25,8 @@ void simulate(const Scene& world, std::vector<Body>* bodies, const std::vector<B
               std::vector<Primitive>* final_shapes) {
   synthetic::PhysicsWorld sim(world.table, world.gravity, options);
   for (const Body& b : *bodies) sim.add(b);
-  const int min_steps = static_cast<int>(std::ceil(options.removal_time / options.time_step - 1e-9));
+  const int min_steps =
+      static_cast<int>(std::ceil(options.removal_time / options.time_step - 1e-9));
   const int max_steps =
       std::max(min_steps, static_cast<int>(std::ceil(options.settle_time / options.time_step)));
   const int rest_steps = static_cast<int>(std::ceil(options.rest_time / options.time_step - 1e-9));

@@ -6,12 +6,18 @@ namespace cairn::eval {
 
 const char* toString(TrialPolicy policy) {
   switch (policy) {
-    case TrialPolicy::kProb: return "prob";
-    case TrialPolicy::kSteqSp: return "steq-sp";
-    case TrialPolicy::kSteq: return "steq";
-    case TrialPolicy::kHeight: return "height";
-    case TrialPolicy::kRandom: return "random";
-    case TrialPolicy::kOracle: return "oracle";
+    case TrialPolicy::kProb:
+      return "prob";
+    case TrialPolicy::kSteqSp:
+      return "steq-sp";
+    case TrialPolicy::kSteq:
+      return "steq";
+    case TrialPolicy::kHeight:
+      return "height";
+    case TrialPolicy::kRandom:
+      return "random";
+    case TrialPolicy::kOracle:
+      return "oracle";
   }
   return "?";
 }
@@ -21,14 +27,15 @@ TrialPolicy trialPolicyFromString(const std::string& name) {
                         TrialPolicy::kHeight, TrialPolicy::kRandom, TrialPolicy::kOracle}) {
     if (name == toString(p)) return p;
   }
-  throw InputError("unknown policy \"" + name +
-                   "\" (prob, steq-sp, steq, height, random, oracle)");
+  throw InputError("unknown policy \"" + name + "\" (prob, steq-sp, steq, height, random, oracle)");
 }
 
 bool plans(TrialPolicy policy) {
   return policy != TrialPolicy::kHeight && policy != TrialPolicy::kRandom;
 }
 
-std::string PolicyRun::key() const { return std::string(toString(policy)) + "/" + std::to_string(hands); }
+std::string PolicyRun::key() const {
+  return std::string(toString(policy)) + "/" + std::to_string(hands);
+}
 
 }  // namespace cairn::eval

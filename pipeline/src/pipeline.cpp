@@ -47,8 +47,8 @@ PointCloudScene loadCloud(const std::string& pcd_path, const PipelineOptions& op
   return loadScene(pcd_path, options.load, report);
 }
 
-PointCloudScene sceneFromCloud(PointCloud cloud, std::string source,
-                               const PipelineOptions& options, SceneLoadReport* report) {
+PointCloudScene sceneFromCloud(PointCloud cloud, std::string source, const PipelineOptions& options,
+                               SceneLoadReport* report) {
   requireValid(options.load, "scene load");
   return makeScene(std::move(cloud), std::move(source), options.load, report);
 }
@@ -79,8 +79,7 @@ planner::GraspSchedule schedule(const SupportGraph& graph, const RemovalPlan& pl
   return planner::scheduleGrasps(scene, plan, options.schedule);
 }
 
-ProbabilisticScene loadProbabilisticScene(const std::string& path,
-                                          const PipelineOptions& options) {
+ProbabilisticScene loadProbabilisticScene(const std::string& path, const PipelineOptions& options) {
   const std::string ext = extension(path);
   if (ext == ".json") {
     const nlohmann::json j = readJson(path);
@@ -107,7 +106,8 @@ ProbabilisticScene loadProbabilisticScene(const std::string& path,
     if (o.fit) return scene;
     unfit += (unfit.empty() ? "" : "; ") + ("object " + std::to_string(o.id) + ": " + o.problem);
   }
-  throw InputError(path + ": no object could be fitted" + (unfit.empty() ? "" : " (" + unfit + ")"));
+  throw InputError(path + ": no object could be fitted" +
+                   (unfit.empty() ? "" : " (" + unfit + ")"));
 }
 
 SupportGraph loadSupportGraph(const std::string& path, const PipelineOptions& options) {
@@ -150,7 +150,8 @@ PipelineResult run(const std::string& pcd_path, const RemovalTask& task,
   r.plan = plan(r.graph, task, options);
   r.seconds.plan = since(start);
   if (last == Stage::kPlan) return r;
-  throwInputErrorUnless(!r.plan.steps.empty(), pcd_path + ": the removal planner found nothing to do");
+  throwInputErrorUnless(!r.plan.steps.empty(),
+                        pcd_path + ": the removal planner found nothing to do");
   start = std::chrono::steady_clock::now();
   r.schedule = schedule(r.graph, r.plan, options);
   r.seconds.schedule = since(start);

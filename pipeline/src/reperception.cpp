@@ -25,8 +25,8 @@ bool unchanged(const ObjectPoints& now, const ObjectPoints& before, const Reperc
     if (it == depth_before.end()) continue;
     ++common;
     const double z0 = it->second, z1 = now.points[i].z();
-    const double bound = o.noise_sigmas * std::sqrt(2.0) * kinectAxialNoise(z0) +
-                         2.0 * o.quantization_k * z0 * z0;
+    const double bound =
+        o.noise_sigmas * std::sqrt(2.0) * kinectAxialNoise(z0) + 2.0 * o.quantization_k * z0 * z0;
     agree += std::abs(z1 - z0) <= bound ? 1 : 0;
   }
   const std::size_t all = now.points.size() + before.points.size() - common;
@@ -87,8 +87,7 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
   } else {
     out = fit(todo, options);
   }
-  r.fit_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (ObjectDistribution& o : out.objects) result[o.id] = std::move(o);
   out.objects.clear();
   for (auto& [id, o] : result) out.objects.push_back(std::move(o));

@@ -1,10 +1,10 @@
 // `cairn synth --weights` and `cairn trial` end to end: bad input exits 2 and says why; a small
 // top-down set is generated and run through the trials, and the JSON is cairn-trials/1.
-#include "apps/cli_fixture.h"
-
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+
+#include "apps/cli_fixture.h"
 
 namespace cairn {
 namespace {
@@ -25,7 +25,8 @@ TEST_F(TrialCommandTest, WeightsAndTrialsEndToEnd) {
 
   // Nearly only top-down structures (three objects each).
   ASSERT_EQ(run("synth --scenes 1 --seed 4 --objects 3 --weights single=0.01,stacked=0,bridge=0,"
-                "leaning=0,top-down=1 --out '" + dir + "' --summary -"),
+                "leaning=0,top-down=1 --out '" +
+                dir + "' --summary -"),
             0)
       << err();
   const nlohmann::json summary = nlohmann::json::parse(out());
@@ -34,8 +35,8 @@ TEST_F(TrialCommandTest, WeightsAndTrialsEndToEnd) {
   EXPECT_NE(err().find("unknown policy \"tower\""), std::string::npos) << err();
 
   const std::string json = (root_ / "trials.json").string();
-  const int code = run("trial --dataset '" + dir + "' --policies prob,height -m 50 --json '" +
-                       json + "'");
+  const int code =
+      run("trial --dataset '" + dir + "' --policies prob,height -m 50 --json '" + json + "'");
   EXPECT_TRUE(code == 0 || code == 1) << err();
   EXPECT_NE(err().find("trial: 1/1 synth000"), std::string::npos) << err();
   const nlohmann::json j = nlohmann::json::parse(readFile(json));
@@ -48,9 +49,8 @@ TEST_F(TrialCommandTest, WeightsAndTrialsEndToEnd) {
     EXPECT_EQ(r.at("scenes"), 1);
     EXPECT_EQ(r.at("task"), "clear");
   }
-  EXPECT_EQ(code == 1, j["results"][0]["collapses"].get<int>() +
-                               j["results"][1]["collapses"].get<int>() >
-                           0);
+  EXPECT_EQ(code == 1,
+            j["results"][0]["collapses"].get<int>() + j["results"][1]["collapses"].get<int>() > 0);
   EXPECT_TRUE(j.at("scenes").contains("synth000"));
   EXPECT_EQ(run("trial --help"), 0);
 }

@@ -1,11 +1,12 @@
 // Clearing trials on small scenes with known outcomes (cairn/eval/clearing_trial.h): rendered
 // with Kinect noise, perceived, planned, executed in Bullet.
+#include "cairn/eval/clearing_trial.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "cairn/core/error.h"
-#include "cairn/eval/clearing_trial.h"
 #include "cairn/eval/step_execution.h"
 #include "cairn/eval/trial_report.h"
 #include "cairn/synthetic/camera.h"
@@ -74,8 +75,8 @@ TEST(ClearingTrialTest, Fig5RetrieveBracesWithTwoHandsAndRefusesWithOne) {
   options.task = RemovalTask::Kind::kRetrieve;
   options.retrieve_target = f.can;
   const SceneTrial trial = runSceneTrial(
-      fig5Scene(f), 0, {{TrialPolicy::kProb, 2}, {TrialPolicy::kProb, 1}, {TrialPolicy::kHeight, 1}},
-      options);
+      fig5Scene(f), 0,
+      {{TrialPolicy::kProb, 2}, {TrialPolicy::kProb, 1}, {TrialPolicy::kHeight, 1}}, options);
   const SceneRun& two = trial.runs.at(0);
   const SceneRun& one = trial.runs.at(1);
   const SceneRun& height = trial.runs.at(2);

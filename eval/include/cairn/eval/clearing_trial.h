@@ -30,13 +30,13 @@
 /// Over-caution: a refusal although the oracle's plan on the true world has a safe first step.
 /// Over-confidence: a step the policy called safe (height and random call every step safe) that
 /// collapsed. Failure cause of a collapse, per disturbed object m after removing r (as far as it
-/// can be told): "release" when m first moved as a hold was let go; "physics" when the true removal of r alone from the world before the step does
-/// not move m (ground truth by removal: release of a brace, friction, several supports gone);
-/// "not perceived" when m was not among the fitted objects the policy saw (unseen, unfit, or
-/// with the segmenter merged into another segment); else "no reasoning" for height and random; "missed edge" when the policy's model did not
-/// expect m to move without a brace (its graph missed a true support); "risk bound" when it
-/// expected m might move but took the risk (<= epsilon); otherwise "wrong edge" (its graph
-/// braced the wrong object).
+/// can be told): "release" when m first moved as a hold was let go; "physics" when the true removal
+/// of r alone from the world before the step does not move m (ground truth by removal: release of a
+/// brace, friction, several supports gone); "not perceived" when m was not among the fitted objects
+/// the policy saw (unseen, unfit, or with the segmenter merged into another segment); else "no
+/// reasoning" for height and random; "missed edge" when the policy's model did not expect m to move
+/// without a brace (its graph missed a true support); "risk bound" when it expected m might move
+/// but took the risk (<= epsilon); otherwise "wrong edge" (its graph braced the wrong object).
 ///
 /// Frames: true worlds in W (cairn synth), perception in the camera frame C. Determinism: every
 /// random choice comes from `seed` (render noise per step, fitting, sampling, the random policy,
@@ -78,17 +78,17 @@ struct TrialOptions {
 
 /// One executed or refused step.
 struct TrialStep {
-  int index = 0;                ///< 0, 1, ...
-  bool refused = false;         ///< the policy did not act (see `reason`)
-  bool over_cautious = false;   ///< refused although the oracle had a safe step
-  int remove = -1;              ///< true object id removed (-1 when refused)
-  std::vector<int> brace;       ///< true object ids braced
-  bool claimed_safe = false;    ///< the policy's model called the step safe
-  double risk = 0.0;            ///< the policy's risk of the step (0 for height / random)
-  std::vector<int> disturbed;   ///< true ids of objects that moved (collapse when not empty)
-  std::vector<int> fell_off;    ///< true ids of objects that left the table
+  int index = 0;                    ///< 0, 1, ...
+  bool refused = false;             ///< the policy did not act (see `reason`)
+  bool over_cautious = false;       ///< refused although the oracle had a safe step
+  int remove = -1;                  ///< true object id removed (-1 when refused)
+  std::vector<int> brace;           ///< true object ids braced
+  bool claimed_safe = false;        ///< the policy's model called the step safe
+  double risk = 0.0;                ///< the policy's risk of the step (0 for height / random)
+  std::vector<int> disturbed;       ///< true ids of objects that moved (collapse when not empty)
+  std::vector<int> fell_off;        ///< true ids of objects that left the table
   std::vector<std::string> causes;  ///< per disturbed object, its cause (see the file comment)
-  std::string reason;           ///< the planner's reason, or why the policy refused
+  std::string reason;               ///< the planner's reason, or why the policy refused
   double perception_seconds = 0.0;  ///< load + fit of this step's cloud
   double planning_seconds = 0.0;    ///< graph + plan (oracle: true graph by removal + plan)
   bool collapse() const { return !disturbed.empty(); }
@@ -112,7 +112,7 @@ struct SceneTrial {
   std::string name;
   std::string category;
   int objects = 0;
-  int target = -1;  ///< retrieve: the true id to retrieve
+  int target = -1;             ///< retrieve: the true id to retrieve
   std::vector<SceneRun> runs;  ///< in the order of the PolicyRun list
 };
 

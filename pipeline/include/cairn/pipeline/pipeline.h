@@ -48,8 +48,8 @@ PointCloudScene loadCloud(const std::string& pcd_path, const PipelineOptions& op
 
 /// load: a cloud already in memory (a rendered or received one).
 /// @throws InputError as loadCloud.
-PointCloudScene sceneFromCloud(PointCloud cloud, std::string source,
-                               const PipelineOptions& options, SceneLoadReport* report = nullptr);
+PointCloudScene sceneFromCloud(PointCloud cloud, std::string source, const PipelineOptions& options,
+                               SceneLoadReport* report = nullptr);
 
 /// fit: the probabilistic scene of a cloud scene (options.fit). `summary` and `on_object` as
 /// fitScene (cairn/perception/primitive_fitter.h).
@@ -78,8 +78,7 @@ planner::GraspSchedule schedule(const SupportGraph& graph, const RemovalPlan& pl
 /// scene.
 /// @throws InputError naming the file for an unknown extension or format, unusable content, or
 ///         a .pcd of which no object could be fitted.
-ProbabilisticScene loadProbabilisticScene(const std::string& path,
-                                          const PipelineOptions& options);
+ProbabilisticScene loadProbabilisticScene(const std::string& path, const PipelineOptions& options);
 
 /// The support graph of a file: a support graph .json as it is; a probabilistic scene .json or a
 /// .pcd (loaded, fitted) estimated with options.graph. The graph options are checked first.

@@ -26,8 +26,8 @@ namespace cairn::pipeline {
 
 /// When an object's points count as unchanged (see the file comment).
 struct ReperceptionOptions {
-  double noise_sigmas = 4.0;        ///< > 0
-  double quantization_k = 2.85e-3;  ///< 1/m, >= 0 (the Kinect's inverse-depth step)
+  double noise_sigmas = 4.0;          ///< > 0
+  double quantization_k = 2.85e-3;    ///< 1/m, >= 0 (the Kinect's inverse-depth step)
   double min_pixel_overlap = 0.98;    ///< in (0, 1]: |common pixels| / |union|
   double min_depth_agreement = 0.99;  ///< in (0, 1]: common pixels within the bound
 
@@ -37,9 +37,9 @@ struct ReperceptionOptions {
 
 /// Which objects kept their fit.
 struct ReperceptionReport {
-  std::vector<int> kept;       ///< ids whose previous fit was kept (ascending)
-  std::vector<int> refitted;   ///< ids fitted again (ascending)
-  double fit_seconds = 0.0;    ///< wall time of fitting the refitted objects
+  std::vector<int> kept;      ///< ids whose previous fit was kept (ascending)
+  std::vector<int> refitted;  ///< ids fitted again (ascending)
+  double fit_seconds = 0.0;   ///< wall time of fitting the refitted objects
 };
 
 /// The probabilistic scene of `cloud` reusing `previous` (the fit of `previous_cloud`) where the
