@@ -12,7 +12,7 @@ add_executable(cairn
   cairn/bringup_command.cpp
 )
 target_link_libraries(cairn PRIVATE cairn::core cairn::perception cairn::reasoning cairn::eval cairn::synthetic CLI11::CLI11 Threads::Threads)
-target_link_libraries(cairn PRIVATE cairn::planner)
+target_link_libraries(cairn PRIVATE cairn::planner cairn::pipeline)
 install(TARGETS cairn COMPONENT runtime)
 
 # Makes examples/scene.pcd (see the file comment); not installed.
@@ -44,3 +44,6 @@ set_source_files_properties(cairn/report_command.cpp PROPERTIES COMPILE_DEFINITI
 # Digests of what the PCD reader makes of files (scripts/compare_pcd_loads.sh); not installed.
 add_executable(cairn_pcd_digest tools/pcd_digest.cpp)
 target_link_libraries(cairn_pcd_digest PRIVATE cairn::perception)
+# Clearing trials (cairn trial).
+target_sources(cairn PRIVATE cairn/trial_command.cpp)
+target_link_libraries(cairn PRIVATE cairn::eval)

@@ -23,5 +23,6 @@ void addRecordCommand(CLI::App& app, Runner& runner);
 void addReplayCommand(CLI::App& app, Runner& runner);
 void addCheckPlanCommand(CLI::App& app, Runner& runner);
 void addReportCommand(CLI::App& app, Runner& runner);
+void addTrialCommand(CLI::App& app, Runner& runner);
 
 }  // namespace cairn::cli

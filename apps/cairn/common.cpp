@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -10,9 +9,8 @@
 #include "cairn/core/error.h"
 #include "cairn/core/json_read.h"
 #include "cairn/core/output_file.h"
-#include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
-#include "cairn/reasoning/support_graph_io.h"
+#include "cairn/pipeline/pipeline.h"
 #include "option_checks.h"
 
 namespace cairn::cli {
@@ -59,20 +57,27 @@ void Progress::done() {
   if (tty_ && total_ > 0) std::cerr << "\n";
 }
 
+pipeline::PipelineOptions pipelineOptions(const std::string& labels, int iterations, int samples,
+                                          std::uint64_t seed, int threads) {
+  pipeline::PipelineOptions options;
+  options.load.labels = labelSchemeFromString(labels);
+  options.fit.iterations = iterations;
+  options.fit.seed = seed;
+  options.fit.threads = threads;
+  options.graph.samples = samples;
+  options.graph.seed = seed;
+  options.graph.threads = threads;
+  return options;
+}
+
 ProbabilisticScene fitPcd(const std::string& path, const std::string& labels, int iterations,
                           std::uint64_t seed, int threads) {
-  SceneLoadOptions load;
-  load.labels = labelSchemeFromString(labels);
-  const PointCloudScene cloud = loadScene(path, load);
-  FitterOptions fit;
-  fit.iterations = iterations;
-  fit.seed = seed;
-  fit.threads = threads;
-  std::string why;
-  if (!fit.isValid(&why)) throw InputError("fitter options: " + why);
+  const pipeline::PipelineOptions options =
+      pipelineOptions(labels, iterations, SupportGraphOptions{}.samples, seed, threads);
+  const PointCloudScene cloud = pipeline::loadCloud(path, options);
   Progress progress("fitting " + std::to_string(cloud.objects.size()) + " objects",
                     static_cast<int>(cloud.objects.size()));
-  ProbabilisticScene scene = fitScene(cloud, fit, nullptr, [&](const ObjectFitSummary& s) {
+  ProbabilisticScene scene = pipeline::fit(cloud, options, nullptr, [&](const ObjectFitSummary& s) {
     progress.step("object " + std::to_string(s.id));
   });
   progress.done();
@@ -93,32 +98,13 @@ void requireFitted(const ProbabilisticScene& scene, const std::string& what) {
 
 SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
                               int samples, std::uint64_t seed, int threads) {
-  const std::string ext = lowerExtension(path);
-  SupportGraphOptions options;
-  options.samples = samples;
-  options.seed = seed;
-  options.threads = threads;
-  std::string why;
-  if (!options.isValid(&why)) throw InputError("support graph options: " + why);
-  if (ext == ".json") {
-    const nlohmann::json j = readJsonFile(path);
-    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
-    try {
-      if (format == SupportGraph::kFormat) return supportGraphFromJson(j);
-      throwInputErrorUnless(format == ProbabilisticScene::kFormat,
-                            "neither a support graph (" + std::string(SupportGraph::kFormat) +
-                                ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
-                                ")");
-      return estimateSupportGraphWithProgress(probabilisticSceneFromJson(j), options);
-    } catch (const InputError& e) {
-      throw InputError(path + ": " + e.what());
-    }
-  }
-  throwInputErrorUnless(ext == ".pcd", path +
-                                           ": expected a .pcd cloud, a support graph .json or a "
-                                           "probabilistic scene .json");
-  return estimateSupportGraphWithProgress(fitPcd(path, labels, iterations, seed, threads),
-                                          options);
+  pipeline::PipelineOptions options = pipelineOptions(labels, iterations, samples, seed, threads);
+  Progress progress("support graph: m = " + std::to_string(samples) + " samples", samples);
+  options.graph.progress = [&](int, int) { progress.step(); };
+  SupportGraph graph = pipeline::loadSupportGraph(path, options);
+  progress.done();
+  requireFitted(graph.scene, path);
+  return graph;
 }
 
 SupportGraph estimateSupportGraphWithProgress(const ProbabilisticScene& scene,

@@ -23,6 +23,7 @@
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
 #include "cairn/perception/segmentation.h"
+#include "cairn/pipeline/pipeline.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_graph.h"
 #include "cairn/report/eval_page.h"
@@ -226,7 +227,7 @@ int runEval(const EvalArgs& args) {
   segment_load.labels = LabelScheme::kNone;
   segment_load.segmentation.method = segmentationMethodFromString(args.segmenter);
   std::string load_why;
-  throwInputErrorUnless(segment_load.isValid(&load_why), "segmentation options: " + load_why);
+  if (!segment_load.isValid(&load_why)) throw InputError("segmentation options: " + load_why);
   const SupportGroundTruth truth = supportGroundTruthFromJson(readJsonFile(args.gt));
   const auto files = indexPcdFiles(args.dataset);
 
@@ -242,12 +243,11 @@ int runEval(const EvalArgs& args) {
   }
   throwInputErrorUnless(!todo.empty(), args.gt + ": no scene to evaluate");
 
-  SceneLoadOptions load;
-  FitterOptions fit;
-  fit.iterations = args.iterations;
-  fit.seed = args.seed;
+  // Labelled clouds: mosd labels; fitting and sampling share --seed.
+  const pipeline::PipelineOptions stages =
+      pipelineOptions("mosd", args.iterations, args.samples, args.seed, 0);
   std::string why;
-  if (!fit.isValid(&why)) throw InputError("fitter options: " + why);
+  if (!stages.isValid(&why)) throw InputError(why);
 
   SceneLoadOptions truth_load;  // --segment: the labelled objects the segments are matched to
   truth_load.min_object_points = 0;
@@ -266,7 +266,7 @@ int runEval(const EvalArgs& args) {
     std::optional<PointCloudScene> cloud_scene;
     std::map<int, int> segment_to_object;
     if (!args.segment) {
-      cloud_scene = loadScene(path, load);
+      cloud_scene = pipeline::loadCloud(path, stages);
     } else {
       const PointCloud cloud = readPcd(path);
       const PointCloudScene truth_scene = makeScene(cloud, path, truth_load);
@@ -299,17 +299,14 @@ int runEval(const EvalArgs& args) {
       }
     }
     std::optional<ProbabilisticScene> scene;
-    if (cloud_scene) scene = fitScene(*cloud_scene, fit);
+    if (cloud_scene) scene = pipeline::fit(*cloud_scene, stages);
     if (page) page->addScene(*t, cloud_scene ? &*cloud_scene : nullptr);
     for (const auto& m : methods) {
       SupportProbabilities p;
       if (scene) {
         SupportGraph graph;
         if (m == "prob") {
-          SupportGraphOptions g;
-          g.samples = args.samples;
-          g.seed = args.seed;
-          graph = estimateSupportGraph(*scene, g);
+          graph = pipeline::graph(*scene, stages);
         } else {
           SupportAnalysisOptions a;
           a.method =

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   cairn::cli::addReplayCommand(app, runner);
   cairn::cli::addCheckPlanCommand(app, runner);
   cairn::cli::addReportCommand(app, runner);
+  cairn::cli::addTrialCommand(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

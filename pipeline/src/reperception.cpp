@@ -1,0 +1,98 @@
+#include "cairn/pipeline/reperception.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "cairn/core/error.h"
+#include "cairn/perception/depth_image.h"
+#include "cairn/pipeline/pipeline.h"
+
+namespace cairn::pipeline {
+namespace {
+
+/// Nearly the same pixels, and nearly all common pixels' depths within the noise bound.
+bool unchanged(const ObjectPoints& now, const ObjectPoints& before, const ReperceptionOptions& o) {
+  std::map<std::int64_t, float> depth_before;
+  for (std::size_t i = 0; i < before.points.size(); ++i) {
+    if (before.pixel[i] < 0) return false;  // unorganized: no pixel to compare by
+    depth_before[before.pixel[i]] = before.points[i].z();
+  }
+  std::size_t common = 0, agree = 0;
+  for (std::size_t i = 0; i < now.points.size(); ++i) {
+    const auto it = depth_before.find(now.pixel[i]);
+    if (it == depth_before.end()) continue;
+    ++common;
+    const double z0 = it->second, z1 = now.points[i].z();
+    const double bound =
+        o.noise_sigmas * std::sqrt(2.0) * kinectAxialNoise(z0) + 2.0 * o.quantization_k * z0 * z0;
+    agree += std::abs(z1 - z0) <= bound ? 1 : 0;
+  }
+  const std::size_t all = now.points.size() + before.points.size() - common;
+  return all > 0 && static_cast<double>(common) >= o.min_pixel_overlap * static_cast<double>(all) &&
+         static_cast<double>(agree) >= o.min_depth_agreement * static_cast<double>(common);
+}
+
+}  // namespace
+
+bool ReperceptionOptions::isValid(std::string* why) const {
+  if (!(noise_sigmas > 0.0) || !std::isfinite(noise_sigmas)) {
+    if (why) *why = "noise_sigmas must be positive and finite";
+    return false;
+  }
+  if (!(min_pixel_overlap > 0.0 && min_pixel_overlap <= 1.0) ||
+      !(min_depth_agreement > 0.0 && min_depth_agreement <= 1.0)) {
+    if (why) *why = "min_pixel_overlap and min_depth_agreement must be in (0, 1]";
+    return false;
+  }
+  if (!(quantization_k >= 0.0) || !std::isfinite(quantization_k)) {
+    if (why) *why = "quantization_k must be >= 0 and finite";
+    return false;
+  }
+  return true;
+}
+
+ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& previous_cloud,
+                         const ProbabilisticScene& previous, const PipelineOptions& options,
+                         const ReperceptionOptions& reuse, ReperceptionReport* report) {
+  std::string why;
+  if (!reuse.isValid(&why)) throw InputError("reperception options: " + why);
+  std::map<int, const ObjectPoints*> before;
+  for (const ObjectPoints& o : previous_cloud.objects) before[o.id] = &o;
+  std::map<int, const ObjectDistribution*> fitted;
+  for (const ObjectDistribution& o : previous.objects) fitted[o.id] = &o;
+
+  ReperceptionReport r;
+  PointCloudScene todo = cloud;  // the whole cloud (free space); only changed objects to fit
+  todo.objects.clear();
+  std::map<int, ObjectDistribution> result;
+  for (const ObjectPoints& o : cloud.objects) {
+    const auto b = before.find(o.id);
+    const auto f = fitted.find(o.id);
+    if (b != before.end() && f != fitted.end() && unchanged(o, *b->second, reuse)) {
+      result[o.id] = *f->second;
+      r.kept.push_back(o.id);
+    } else {
+      todo.objects.push_back(o);
+      r.refitted.push_back(o.id);
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  ProbabilisticScene out;
+  if (todo.objects.empty()) {
+    out.source = cloud.source;
+    out.table = cloud.table;
+    out.gravity = cloud.gravity;
+  } else {
+    out = fit(todo, options);
+  }
+  r.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (ObjectDistribution& o : out.objects) result[o.id] = std::move(o);
+  out.objects.clear();
+  for (auto& [id, o] : result) out.objects.push_back(std::move(o));
+  if (report) *report = std::move(r);
+  return out;
+}
+
+}  // namespace cairn::pipeline
