@@ -1,7 +1,8 @@
 // Support analysis speed: one deterministic analysis (steq, steq-sp) and the probabilistic
 // support graph against the number of objects (2-32) and samples m (10-1000), on synthetic
 // clutter; and one 16-object mOSD complex scene end to end (load -> fit -> graph) with the time
-// per stage. Goal: 16 objects, m = 1000 in <= 150 ms on 2 cores.
+// per stage. Goal: 16 objects, m = 1000 in <= 150 ms on 2 cores. BM_MosdGraphPosteriors: the
+// graph stage of the paper's posterior against the standing-scene one on the same scene.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -249,6 +250,63 @@ BENCHMARK(BM_MosdEndToEnd)
     ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Iterations(3);
+
+/// The support graph stage on mOSD test57 (m = 1000, 2 threads): the paper's posterior (prob,
+/// today's algorithm) and the standing-scene posterior (prob-rest) alternated in each iteration
+/// on the same fitted scene, with their wall and CPU times and the ratio rest / paper (goal
+/// <= 1.5). prob-rest's draws and acceptance are reported too.
+void BM_MosdGraphPosteriors(benchmark::State& state) {
+  const std::string path = std::string(CAIRN_SHARED_DIR) + "/datasets/mosd/test/test57.pcd";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("dataset not found: " + path).c_str());
+    return;
+  }
+  cairn::FitterOptions fit;
+  fit.threads = 2;
+  const cairn::ProbabilisticScene p =
+      cairn::fitScene(cairn::loadScene(path, cairn::SceneLoadOptions{}), fit);
+  cairn::SupportGraphOptions paper;
+  paper.samples = static_cast<int>(state.range(0));
+  paper.threads = 2;
+  paper.standing = false;
+  cairn::SupportGraphOptions rest = paper;
+  rest.standing = true;
+  // Untimed first pass of each (as BM_MosdEndToEnd: the process has run the stage before).
+  benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, paper).edges.data());
+  benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, rest).edges.data());
+  double paper_ms = 0, rest_ms = 0, paper_cpu = 0, rest_cpu = 0;
+  int drawn = 0, stood = 0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    double c0 = processCpuMs();
+    benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, paper).edges.data());
+    paper_ms += millisecondsSince(t0);
+    paper_cpu += processCpuMs() - c0;
+    t0 = std::chrono::steady_clock::now();
+    c0 = processCpuMs();
+    const cairn::SupportGraph g = cairn::estimateSupportGraph(p, rest);
+    rest_ms += millisecondsSince(t0);
+    rest_cpu += processCpuMs() - c0;
+    drawn = g.drawn;
+    stood = g.stood;
+    benchmark::DoNotOptimize(g.edges.data());
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["paper_ms"] = paper_ms / n;
+  state.counters["rest_ms"] = rest_ms / n;
+  state.counters["paper_cpu_ms"] = paper_cpu / n;
+  state.counters["rest_cpu_ms"] = rest_cpu / n;
+  state.counters["ratio_wall"] = rest_ms / paper_ms;
+  state.counters["ratio_cpu"] = rest_cpu / paper_cpu;
+  state.counters["drawn"] = drawn;
+  state.counters["stood"] = stood;
+}
+BENCHMARK(BM_MosdGraphPosteriors)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(5);
 
 }  // namespace
 

@@ -10,6 +10,7 @@ add_library(cairn_reasoning
   src/lp_certificate.cpp
   src/support_analysis.cpp
   src/sample_edge_sets.cpp
+  src/standing.cpp
   src/support_graph.cpp
   src/support_graph_io.cpp
   src/support_mapping.cpp

@@ -21,7 +21,7 @@ import math
 import os
 import sys
 
-METHODS = ["steq", "steq-sp", "prob"]
+METHODS = ["steq", "steq-sp", "prob", "prob-rest"]
 
 
 def rotation(q):  # (w, x, y, z) -> 3x3 rows

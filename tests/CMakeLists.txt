@@ -76,3 +76,5 @@ cairn_add_test(dds_security_test SOURCES dds/security_test.cpp dds/process_harne
 add_dependencies(dds_security_test cairn-perception cairn-reasoning cairn-planner)
 cairn_add_test(dds_bringup_security_test SOURCES dds/bringup_security_test.cpp dds/process_harness.cpp LIBS cairn::dds cairn::synthetic)
 add_dependencies(dds_bringup_security_test cairn)
+cairn_add_test(standing_test SOURCES reasoning/standing_test.cpp LIBS cairn::reasoning cairn::synthetic cairn_test_support)
+target_include_directories(standing_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)

@@ -21,7 +21,7 @@ namespace {
 struct AnalyzeArgs {
   std::string scene;
   std::string labels = "mosd";
-  std::string method = "prob";
+  std::string method = defaultPosterior();
   int samples = SupportGraphOptions{}.samples;
   std::uint64_t seed = 1;
   int threads = 0;
@@ -83,10 +83,11 @@ void printRelation(const SupportRelation& r) {
 }
 
 int runAnalyze(const AnalyzeArgs& args) {
-  const bool prob = args.method == "prob";
+  const bool prob = args.method == "prob" || args.method == "prob-rest";
   const auto method = supportMethodFromString(args.method);
   throwInputErrorUnless(prob || method.has_value(),
-                        "--method: unknown method \"" + args.method + "\" (steq, steq-sp, prob)");
+                        "--method: unknown method \"" + args.method +
+                            "\" (steq, steq-sp, prob, prob-rest)");
   throwInputErrorUnless(args.samples >= 1, "-m must be at least 1");
   throwInputErrorUnless(args.threads >= 0, "--threads must be >= 0");
   const ProbabilisticScene scene = loadProbabilisticScene(args);
@@ -100,6 +101,7 @@ int runAnalyze(const AnalyzeArgs& args) {
     options.samples = args.samples;
     options.seed = args.seed;
     options.threads = args.threads;
+    options.standing = standingPosterior(args.method);
     options.analysis = analysisOptions(args);
     graph = estimateSupportGraph(scene, options);
   } else {
@@ -113,6 +115,12 @@ int runAnalyze(const AnalyzeArgs& args) {
   if (prob)
     std::cout << " (" << toString(graph.method) << " on m = " << graph.samples << " samples, seed "
               << graph.seed << ")";
+  if (prob && graph.standing)
+    std::cout << "\nstanding: " << graph.stood << " of " << graph.drawn << " drawn scenes stand"
+              << " (acceptance " << std::fixed << std::setprecision(3) << graph.acceptance()
+              << ", effective samples " << std::setprecision(1) << graph.effectiveSampleSize()
+              << (graph.conditioned ? "" : "; NOT conditioned: no drawn scene stands") << ")";
+  std::cout.unsetf(std::ios::fixed);
   std::cout << "\n\n"
             << std::left << std::setw(12) << "supporter" << std::setw(12) << "supported"
             << "P\n";
@@ -136,12 +144,15 @@ void addAnalyzeCommand(CLI::App& app, Runner& runner) {
   CLI::App* cmd = app.add_subcommand(
       "analyze",
       "Support relations of one scene: steq / steq-sp on the classic RANSAC result, or the "
-      "probabilistic support graph (prob) over the fitted distributions.");
+      "probabilistic support graph over the fitted distributions: prob (the paper's, "
+      "P(SUPP | cloud)) or prob-rest (conditioned on the scene standing, P(SUPP | cloud, at "
+      "rest)).");
   cmd->add_option("scene", args->scene,
                   "SCENE.pcd (labelled cloud) or SCENE.json "
                   "(cairn-probabilistic-scene/1)")
       ->required();
-  cmd->add_option("--method", args->method, "steq, steq-sp or prob")->capture_default_str();
+  cmd->add_option("--method", args->method, "steq, steq-sp, prob or prob-rest")
+      ->capture_default_str();
   cmd->add_option("-m,--samples", args->samples, "prob: number of sampled scenes")
       ->capture_default_str();
   cmd->add_option("--labels", args->labels,

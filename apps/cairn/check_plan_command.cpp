@@ -36,6 +36,7 @@ struct CheckPlanArgs {
   std::int64_t scene_seq = -1;  // --log: check the schedule of this scene sequence
   bool physics = false;
   int samples = checker::PlanCheckOptions{}.samples;
+  std::string method = defaultPosterior();
   int physics_samples = -1;
   std::uint64_t seed = checker::PlanCheckOptions{}.seed;
   double epsilon = checker::PlanCheckOptions{}.epsilon;
@@ -109,6 +110,7 @@ int runCheckPlan(const CheckPlanArgs& args) {
 
   checker::PlanCheckOptions options;
   options.samples = args.samples;
+  options.standing = standingPosterior(args.method);
   options.seed = args.seed;
   options.epsilon = args.epsilon;
   options.threads = args.threads;
@@ -201,6 +203,11 @@ void addCheckPlanCommand(CLI::App& app, Runner& runner) {
                   "--log: check the latest schedule of this scene sequence");
   cmd->add_flag("--physics", args->physics, "also simulate the removals in Bullet (slow)");
   cmd->add_option("-m,--samples", args->samples, "M: sampled scenes for risk and physics")
+      ->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "posterior of the samples: prob (the paper's) or prob-rest (the draws that "
+                  "stand)")
+      ->check(CLI::IsMember({"prob", "prob-rest"}))
       ->capture_default_str();
   cmd->add_option("--physics-samples", args->physics_samples,
                   "samples simulated in Bullet (-1: M)")

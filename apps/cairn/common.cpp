@@ -93,10 +93,21 @@ void requireFitted(const ProbabilisticScene& scene, const std::string& what) {
   throwInputErrorUnless(any_fit, what + ": no object could be fitted");
 }
 
+bool standingPosterior(const std::string& name, const std::string& option) {
+  if (name == "prob-rest") return true;
+  throwInputErrorUnless(name == "prob", option + ": unknown posterior \"" + name +
+                                            "\" (prob: the paper's, prob-rest: conditioned "
+                                            "on the scene standing)");
+  return false;
+}
+
+std::string defaultPosterior() { return SupportGraphOptions{}.standing ? "prob-rest" : "prob"; }
+
 SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
-                              int samples, std::uint64_t seed, int threads) {
+                              int samples, std::uint64_t seed, int threads, bool standing) {
   const std::string ext = std::filesystem::path(path).extension().string();
   SupportGraphOptions options;
+  options.standing = standing;
   options.samples = samples;
   options.seed = seed;
   options.threads = threads;

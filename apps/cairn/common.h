@@ -54,7 +54,14 @@ ProbabilisticScene fitPcd(const std::string& path, const std::string& labels, in
 /// @throws InputError naming `path` for an unknown extension or format, an unusable file, or
 ///         invalid options.
 SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
-                              int samples, std::uint64_t seed, int threads);
+                              int samples, std::uint64_t seed, int threads,
+                              bool standing = SupportGraphOptions{}.standing);
+
+/// The probabilistic posteriors by name: "prob" (the paper's) false, "prob-rest" (conditioned
+/// on the scene standing) true. @throws InputError naming `option` for another name.
+bool standingPosterior(const std::string& name, const std::string& option = "--method");
+/// The name of the default posterior ("prob-rest" or "prob", SupportGraphOptions::standing).
+std::string defaultPosterior();
 
 /// "1,2,5" ("-" when empty): object ids in a table cell or a message.
 std::string idList(const std::vector<int>& ids);

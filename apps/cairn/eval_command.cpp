@@ -44,7 +44,28 @@ struct EvalArgs {
   double min_fraction = 0.1;       // over/under-segmentation share (with --segment)
 };
 
-const std::vector<std::string> kAllMethods = {"steq", "steq-sp", "prob"};
+const std::vector<std::string> kAllMethods = {"steq", "steq-sp", "prob", "prob-rest"};
+
+// The standing-scene posterior's draws over the evaluated scenes (prob-rest).
+struct StandingTally {
+  int scenes = 0;
+  int none_stood = 0;  // scenes answered unconditioned
+  long long drawn = 0, stood = 0;
+  double min_ess = -1.0, sum_acceptance = 0.0;
+  std::string none_names;
+  void add(const std::string& name, const SupportGraph& g) {
+    ++scenes;
+    drawn += g.drawn;
+    stood += g.stood;
+    sum_acceptance += g.acceptance();
+    const double ess = g.effectiveSampleSize();
+    if (min_ess < 0.0 || ess < min_ess) min_ess = ess;
+    if (!g.conditioned) {
+      ++none_stood;
+      none_names += (none_names.empty() ? "" : ", ") + name;
+    }
+  }
+};
 
 // Scores of one method: overall and per category, each with and without the table's pairs.
 struct MethodScores {
@@ -212,7 +233,8 @@ int runEval(const EvalArgs& args) {
       break;
     }
     throwInputErrorUnless(std::find(kAllMethods.begin(), kAllMethods.end(), m) != kAllMethods.end(),
-                          "--method: unknown method \"" + m + "\" (steq, steq-sp, prob, all)");
+                          "--method: unknown method \"" + m +
+                              "\" (steq, steq-sp, prob, prob-rest, all)");
     if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
   }
   throwInputErrorUnless(args.samples >= 1, "-m must be at least 1");
@@ -251,6 +273,7 @@ int runEval(const EvalArgs& args) {
   std::map<std::string, MethodScores> scores;
   for (const auto& m : methods) scores[m];
   SegmentationTally seg_tally;
+  StandingTally standing;
   std::string first_failure;
   nlohmann::json scene_json = nlohmann::json::object();
   Progress progress("eval", static_cast<int>(todo.size()));
@@ -298,11 +321,20 @@ int runEval(const EvalArgs& args) {
       SupportProbabilities p;
       if (scene) {
         SupportGraph graph;
-        if (m == "prob") {
+        if (m == "prob" || m == "prob-rest") {
           SupportGraphOptions g;
           g.samples = args.samples;
           g.seed = args.seed;
+          g.standing = m == "prob-rest";
           graph = estimateSupportGraph(*scene, g);
+          if (g.standing) {
+            standing.add(t->name, graph);
+            sj["standing"] = {{"drawn", graph.drawn},
+                              {"stood", graph.stood},
+                              {"acceptance", graph.acceptance()},
+                              {"effective_samples", graph.effectiveSampleSize()},
+                              {"conditioned", graph.conditioned}};
+          }
         } else {
           SupportAnalysisOptions a;
           a.method =
@@ -328,6 +360,17 @@ int runEval(const EvalArgs& args) {
   throwInputErrorUnless(!args.segment || seg_tally.failed_scenes < seg_tally.scenes,
                         "no scene could be segmented (first: " + first_failure + ")");
   printTable(methods, scores);
+  if (standing.scenes > 0) {
+    std::cout << "\nprob-rest, scenes that stand: " << standing.stood << " of " << standing.drawn
+              << " drawn scenes stood over " << standing.scenes << " scenes (mean acceptance "
+              << fmt(standing.sum_acceptance / standing.scenes) << ", smallest effective sample "
+              << "size " << fmt(standing.min_ess) << ")";
+    if (standing.none_stood > 0) {
+      std::cout << "; no drawn scene stood in " << standing.none_stood
+                << " (answered unconditioned: " << standing.none_names << ")";
+    }
+    std::cout << "\n";
+  }
   if (args.segment) printSegmentation(args, seg_tally, methods);
 
   if (!args.json.empty()) {

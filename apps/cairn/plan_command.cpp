@@ -32,6 +32,7 @@ struct PlanArgs {
   double epsilon = RemovalPlannerOptions{}.epsilon;
   int hands = RemovalPlannerOptions{}.hands;
   int samples = SupportGraphOptions{}.samples;
+  std::string method = defaultPosterior();
   std::uint64_t seed = 1;
   int threads = 0;
   int iterations = FitterOptions{}.iterations;
@@ -98,7 +99,8 @@ int runPlan(const PlanArgs& args) {
                         "--target 1: the table cannot be retrieved (object ids start at 2)");
 
   const SupportGraph graph = loadSupportGraph(args.input, args.labels, args.iterations,
-                                              args.samples, args.seed, args.threads);
+                                              args.samples, args.seed, args.threads,
+                                              standingPosterior(args.method));
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
   const RemovalTask task =
       args.target < 0 ? RemovalTask::clear() : RemovalTask::retrieve(args.target);
@@ -166,6 +168,11 @@ void addPlanCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--epsilon", args->epsilon, "per-step risk bound in [0, 1]")
       ->capture_default_str();
   cmd->add_option("--hands", args->hands, "hands: one removes, the others may brace (1: none)")
+      ->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "posterior of a graph estimated here: prob (the paper's) or prob-rest "
+                  "(conditioned on the scene standing)")
+      ->check(CLI::IsMember({"prob", "prob-rest"}))
       ->capture_default_str();
   cmd->add_option("-m,--samples", args->samples,
                   "sampled scenes of the support graph (.pcd / scene .json)")

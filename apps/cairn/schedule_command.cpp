@@ -33,6 +33,7 @@ struct ScheduleArgs {
   std::string plan;  // removal plan JSON to use instead of planning
   double epsilon = RemovalPlannerOptions{}.epsilon;
   int samples = SupportGraphOptions{}.samples;
+  std::string method = defaultPosterior();
   int threads = 0;
   int iterations = FitterOptions{}.iterations;
   std::string planner = planner::MotionPlannerOptions{}.planner;
@@ -96,7 +97,8 @@ int runSchedule(const ScheduleArgs& args) {
   if (!inflation.isValid(&why)) throw InputError("--sigma: " + why);
 
   const SupportGraph graph = loadSupportGraph(args.input, args.labels, args.iterations,
-                                              args.samples, args.seed, args.threads);
+                                              args.samples, args.seed, args.threads,
+                                              standingPosterior(args.method));
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
   if (args.target >= 0) {
@@ -162,6 +164,11 @@ void addScheduleCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--plan", args->plan,
                   "use this removal plan (cairn-removal-plan/1 JSON) instead of planning one");
   cmd->add_option("--epsilon", args->epsilon, "per-step risk bound of the removal plan")
+      ->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "posterior of a graph estimated here: prob (the paper's) or prob-rest "
+                  "(conditioned on the scene standing)")
+      ->check(CLI::IsMember({"prob", "prob-rest"}))
       ->capture_default_str();
   cmd->add_option("-m,--samples", args->samples,
                   "sampled scenes of the support graph (.pcd / scene .json)")

@@ -33,7 +33,11 @@ std::string PlanCheckReport::text() const {
   std::ostringstream out;
   out << "plan check of " << (source.empty() ? "the schedule" : source) << ": " << steps.size()
       << " removal step" << (steps.size() == 1 ? "" : "s") << ", M = " << samples
-      << " sampled scenes (seed " << seed << "), epsilon " << fixed(epsilon, 3) << "\n"
+      << " sampled scenes (seed " << seed << (standing ? ", standing: " + std::to_string(stood) +
+                                                          " of " + std::to_string(drawn) +
+                                                          " draws stood"
+                                                    : std::string(", paper's posterior"))
+      << "), epsilon " << fixed(epsilon, 3) << "\n"
       << "paths checked every " << fixed(max_translation_step * 1000.0, 1) << " mm / "
       << fixed(max_rotation_step / kDegree, 1) << " deg (no hand point moves more than "
       << fixed(sweep_bound * 1000.0, 1) << " mm between checks), " << poses_checked
@@ -81,6 +85,11 @@ std::string PlanCheckReport::text() const {
     if (!any) out << "\n";
     any = true;
     out << "schedule: " << p << "\n";
+  }
+  for (const std::string& w : warnings) {
+    if (!any) out << "\n";
+    any = true;
+    out << "warning: " << w << "\n";
   }
   out << "\nverdict: " << (safe ? "SAFE" : "UNSAFE");
   if (!safe) out << " - first failure: " << first_failure;
@@ -138,9 +147,13 @@ nlohmann::json toJson(const PlanCheckReport& r) {
           {"first_failing_step", r.first_failing_step},
           {"first_failure", r.first_failure},
           {"problems", r.problems},
+          {"warnings", r.warnings},
           {"options",
            {{"samples", r.samples},
             {"seed", r.seed},
+            {"standing", r.standing},
+            {"drawn", r.drawn},
+            {"stood", r.stood},
             {"epsilon", r.epsilon},
             {"physics", r.physics},
             {"physics_samples", r.physics_samples},

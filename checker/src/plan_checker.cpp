@@ -16,6 +16,7 @@
 #include "cairn/core/random.h"
 #include "cairn/planner/pose_path.h"
 #include "cairn/reasoning/equilibrium_model.h"
+#include "cairn/reasoning/support_graph.h"
 
 namespace cairn::checker {
 namespace {
@@ -158,12 +159,23 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
   // 2. Risk.
   const auto tr = Clock::now();
   progress("risk", 0, 1);
+  // The support graph's samples (plan_check_options.h): with `standing`, the draws that stand.
+  SupportGraphOptions sampling;
+  sampling.samples = options.samples;
+  sampling.seed = options.seed;
+  sampling.threads = options.threads;
+  sampling.standing = options.standing;
+  sampling.analysis.contact = options.contact;
+  sampling.analysis.equilibrium = options.equilibrium;
+  const SupportGraph graph = estimateSupportGraph(scene, sampling);
+  report.samples = graph.samples;
+  report.standing = graph.standing;
+  report.drawn = graph.drawn;
+  report.stood = graph.stood;
+  for (const std::string& w : graph.warnings) report.warnings.push_back("sampling: " + w);
   std::vector<Scene> samples;
-  samples.reserve(options.samples);
-  for (int i = 0; i < options.samples; ++i) {
-    Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(i)));
-    samples.push_back(scene.sample(rng));
-  }
+  samples.reserve(static_cast<std::size_t>(graph.samples));
+  for (int i = 0; i < graph.samples; ++i) samples.push_back(graph.sampleScene(i));
   const EquilibriumModel model(samples, options.contact, options.equilibrium, options.threads);
   const ScheduleRisk risk = scheduleRisk(model, steps, options.epsilon);
   report.risk_time = secondsSince(tr);
@@ -185,7 +197,7 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
       std::sort(held.begin(), held.end());
       events.push_back({held, steps.final_releases, -1, steps.held_at_end});
     }
-    const int simulated = std::min(options.physicsSamples(), options.samples);
+    const int simulated = std::min(options.physicsSamples(), static_cast<int>(samples.size()));
     for (int i = 0; i < simulated; ++i) {
       synthetic::SettleSummary summary;
       const Scene settled = synthetic::settle(samples[i], options.physics_options, &summary);

@@ -711,11 +711,13 @@ std::vector<HiddenExtent> hiddenExtents(const Primitive& p,
     const double d = freeExtension(faces[i], observed, limit, depth, o, near, bounds, &stop);
     if (d <= 1e-4) continue;
     // Contact: a face pointing up or down whose range ends at the table or at another object's
-    // volume within the snap distance (see HiddenExtent).
+    // volume within the snap distance; surface: the same beyond it (see HiddenExtent).
     const bool vertical = std::abs(faces[i].n.dot(table.normal)) >= 0.5;
     const bool at_surface =
         stop == Stop::kObstacle || (stop == Stop::kLimit && to_table <= o.max_extension);
-    hidden.push_back(HiddenExtent{faces[i].n, d, vertical && at_surface && d <= o.snap_distance});
+    const bool ends_at_surface = vertical && at_surface;
+    hidden.push_back(HiddenExtent{faces[i].n, d, ends_at_surface && d <= o.snap_distance,
+                                  ends_at_surface && d > o.snap_distance});
   }
   return hidden;
 }

@@ -165,8 +165,9 @@ Eigen::VectorXd drawState(const TypeGaussian& g, const Square<N>& factor, Rng& r
 
 PrimitiveDistribution::PrimitiveDistribution(
     const std::array<double, kPrimitiveTypeCount>& type_probability,
-    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g)
-    : p_(type_probability), g_(std::move(g)) {
+    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g,
+    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> reach)
+    : p_(type_probability), g_(std::move(g)), reach_(std::move(reach)) {
   // Error messages are built only on failure: received graphs construct many distributions.
   double sum = 0.0;
   for (int t = 0; t < kPrimitiveTypeCount; ++t) {
@@ -212,6 +213,29 @@ PrimitiveDistribution::PrimitiveDistribution(
         break;
     }
   }
+  for (int t = 0; t < kPrimitiveTypeCount; ++t) {
+    if (!reach_[t]) continue;
+    const PrimitiveType type = static_cast<PrimitiveType>(t);
+    auto fail = [&](const std::string& what) {
+      throw InputError("the " + typeName(t) + " reach " + what);
+    };
+    if (!g_[t]) fail("Gaussian has no Gaussian of its type");
+    TypeGaussian& gauss = *reach_[t];
+    if (gauss.type != type) fail("Gaussian has another type");
+    const int n = stateDimension(type);
+    if (gauss.mean.size() != n || gauss.covariance.rows() != n || gauss.covariance.cols() != n)
+      fail("Gaussian's mean / covariance do not have " + std::to_string(n) + " dimensions");
+    switch (type) {
+      case PrimitiveType::kBox:
+        checkAndFactor<10>(gauss, &reach_chol_box_, fail);
+        break;
+      case PrimitiveType::kCylinder:
+        checkAndFactor<8>(gauss, &reach_chol_cylinder_, fail);
+        break;
+      case PrimitiveType::kSphere:
+        fail("Gaussian is not allowed (spheres have no hidden faces)");
+    }
+  }
 }
 
 PrimitiveType PrimitiveDistribution::mostLikelyType() const {
@@ -232,7 +256,7 @@ Primitive PrimitiveDistribution::mean(PrimitiveType type) const {
   return Primitive::fromState(type, g->mean);
 }
 
-Primitive PrimitiveDistribution::sample(Rng& rng) const {
+int PrimitiveDistribution::drawType(Rng& rng) const {
   if (empty()) throw std::logic_error("PrimitiveDistribution::sample: empty distribution");
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double u = uniform(rng);
@@ -246,18 +270,38 @@ Primitive PrimitiveDistribution::sample(Rng& rng) const {
     }
   }
   while (p_[type] == 0.0 && type > 0) --type;  // round-off at the top end
-  return sample(static_cast<PrimitiveType>(type), rng);
+  return type;
+}
+
+Primitive PrimitiveDistribution::sample(Rng& rng) const {
+  const int type = drawType(rng);
+  return drawFrom(static_cast<PrimitiveType>(type), false, rng);
+}
+
+Primitive PrimitiveDistribution::sample(Rng& rng, bool reach) const {
+  if (!reach) return sample(rng);
+  const int type = drawType(rng);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const bool use_reach = uniform(rng) < kReachPrior && reach_[type].has_value();
+  return drawFrom(static_cast<PrimitiveType>(type), use_reach, rng);
 }
 
 Primitive PrimitiveDistribution::sample(PrimitiveType type, Rng& rng) const {
+  return drawFrom(type, false, rng);
+}
+
+Primitive PrimitiveDistribution::drawFrom(PrimitiveType type, bool reach, Rng& rng) const {
   const int t = static_cast<int>(type);
-  const auto& g = g_[t];
+  const auto& g = reach ? reach_[t] : g_[t];
   if (!g)
     throw std::logic_error(std::string("PrimitiveDistribution::sample: no ") + toString(type) +
                            " Gaussian");
-  Eigen::VectorXd x = type == PrimitiveType::kBox        ? drawState<10>(*g, chol_box_, rng)
-                      : type == PrimitiveType::kCylinder ? drawState<8>(*g, chol_cylinder_, rng)
-                                                         : drawState<4>(*g, chol_sphere_, rng);
+  Eigen::VectorXd x =
+      type == PrimitiveType::kBox
+          ? drawState<10>(*g, reach ? reach_chol_box_ : chol_box_, rng)
+      : type == PrimitiveType::kCylinder
+          ? drawState<8>(*g, reach ? reach_chol_cylinder_ : chol_cylinder_, rng)
+          : drawState<4>(*g, chol_sphere_, rng);
   for (Eigen::Index i = firstSizeIndex(type); i < x.size(); ++i)
     x[i] = std::max(std::abs(x[i]), kMinimumSampledSize);
   // A rotation / axis drawn (improbably) at the origin: fall back to the mean's.

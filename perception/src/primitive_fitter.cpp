@@ -388,7 +388,7 @@ ObjectDistribution finishObject(const ObjectPoints& object, ObjectRun& run, cons
   if (run.problem.empty()) {
     const ExtentOptions eo = extentOptions(options);
     std::array<double, kPrimitiveTypeCount> p{};
-    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians;
+    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians, reach;
     for (int t = 0; t < kPrimitiveTypeCount; ++t) {
       const std::vector<Hypothesis>& hyps = run.hypotheses[t];
       if (hyps.empty()) continue;
@@ -405,10 +405,15 @@ ObjectDistribution finishObject(const ObjectPoints& object, ObjectRun& run, cons
         kept_w.push_back(w[j]);
       }
       sum.weighted[t] = static_cast<int>(kept.size());
-      gaussians[t] =
-          internal::weightedGaussian(static_cast<PrimitiveType>(t), kept, kept_w, run.up);
+      const PrimitiveType type = static_cast<PrimitiveType>(t);
+      gaussians[t] = internal::weightedGaussian(type, kept, kept_w, run.up);
+      const bool surfaces = std::any_of(kept.begin(), kept.end(), [](const Hypothesis& h) {
+        return std::any_of(h.hidden.begin(), h.hidden.end(),
+                           [](const HiddenExtent& e) { return e.surface; });
+      });
+      if (surfaces) reach[t] = internal::weightedGaussian(type, kept, kept_w, run.up, true);
     }
-    result.distribution = PrimitiveDistribution(p, gaussians);
+    result.distribution = PrimitiveDistribution(p, gaussians, reach);
     if (const Hypothesis* best = mostInliers(run)) {
       result.best = internal::canonical(best->primitive, run.up);
     }

@@ -49,6 +49,12 @@ nlohmann::json objectToJson(const ObjectDistribution& o) {
         {"covariance", toJson(Eigen::MatrixXd(g->covariance))},
         {"mean_primitive", toJson(Primitive::fromState(type, g->mean))},
     };
+    if (const auto& r = d.reachGaussian(type)) {
+      types[toString(type)]["reach"] = {
+          {"mean", toJson(r->mean)},
+          {"covariance", toJson(Eigen::MatrixXd(r->covariance))},
+      };
+    }
   }
   j["type_probability"] = p;
   j["types"] = types;
@@ -73,7 +79,7 @@ ObjectDistribution objectFromJson(const nlohmann::json& j, const std::string& wh
   const nlohmann::json& types = jsonField(j, "types", where);
   if (!types.is_object()) throw InputError(where + " types is not a JSON object");
   std::array<double, kPrimitiveTypeCount> prob{};
-  std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians;
+  std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians, reach;
   for (int t = 0; t < kPrimitiveTypeCount; ++t) {
     const PrimitiveType type = static_cast<PrimitiveType>(t);
     const std::string name = toString(type);
@@ -90,10 +96,18 @@ ObjectDistribution objectFromJson(const nlohmann::json& j, const std::string& wh
         finiteNumber(jsonField(g, "effective_samples", gw), gw + " effective_samples");
     gauss.mean = vectorFromJson(jsonField(g, "mean", gw), gw + " mean", n);
     gauss.covariance = matrixFromJson(jsonField(g, "covariance", gw), gw + " covariance", n, n);
+    if (g.contains("reach")) {  // optional (written since the standing-scene model)
+      const nlohmann::json& r = g["reach"];
+      const std::string rw = gw + " reach";
+      TypeGaussian alt = gauss;
+      alt.mean = vectorFromJson(jsonField(r, "mean", rw), rw + " mean", n);
+      alt.covariance = matrixFromJson(jsonField(r, "covariance", rw), rw + " covariance", n, n);
+      reach[t] = std::move(alt);
+    }
     gaussians[t] = gauss;
   }
   try {
-    o.distribution = PrimitiveDistribution(prob, gaussians);
+    o.distribution = PrimitiveDistribution(prob, gaussians, reach);
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }
@@ -109,13 +123,15 @@ ObjectDistribution objectFromJson(const nlohmann::json& j, const std::string& wh
 
 }  // namespace
 
-Scene ProbabilisticScene::sample(Rng& rng) const {
+Scene ProbabilisticScene::sample(Rng& rng) const { return sample(rng, false); }
+
+Scene ProbabilisticScene::sample(Rng& rng, bool reach) const {
   Scene s;
   s.table = table;
   s.gravity = gravity;
   s.objects.reserve(objects.size());  // once per sampled scene, m of them per graph
   for (const ObjectDistribution& o : objects)
-    if (o.fit) s.objects.push_back(SceneObject{o.id, o.distribution.sample(rng)});
+    if (o.fit) s.objects.push_back(SceneObject{o.id, o.distribution.sample(rng, reach)});
   return s;
 }
 

@@ -109,7 +109,8 @@ Eigen::VectorXd varianceFloor(PrimitiveType type) {
 }
 
 TypeGaussian weightedGaussian(PrimitiveType type, const std::vector<Hypothesis>& hypotheses,
-                              const std::vector<double>& weights, const Eigen::Vector3d& up) {
+                              const std::vector<double>& weights, const Eigen::Vector3d& up,
+                              bool reach_surfaces) {
   if (hypotheses.empty() || hypotheses.size() != weights.size())
     throw std::logic_error("weightedGaussian: no hypotheses or mismatched weights");
   const int dim = stateDimension(type);
@@ -150,7 +151,7 @@ TypeGaussian weightedGaussian(PrimitiveType type, const std::vector<Hypothesis>&
           continue;
         }
         const double m = e.max_extension;
-        if (e.contact) {  // the face reaches the surface it touches
+        if (e.contact || (reach_surfaces && e.surface)) {  // the face reaches the surface
           x[j] += J * m;
           continue;
         }

@@ -45,8 +45,12 @@ Eigen::VectorXd varianceFloor(PrimitiveType type);
 /// closed form). The mean's quaternion / axis is normalized; the covariance is symmetrized, its
 /// negative eigenvalues (round-off) clipped and varianceFloor(type) added.
 /// `weights` are non-negative, not all zero (normalized here); `hypotheses` all have `type`.
+/// `reach_surfaces`: the hidden faces whose range ends at a surface beyond the snap distance
+/// (HiddenExtent::surface) reach it, like contact faces (the reach alternative); otherwise they
+/// spread uniformly like the other hidden faces.
 /// @throws std::logic_error when the inputs are empty, of different sizes or of other types.
 TypeGaussian weightedGaussian(PrimitiveType type, const std::vector<Hypothesis>& hypotheses,
-                              const std::vector<double>& weights, const Eigen::Vector3d& up);
+                              const std::vector<double>& weights, const Eigen::Vector3d& up,
+                              bool reach_surfaces = false);
 
 }  // namespace cairn::internal

@@ -274,6 +274,14 @@ class Analysis {
     }
     const int hood = options_.neighborhood;
     if (options_.report_motionless) solveFull({}, -1);
+    // check_rest: every object outside its polygon needs its equilibrium (at_rest), also those
+    // without a top-down candidate (only bottom supporters touch them).
+    std::vector<int> rest_checked;
+    if (options_.check_rest && !options_.report_motionless) {
+      for (size_t i = 0; i < n; ++i) {
+        if (rel_.objects[i].outside_support_polygon) rest_checked.push_back(scene_.objects[i].id);
+      }
+    }
     // Step 3: B's equilibrium in the scene (one LP over all candidates' neighbourhoods), then
     // one removal LP per supporter A for its candidates B that are motionless.
     if (options_.verify_bottom_up) {
@@ -281,7 +289,10 @@ class Analysis {
         tested.push_back({{e.supporter, e.supported}, SupportEdge::Kind::kBottomUp});
       }
     }
-    if (tested.empty()) return;
+    if (tested.empty()) {
+      if (!rest_checked.empty()) solveFull(rest_checked, hood);
+      return;
+    }
     // In (A, B) order, one entry per pair: the last added (a bottom-up edge over a candidate).
     std::stable_sort(tested.begin(), tested.end(),
                      [](const Tested& x, const Tested& y) { return x.first < y.first; });
@@ -295,6 +306,7 @@ class Analysis {
       std::vector<int> checked;
       checked.reserve(tested.size());
       for (const Tested& t : tested) checked.push_back(t.first.second);
+      checked.insert(checked.end(), rest_checked.begin(), rest_checked.end());
       std::sort(checked.begin(), checked.end());
       checked.erase(std::unique(checked.begin(), checked.end()), checked.end());
       solveFull(checked, hood, /*report=*/!options_.report_motionless);
@@ -324,6 +336,21 @@ class Analysis {
     }
   }
 
+  // ObjectSupport::at_rest (the definition is in standing.h).
+  void decideAtRest(ObjectSupport* s) const {
+    if (s->fixed) {
+      s->at_rest_known = s->at_rest = true;
+    } else if (s->floating) {
+      s->at_rest_known = true;
+      s->at_rest = false;
+    } else if (options_.method == SupportMethod::kSupportPolygon && !s->outside_support_polygon) {
+      s->at_rest_known = s->at_rest = true;
+    } else if (s->motionless_known) {
+      s->at_rest_known = true;
+      s->at_rest = s->motionless;
+    }
+  }
+
   void finish() {
     std::sort(edges_.begin(), edges_.end());
     std::vector<int> supported;
@@ -331,6 +358,7 @@ class Analysis {
     std::sort(supported.begin(), supported.end());
     rel_.edges = std::move(edges_);
     for (auto& s : rel_.objects) {
+      decideAtRest(&s);
       if (s.fixed) continue;
       s.unsupported = !std::binary_search(supported.begin(), supported.end(), s.id);
       if (s.floating) {

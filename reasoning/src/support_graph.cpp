@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include "cairn/core/error.h"
+#include "cairn/reasoning/standing.h"
 
 namespace cairn {
 namespace {
@@ -21,6 +23,7 @@ struct SampleOutcome {
   std::vector<std::pair<int, int>> edges;
   bool failed = false;
   bool lp_failed = false;
+  bool stands = false;  // standing posterior: every object at rest (standing.h)
   std::string problem;
 };
 
@@ -87,6 +90,9 @@ void checkSceneFrame(const ProbabilisticScene& scene) {
 
 bool SupportGraphOptions::isValid(std::string* why) const {
   if (samples < 1) return fail(why, "support graph samples (m) must be >= 1");
+  if (!(max_draws >= 1.0 && max_draws <= 1000.0)) {
+    return fail(why, "support graph max_draws must be in [1, 1000] (a multiple of samples)");
+  }
   if (threads < 0) return fail(why, "support graph threads must be >= 0");
   return analysis.isValid(why);
 }
@@ -122,9 +128,85 @@ Scene SupportGraph::sampleScene(int i) const {
   throwInputErrorUnless(i >= 0 && i < samples, "sample index " + std::to_string(i) +
                                                    " is out of range [0, " +
                                                    std::to_string(samples) + ")");
-  Rng rng(splitSeed(seed, static_cast<std::uint64_t>(i)));
-  return scene.sample(rng);
+  Rng rng(splitSeed(seed, static_cast<std::uint64_t>(drawOf(i))));
+  return scene.sample(rng, standing);
 }
+
+std::vector<double> SupportGraph::sampleWeights() const {
+  // A failed sample has no edges (and a graph with failures says how many).
+  const int n = static_cast<int>(sample_edges.size());
+  std::vector<bool> failed(static_cast<std::size_t>(n), false);
+  int analysed = n;
+  if (failed_samples > 0 && !objects.empty()) {
+    for (int i = 0; i < n; ++i) {
+      failed[i] = sample_edges[i].empty();
+      analysed -= failed[i] ? 1 : 0;
+    }
+  }
+  std::vector<double> w;
+  if (analysed <= 0) return w;
+  w.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) w.push_back(failed[i] ? 0.0 : 1.0 / analysed);
+  return w;
+}
+
+double SupportGraph::effectiveSampleSize() const {
+  double sum = 0.0, sum2 = 0.0;
+  for (double w : sampleWeights()) sum += w, sum2 += w * w;
+  return sum2 > 0.0 ? sum * sum / sum2 : 0.0;
+}
+
+std::string SupportGraph::methodName() const {
+  if (!probabilistic) return toString(method);
+  return standing ? "prob-rest" : "prob";
+}
+
+namespace {
+
+// Analyses draws [from, to) into outcomes[from, to) on `threads` threads (draw i uses
+// splitSeed(seed, i): the outcomes do not depend on the thread count).
+void analyseDraws(const ProbabilisticScene& scene, const SupportGraphOptions& options,
+                  const SupportAnalysisOptions& analysis, int from, int to,
+                  std::vector<SampleOutcome>* outcomes) {
+  std::atomic<int> next{from};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (int i = next++; i < to; i = next++) {
+      SampleOutcome& out = (*outcomes)[i];
+      try {
+        Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(i)));
+        const Scene sample = scene.sample(rng, options.standing);
+        const SupportRelation r = analyzeSupport(sample, analysis);
+        out.edges = edgePairs(r);
+        out.lp_failed = r.lp_status != EquilibriumStatus::kOk;
+        out.stands = options.standing && sceneStands(r);
+      } catch (const InputError& e) {
+        out.failed = true;
+        out.problem = e.what();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = to;
+      }
+    }
+  };
+  const int count = to - from;
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min(threads, count));
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    pool.reserve(threads);
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
 
 SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
                                   const SupportGraphOptions& options) {
@@ -135,8 +217,8 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   graph.scene = scene;
   graph.probabilistic = true;
   graph.method = options.method;
-  graph.samples = options.samples;
   graph.seed = options.seed;
+  graph.standing = options.standing;
   for (const auto& o : scene.objects) {
     if (o.fit) graph.objects.push_back(o.id);
   }
@@ -145,6 +227,7 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   SupportAnalysisOptions analysis = options.analysis;
   analysis.method = options.method;
   analysis.report_motionless = false;
+  analysis.check_rest = options.standing;
   analysis.equilibrium.verdicts_only = true;  // the samples keep only their edges
   // One cache of LP bases for all samples, on every thread: a structure one thread met decides
   // the other's LPs too (test57, m = 1000, 2 threads: CLP ran 1074 times with a cache per
@@ -152,53 +235,57 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   if (!analysis.equilibrium.basis_cache) analysis.equilibrium.basis_cache = makeLpBasisCache();
 
   const int m = options.samples;
-  std::vector<SampleOutcome> outcomes(m);
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (int i = next++; i < m; i = next++) {
-      SampleOutcome& out = outcomes[i];
-      try {
-        Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(i)));
-        const Scene sample = scene.sample(rng);
-        const SupportRelation r = analyzeSupport(sample, analysis);
-        out.edges = edgePairs(r);
-        out.lp_failed = r.lp_status != EquilibriumStatus::kOk;
-      } catch (const InputError& e) {
-        out.failed = true;
-        out.problem = e.what();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = m;
-      }
+  std::vector<SampleOutcome> outcomes;
+  // The draws: m, then (standing) rounds sized by the acceptance so far until m stand or the
+  // budget is spent.
+  const int budget = options.standing
+                         ? std::max(m, static_cast<int>(std::min(
+                                           std::ceil(options.max_draws * m), 2147483647.0)))
+                         : m;
+  int drawn = 0, stood = 0;
+  while (drawn < budget && (drawn == 0 || (options.standing && stood < m))) {
+    int round = m;
+    if (drawn > 0) {  // expected draws for the rest, at the acceptance so far (at least 1 %)
+      const double rate = std::max(0.01, static_cast<double>(stood) / drawn);
+      round = static_cast<int>(std::min<double>(std::ceil((m - stood) / rate), budget - drawn));
     }
-  };
-  int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min(threads, m));
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    pool.reserve(threads);
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
+    round = std::max(1, std::min(round, budget - drawn));
+    outcomes.resize(static_cast<std::size_t>(drawn + round));
+    analyseDraws(scene, options, analysis, drawn, drawn + round, &outcomes);
+    for (int i = drawn; i < drawn + round; ++i) stood += outcomes[i].stands ? 1 : 0;
+    drawn += round;
   }
-  if (error) std::rethrow_exception(error);
+  graph.drawn = drawn;
+  graph.stood = stood;
+
+  // The samples kept: the first m that stand (standing, when some stands), else the first m.
+  std::vector<int> kept;
+  graph.conditioned = options.standing && stood > 0;
+  for (int i = 0; i < drawn && static_cast<int>(kept.size()) < m; ++i) {
+    if (!graph.conditioned || outcomes[i].stands) kept.push_back(i);
+  }
+  graph.samples = static_cast<int>(kept.size());
+  if (options.standing) graph.sample_draws = kept;
 
   std::map<std::pair<int, int>, int> counts;
   std::string first_problem;
-  for (auto& out : outcomes) {
-    if (out.failed) {
-      ++graph.failed_samples;
-      if (first_problem.empty()) first_problem = out.problem;
+  int failed_draws = 0;
+  for (int i = 0; i < drawn; ++i) {
+    if (outcomes[i].failed) {
+      ++failed_draws;
+      if (first_problem.empty()) first_problem = outcomes[i].problem;
     }
+  }
+  std::vector<SampleOutcome> samples;
+  samples.reserve(kept.size());
+  for (int i : kept) {
+    SampleOutcome& out = outcomes[i];
+    if (out.failed) ++graph.failed_samples;
     if (out.lp_failed) ++graph.lp_failures;
     for (const auto& e : out.edges) ++counts[e];
+    samples.push_back(std::move(out));
   }
-  const int analysed = m - graph.failed_samples;
+  const int analysed = graph.samples - graph.failed_samples;
   for (const auto& [key, count] : counts) {
     SupportGraphEdge e;
     e.supporter = key.first;
@@ -207,14 +294,27 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
     e.probability = analysed > 0 ? static_cast<double>(count) / analysed : 0.0;
     graph.edges.push_back(e);
   }
-  recordSampleEdges(outcomes, &graph);
-  if (graph.failed_samples > 0) {
-    graph.warnings.push_back(std::to_string(graph.failed_samples) + " of " + std::to_string(m) +
+  recordSampleEdges(samples, &graph);
+  if (failed_draws > 0) {
+    graph.warnings.push_back(std::to_string(failed_draws) + " of " + std::to_string(drawn) +
                              " samples could not be analysed (first: " + first_problem + ")");
   }
   if (graph.lp_failures > 0) {
     graph.warnings.push_back("an equilibrium LP failed in " + std::to_string(graph.lp_failures) +
-                             " of " + std::to_string(m) + " samples");
+                             " of " + std::to_string(graph.samples) + " samples");
+  }
+  if (options.standing && !graph.objects.empty()) {
+    if (stood == 0) {
+      graph.warnings.push_back("no sampled scene stands (0 of " + std::to_string(drawn) +
+                               " drawn): the probabilities are NOT conditioned on the scene "
+                               "standing (the unconditioned answer over the first " +
+                               std::to_string(graph.samples) + " draws)");
+    } else if (stood < m) {
+      graph.warnings.push_back("only " + std::to_string(stood) + " of " + std::to_string(drawn) +
+                               " sampled scenes stand (" + std::to_string(m) +
+                               " wanted): the probabilities rest on " + std::to_string(stood) +
+                               " samples");
+    }
   }
   if (graph.objects.empty()) graph.warnings.push_back("the scene has no fitted objects");
   return graph;

@@ -23,10 +23,6 @@ int integerIn(const nlohmann::json& j, const std::string& what, long long lo, lo
   return static_cast<int>(v);
 }
 
-std::string methodName(const SupportGraph& g) {
-  return g.probabilistic ? "prob" : toString(g.method);
-}
-
 std::string nodeName(int id) { return id == kTableId ? "table" : std::to_string(id); }
 
 }  // namespace
@@ -34,12 +30,20 @@ std::string nodeName(int id) { return id == kTableId ? "table" : std::to_string(
 nlohmann::json toJson(const SupportGraph& graph, bool include_samples) {
   nlohmann::json j;
   j["format"] = SupportGraph::kFormat;
-  j["method"] = methodName(graph);
+  j["method"] = graph.methodName();
   j["sample_method"] = toString(graph.method);
   j["samples"] = graph.samples;
   j["seed"] = graph.seed;
   j["failed_samples"] = graph.failed_samples;
   j["lp_failures"] = graph.lp_failures;
+  if (graph.standing) {
+    j["standing"] = {{"conditioned", graph.conditioned},
+                     {"drawn", graph.drawn},
+                     {"stood", graph.stood},
+                     {"acceptance", graph.acceptance()},
+                     {"effective_samples", graph.effectiveSampleSize()}};
+    j["sample_draws"] = graph.sample_draws;
+  }
   j["objects"] = graph.objects;
   j["scene"] = toJson(graph.scene);
   nlohmann::json edges = nlohmann::json::array();
@@ -78,12 +82,35 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
                                             sample_method.get<std::string>() + "\" is unknown");
   g.method = *sm;
   const std::string m = method.get<std::string>();
-  throwInputErrorUnless(m == "prob" || m == sample_method.get<std::string>(),
+  throwInputErrorUnless(m == "prob" || m == "prob-rest" || m == sample_method.get<std::string>(),
                         "support graph method \"" + m +
                             "\" is unknown or contradicts "
                             "sample_method");
-  g.probabilistic = m == "prob";
+  g.probabilistic = m == "prob" || m == "prob-rest";
+  g.standing = m == "prob-rest";
   g.samples = integerIn(field(j, "samples"), "samples", 1, 2147483647);
+  g.drawn = g.samples;
+  if (g.standing) {
+    const nlohmann::json& st = field(j, "standing");
+    throwInputErrorUnless(st.is_object(), "support graph standing is not a JSON object");
+    const nlohmann::json& conditioned = jsonField(st, "conditioned", "support graph standing");
+    throwInputErrorUnless(conditioned.is_boolean(),
+                          "support graph standing conditioned is not true/false");
+    g.conditioned = conditioned.get<bool>();
+    g.drawn = integerIn(jsonField(st, "drawn", "support graph standing"), "standing drawn",
+                        g.samples, 2147483647);
+    g.stood = integerIn(jsonField(st, "stood", "support graph standing"), "standing stood", 0,
+                        g.drawn);
+    const nlohmann::json& draws = field(j, "sample_draws");
+    throwInputErrorUnless(draws.is_array() && static_cast<int>(draws.size()) == g.samples,
+                          "support graph sample_draws must have one entry per sample");
+    int previous = -1;
+    for (const auto& d : draws) {
+      const int i = integerIn(d, "sample_draws entry", 0, g.drawn - 1);
+      throwInputErrorUnless(i > previous, "support graph sample_draws must be ascending");
+      g.sample_draws.push_back(previous = i);
+    }
+  }
   const nlohmann::json& seed = field(j, "seed");
   throwInputErrorUnless(
       seed.is_number_unsigned() || (seed.is_number_integer() && seed.get<long long>() >= 0),
@@ -177,7 +204,7 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
 std::string toDot(const SupportGraph& graph) {
   std::ostringstream out;
   out << "digraph support {\n";
-  out << "  // cairn support graph: method " << methodName(graph) << ", samples " << graph.samples
+  out << "  // cairn support graph: method " << graph.methodName() << ", samples " << graph.samples
       << ", seed " << graph.seed << "\n";
   out << "  rankdir=BT;\n  node [shape=ellipse];\n";
   out << "  \"table\" [shape=box, label=\"table\"];\n";

@@ -14,10 +14,13 @@
 /// set `hand_margin` to at least half of it to make the check conservative between poses.
 ///
 /// ## Monte Carlo
-/// `samples` scenes are drawn from the probabilistic scene, sample i with
-/// Rng(splitSeed(seed, i)) — the streams the support graph uses, so with the same seed the checker
-/// sees the very scenes the removal planner reasoned over. The same samples feed the physics
-/// check.
+/// The `samples` scenes are the support graph's (estimateSupportGraph with these samples, seed,
+/// contact and equilibrium options and `standing`): with `standing` the draws that stand
+/// (cairn/reasoning/standing.h: a draw in which some object cannot be at rest contradicts the
+/// observation), otherwise draws 0 .. samples-1 (the paper's posterior). With the same seed the
+/// checker so sees the very scenes the removal planner reasoned over. The same samples feed the
+/// physics check, which in addition leaves out the samples that collapse in Bullet before any
+/// removal (physics_collapse_distance).
 
 #include <cstdint>
 #include <functional>
@@ -27,6 +30,7 @@
 #include "cairn/planner/planning_scene.h"
 #include "cairn/reasoning/contact_detector.h"
 #include "cairn/reasoning/equilibrium_check.h"
+#include "cairn/reasoning/support_graph.h"
 #include "cairn/synthetic/physics.h"
 
 namespace cairn::checker {
@@ -55,8 +59,11 @@ struct CollisionCheckOptions {
 struct PlanCheckOptions {
   /// M: scenes sampled from the probabilistic scene (>= 1) for the risk and physics checks.
   int samples = 200;
-  /// Seed of the sample streams (sample i uses splitSeed(seed, i)).
+  /// Seed of the sample streams (draw i uses splitSeed(seed, i)).
   std::uint64_t seed = 1;
+  /// The standing-scene posterior (prob-rest, cairn/reasoning/support_graph.h); false: the
+  /// paper's (prob). The support graph's default.
+  bool standing = SupportGraphOptions{}.standing;
   /// Per-step risk bound in [0, 1]: a removal is safe when its estimated risk <= epsilon.
   double epsilon = 0.1;
   /// Worker threads for the contact search of the samples (0: all cores); results do not

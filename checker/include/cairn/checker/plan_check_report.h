@@ -104,7 +104,10 @@ struct PlanCheckReport {
 
   std::string source;  ///< the scene's source
   // Options as used.
-  int samples = 0;
+  int samples = 0;  ///< the samples checked (standing: the draws that stood, at most M)
+  bool standing = false;  ///< the standing-scene posterior (plan_check_options.h)
+  int drawn = 0;          ///< scenes drawn for the samples
+  int stood = 0;          ///< of those, the ones that stand (standing only)
   std::uint64_t seed = 0;
   double epsilon = 0.0;
   bool physics = false;
@@ -122,6 +125,9 @@ struct PlanCheckReport {
   /// Schedule-level problems: not complete (an unplanned action), the task not achieved, a path
   /// problem outside every step.
   std::vector<std::string> problems;
+  /// What the verdict should be read with (e.g. no sampled scene stood: the risks are not
+  /// conditioned on the scene standing); they do not make the schedule unsafe.
+  std::vector<std::string> warnings;
   int physics_unsettled = 0;  ///< simulated samples that did not come to rest (not counted)
   /// Simulated samples in which something moved farther than physics_collapse_distance while
   /// settling, before any removal (not counted: the observed scene stands, so such a sample

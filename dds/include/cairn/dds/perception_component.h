@@ -53,7 +53,14 @@ struct PerceptionComponentOptions {
   PerceptionInput input;
   SceneLoadOptions scene;         ///< label scheme, table fit, gravity
   FitterOptions fitter;           ///< the modified RANSAC
-  SupportGraphOptions support;    ///< m, seed, method
+  /// m, seed, method. The paper's posterior (standing off): the wire format of the graph
+  /// (cairn_msgs/SupportGraph) carries neither the reach Gaussians nor the kept draws of the
+  /// standing-scene posterior, so a receiver could not regenerate its samples.
+  SupportGraphOptions support = [] {
+    SupportGraphOptions o;
+    o.standing = false;
+    return o;
+  }();
   /// First scene sequence number; 0: the start time in microseconds since the Unix epoch.
   std::uint64_t first_sequence = 0;
   /// Counters are logged every this many seconds (0: only at shutdown).

@@ -24,10 +24,16 @@ namespace cairn {
 /// the snap distance away, the face is taken to rest on / hold up that surface: hidden, because
 /// the surface it touches hides it. It then reaches the surface (`contact` true: the extent is
 /// exactly max_extension), as table contact does for the bottom of an object on the table.
+///
+/// Surface: the same kind of range (a face pointing up or down, ending at the table or another
+/// object's volume) longer than the snap distance. Whether such a face reaches the surface the
+/// points cannot tell; the distribution keeps both alternatives (PrimitiveDistribution's reach
+/// Gaussians) and the condition that the scene stands decides between them (support_graph.h).
 struct HiddenExtent {
   Eigen::Vector3d direction_C = Eigen::Vector3d::UnitZ();  ///< unit outward face normal, frame C
   double max_extension = 0.0;                              ///< m, >= 0
   bool contact = false;  ///< the face reaches a surface at max_extension (see above)
+  bool surface = false;  ///< the range ends at a surface farther than the snap distance
 };
 
 /// A fitted hypothesis. `primitive` spans the object's points (with a robust trim of the

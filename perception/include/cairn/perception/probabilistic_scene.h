@@ -37,6 +37,9 @@ struct ProbabilisticScene {
 
   /// A concrete scene with one sample per fitted object (unfit objects are left out).
   Scene sample(Rng& rng) const;
+  /// The same with the objects' reach alternatives when `reach` (PrimitiveDistribution::sample(
+  /// rng, reach)): the prior of the standing-scene model. sample(rng, false) is sample(rng).
+  Scene sample(Rng& rng, bool reach) const;
   /// The concrete scene of each fitted object's best hypothesis (the baselines' input).
   Scene bestScene() const;
   /// The concrete scene of each fitted object's most likely mean primitive.

@@ -74,6 +74,11 @@ struct SupportAnalysisOptions {
   /// steq-sp: also solve the full-scene LP for every object so that ObjectSupport::motionless
   /// is known for all (steq always does). The probabilistic graph turns this off.
   bool report_motionless = true;
+  /// Decide for every movable object whether it is at rest (ObjectSupport::at_rest,
+  /// cairn/reasoning/standing.h): steq-sp then also checks the equilibrium of the objects whose
+  /// centre of mass lies outside their support polygon and that have no top-down candidate
+  /// (steq knows every object's equilibrium anyway). The standing-scene graph turns this on.
+  bool check_rest = false;
   /// Objects held fixed (braced): treated like the table.
   std::vector<int> fixed;
 
@@ -110,6 +115,10 @@ struct ObjectSupport {
   double residual = 0.0;  ///< LP residual (fraction of the weight), when known
   /// steq-sp: the centre of mass lies outside the bottom-up support polygon.
   bool outside_support_polygon = false;
+  /// The object can be at rest in the scene as the method sees it (standing.h); known iff
+  /// `at_rest_known` (steq always; steq-sp with check_rest or report_motionless).
+  bool at_rest_known = false;
+  bool at_rest = false;
 };
 
 /// The result of one analysis.

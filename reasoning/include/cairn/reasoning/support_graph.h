@@ -1,11 +1,24 @@
 #pragma once
 /// @file
-/// The paper's probabilistic support graph: a Monte Carlo estimate of P(SUPP(A, B)).
+/// The probabilistic support graph: a Monte Carlo estimate of P(SUPP(A, B)).
 ///
-/// m concrete scenes are sampled from the probabilistic scene (sample i draws with
-/// Rng(splitSeed(seed, i)), so the result does not depend on the number of threads and any
-/// sample's scene can be regenerated); each is analysed deterministically (by default with
-/// steq-sp, support_analysis.h); P(SUPP(A, B)) = (samples with the edge) / (samples analysed).
+/// Two posteriors (SupportGraphOptions::standing):
+///  - "prob", the paper's: m concrete scenes are sampled from the probabilistic scene (draw i
+///    uses Rng(splitSeed(seed, i)), so the result does not depend on the number of threads and
+///    any sample's scene can be regenerated); each is analysed deterministically (by default
+///    with steq-sp, support_analysis.h); P(SUPP(A, B)) = (samples with the edge) / (samples
+///    analysed). This is P(SUPP | cloud).
+///  - "prob-rest", conditioned on the scene standing: P(SUPP | cloud, at rest). The scenes are
+///    drawn with the objects' reach alternatives (a face hidden up to a surface reaches it with
+///    prior probability PrimitiveDistribution::kReachPrior), and a draw in which some object is
+///    not at rest (standing.h) contradicts the observation and is rejected: the graph's samples
+///    are the first m draws that stand, each of weight 1/m (rejection sampling, so the
+///    probabilities are those of the conditioned distribution; the effective sample size is the
+///    number of samples kept). Draws are made in rounds until m stand or `max_draws` are spent
+///    (each round's size depends only on earlier rounds' outcomes: reproducible by seed and
+///    independent of the thread count). When fewer than m stand the graph has fewer samples and
+///    a warning; when none stands it warns and gives the unconditioned answer over the first m
+///    draws (`conditioned` false).
 /// The per-sample edge sets are kept (the removal planner reasons over them), flat, as indices
 /// into the graph's edge list (sample_edge_sets.h).
 
@@ -33,9 +46,15 @@ struct SupportGraphOptions {
   /// The deterministic analysis of each sample.
   SupportMethod method = SupportMethod::kSupportPolygon;
   /// Contact / equilibrium / polygon settings of each sample's analysis; its `method` is
-  /// replaced by `method` above, `report_motionless` is turned off and
-  /// `equilibrium.verdicts_only` on (the samples keep only their edges).
+  /// replaced by `method` above, `report_motionless` is turned off,
+  /// `equilibrium.verdicts_only` on (the samples keep only their edges) and `check_rest` set to
+  /// `standing`.
   SupportAnalysisOptions analysis;
+  /// The standing-scene posterior ("prob-rest", see the file comment) instead of the paper's.
+  /// The default, chosen by measurement on mOSD and the synthetic sets (README, Evaluation).
+  bool standing = true;
+  /// Standing posterior: the most scenes drawn, as a multiple of `samples` (>= 1).
+  double max_draws = 2.0;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
@@ -61,8 +80,19 @@ struct SupportGraph {
   /// scene (probabilities 0 or 1, `samples` = 1, see deterministicSupportGraph).
   bool probabilistic = true;
   SupportMethod method = SupportMethod::kSupportPolygon;  ///< analysis of each sample
-  int samples = 0;                                        ///< m
-  std::uint64_t seed = 0;                                 ///< seed of the sample streams
+  /// Samples kept (m; standing: the draws that stood, at most the m asked for).
+  int samples = 0;
+  std::uint64_t seed = 0;  ///< seed of the sample streams
+  /// The standing-scene posterior ("prob-rest"): the draws include the reach alternatives.
+  bool standing = false;
+  /// The probabilities are conditioned on the scene standing (false for "prob", and for
+  /// "prob-rest" when no draw stood).
+  bool conditioned = false;
+  int drawn = 0;  ///< scenes drawn and analysed (prob: = samples)
+  int stood = 0;  ///< of those, the ones that stand (prob: 0, not decided)
+  /// Per sample i, the draw it is (sample i was drawn with splitSeed(seed, sample_draws[i]));
+  /// empty when sample i is draw i.
+  std::vector<int> sample_draws;
   int failed_samples = 0;  ///< samples that could not be analysed (left out of P)
   int lp_failures = 0;     ///< samples in which some LP failed (still counted)
   /// Edges with count > 0, sorted by (supporter, supported).
@@ -86,6 +116,17 @@ struct SupportGraph {
   /// Regenerates sample i's concrete scene (probabilistic graphs only).
   /// @throws InputError if i is out of range or the graph is not probabilistic.
   Scene sampleScene(int i) const;
+  /// The draw index of sample i (see sample_draws).
+  int drawOf(int i) const { return sample_draws.empty() ? i : sample_draws[i]; }
+  /// stood / drawn, the share of the draws that stand (0 when nothing was drawn).
+  double acceptance() const { return drawn > 0 ? static_cast<double>(stood) / drawn : 0.0; }
+  /// Weight of each sample in the probabilities: 1 / (samples analysed) for every sample that
+  /// was analysed, 0 for a failed one; they sum to one (empty when nothing was analysed).
+  std::vector<double> sampleWeights() const;
+  /// Kish effective sample size (sum w)^2 / sum w^2 of sampleWeights().
+  double effectiveSampleSize() const;
+  /// "prob", "prob-rest", or the deterministic method's name.
+  std::string methodName() const;
 };
 
 /// The Monte Carlo estimate (see the file comment).

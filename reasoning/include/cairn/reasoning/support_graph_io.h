@@ -4,9 +4,14 @@
 ///
 /// JSON, format "cairn-support-graph/1":
 ///   {"format": "cairn-support-graph/1",
-///    "method": "prob" | "steq" | "steq-sp",   // prob: Monte Carlo over the distributions
+///    "method": "prob" | "prob-rest" | "steq" | "steq-sp",  // prob: Monte Carlo over the
+///                                             // distributions; prob-rest: conditioned on the
+///                                             // scene standing (support_graph.h)
 ///    "sample_method": "steq" | "steq-sp",     // the analysis of each sample
 ///    "samples": m, "seed": s (unsigned 64-bit), "failed_samples": n, "lp_failures": n,
+///    "standing": {"conditioned": bool, "drawn": N, "stood": K,   // prob-rest only
+///                 "acceptance": K / N, "effective_samples": E},
+///    "sample_draws": [draw index of each sample, ascending],      // prob-rest only
 ///    "objects": [ids],
 ///    "scene": <cairn-probabilistic-scene/1: table, gravity and the object distributions>,
 ///    "edges": [{"supporter": A, "supported": B, "p": P, "count": c}, ...],  // table: A = 1
@@ -15,6 +20,8 @@
 ///                                             // of "edges"; kept as indices into them)
 /// Graphviz DOT: one node per object ("table" for the table, drawn at the bottom), one edge
 /// supporter -> supported per edge with label p and pen width 0.5 + 4.5 p.
+/// Files written before prob-rest (no "standing") read as before; readers ignore fields they do
+/// not know.
 
 #include <nlohmann/json.hpp>
 #include <string>

@@ -1,0 +1,188 @@
+// The standing-scene posterior P(SUPP | cloud, at rest) (support_graph.h, standing.h): a box
+// hidden behind another with only its top visible stands on the table; a post whose top is
+// hidden under a plank reaches the plank; a scene in which nothing can stand warns and answers;
+// the weights are a probability; the graph does not depend on the thread count and reads back.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <numeric>
+#include <optional>
+
+#include "cairn/core/random.h"
+#include "cairn/perception/primitive_fitter.h"
+#include "cairn/perception/scene_loader.h"
+#include "cairn/reasoning/standing.h"
+#include "cairn/reasoning/support_graph.h"
+#include "cairn/reasoning/support_graph_io.h"
+#include "cairn/synthetic/camera.h"
+#include "cairn/synthetic/renderer.h"
+#include "cairn/synthetic/test_scenes.h"
+#include "reasoning/removal_scenes.h"
+#include "reasoning/scene_builders.h"
+#include "state_alignment.h"
+
+namespace cairn {
+namespace {
+
+using testing::addObject;
+using testing::makeBox;
+using testing::makeCylinder;
+
+// The standing posterior with m samples, or the paper's.
+SupportGraphOptions graphOptions(bool standing, int m, std::uint64_t seed = 5) {
+  SupportGraphOptions o;
+  o.standing = standing;
+  o.samples = m;
+  o.seed = seed;
+  return o;
+}
+
+// A box (id 3, 6 x 6 x 16 cm) behind a lower, wider box (id 2, 20 x 4 x 10 cm): from the
+// camera only the back box's top and upper 9 cm are visible, its lower 7 cm are hidden (more
+// than the 3 cm table snap distance), so where it ends below is open between its points and
+// the table.
+TEST(StandingPosterior, BoxHiddenBehindAnotherStandsOnTheTable) {
+  synthetic::SceneBuilder b;
+  const int front = b.addBoxOnTable({0.2, 0.04, 0.10}, 0.0, -0.05);
+  const int back = b.addBoxOnTable({0.06, 0.06, 0.16}, 0.0, 0.06);
+  const Eigen::Isometry3d X_WC =
+      synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.35), Eigen::Vector3d(0.0, 0.0, 0.08));
+  Rng rng(7);
+  PointCloud cloud = synthetic::renderScene(b.scene(), X_WC, synthetic::CameraIntrinsics{},
+                                            synthetic::RenderOptions{}, rng);
+  const PointCloudScene scene = makeScene(std::move(cloud), "hidden-behind", SceneLoadOptions{});
+  FitterOptions fit;
+  fit.seed = 3;
+  const ProbabilisticScene fitted = fitScene(scene, fit);
+  ASSERT_EQ(fitted.objects.size(), 2u);
+  for (const auto& o : fitted.objects) ASSERT_TRUE(o.fit) << o.id << ": " << o.problem;
+  EXPECT_TRUE(fitted.objects[1].distribution.hasReach()) << "the hidden bottom ends at the table";
+
+  const SupportGraph paper = estimateSupportGraph(fitted, graphOptions(false, 100));
+  const SupportGraph rest = estimateSupportGraph(fitted, graphOptions(true, 100));
+  EXPECT_GE(rest.probability(kTableId, back), 0.9)
+      << "paper's P = " << paper.probability(kTableId, back) << ", " << rest.stood << " of "
+      << rest.drawn << " draws stood";
+  EXPECT_GE(rest.probability(kTableId, front), 0.9);
+  EXPECT_LT(paper.probability(kTableId, back), 0.5) << "the case the condition is for";
+  EXPECT_TRUE(rest.conditioned);
+  EXPECT_EQ(rest.samples, 100);
+  EXPECT_GT(rest.drawn, rest.samples) << "some draws float and are rejected";
+}
+
+// Box (id 2) and post (id 3) carry a plank (id 4) at its two ends; the plank's centre of mass
+// lies between them, so without the post it tips. The post's top is hidden: its distribution is
+// built by the fitter's moments from a hypothesis 5 cm short of the plank whose hidden top may
+// extend up to the plank (a surface beyond the snap distance).
+ProbabilisticScene postUnderPlank() {
+  Scene s = testing::tableScene();
+  addObject(&s, 2, makeBox({-0.15, 0, 0.05}, {0.1, 0.1, 0.1}));
+  addObject(&s, 4, makeBox({0, 0, 0.11}, {0.4, 0.1, 0.02}));
+  ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
+  Hypothesis short_post;
+  short_post.primitive = makeCylinder({0.15, 0, 0.025}, Eigen::Vector3d::UnitZ(), 0.02, 0.05);
+  short_post.hidden = {HiddenExtent{Eigen::Vector3d::UnitZ(), 0.05, false, true}};
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g, reach;
+  const int cyl = static_cast<int>(PrimitiveType::kCylinder);
+  g[cyl] = internal::weightedGaussian(PrimitiveType::kCylinder, {short_post}, {1.0}, up);
+  reach[cyl] = internal::weightedGaussian(PrimitiveType::kCylinder, {short_post}, {1.0}, up, true);
+  ObjectDistribution post;
+  post.id = 3;
+  post.point_count = 300;
+  post.fit = true;
+  post.distribution = PrimitiveDistribution({0.0, 1.0, 0.0}, g, reach);
+  post.best = short_post.primitive;
+  p.objects.insert(p.objects.begin() + 1, post);
+  return p;
+}
+
+TEST(StandingPosterior, PostUnderAPlankReachesThePlank) {
+  const ProbabilisticScene p = postUnderPlank();
+  const SupportGraph paper = estimateSupportGraph(p, graphOptions(false, 100));
+  const SupportGraph rest = estimateSupportGraph(p, graphOptions(true, 100));
+  EXPECT_GE(rest.probability(3, 4), 0.9) << rest.stood << " of " << rest.drawn << " stood";
+  EXPECT_GE(rest.probability(2, 4), 0.9);
+  EXPECT_LT(paper.probability(3, 4), 0.5);
+  // The kept samples do stand, and in each the post reaches the plank.
+  SupportAnalysisOptions analysis;
+  analysis.check_rest = true;
+  for (int i = 0; i < rest.samples; i += 10) {
+    const Scene s = rest.sampleScene(i);
+    EXPECT_TRUE(sceneStands(analyzeSupport(s, analysis))) << "sample " << i;
+    const Cylinder* c = s.objects[1].primitive.cylinder();
+    ASSERT_NE(c, nullptr);
+    EXPECT_GT(c->center.z() + 0.5 * c->height, 0.09) << "sample " << i;
+  }
+}
+
+TEST(StandingPosterior, NoStandingSampleWarnsAndAnswersUnconditioned) {
+  Scene s = testing::tableScene();
+  addObject(&s, 2, makeBox({0, 0, 0.05}, {0.1, 0.1, 0.1}));
+  addObject(&s, 3, makeBox({0.3, 0, 0.25}, {0.1, 0.1, 0.1}));  // 20 cm above the table
+  const ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
+  SupportGraphOptions o = graphOptions(true, 20);
+  o.max_draws = 1.5;
+  const SupportGraph g = estimateSupportGraph(p, o);
+  EXPECT_FALSE(g.conditioned);
+  EXPECT_EQ(g.stood, 0);
+  EXPECT_EQ(g.drawn, 30);
+  EXPECT_EQ(g.samples, 20);
+  ASSERT_FALSE(g.warnings.empty());
+  bool warned = false;
+  for (const auto& w : g.warnings) warned |= w.find("no sampled scene stands") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_DOUBLE_EQ(g.probability(kTableId, 2), 1.0);
+  EXPECT_DOUBLE_EQ(g.probability(kTableId, 3), 0.0);
+  EXPECT_DOUBLE_EQ(g.effectiveSampleSize(), 20.0);
+  for (const auto& e : g.edges) EXPECT_TRUE(std::isfinite(e.probability));
+}
+
+TEST(StandingPosterior, WeightsSumToOneAndGiveTheProbabilities) {
+  const SupportGraph g = estimateSupportGraph(postUnderPlank(), graphOptions(true, 60));
+  const std::vector<double> w = g.sampleWeights();
+  ASSERT_EQ(static_cast<int>(w.size()), g.samples);
+  EXPECT_NEAR(std::accumulate(w.begin(), w.end(), 0.0), 1.0, 1e-12);
+  for (std::size_t k = 0; k < g.edges.size(); ++k) {
+    double p = 0.0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      for (std::uint32_t e : g.sample_edges[i]) p += e == k ? w[i] : 0.0;
+    }
+    EXPECT_NEAR(p, g.edges[k].probability, 1e-12) << "edge " << k;
+  }
+  EXPECT_NEAR(g.acceptance(), static_cast<double>(g.stood) / g.drawn, 1e-15);
+  EXPECT_GT(g.acceptance(), 0.2);
+  EXPECT_LT(g.acceptance(), 0.9);
+}
+
+TEST(StandingPosterior, SameSeedSameGraphOnOneAndTwoThreadsAndJsonRoundTrip) {
+  const ProbabilisticScene p = postUnderPlank();
+  SupportGraphOptions o = graphOptions(true, 50, 17);
+  o.threads = 1;
+  const SupportGraph one = estimateSupportGraph(p, o);
+  o.threads = 2;
+  const SupportGraph two = estimateSupportGraph(p, o);
+  EXPECT_EQ(toJson(one, true).dump(), toJson(two, true).dump());
+  EXPECT_GT(one.drawn, one.samples) << "more than one round of draws";
+
+  const SupportGraph back = supportGraphFromJson(toJson(one, true));
+  EXPECT_TRUE(back.standing);
+  EXPECT_EQ(back.sample_draws, one.sample_draws);
+  EXPECT_EQ(back.drawn, one.drawn);
+  EXPECT_EQ(back.stood, one.stood);
+  EXPECT_EQ(back.methodName(), "prob-rest");
+  for (int i : {0, one.samples - 1}) {
+    EXPECT_EQ(back.sampleScene(i).objects[1].primitive.state(),
+              one.sampleScene(i).objects[1].primitive.state());
+  }
+  // A graph written before the standing posterior (no "standing") reads as the paper's.
+  nlohmann::json old = toJson(estimateSupportGraph(p, graphOptions(false, 10)), true);
+  ASSERT_FALSE(old.contains("standing"));
+  const SupportGraph paper = supportGraphFromJson(old);
+  EXPECT_FALSE(paper.standing);
+  EXPECT_TRUE(paper.sample_draws.empty());
+  EXPECT_EQ(paper.methodName(), "prob");
+}
+
+}  // namespace
+}  // namespace cairn
