@@ -59,7 +59,7 @@ struct StandingTally {
     stood += g.stood;
     sum_acceptance += g.acceptance();
     const double ess = g.effectiveSampleSize();
-    if (min_ess < 0.0 || ess < min_ess) min_ess = ess;
+    if (g.conditioned && (min_ess < 0.0 || ess < min_ess)) min_ess = ess;
     if (!g.conditioned) {
       ++none_stood;
       none_names += (none_names.empty() ? "" : ", ") + name;
@@ -364,10 +364,10 @@ int runEval(const EvalArgs& args) {
     std::cout << "\nprob-rest, scenes that stand: " << standing.stood << " of " << standing.drawn
               << " drawn scenes stood over " << standing.scenes << " scenes (mean acceptance "
               << fmt(standing.sum_acceptance / standing.scenes) << ", smallest effective sample "
-              << "size " << fmt(standing.min_ess) << ")";
+              << "size " << fmt(standing.min_ess) << " where conditioned)";
     if (standing.none_stood > 0) {
-      std::cout << "; no drawn scene stood in " << standing.none_stood
-                << " (answered unconditioned: " << standing.none_names << ")";
+      std::cout << "; answered unconditioned (too few or no draws stood) in "
+                << standing.none_stood << ": " << standing.none_names;
     }
     std::cout << "\n";
   }

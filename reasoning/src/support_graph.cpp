@@ -23,7 +23,8 @@ struct SampleOutcome {
   std::vector<std::pair<int, int>> edges;
   bool failed = false;
   bool lp_failed = false;
-  bool stands = false;  // standing posterior: every object at rest (standing.h)
+  bool stands = false;         // standing posterior: every conditioned object at rest
+  std::vector<int> not_at_rest;  // standing posterior: the objects not at rest (standing.h)
   std::string problem;
 };
 
@@ -94,6 +95,9 @@ bool SupportGraphOptions::isValid(std::string* why) const {
     return fail(why, "support graph max_draws must be in [1, 1000] (a multiple of samples)");
   }
   if (threads < 0) return fail(why, "support graph threads must be >= 0");
+  if (min_effective_samples < 1) {
+    return fail(why, "support graph min_effective_samples must be >= 1");
+  }
   return analysis.isValid(why);
 }
 
@@ -129,7 +133,7 @@ Scene SupportGraph::sampleScene(int i) const {
                                                    " is out of range [0, " +
                                                    std::to_string(samples) + ")");
   Rng rng(splitSeed(seed, static_cast<std::uint64_t>(drawOf(i))));
-  return scene.sample(rng, standing);
+  return scene.sample(rng, conditioned);
 }
 
 std::vector<double> SupportGraph::sampleWeights() const {
@@ -165,8 +169,9 @@ namespace {
 
 // Analyses draws [from, to) into outcomes[from, to) on `threads` threads (draw i uses
 // splitSeed(seed, i): the outcomes do not depend on the thread count).
+// `reach`: draw with the reach alternatives (the standing model's prior).
 void analyseDraws(const ProbabilisticScene& scene, const SupportGraphOptions& options,
-                  const SupportAnalysisOptions& analysis, int from, int to,
+                  const SupportAnalysisOptions& analysis, bool reach, int from, int to,
                   std::vector<SampleOutcome>* outcomes) {
   std::atomic<int> next{from};
   std::exception_ptr error;
@@ -176,11 +181,11 @@ void analyseDraws(const ProbabilisticScene& scene, const SupportGraphOptions& op
       SampleOutcome& out = (*outcomes)[i];
       try {
         Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(i)));
-        const Scene sample = scene.sample(rng, options.standing);
+        const Scene sample = scene.sample(rng, reach);
         const SupportRelation r = analyzeSupport(sample, analysis);
         out.edges = edgePairs(r);
         out.lp_failed = r.lp_status != EquilibriumStatus::kOk;
-        out.stands = options.standing && sceneStands(r);
+        if (analysis.check_rest) out.not_at_rest = objectsNotAtRest(r);
       } catch (const InputError& e) {
         out.failed = true;
         out.problem = e.what();
@@ -237,11 +242,20 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   const int m = options.samples;
   std::vector<SampleOutcome> outcomes;
   // The draws: m, then (standing) rounds sized by the acceptance so far until m stand or the
-  // budget is spent.
+  // budget is spent. The condition leaves out the objects at rest in none of the first round's
+  // draws (standing.h); `stands` is decided once they are known.
   const int budget = options.standing
                          ? std::max(m, static_cast<int>(std::min(
                                            std::ceil(options.max_draws * m), 2147483647.0)))
                          : m;
+  std::vector<int> never_at_rest;  // ids, ascending
+  auto decide = [&](SampleOutcome& out) {
+    out.stands = !out.failed && std::all_of(out.not_at_rest.begin(), out.not_at_rest.end(),
+                                            [&](int id) {
+                                              return std::binary_search(never_at_rest.begin(),
+                                                                        never_at_rest.end(), id);
+                                            });
+  };
   int drawn = 0, stood = 0;
   while (drawn < budget && (drawn == 0 || (options.standing && stood < m))) {
     int round = m;
@@ -251,21 +265,48 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
     }
     round = std::max(1, std::min(round, budget - drawn));
     outcomes.resize(static_cast<std::size_t>(drawn + round));
-    analyseDraws(scene, options, analysis, drawn, drawn + round, &outcomes);
-    for (int i = drawn; i < drawn + round; ++i) stood += outcomes[i].stands ? 1 : 0;
+    analyseDraws(scene, options, analysis, options.standing, drawn, drawn + round, &outcomes);
+    if (options.standing && drawn == 0) {
+      std::map<int, int> not_at_rest;  // id -> draws in which it is not at rest
+      int analysed = 0;
+      for (const SampleOutcome& out : outcomes) {
+        if (out.failed) continue;
+        ++analysed;
+        for (int id : out.not_at_rest) ++not_at_rest[id];
+      }
+      for (const auto& [id, count] : not_at_rest) {
+        if (count == analysed) never_at_rest.push_back(id);
+      }
+    }
+    for (int i = drawn; i < drawn + round; ++i) {
+      if (options.standing) decide(outcomes[i]);
+      stood += outcomes[i].stands ? 1 : 0;
+    }
     drawn += round;
   }
   graph.drawn = drawn;
   graph.stood = stood;
 
-  // The samples kept: the first m that stand (standing, when some stands), else the first m.
+  // The samples kept: the first m that stand; without a standing draw (or for the paper's
+  // posterior) the paper's draws 0 .. m-1, the unconditioned answer.
   std::vector<int> kept;
-  graph.conditioned = options.standing && stood > 0;
-  for (int i = 0; i < drawn && static_cast<int>(kept.size()) < m; ++i) {
-    if (!graph.conditioned || outcomes[i].stands) kept.push_back(i);
+  // Nothing to condition on when no object can be at rest.
+  const bool some_can_rest = never_at_rest.size() < graph.objects.size();
+  const int enough = std::max(1, std::min(options.min_effective_samples, m));
+  graph.conditioned = options.standing && stood >= enough && some_can_rest;
+  if (graph.conditioned) {
+    for (int i = 0; i < drawn && static_cast<int>(kept.size()) < m; ++i) {
+      if (outcomes[i].stands) kept.push_back(i);
+    }
+    graph.sample_draws = kept;
+  } else {
+    if (options.standing) {
+      outcomes.resize(static_cast<std::size_t>(std::max(drawn, m)));
+      analyseDraws(scene, options, analysis, false, 0, m, &outcomes);
+    }
+    for (int i = 0; i < m; ++i) kept.push_back(i);
   }
   graph.samples = static_cast<int>(kept.size());
-  if (options.standing) graph.sample_draws = kept;
 
   std::map<std::pair<int, int>, int> counts;
   std::string first_problem;
@@ -304,12 +345,27 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
                              " of " + std::to_string(graph.samples) + " samples");
   }
   if (options.standing && !graph.objects.empty()) {
-    if (stood == 0) {
-      graph.warnings.push_back("no sampled scene stands (0 of " + std::to_string(drawn) +
-                               " drawn): the probabilities are NOT conditioned on the scene "
-                               "standing (the unconditioned answer over the first " +
-                               std::to_string(graph.samples) + " draws)");
-    } else if (stood < m) {
+    if (!never_at_rest.empty() && graph.conditioned) {
+      std::string ids;
+      for (int id : never_at_rest) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+      graph.warnings.push_back("object(s) " + ids + " at rest in none of the first " +
+                               std::to_string(m) +
+                               " draws: left out of the condition that the scene stands");
+    }
+    if (!graph.conditioned) {
+      graph.warnings.push_back(
+          std::string(!some_can_rest ? "no object is at rest in any of the first " +
+                                           std::to_string(m) + " draws"
+                      : stood == 0 ? "no sampled scene stands (0 of " + std::to_string(drawn) +
+                                         " drawn)"
+                                   : "only " + std::to_string(stood) + " of " +
+                                         std::to_string(drawn) +
+                                         " sampled scenes stand, fewer than " +
+                                         std::to_string(enough) + " effective samples") +
+          ": the probabilities are NOT conditioned on the scene standing (the paper's "
+          "unconditioned answer over " +
+          std::to_string(graph.samples) + " samples)");
+    } else if (stood < m) {  // conditioned on fewer samples than asked for
       graph.warnings.push_back("only " + std::to_string(stood) + " of " + std::to_string(drawn) +
                                " sampled scenes stand (" + std::to_string(m) +
                                " wanted): the probabilities rest on " + std::to_string(stood) +

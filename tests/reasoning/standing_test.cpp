@@ -116,26 +116,49 @@ TEST(StandingPosterior, PostUnderAPlankReachesThePlank) {
   }
 }
 
+bool hasWarning(const SupportGraph& g, const std::string& text) {
+  for (const auto& w : g.warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// Two boxes in the air, 20 cm above the table, one leaning on the other's side: no object is
+// at rest in any draw, so there is nothing to condition on.
 TEST(StandingPosterior, NoStandingSampleWarnsAndAnswersUnconditioned) {
   Scene s = testing::tableScene();
-  addObject(&s, 2, makeBox({0, 0, 0.05}, {0.1, 0.1, 0.1}));
-  addObject(&s, 3, makeBox({0.3, 0, 0.25}, {0.1, 0.1, 0.1}));  // 20 cm above the table
+  addObject(&s, 2, makeBox({0, 0, 0.25}, {0.1, 0.1, 0.1}));
+  addObject(&s, 3, makeBox({0.1, 0, 0.25}, {0.1, 0.1, 0.1}));
   const ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
   SupportGraphOptions o = graphOptions(true, 20);
-  o.max_draws = 1.5;
   const SupportGraph g = estimateSupportGraph(p, o);
   EXPECT_FALSE(g.conditioned);
-  EXPECT_EQ(g.stood, 0);
-  EXPECT_EQ(g.drawn, 30);
+  EXPECT_EQ(g.stood, 20) << "every draw stands once no object is left to condition on";
   EXPECT_EQ(g.samples, 20);
-  ASSERT_FALSE(g.warnings.empty());
-  bool warned = false;
-  for (const auto& w : g.warnings) warned |= w.find("no sampled scene stands") != std::string::npos;
-  EXPECT_TRUE(warned);
-  EXPECT_DOUBLE_EQ(g.probability(kTableId, 2), 1.0);
-  EXPECT_DOUBLE_EQ(g.probability(kTableId, 3), 0.0);
+  EXPECT_TRUE(hasWarning(g, "NOT conditioned")) << ::testing::PrintToString(g.warnings);
+  // The paper's answer over draws 0 .. 19.
+  SupportGraphOptions paper_options = graphOptions(false, 20);
+  const SupportGraph paper = estimateSupportGraph(p, paper_options);
+  EXPECT_EQ(toJson(g, true)["edges"].dump(), toJson(paper, true)["edges"].dump());
+  EXPECT_DOUBLE_EQ(g.probability(kTableId, 2), 0.0);
   EXPECT_DOUBLE_EQ(g.effectiveSampleSize(), 20.0);
   for (const auto& e : g.edges) EXPECT_TRUE(std::isfinite(e.probability));
+  EXPECT_EQ(g.sampleScene(3).objects[0].primitive.state(),
+            paper.sampleScene(3).objects[0].primitive.state());
+}
+
+// One box on the table and one in the air: the floating one is at rest in no draw and is left
+// out of the condition (with a warning); the rest is conditioned.
+TEST(StandingPosterior, AnObjectThatCanNeverRestIsLeftOutOfTheCondition) {
+  Scene s = testing::tableScene();
+  addObject(&s, 2, makeBox({0, 0, 0.05}, {0.1, 0.1, 0.1}));
+  addObject(&s, 3, makeBox({0.3, 0, 0.25}, {0.1, 0.1, 0.1}));
+  const SupportGraph g =
+      estimateSupportGraph(testing::nearlyCertain(s, 1e-3), graphOptions(true, 20));
+  EXPECT_TRUE(g.conditioned);
+  EXPECT_EQ(g.samples, 20);
+  EXPECT_TRUE(hasWarning(g, "left out of the condition")) << ::testing::PrintToString(g.warnings);
+  EXPECT_DOUBLE_EQ(g.probability(kTableId, 2), 1.0);
 }
 
 TEST(StandingPosterior, WeightsSumToOneAndGiveTheProbabilities) {

@@ -16,9 +16,12 @@
 ///    probabilities are those of the conditioned distribution; the effective sample size is the
 ///    number of samples kept). Draws are made in rounds until m stand or `max_draws` are spent
 ///    (each round's size depends only on earlier rounds' outcomes: reproducible by seed and
-///    independent of the thread count). When fewer than m stand the graph has fewer samples and
-///    a warning; when none stands it warns and gives the unconditioned answer over the first m
-///    draws (`conditioned` false).
+///    independent of the thread count). Objects at rest in none of the first m draws cannot be
+///    at rest under the model at all (a fit that contradicts the observation by itself): the
+///    condition leaves them out, with a warning. When fewer than m draws stand the graph has
+///    fewer samples and a warning; when fewer than `min_effective_samples` stand (or none, or
+///    no object can be at rest) it warns and gives the unconditioned answer, the paper's, over
+///    draws 0 .. m-1 (`conditioned` false).
 /// The per-sample edge sets are kept (the removal planner reasons over them), flat, as indices
 /// into the graph's edge list (sample_edge_sets.h).
 
@@ -55,6 +58,10 @@ struct SupportGraphOptions {
   bool standing = true;
   /// Standing posterior: the most scenes drawn, as a multiple of `samples` (>= 1).
   double max_draws = 2.0;
+  /// Standing posterior: fewer draws that stand than this (capped at `samples`) are too few for
+  /// an estimate (25: a binomial standard error of at most 0.1); the graph then warns and gives
+  /// the unconditioned answer.
+  int min_effective_samples = 25;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
