@@ -36,7 +36,7 @@ struct CheckPlanArgs {
   std::int64_t scene_seq = -1;  // --log: check the schedule of this scene sequence
   bool physics = false;
   int samples = checker::PlanCheckOptions{}.samples;
-  std::string method = defaultPosterior();
+  std::string method;  // empty: the posterior the input was planned with (see --method)
   int physics_samples = -1;
   std::uint64_t seed = checker::PlanCheckOptions{}.seed;
   double epsilon = checker::PlanCheckOptions{}.epsilon;
@@ -110,7 +110,9 @@ int runCheckPlan(const CheckPlanArgs& args) {
 
   checker::PlanCheckOptions options;
   options.samples = args.samples;
-  options.standing = standingPosterior(args.method);
+  // A recording's schedules were planned by the components, on the paper's posterior.
+  options.standing = standingPosterior(
+      !args.method.empty() ? args.method : args.log.empty() ? defaultPosterior() : "prob");
   options.seed = args.seed;
   options.epsilon = args.epsilon;
   options.threads = args.threads;
@@ -206,9 +208,9 @@ void addCheckPlanCommand(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   cmd->add_option("--method", args->method,
                   "posterior of the samples: prob (the paper's) or prob-rest (the draws that "
-                  "stand)")
-      ->check(CLI::IsMember({"prob", "prob-rest"}))
-      ->capture_default_str();
+                  "stand); default: " +
+                      defaultPosterior() + " for --scene, prob for --log (the components')")
+      ->check(CLI::IsMember({"prob", "prob-rest"}));
   cmd->add_option("--physics-samples", args->physics_samples,
                   "samples simulated in Bullet (-1: M)")
       ->capture_default_str();

@@ -256,9 +256,17 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
                                                                         never_at_rest.end(), id);
                                             });
   };
+  const int enough = std::max(1, std::min(options.min_effective_samples, m));
+  // The first round: m draws (prob), a pilot of m / 4 (prob-rest) that decides which objects
+  // can be at rest and whether `enough` standing draws are within the budget at all.
+  const int pilot = options.standing ? std::max(1, (m + 3) / 4) : m;
   int drawn = 0, stood = 0;
-  while (drawn < budget && (drawn == 0 || (options.standing && stood < m))) {
-    int round = m;
+  auto hopeless = [&] {  // the budget's expected standing draws at the acceptance so far
+    return static_cast<double>(stood) / drawn * budget < enough;
+  };
+  while (drawn < budget &&
+         (drawn == 0 || (options.standing && stood < m && !hopeless()))) {
+    int round = pilot;
     if (drawn > 0) {  // expected draws for the rest, at the acceptance so far (at least 1 %)
       const double rate = std::max(0.01, static_cast<double>(stood) / drawn);
       round = static_cast<int>(std::min<double>(std::ceil((m - stood) / rate), budget - drawn));
@@ -292,7 +300,6 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   std::vector<int> kept;
   // Nothing to condition on when no object can be at rest.
   const bool some_can_rest = never_at_rest.size() < graph.objects.size();
-  const int enough = std::max(1, std::min(options.min_effective_samples, m));
   graph.conditioned = options.standing && stood >= enough && some_can_rest;
   if (graph.conditioned) {
     for (int i = 0; i < drawn && static_cast<int>(kept.size()) < m; ++i) {
@@ -349,13 +356,13 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
       std::string ids;
       for (int id : never_at_rest) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
       graph.warnings.push_back("object(s) " + ids + " at rest in none of the first " +
-                               std::to_string(m) +
+                               std::to_string(pilot) +
                                " draws: left out of the condition that the scene stands");
     }
     if (!graph.conditioned) {
       graph.warnings.push_back(
           std::string(!some_can_rest ? "no object is at rest in any of the first " +
-                                           std::to_string(m) + " draws"
+                                           std::to_string(pilot) + " draws"
                       : stood == 0 ? "no sampled scene stands (0 of " + std::to_string(drawn) +
                                          " drawn)"
                                    : "only " + std::to_string(stood) + " of " +

@@ -115,12 +115,18 @@ TEST(SupportGraph, AmbiguousGeometryGivesIntermediateProbabilities) {
   const ProbabilisticScene p = around(uncertainGapScene(), 1e-7, 3, 0.004);
   SupportGraphOptions options;
   options.samples = 200;
+  options.standing = false;  // the paper's estimator
   const SupportGraph g = estimateSupportGraph(p, options);
   const double p23 = g.probability(2, 3);
   EXPECT_GT(p23, 0.0);
   EXPECT_LT(p23, 1.0);
   EXPECT_EQ(g.probability(kTableId, 2), 1.0);
   EXPECT_EQ(g.sample_edges.size(), 200u);
+  // Conditioned on the scene standing, the draws in which box 3 floats are rejected.
+  options.standing = true;
+  const SupportGraph rest = estimateSupportGraph(p, options);
+  EXPECT_EQ(rest.probability(2, 3), 1.0);
+  EXPECT_EQ(rest.samples, 200);
 }
 
 TEST(SupportGraph, EstimatesConvergeWithinBinomialBounds) {
@@ -130,6 +136,7 @@ TEST(SupportGraph, EstimatesConvergeWithinBinomialBounds) {
     SupportGraphOptions options;
     options.samples = m;
     options.seed = 7;
+    options.standing = false;  // the paper's estimator
     const double estimate = estimateSupportGraph(p, options).probability(2, 3);
     const double bound = 4.0 * std::sqrt(q * (1.0 - q) / m);  // 4 standard errors
     EXPECT_NEAR(estimate, q, bound) << "m = " << m;
@@ -170,6 +177,7 @@ TEST(SupportGraphIo, JsonRoundTripAndDot) {
   SupportGraphOptions options;
   options.samples = 25;
   options.seed = 12345678901234567890ull;
+  options.standing = false;  // "prob" (prob-rest: standing_test.cpp)
   const SupportGraph g = estimateSupportGraph(p, options);
   for (bool samples : {false, true}) {
     const nlohmann::json j = toJson(g, samples);

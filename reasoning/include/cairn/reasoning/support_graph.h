@@ -14,11 +14,13 @@
 ///    not at rest (standing.h) contradicts the observation and is rejected: the graph's samples
 ///    are the first m draws that stand, each of weight 1/m (rejection sampling, so the
 ///    probabilities are those of the conditioned distribution; the effective sample size is the
-///    number of samples kept). Draws are made in rounds until m stand or `max_draws` are spent
-///    (each round's size depends only on earlier rounds' outcomes: reproducible by seed and
-///    independent of the thread count). Objects at rest in none of the first m draws cannot be
-///    at rest under the model at all (a fit that contradicts the observation by itself): the
-///    condition leaves them out, with a warning. When fewer than m draws stand the graph has
+///    number of samples kept). Draws are made in rounds, a pilot of m/4 first, then sized by the
+///    acceptance so far, until m stand, `max_draws` are spent, or the acceptance so far says the
+///    budget cannot give `min_effective_samples` (each round's size depends only on earlier
+///    rounds' outcomes: reproducible by seed and independent of the thread count). The first m
+///    draws that stand do not depend on the rounds. Objects at rest in none of the pilot's draws
+///    cannot be at rest under the model at all (a fit that contradicts the observation by
+///    itself): the condition leaves them out, with a warning. When fewer than m draws stand the graph has
 ///    fewer samples and a warning; when fewer than `min_effective_samples` stand (or none, or
 ///    no object can be at rest) it warns and gives the unconditioned answer, the paper's, over
 ///    draws 0 .. m-1 (`conditioned` false).
