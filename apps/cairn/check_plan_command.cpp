@@ -54,13 +54,19 @@ struct CheckPlanArgs {
 };
 
 /// The probabilistic scene of --scene.
-ProbabilisticScene loadCheckScene(const CheckPlanArgs& args, std::uint64_t schedule_seed) {
+// `graph_standing`: set to the graph's posterior when the scene comes from a support graph.
+ProbabilisticScene loadCheckScene(const CheckPlanArgs& args, std::uint64_t schedule_seed,
+                                  std::optional<bool>* graph_standing) {
   const std::string ext = std::filesystem::path(args.scene).extension().string();
   if (ext == ".json") {
     const nlohmann::json j = readJsonFile(args.scene);
     const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
     try {
-      if (format == SupportGraph::kFormat) return supportGraphFromJson(j).scene;
+      if (format == SupportGraph::kFormat) {
+        SupportGraph graph = supportGraphFromJson(j);
+        *graph_standing = graph.standing;
+        return std::move(graph.scene);
+      }
       throwInputErrorUnless(format == ProbabilisticScene::kFormat,
                             "neither a support graph (" + std::string(SupportGraph::kFormat) +
                                 ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
@@ -110,9 +116,6 @@ int runCheckPlan(const CheckPlanArgs& args) {
 
   checker::PlanCheckOptions options;
   options.samples = args.samples;
-  // A recording's schedules were planned by the components, on the paper's posterior.
-  options.standing = standingPosterior(
-      !args.method.empty() ? args.method : args.log.empty() ? defaultPosterior() : "prob");
   options.seed = args.seed;
   options.epsilon = args.epsilon;
   options.threads = args.threads;
@@ -131,12 +134,18 @@ int runCheckPlan(const CheckPlanArgs& args) {
   nlohmann::json input;
   if (files) {
     schedule = loadSchedule(args.schedule);
-    scene = loadCheckScene(args, schedule.seed);
+    std::optional<bool> graph_standing;
+    scene = loadCheckScene(args, schedule.seed, &graph_standing);
+    // The posterior the schedule was planned on: the graph's, else the default.
+    options.standing = args.method.empty() ? graph_standing.value_or(SupportGraphOptions{}.standing)
+                                           : standingPosterior(args.method);
     input = {{"scene", args.scene}, {"schedule", args.schedule}};
   } else {
     const recording::Recording rec = recording::readRecording(args.log);
     std::optional<std::uint64_t> seq;
     if (args.scene_seq >= 0) seq = static_cast<std::uint64_t>(args.scene_seq);
+    // The components plan on the paper's posterior (perception_component.h).
+    options.standing = !args.method.empty() && standingPosterior(args.method);
     recording::RecordedCheckInputs in;
     try {
       in = recording::checkInputsFromRecording(rec, seq, {}, options.collision.inflation);
@@ -208,8 +217,9 @@ void addCheckPlanCommand(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   cmd->add_option("--method", args->method,
                   "posterior of the samples: prob (the paper's) or prob-rest (the draws that "
-                  "stand); default: " +
-                      defaultPosterior() + " for --scene, prob for --log (the components')")
+                  "stand); default: a support graph's own, " +
+                      defaultPosterior() +
+                      " for another --scene, prob for --log (the components')")
       ->check(CLI::IsMember({"prob", "prob-rest"}));
   cmd->add_option("--physics-samples", args->physics_samples,
                   "samples simulated in Bullet (-1: M)")

@@ -410,7 +410,8 @@ void addEvalCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--dataset", args->dataset, "folder searched recursively for NAME.pcd")
       ->required();
   cmd->add_option("--gt", args->gt, "ground truth (support-ground-truth/1 JSON)")->required();
-  cmd->add_option("--method", args->methods, "steq, steq-sp, prob or all (repeatable)");
+  cmd->add_option("--method", args->methods,
+                  "steq, steq-sp, prob, prob-rest or all (repeatable)");
   cmd->add_option("--scene", args->scenes, "evaluate only these scenes (repeatable)");
   cmd->add_option("-m,--samples", args->samples, "sampled scenes per support graph");
   cmd->add_option("--seed", args->seed, "seed of fitting and sampling");

@@ -241,9 +241,9 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
 
   const int m = options.samples;
   std::vector<SampleOutcome> outcomes;
-  // The draws: m, then (standing) rounds sized by the acceptance so far until m stand or the
-  // budget is spent. The condition leaves out the objects at rest in none of the first round's
-  // draws (standing.h); `stands` is decided once they are known.
+  // The draws (support_graph.h): prob, m; prob-rest, rounds sized by the acceptance so far
+  // until m stand, the budget is spent or cannot give `enough`. The condition leaves out the
+  // objects at rest in none of the first round's draws; `stands` is decided once they are known.
   const int budget = options.standing
                          ? std::max(m, static_cast<int>(std::min(
                                            std::ceil(options.max_draws * m), 2147483647.0)))

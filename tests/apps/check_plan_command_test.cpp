@@ -84,9 +84,10 @@ TEST_F(CheckPlanCommandTest, SafeSchedulePasses) {
   EXPECT_EQ(r["steps"].size(), 3u);
   EXPECT_EQ(r["options"]["samples"], 30);
   EXPECT_EQ(r["input"]["schedule"], file("stack.json"));
-  // The probabilistic scene alone gives the same verdict as its support graph.
+  // The probabilistic scene alone gives the same verdict as its support graph (on the graph's
+  // posterior, the paper's: a scene file does not say which one the schedule was planned on).
   ASSERT_EQ(check("--scene " + path("stack_scene.json") + " --schedule " + path("stack.json") +
-                  " --json " + path("r2.json")),
+                  " --method prob --json " + path("r2.json")),
             0)
       << out() << err();
   EXPECT_EQ(verdict("r.json"), verdict("r2.json"));

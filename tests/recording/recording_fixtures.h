@@ -48,6 +48,7 @@ inline SupportGraph graphOf(const ProbabilisticScene& scene) {
   o.samples = 20;
   o.seed = 3;
   o.threads = 1;
+  o.standing = false;  // the paper's posterior, as the perception component publishes
   return estimateSupportGraph(scene, o);
 }
 
