@@ -137,3 +137,5 @@ cairn_add_test(clearing_trial_test SOURCES eval/clearing_trial_test.cpp LIBS cai
 cairn_add_test(trial_command_test SOURCES apps/trial_command_test.cpp LIBS cairn::core cairn_test_support
   LABELS process)
 add_dependencies(trial_command_test cairn)
+cairn_add_test(standing_test SOURCES reasoning/standing_test.cpp LIBS cairn::reasoning cairn::synthetic cairn_test_support)
+target_include_directories(standing_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)

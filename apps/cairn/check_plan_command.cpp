@@ -18,8 +18,10 @@
 #include "cairn/checker/plan_checker.h"
 #include "cairn/checker/schedule_plan_match.h"
 #include "cairn/core/error.h"
+#include "cairn/core/json_read.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/pipeline/pipeline.h"
+#include "cairn/reasoning/support_graph_io.h"
 #include "cairn/recording/recorded_inputs.h"
 #include "cairn/recording/recording_file.h"
 #include "command.h"
@@ -36,6 +38,7 @@ struct CheckPlanArgs {
   std::int64_t scene_seq = -1;  // --log: check the schedule of this scene sequence
   bool physics = false;
   int samples = checker::PlanCheckOptions{}.samples;
+  std::string method;  // empty: the posterior the input was planned with (see --method)
   int physics_samples = -1;
   std::uint64_t seed = checker::PlanCheckOptions{}.seed;
   double epsilon = checker::PlanCheckOptions{}.epsilon;
@@ -53,12 +56,29 @@ struct CheckPlanArgs {
 };
 
 /// The probabilistic scene of --scene (a .pcd fitted as `cairn schedule` fits it).
-ProbabilisticScene loadCheckScene(const CheckPlanArgs& args, std::uint64_t schedule_seed) {
+/// `graph_standing`: set to the graph's posterior when the scene comes from a support graph.
+ProbabilisticScene loadCheckScene(const CheckPlanArgs& args, std::uint64_t schedule_seed,
+                                  std::optional<bool>* graph_standing) {
   pipeline::PipelineOptions options;
   options.fit.iterations = args.iterations;
   options.fit.seed = args.fit_seed >= 0 ? static_cast<std::uint64_t>(args.fit_seed) : schedule_seed;
   options.fit.threads = args.threads;
-  if (lowerExtension(args.scene) == ".pcd") {
+  const std::string ext = lowerExtension(args.scene);
+  if (ext == ".json") {
+    const nlohmann::json j = readJsonFile(args.scene);
+    const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
+    if (format == SupportGraph::kFormat) {
+      try {
+        SupportGraph graph = supportGraphFromJson(j);
+        *graph_standing = graph.standing;
+        return std::move(graph.scene);
+      } catch (const InputError& e) {
+        throw InputError(args.scene + ": " + e.what());
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(args.scene + ": " + e.what());
+      }
+    }
+  } else if (ext == ".pcd") {
     std::cerr << "check-plan: fitting " << args.scene << "\n";
   }
   return pipeline::loadProbabilisticScene(args.scene, options);
@@ -108,12 +128,18 @@ int runCheckPlan(const CheckPlanArgs& args) {
   nlohmann::json input;
   if (files) {
     schedule = loadSchedule(args.schedule);
-    scene = loadCheckScene(args, schedule.seed);
+    std::optional<bool> graph_standing;
+    scene = loadCheckScene(args, schedule.seed, &graph_standing);
+    // The posterior the schedule was planned on: the graph's, else the default.
+    options.standing = args.method.empty() ? graph_standing.value_or(SupportGraphOptions{}.standing)
+                                           : standingPosterior(args.method);
     input = {{"scene", args.scene}, {"schedule", args.schedule}};
   } else {
     const recording::Recording rec = recording::readRecording(args.log);
     std::optional<std::uint64_t> seq;
     if (args.scene_seq >= 0) seq = static_cast<std::uint64_t>(args.scene_seq);
+    // The components plan on the paper's posterior (perception_component.h).
+    options.standing = !args.method.empty() && standingPosterior(args.method);
     recording::RecordedCheckInputs in;
     try {
       in = recording::checkInputsFromRecording(rec, seq, {}, options.collision.inflation);
@@ -190,6 +216,12 @@ void addCheckPlanCommand(CLI::App& app, Runner& runner) {
   cmd->add_flag("--physics", args->physics, "also simulate the removals in Bullet (slow)");
   cmd->add_option("-m,--samples", args->samples, "M: sampled scenes for risk and physics")
       ->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "posterior of the samples: prob (the paper's) or prob-rest (the draws that "
+                  "stand); default: a support graph's own, " +
+                      defaultPosterior() +
+                      " for another --scene, prob for --log (the components')")
+      ->check(CLI::IsMember({"prob", "prob-rest"}));
   cmd->add_option("--physics-samples", args->physics_samples,
                   "samples simulated in Bullet (-1: M)")
       ->capture_default_str();

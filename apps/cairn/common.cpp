@@ -96,9 +96,20 @@ void requireFitted(const ProbabilisticScene& scene, const std::string& what) {
   throwInputErrorUnless(any_fit, what + ": no object could be fitted");
 }
 
+bool standingPosterior(const std::string& name, const std::string& option) {
+  if (name == "prob-rest") return true;
+  throwInputErrorUnless(name == "prob", option + ": unknown posterior \"" + name +
+                                            "\" (prob: the paper's, prob-rest: conditioned "
+                                            "on the scene standing)");
+  return false;
+}
+
+std::string defaultPosterior() { return SupportGraphOptions{}.standing ? "prob-rest" : "prob"; }
+
 SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
-                              int samples, std::uint64_t seed, int threads) {
+                              int samples, std::uint64_t seed, int threads, bool standing) {
   pipeline::PipelineOptions options = pipelineOptions(labels, iterations, samples, seed, threads);
+  options.graph.standing = standing;
   Progress progress("support graph: m = " + std::to_string(samples) + " samples", samples);
   options.graph.progress = [&](int, int) { progress.step(); };
   SupportGraph graph = pipeline::loadSupportGraph(path, options);

@@ -49,7 +49,28 @@ struct EvalArgs {
   std::string html;                // --html: the evaluation as a page
 };
 
-const std::vector<std::string> kAllMethods = {"steq", "steq-sp", "prob"};
+const std::vector<std::string> kAllMethods = {"steq", "steq-sp", "prob", "prob-rest"};
+
+// The standing-scene posterior's draws over the evaluated scenes (prob-rest).
+struct StandingTally {
+  int scenes = 0;
+  int none_stood = 0;  // scenes answered unconditioned
+  long long drawn = 0, stood = 0;
+  double min_ess = -1.0, sum_acceptance = 0.0;
+  std::string none_names;
+  void add(const std::string& name, const SupportGraph& g) {
+    ++scenes;
+    drawn += g.drawn;
+    stood += g.stood;
+    sum_acceptance += g.acceptance();
+    const double ess = g.effectiveSampleSize();
+    if (g.conditioned && (min_ess < 0.0 || ess < min_ess)) min_ess = ess;
+    if (!g.conditioned) {
+      ++none_stood;
+      none_names += (none_names.empty() ? "" : ", ") + name;
+    }
+  }
+};
 
 // Scores of one method: overall and per category, each with and without the table's pairs.
 struct MethodScores {
@@ -217,7 +238,8 @@ int runEval(const EvalArgs& args) {
       break;
     }
     throwInputErrorUnless(std::find(kAllMethods.begin(), kAllMethods.end(), m) != kAllMethods.end(),
-                          "--method: unknown method \"" + m + "\" (steq, steq-sp, prob, all)");
+                          "--method: unknown method \"" + m +
+                              "\" (steq, steq-sp, prob, prob-rest, all)");
     if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
   }
   requireSamples(args.samples);
@@ -255,6 +277,7 @@ int runEval(const EvalArgs& args) {
   std::map<std::string, MethodScores> scores;
   for (const auto& m : methods) scores[m];
   SegmentationTally seg_tally;
+  StandingTally standing;
   std::string first_failure;
   nlohmann::json scene_json = nlohmann::json::object();
   Progress progress("eval", static_cast<int>(todo.size()));
@@ -305,8 +328,18 @@ int runEval(const EvalArgs& args) {
       SupportProbabilities p;
       if (scene) {
         SupportGraph graph;
-        if (m == "prob") {
-          graph = pipeline::graph(*scene, stages);
+        if (m == "prob" || m == "prob-rest") {
+          pipeline::PipelineOptions g = stages;
+          g.graph.standing = m == "prob-rest";
+          graph = pipeline::graph(*scene, g);
+          if (g.graph.standing) {
+            standing.add(t->name, graph);
+            sj["standing"] = {{"drawn", graph.drawn},
+                              {"stood", graph.stood},
+                              {"acceptance", graph.acceptance()},
+                              {"effective_samples", graph.effectiveSampleSize()},
+                              {"conditioned", graph.conditioned}};
+          }
         } else {
           SupportAnalysisOptions a;
           a.method =
@@ -333,6 +366,17 @@ int runEval(const EvalArgs& args) {
   throwInputErrorUnless(!args.segment || seg_tally.failed_scenes < seg_tally.scenes,
                         "no scene could be segmented (first: " + first_failure + ")");
   printTable(methods, scores);
+  if (standing.scenes > 0) {
+    std::cout << "\nprob-rest, scenes that stand: " << standing.stood << " of " << standing.drawn
+              << " drawn scenes stood over " << standing.scenes << " scenes (mean acceptance "
+              << fmt(standing.sum_acceptance / standing.scenes) << ", smallest effective sample "
+              << "size " << fmt(standing.min_ess) << " where conditioned)";
+    if (standing.none_stood > 0) {
+      std::cout << "; answered unconditioned (too few or no draws stood) in "
+                << standing.none_stood << ": " << standing.none_names;
+    }
+    std::cout << "\n";
+  }
   if (args.segment) printSegmentation(args, seg_tally, methods);
 
   if (!args.json.empty()) {
@@ -373,7 +417,8 @@ void addEvalCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--dataset", args->dataset, "folder searched recursively for NAME.pcd")
       ->required();
   cmd->add_option("--gt", args->gt, "ground truth (support-ground-truth/1 JSON)")->required();
-  cmd->add_option("--method", args->methods, "steq, steq-sp, prob or all (repeatable)");
+  cmd->add_option("--method", args->methods,
+                  "steq, steq-sp, prob, prob-rest or all (repeatable)");
   cmd->add_option("--scene", args->scenes, "evaluate only these scenes (repeatable)");
   cmd->add_option("-m,--samples", args->samples, "sampled scenes per support graph");
   cmd->add_option("--seed", args->seed, "seed of fitting and sampling")
