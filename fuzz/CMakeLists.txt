@@ -7,7 +7,7 @@ set(CAIRN_FUZZ_TARGETS
   "graph_json=cairn::reasoning"
   "plan_json=cairn::reasoning"
   "schedule_json=cairn::planner"
-  "config_json=cairn::dds"
+  "config_json=cairn::components"
   "recording=cairn::recording"
   "dds_graph=cairn::dds"
   "dds_cloud=cairn::dds"

@@ -1,6 +1,6 @@
 // The component config reader (cairn/dds/component_config.h) on any JSON document, and the
 // validation of what it read.
-#include "cairn/dds/component_config.h"
+#include "cairn/components/component_config.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

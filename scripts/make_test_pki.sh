@@ -12,13 +12,13 @@
 #                                    control, discovery, liveliness, RTPS messages and user data
 #                                    encrypted (AES-GCM)
 #   permissions.xml / .smime         one grant per identity, by its name (any topic prefix):
-#       perception  publishes support_graph; subscribes cloud and */points (camera topics)
-#       reasoning   subscribes support_graph, task_request; publishes removal_plan
+#       perception  publishes support_graph, markers/scene; subscribes cloud and */points (camera topics)
+#       reasoning   subscribes support_graph, task_request; publishes removal_plan, markers/plan
 #       planner     subscribes support_graph, removal_plan; publishes grasp_schedule
 #       bringup     all of these (cairn bringup runs every component under one identity)
 #       client      publishes task_request; subscribes removal_plan, grasp_schedule
 #       camera      publishes cloud and */points
-#       observer    and any other name: subscribes support_graph, removal_plan, grasp_schedule
+#       observer    and any other name: subscribes support_graph, removal_plan, grasp_schedule, markers/*
 #   <identity>.json                  the "dds.security" object of a component config for it
 #
 # Needs openssl (Debian base). Exit codes: 0 ok, 1 openssl failed, 2 bad arguments.
@@ -104,10 +104,10 @@ rule() {  # rule publish|subscribe TOPIC_ELEMENTS
 grants_of() {  # grants_of IDENTITY -> the <publish>/<subscribe> rules of its role
   local cloud results
   cloud=$(topics cloud points)
-  results=$(topics support_graph removal_plan grasp_schedule)
+  results=$(topics support_graph removal_plan grasp_schedule markers/scene markers/plan)
   case "$1" in
-    perception) rule publish "$(topics support_graph)"; rule subscribe "$cloud" ;;
-    reasoning)  rule publish "$(topics removal_plan)"
+    perception) rule publish "$(topics support_graph markers/scene)"; rule subscribe "$cloud" ;;
+    reasoning)  rule publish "$(topics removal_plan markers/plan)"
                 rule subscribe "$(topics support_graph task_request)" ;;
     planner)    rule publish "$(topics grasp_schedule)"
                 rule subscribe "$(topics support_graph removal_plan)" ;;

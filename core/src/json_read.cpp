@@ -56,7 +56,7 @@ std::int64_t jsonInteger(const nlohmann::json& j, const std::string& what, std::
     const std::uint64_t u = j.get<std::uint64_t>();
     throwInputErrorUnless(
         u <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()) &&
-            static_cast<std::int64_t>(u) <= hi,
+            static_cast<std::int64_t>(u) >= lo && static_cast<std::int64_t>(u) <= hi,
         [&] { return what + " = " + std::to_string(u) + " is outside " + range(); });
     return static_cast<std::int64_t>(u);
   }

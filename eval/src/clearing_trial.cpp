@@ -10,7 +10,7 @@
 #include "cairn/core/random.h"
 #include "cairn/eval/step_execution.h"
 #include "cairn/perception/scene_loader.h"
-#include "cairn/perception/segmentation_matching.h"
+#include "cairn/eval/segmentation_matching.h"
 #include "cairn/pipeline/pipeline.h"
 #include "cairn/reasoning/removal_planner.h"
 #include "cairn/reasoning/support_edge_model.h"

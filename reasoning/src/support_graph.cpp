@@ -299,10 +299,6 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
       for (const auto& [id, count] : not_at_rest) {
         if (count == analysed) never_at_rest.push_back(id);
       }
-      if (options.progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(++done, m);
-      }
     }
     for (int i = drawn; i < drawn + round; ++i) {
       if (options.standing) decide(outcomes[i]);

@@ -11,7 +11,7 @@
 #include "cairn/perception/pcd_io.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/renderer.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 
 namespace cairn {
 namespace {

@@ -97,7 +97,7 @@ TEST_F(PlanCommandTest, BadInputExitsTwoWithAClearMessage) {
   EXPECT_EQ(run(path("graph_no_samples.json")), 2);
   EXPECT_NE(err().find("per-sample"), std::string::npos) << err();
   EXPECT_EQ(run(path("empty.json")), 2);
-  EXPECT_NE(err().find("no (fitted) objects"), std::string::npos) << err();
+  EXPECT_NE(err().find("no object could be fitted"), std::string::npos) << err();
   EXPECT_EQ(run(path("missing.json")), 2);
   EXPECT_EQ(run(path("graph.json") + " --epsilon 2"), 2);
   EXPECT_NE(err().find("epsilon"), std::string::npos) << err();

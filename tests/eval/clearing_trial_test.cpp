@@ -11,7 +11,7 @@
 #include "cairn/eval/trial_report.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/physics.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 #include "reasoning/removal_scenes.h"
 
 namespace cairn::eval {

@@ -50,5 +50,5 @@ target_link_libraries(interop_test PRIVATE cairn_interop_support GTest::gtest_ma
 target_compile_definitions(interop_test PRIVATE CAIRN_CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>")
 add_dependencies(interop_test cyclone_peer cairn-perception cairn-reasoning cairn-planner)
 gtest_discover_tests(interop_test DISCOVERY_TIMEOUT 60 PROPERTIES
-  LABELS network
+  LABELS network RUN_SERIAL TRUE
   ENVIRONMENT "CAIRN_BIN_DIR=${PROJECT_BINARY_DIR}/apps")

@@ -115,8 +115,20 @@ class InteropTest : public ::testing::Test {
       GTEST_SKIP() << "interop test skipped: the Cyclone DDS peer was not built (install "
                       "cyclonedds-dev and cyclonedds-tools: scripts/setup.sh)";
     }
+    // A 640x480 cloud (6.1 MB) over UDP needs a socket buffer that holds it; the kernel caps
+    // what the transport asks for (16 MiB) at net.core.rmem_max (docs/dds.md, "Clouds that
+    // arrive"). Below it the cloud is dropped by the kernel and counted, so there is no run.
+    std::ifstream rmem("/proc/sys/net/core/rmem_max");
+    long long rmem_max = 0;
+    if (rmem >> rmem_max && rmem_max < kNeededRmemMax) {
+      GTEST_SKIP() << "interop test skipped: net.core.rmem_max is " << rmem_max
+                   << " bytes, below the " << kNeededRmemMax
+                   << " a camera cloud over UDP needs (sysctl -w net.core.rmem_max=16777216; "
+                      ".ci/run sets it)";
+    }
     dir_ = testing::tempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
+  static constexpr long long kNeededRmemMax = 16LL << 20;
   std::vector<std::string> args(int domain, std::vector<std::string> extra = {}) const {
     std::vector<std::string> a = {"--domain", std::to_string(domain), "--profile",
                                   "cairn_loopback", "--prefix", testing::testPrefix()};

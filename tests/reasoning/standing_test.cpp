@@ -16,7 +16,7 @@
 #include "cairn/reasoning/support_graph_io.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/renderer.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 #include "reasoning/removal_scenes.h"
 #include "reasoning/scene_builders.h"
 #include "state_alignment.h"

@@ -10,7 +10,7 @@
 #include "cairn/perception/scene_loader.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/renderer.h"
-#include "cairn/synthetic/test_scenes.h"
+#include "cairn/synthetic/scene_builder.h"
 #include "html.h"
 
 namespace cairn::report {

@@ -1,3 +1,0 @@
-// cairn-forward: moved to cairn/components/component_config.h; remove after merge
-#pragma once
-#include "cairn/components/component_config.h"
