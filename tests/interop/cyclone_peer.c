@@ -326,6 +326,11 @@ int main(int argc, char **argv) {
       fprintf(stderr, "cyclone_peer: no reader matched %s\n", topic_name);
       failed = 1;
     }
+    /* Matching is not symmetric: this writer may know the reader before the reader knows this
+     * writer, and a best-effort sample (fragments) from a writer the reader has not discovered
+     * yet is dropped. Give the reader's side of discovery a second, as a camera's first frames
+     * are lost to a late subscriber. */
+    if (!failed) sleepS(1.0);
     const double t0 = nowS();
     for (long k = 0; k < count && !failed; ++k) {
       const double due = t0 + (double)k / rate;

@@ -117,18 +117,18 @@ class InteropTest : public ::testing::Test {
     }
     // A 640x480 cloud (6.1 MB) over UDP needs a socket buffer that holds it; the kernel caps
     // what the transport asks for (16 MiB) at net.core.rmem_max (docs/dds.md, "Clouds that
-    // arrive"). Below it the cloud is dropped by the kernel and counted, so there is no run.
+    // arrive"). Below 4 MiB the cloud is dropped by the kernel (and counted): no run.
     std::ifstream rmem("/proc/sys/net/core/rmem_max");
     long long rmem_max = 0;
     if (rmem >> rmem_max && rmem_max < kNeededRmemMax) {
       GTEST_SKIP() << "interop test skipped: net.core.rmem_max is " << rmem_max
                    << " bytes, below the " << kNeededRmemMax
-                   << " a camera cloud over UDP needs (sysctl -w net.core.rmem_max=16777216; "
-                      ".ci/run sets it)";
+                   << " a camera cloud over UDP needs (sudo sysctl -w net.core.rmem_max=16777216, "
+                      "docs/dds.md)";
     }
     dir_ = testing::tempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
-  static constexpr long long kNeededRmemMax = 16LL << 20;
+  static constexpr long long kNeededRmemMax = 4LL << 20;  // the 6.1 MB cloud arrives with 4 MiB (docs/dds.md)
   std::vector<std::string> args(int domain, std::vector<std::string> extra = {}) const {
     std::vector<std::string> a = {"--domain", std::to_string(domain), "--profile",
                                   "cairn_loopback", "--prefix", testing::testPrefix()};
