@@ -14,29 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <class T>
-void read(const nlohmann::json& j, const char* key, const std::string& where, T* out) {
-  if (!j.is_object() || !j.contains(key)) return;
-  try {
-    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-      // Without narrowing: 4294967297 is not 1, 2.5 is not 2.
-      const std::string what = where + "." + key;
-      if constexpr (std::is_unsigned_v<T>) {
-        const std::uint64_t v = jsonUnsigned(j.at(key), what);
-        throwInputErrorUnless(v <= std::numeric_limits<T>::max(),
-                              what + " = " + std::to_string(v) + " is too large");
-        *out = static_cast<T>(v);
-      } else {
-        *out = static_cast<T>(jsonInteger(j.at(key), what, std::numeric_limits<T>::min(),
-                                          std::numeric_limits<T>::max()));
-      }
-    } else {
-      *out = j.at(key).get<T>();
-    }
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(where + "." + key + ": wrong type");
-  }
-}
 
 const nlohmann::json& section(const nlohmann::json& j, const char* key, const std::string& where) {
   static const nlohmann::json empty = nlohmann::json::object();
@@ -59,56 +36,56 @@ void readPerception(const nlohmann::json& p, const std::string& base_dir,
   int kinds = 0;
   if (in.contains("pcd")) {
     input.kind = PerceptionInput::Kind::kPcdFile;
-    read(in, "pcd", w + ".input", &input.path);
+    readJsonField(in, "pcd", w + ".input", &input.path);
     input.path = resolve(input.path, base_dir);
     ++kinds;
   }
   if (in.contains("directory")) {
     input.kind = PerceptionInput::Kind::kPcdDirectory;
-    read(in, "directory", w + ".input", &input.path);
+    readJsonField(in, "directory", w + ".input", &input.path);
     input.path = resolve(input.path, base_dir);
     ++kinds;
   }
   if (in.contains("topic")) {
     input.kind = PerceptionInput::Kind::kTopic;
-    read(in, "topic", w + ".input", &input.topic);
+    readJsonField(in, "topic", w + ".input", &input.topic);
     ++kinds;
   }
   throwInputErrorUnless(kinds <= 1, w + ".input: give one of pcd, directory, topic");
-  read(in, "loop", w + ".input", &input.loop);
-  read(in, "silence_timeout_s", w + ".input", &input.silence_timeout_s);
-  read(p, "rate_hz", w, &input.rate_hz);
+  readJsonField(in, "loop", w + ".input", &input.loop);
+  readJsonField(in, "silence_timeout_s", w + ".input", &input.silence_timeout_s);
+  readJsonField(p, "rate_hz", w, &input.rate_hz);
 
   std::string labels = toString(o->scene.labels);
-  read(p, "labels", w, &labels);
+  readJsonField(p, "labels", w, &labels);
   o->scene.labels = labelSchemeFromString(labels);
   if (p.contains("gravity")) o->scene.gravity = vectorFromJson(p.at("gravity"), w + ".gravity", 3);
-  read(p, "first_sequence", w, &o->first_sequence);
-  read(p, "stats_period_s", w, &o->stats_period_s);
+  readJsonField(p, "first_sequence", w, &o->first_sequence);
+  readJsonField(p, "stats_period_s", w, &o->stats_period_s);
 
   const nlohmann::json& f = section(p, "fitter", w);
   const std::string wf = w + ".fitter";
   FitterOptions& fit = o->fitter;
-  read(f, "iterations", wf, &fit.iterations);
-  read(f, "beta", wf, &fit.beta);
-  read(f, "inlier_threshold", wf, &fit.inlier_threshold);
-  read(f, "scoring_points", wf, &fit.scoring_points);
-  read(f, "completion_points", wf, &fit.completion_points);
-  read(f, "sample_pool", wf, &fit.sample_pool);
-  read(f, "min_points", wf, &fit.min_points);
-  read(f, "max_hidden_extension", wf, &fit.max_hidden_extension);
-  read(f, "table_snap_distance", wf, &fit.table_snap_distance);
-  read(f, "seed", wf, &fit.seed);
-  read(f, "threads", wf, &fit.threads);
+  readJsonField(f, "iterations", wf, &fit.iterations);
+  readJsonField(f, "beta", wf, &fit.beta);
+  readJsonField(f, "inlier_threshold", wf, &fit.inlier_threshold);
+  readJsonField(f, "scoring_points", wf, &fit.scoring_points);
+  readJsonField(f, "completion_points", wf, &fit.completion_points);
+  readJsonField(f, "sample_pool", wf, &fit.sample_pool);
+  readJsonField(f, "min_points", wf, &fit.min_points);
+  readJsonField(f, "max_hidden_extension", wf, &fit.max_hidden_extension);
+  readJsonField(f, "table_snap_distance", wf, &fit.table_snap_distance);
+  readJsonField(f, "seed", wf, &fit.seed);
+  readJsonField(f, "threads", wf, &fit.threads);
 
   const nlohmann::json& s = section(p, "support", w);
   const std::string ws = w + ".support";
   SupportGraphOptions& sup = o->support;
-  read(s, "samples", ws, &sup.samples);
-  read(s, "seed", ws, &sup.seed);
-  read(s, "threads", ws, &sup.threads);
+  readJsonField(s, "samples", ws, &sup.samples);
+  readJsonField(s, "seed", ws, &sup.seed);
+  readJsonField(s, "threads", ws, &sup.threads);
   std::string method = toString(sup.method);
-  read(s, "method", ws, &method);
+  readJsonField(s, "method", ws, &method);
   const auto m = supportMethodFromString(method);
   throwInputErrorUnless(m.has_value(), ws + ".method: unknown '" + method + "' (steq, steq-sp)");
   sup.method = *m;
@@ -123,51 +100,51 @@ void readReasoning(const nlohmann::json& r, ReasoningComponentOptions* o) {
     } else {
       throwInputErrorUnless(t.is_object(), w + ".task: not an object or null");
       std::string kind = "clear";
-      read(t, "kind", w + ".task", &kind);
+      readJsonField(t, "kind", w + ".task", &kind);
       if (kind == "clear") {
         o->default_task = RemovalTask::clear();
       } else if (kind == "retrieve") {
         int target = -1;
-        read(t, "target", w + ".task", &target);
+        readJsonField(t, "target", w + ".task", &target);
         o->default_task = RemovalTask::retrieve(target);
       } else {
         throw InputError(w + ".task.kind: unknown '" + kind + "' (clear, retrieve)");
       }
     }
   }
-  read(r, "model", w, &o->model);
-  read(r, "stats_period_s", w, &o->stats_period_s);
+  readJsonField(r, "model", w, &o->model);
+  readJsonField(r, "stats_period_s", w, &o->stats_period_s);
   const nlohmann::json& p = section(r, "planner", w);
   const std::string wp = w + ".planner";
-  read(p, "hands", wp, &o->planner.hands);
-  read(p, "epsilon", wp, &o->planner.epsilon);
-  read(p, "exact_max_objects", wp, &o->planner.exact_max_objects);
-  read(p, "best_first_budget", wp, &o->planner.best_first_budget);
-  read(p, "max_brace_candidates", wp, &o->planner.max_brace_candidates);
+  readJsonField(p, "hands", wp, &o->planner.hands);
+  readJsonField(p, "epsilon", wp, &o->planner.epsilon);
+  readJsonField(p, "exact_max_objects", wp, &o->planner.exact_max_objects);
+  readJsonField(p, "best_first_budget", wp, &o->planner.best_first_budget);
+  readJsonField(p, "max_brace_candidates", wp, &o->planner.max_brace_candidates);
 }
 
 void readPlanner(const nlohmann::json& p, PlannerComponentOptions* o) {
   const std::string w = "planner";
   planner::GraspSchedulerOptions& s = o->scheduler;
-  read(p, "motion_planner", w, &s.motion.planner);
-  read(p, "seed", w, &s.seed);
-  read(p, "iteration_budget", w, &s.motion.iteration_budget);
-  read(p, "time_budget_s", w, &s.motion.time_budget);
-  read(p, "lift_height", w, &s.lift_height);
-  read(p, "max_planned_candidates", w, &s.max_planned_candidates);
-  read(p, "sigma", w, &o->inflation.sigma_multiplier);
-  read(p, "stats_period_s", w, &o->stats_period_s);
+  readJsonField(p, "motion_planner", w, &s.motion.planner);
+  readJsonField(p, "seed", w, &s.seed);
+  readJsonField(p, "iteration_budget", w, &s.motion.iteration_budget);
+  readJsonField(p, "time_budget_s", w, &s.motion.time_budget);
+  readJsonField(p, "lift_height", w, &s.lift_height);
+  readJsonField(p, "max_planned_candidates", w, &s.max_planned_candidates);
+  readJsonField(p, "sigma", w, &o->inflation.sigma_multiplier);
+  readJsonField(p, "stats_period_s", w, &o->stats_period_s);
 }
 
 // The "markers" section, shared by perception and reasoning (marker_options.h).
 MarkerOptions readMarkers(const nlohmann::json& m) {
   const std::string w = "markers";
   MarkerOptions o;
-  read(m, "enabled", w, &o.enabled);
+  readJsonField(m, "enabled", w, &o.enabled);
   std::string frame = toString(o.frame);
-  read(m, "frame", w, &frame);
+  readJsonField(m, "frame", w, &frame);
   o.frame = markerFrameFromString(frame);
-  read(m, "table_frame_id", w, &o.table_frame_id);
+  readJsonField(m, "table_frame_id", w, &o.table_frame_id);
   std::string why;
   throwInputErrorUnless(o.isValid(&why), why);
   return o;

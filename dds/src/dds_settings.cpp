@@ -16,29 +16,6 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
   return (std::filesystem::path(base_dir) / path).lexically_normal().string();
 }
 
-template <class T>
-void read(const nlohmann::json& j, const char* key, const std::string& where, T* out) {
-  if (!j.contains(key)) return;
-  try {
-    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-      // Without narrowing: 4294967297 is not 1, 2.5 is not 2.
-      const std::string what = where + "." + key;
-      if constexpr (std::is_unsigned_v<T>) {
-        const std::uint64_t v = jsonUnsigned(j.at(key), what);
-        throwInputErrorUnless(v <= std::numeric_limits<T>::max(),
-                              what + " = " + std::to_string(v) + " is too large");
-        *out = static_cast<T>(v);
-      } else {
-        *out = static_cast<T>(jsonInteger(j.at(key), what, std::numeric_limits<T>::min(),
-                                          std::numeric_limits<T>::max()));
-      }
-    } else {
-      *out = j.at(key).get<T>();
-    }
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(where + "." + key + ": wrong type");
-  }
-}
 
 bool readable(const std::string& path) { return std::ifstream(path).good(); }
 
@@ -108,24 +85,24 @@ std::string DdsSettings::topic(const std::string& name) const {
 DdsSettings ddsSettingsFromJson(const nlohmann::json& j, const std::string& base_dir) {
   DdsSettings s;
   throwInputErrorUnless(j.is_object(), "dds: not an object");
-  read(j, "domain_id", "dds", &s.domain_id);
-  read(j, "topic_prefix", "dds", &s.topic_prefix);
-  read(j, "qos_profiles", "dds", &s.qos_profiles);
+  readJsonField(j, "domain_id", "dds", &s.domain_id);
+  readJsonField(j, "topic_prefix", "dds", &s.topic_prefix);
+  readJsonField(j, "qos_profiles", "dds", &s.qos_profiles);
   s.qos_profiles = resolve(s.qos_profiles, base_dir);
-  read(j, "participant_profile", "dds", &s.participant_profile);
-  read(j, "initial_peers", "dds", &s.initial_peers);
+  readJsonField(j, "participant_profile", "dds", &s.participant_profile);
+  readJsonField(j, "initial_peers", "dds", &s.initial_peers);
   if (j.contains("security")) {
     const nlohmann::json& sj = j.at("security");
     throwInputErrorUnless(sj.is_object(), "dds.security: not an object");
     SecuritySettings& sec = s.security;
-    read(sj, "enabled", "dds.security", &sec.enabled);
+    readJsonField(sj, "enabled", "dds.security", &sec.enabled);
     for (auto [key, field] : {std::pair<const char*, std::string*>{"identity_ca", &sec.identity_ca},
                               {"identity_certificate", &sec.identity_certificate},
                               {"private_key", &sec.private_key},
                               {"permissions_ca", &sec.permissions_ca},
                               {"governance", &sec.governance},
                               {"permissions", &sec.permissions}}) {
-      read(sj, key, "dds.security", field);
+      readJsonField(sj, key, "dds.security", field);
       *field = resolve(*field, base_dir);
     }
   }
@@ -133,16 +110,16 @@ DdsSettings ddsSettingsFromJson(const nlohmann::json& j, const std::string& base
     const nlohmann::json& lj = j.at("limits");
     throwInputErrorUnless(lj.is_object(), "dds.limits: not an object");
     MessageLimits& l = s.limits;
-    read(lj, "max_points", "dds.limits", &l.max_points);
-    read(lj, "max_cloud_bytes", "dds.limits", &l.max_cloud_bytes);
-    read(lj, "max_point_fields", "dds.limits", &l.max_point_fields);
-    read(lj, "max_objects", "dds.limits", &l.max_objects);
-    read(lj, "max_edges", "dds.limits", &l.max_edges);
-    read(lj, "max_hull_points", "dds.limits", &l.max_hull_points);
-    read(lj, "max_steps", "dds.limits", &l.max_steps);
-    read(lj, "max_braces", "dds.limits", &l.max_braces);
-    read(lj, "max_samples", "dds.limits", &l.max_samples);
-    read(lj, "max_string", "dds.limits", &l.max_string);
+    readJsonField(lj, "max_points", "dds.limits", &l.max_points);
+    readJsonField(lj, "max_cloud_bytes", "dds.limits", &l.max_cloud_bytes);
+    readJsonField(lj, "max_point_fields", "dds.limits", &l.max_point_fields);
+    readJsonField(lj, "max_objects", "dds.limits", &l.max_objects);
+    readJsonField(lj, "max_edges", "dds.limits", &l.max_edges);
+    readJsonField(lj, "max_hull_points", "dds.limits", &l.max_hull_points);
+    readJsonField(lj, "max_steps", "dds.limits", &l.max_steps);
+    readJsonField(lj, "max_braces", "dds.limits", &l.max_braces);
+    readJsonField(lj, "max_samples", "dds.limits", &l.max_samples);
+    readJsonField(lj, "max_string", "dds.limits", &l.max_string);
   }
   std::string why;
   if (!s.isValid(&why)) throw InputError(why);

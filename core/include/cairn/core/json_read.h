@@ -5,8 +5,12 @@
 /// "removal plan.steps[3].remove"), the value and the accepted range.
 
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
+
+#include "cairn/core/error.h"
 
 namespace cairn {
 
@@ -34,5 +38,32 @@ std::uint64_t jsonUnsigned(const nlohmann::json& j, const std::string& what);
 /// j is an array or object with more than `limit` entries; does nothing otherwise.
 void requireJsonSizeAtMost(const nlohmann::json& j, std::uint64_t limit, const char* limit_name,
                            const std::string& what);
+
+/// Reads the optional field `key` of object j into *out (left as it is when j has no such key):
+/// integers without narrowing (4294967297 is not 1, 2.5 is not 2), other types as nlohmann
+/// converts them. @throws InputError "`where`.`key`: wrong type", or as jsonInteger /
+/// jsonUnsigned naming "`where`.`key`".
+template <class T>
+void readJsonField(const nlohmann::json& j, const char* key, const std::string& where, T* out) {
+  if (!j.is_object() || !j.contains(key)) return;
+  try {
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      const std::string what = where + "." + key;
+      if constexpr (std::is_unsigned_v<T>) {
+        const std::uint64_t v = jsonUnsigned(j.at(key), what);
+        throwInputErrorUnless(v <= std::numeric_limits<T>::max(),
+                              what + " = " + std::to_string(v) + " is too large");
+        *out = static_cast<T>(v);
+      } else {
+        *out = static_cast<T>(jsonInteger(j.at(key), what, std::numeric_limits<T>::min(),
+                                          std::numeric_limits<T>::max()));
+      }
+    } else {
+      *out = j.at(key).get<T>();
+    }
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(where + "." + key + ": wrong type");
+  }
+}
 
 }  // namespace cairn
