@@ -252,7 +252,8 @@ BENCHMARK(BM_MosdEndToEnd)
 /// The support graph stage on mOSD test57 (m = 1000, 2 threads): the paper's posterior (prob,
 /// today's algorithm) and the standing-scene posterior (prob-rest) alternated in each iteration
 /// on the same fitted scene, with their wall and CPU times and the ratio rest / paper (goal
-/// <= 1.5). prob-rest's draws and acceptance are reported too.
+/// <= 1.5). prob-rest's draws and acceptance are reported too, and prob-rest rejecting whole
+/// draws (max_redraw_rounds = 0, "whole_"), as it was before the per-object redraws.
 void BM_MosdGraphPosteriors(benchmark::State& state) {
   const std::string path = std::string(CAIRN_SHARED_DIR) + "/datasets/mosd/test/test57.pcd";
   if (!std::filesystem::exists(path)) {
@@ -269,11 +270,17 @@ void BM_MosdGraphPosteriors(benchmark::State& state) {
   paper.standing = false;
   cairn::SupportGraphOptions rest = paper;
   rest.standing = true;
+  // prob-rest by rejecting whole draws (no redraws, the algorithm before issue 19's second
+  // round), for the before / after comparison in the same run.
+  cairn::SupportGraphOptions whole = rest;
+  whole.max_redraw_rounds = 0;
   // Untimed first pass of each (as BM_MosdEndToEnd: the process has run the stage before).
   benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, paper).edges.data());
   benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, rest).edges.data());
-  double paper_ms = 0, rest_ms = 0, paper_cpu = 0, rest_cpu = 0;
-  int drawn = 0, stood = 0;
+  benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, whole).edges.data());
+  double paper_ms = 0, rest_ms = 0, paper_cpu = 0, rest_cpu = 0, whole_ms = 0, whole_cpu = 0;
+  int drawn = 0, stood = 0, stood_as_drawn = 0, repair_analyses = 0, conditioned = 0,
+      whole_conditioned = 0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     double c0 = processCpuMs();
@@ -287,7 +294,17 @@ void BM_MosdGraphPosteriors(benchmark::State& state) {
     rest_cpu += processCpuMs() - c0;
     drawn = g.drawn;
     stood = g.stood;
+    stood_as_drawn = g.stood_as_drawn;
+    repair_analyses = g.repair_analyses;
+    conditioned = g.conditioned ? 1 : 0;
     benchmark::DoNotOptimize(g.edges.data());
+    t0 = std::chrono::steady_clock::now();
+    c0 = processCpuMs();
+    const cairn::SupportGraph w = cairn::estimateSupportGraph(p, whole);
+    whole_ms += millisecondsSince(t0);
+    whole_cpu += processCpuMs() - c0;
+    whole_conditioned = w.conditioned ? 1 : 0;
+    benchmark::DoNotOptimize(w.edges.data());
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["paper_ms"] = paper_ms / n;
@@ -298,6 +315,13 @@ void BM_MosdGraphPosteriors(benchmark::State& state) {
   state.counters["ratio_cpu"] = rest_cpu / paper_cpu;
   state.counters["drawn"] = drawn;
   state.counters["stood"] = stood;
+  state.counters["stood_as_drawn"] = stood_as_drawn;
+  state.counters["repair_analyses"] = repair_analyses;
+  state.counters["conditioned"] = conditioned;
+  state.counters["whole_ms"] = whole_ms / n;
+  state.counters["whole_ratio_wall"] = whole_ms / paper_ms;
+  state.counters["whole_ratio_cpu"] = whole_cpu / paper_cpu;
+  state.counters["whole_conditioned"] = whole_conditioned;
 }
 BENCHMARK(BM_MosdGraphPosteriors)
     ->Arg(1000)

@@ -10,6 +10,7 @@ cairn_add_library(reasoning SOURCES
   src/support_analysis.cpp
   src/sample_edge_sets.cpp
   src/standing.cpp
+  src/standing_draw.cpp
   src/support_graph.cpp
   src/support_graph_io.cpp
   src/removal_plan.cpp

@@ -55,13 +55,16 @@ const std::vector<std::string> kAllMethods = {"steq", "steq-sp", "prob", "prob-r
 struct StandingTally {
   int scenes = 0;
   int none_stood = 0;  // scenes answered unconditioned
-  long long drawn = 0, stood = 0;
+  long long drawn = 0, stood = 0, stood_as_drawn = 0, redraws = 0, repair_analyses = 0;
   double min_ess = -1.0, sum_acceptance = 0.0;
   std::string none_names;
   void add(const std::string& name, const SupportGraph& g) {
     ++scenes;
     drawn += g.drawn;
     stood += g.stood;
+    stood_as_drawn += g.stood_as_drawn;
+    redraws += g.redraws;
+    repair_analyses += g.repair_analyses;
     sum_acceptance += g.acceptance();
     const double ess = g.effectiveSampleSize();
     if (g.conditioned && (min_ess < 0.0 || ess < min_ess)) min_ess = ess;
@@ -338,6 +341,9 @@ int runEval(const EvalArgs& args) {
                               {"stood", graph.stood},
                               {"acceptance", graph.acceptance()},
                               {"effective_samples", graph.effectiveSampleSize()},
+                              {"stood_as_drawn", graph.stood_as_drawn},
+                              {"redraws", graph.redraws},
+                              {"repair_analyses", graph.repair_analyses},
                               {"conditioned", graph.conditioned}};
           }
         } else {
@@ -370,7 +376,9 @@ int runEval(const EvalArgs& args) {
     std::cout << "\nprob-rest, scenes that stand: " << standing.stood << " of " << standing.drawn
               << " drawn scenes stood over " << standing.scenes << " scenes (mean acceptance "
               << fmt(standing.sum_acceptance / standing.scenes) << ", smallest effective sample "
-              << "size " << fmt(standing.min_ess) << " where conditioned)";
+              << "size " << fmt(standing.min_ess) << " where conditioned; " << standing.stood_as_drawn
+              << " stood as drawn, " << standing.redraws << " object redraws in "
+              << standing.repair_analyses << " repair analyses)";
     if (standing.none_stood > 0) {
       std::cout << "; answered unconditioned (too few or no draws stood) in "
                 << standing.none_stood << ": " << standing.none_names;

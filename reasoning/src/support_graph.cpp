@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -26,6 +27,8 @@ struct SampleOutcome {
   bool lp_failed = false;
   bool stands = false;         // standing posterior: every conditioned object at rest
   std::vector<int> not_at_rest;  // standing posterior: the objects not at rest (standing.h)
+  std::vector<ObjectRedraw> redraws;  // standing posterior: the objects redrawn, ascending ids
+  int rounds = 0;                     // standing posterior: redraw rounds analysed
   std::string problem;
 };
 
@@ -101,6 +104,9 @@ bool SupportGraphOptions::isValid(std::string* why) const {
     return fail(why, "support graph max_draws must be in [1, 1000] (a multiple of samples)");
   }
   if (threads < 0) return fail(why, "support graph threads must be >= 0");
+  if (max_redraw_rounds < 0 || max_redraw_rounds > 100) {
+    return fail(why, "support graph max_redraw_rounds must be in [0, 100]");
+  }
   if (min_effective_samples < 1) {
     return fail(why, "support graph min_effective_samples must be >= 1");
   }
@@ -138,8 +144,14 @@ Scene SupportGraph::sampleScene(int i) const {
   throwInputErrorUnless(i >= 0 && i < samples, "sample index " + std::to_string(i) +
                                                    " is out of range [0, " +
                                                    std::to_string(samples) + ")");
+  if (conditioned) return standingDraw(scene, seed, drawOf(i), redrawsOf(i));
   Rng rng(splitSeed(seed, static_cast<std::uint64_t>(drawOf(i))));
-  return scene.sample(rng, conditioned);
+  return scene.sample(rng, false);
+}
+
+const std::vector<ObjectRedraw>& SupportGraph::redrawsOf(int i) const {
+  static const std::vector<ObjectRedraw> kNone;
+  return sample_redraws.empty() ? kNone : sample_redraws[static_cast<std::size_t>(i)];
 }
 
 std::vector<double> SupportGraph::sampleWeights() const {
@@ -173,44 +185,26 @@ std::string SupportGraph::methodName() const {
 
 namespace {
 
-// Analyses draws [from, to) into outcomes[from, to) on `threads` threads (draw i uses
-// splitSeed(seed, i): the outcomes do not depend on the thread count).
-// `reach`: draw with the reach alternatives (the standing model's prior).
-void analyseDraws(const ProbabilisticScene& scene, const SupportGraphOptions& options,
-                  const SupportAnalysisOptions& analysis, bool reach, int from, int to,
-                  std::vector<SampleOutcome>* outcomes, int* progress_done) {
+// Runs fn(i) for i in [from, to) on `threads` threads (0: all cores). fn handles its own
+// InputErrors; any other exception stops the work and is rethrown.
+template <class Fn>
+void parallelDraws(int threads, int from, int to, Fn&& fn) {
   std::atomic<int> next{from};
   std::exception_ptr error;
   std::mutex error_mutex;
-  std::mutex progress_mutex;
   auto worker = [&] {
     for (int i = next++; i < to; i = next++) {
-      SampleOutcome& out = (*outcomes)[i];
       try {
-        Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(i)));
-        const Scene sample = scene.sample(rng, reach);
-        const SupportRelation r = analyzeSupport(sample, analysis);
-        out.edges = edgePairs(r);
-        out.lp_failed = r.lp_status != EquilibriumStatus::kOk;
-        if (analysis.check_rest) out.not_at_rest = objectsNotAtRest(r);
-      } catch (const InputError& e) {
-        out.failed = true;
-        out.problem = e.what();
+        fn(i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
         next = to;
       }
-      // Progress over the first m draws (the paper's count; the standing posterior may draw more).
-      if (options.progress && i < options.samples) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(++*progress_done, options.samples);
-      }
     }
   };
   const int count = to - from;
-  int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, std::min(threads, count));
   if (threads == 1) {
     worker();
@@ -221,6 +215,84 @@ void analyseDraws(const ProbabilisticScene& scene, const SupportGraphOptions& op
     for (auto& t : pool) t.join();
   }
   if (error) std::rethrow_exception(error);
+}
+
+// Analyses one sampled scene into *out (an InputError marks it failed).
+void analyseInto(const Scene& sample, const SupportAnalysisOptions& analysis, SampleOutcome* out) {
+  try {
+    const SupportRelation r = analyzeSupport(sample, analysis);
+    out->edges = edgePairs(r);
+    out->lp_failed = r.lp_status != EquilibriumStatus::kOk;
+    out->not_at_rest.clear();
+    if (analysis.check_rest) out->not_at_rest = objectsNotAtRest(r);
+  } catch (const InputError& e) {
+    out->failed = true;
+    out->problem = e.what();
+  }
+}
+
+// The objects of `not_at_rest` the condition covers (not in `left_out`; both ascending).
+std::vector<int> conditionedNotAtRest(const std::vector<int>& not_at_rest,
+                                      const std::vector<int>& left_out) {
+  std::vector<int> out;
+  std::set_difference(not_at_rest.begin(), not_at_rest.end(), left_out.begin(), left_out.end(),
+                      std::back_inserter(out));
+  return out;
+}
+
+// The objects redrawn for the failing ones (ascending ids): each failing object, and each
+// object with a reach alternative (`has_reach`, by index into s.objects) whose bounding disc
+// across gravity overlaps a failing object's: its face hidden up or down may reach the failing
+// one, so the failing one's rest may depend on its draw (a post that falls short of the plank
+// it carries leaves the plank tipping). Objects in `left_out` are not redrawn.
+std::vector<int> redrawBlock(const Scene& s, const std::vector<int>& failing,
+                             const std::vector<bool>& has_reach,
+                             const std::vector<int>& left_out) {
+  const Eigen::Vector3d down = s.gravity.normalized();
+  auto disc = [&](const SceneObject& o) {
+    const Eigen::AlignedBox3d b = o.primitive.bounds();
+    const Eigen::Vector3d c = b.center();
+    return std::make_pair(Eigen::Vector3d(c - c.dot(down) * down), 0.5 * b.diagonal().norm());
+  };
+  std::vector<int> out = failing;
+  for (int id : failing) {
+    const int k = s.indexOf(id);
+    if (k < 0) continue;
+    const auto [cf, rf] = disc(s.objects[static_cast<std::size_t>(k)]);
+    for (std::size_t j = 0; j < s.objects.size(); ++j) {
+      const SceneObject& o = s.objects[j];
+      if (!has_reach[j] || o.id == id ||
+          std::binary_search(left_out.begin(), left_out.end(), o.id)) {
+        continue;
+      }
+      const auto [c, r] = disc(o);
+      if ((c - cf).norm() < r + rf) out.push_back(o.id);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The standing posterior's repair of draw d (support_graph.h): rounds of redrawing the objects
+// the condition covers that are not at rest (with redrawBlock's), each round analysed, until
+// all are at rest or `rounds` are spent.
+void repairDraw(const ProbabilisticScene& scene, std::uint64_t seed,
+                const SupportAnalysisOptions& analysis, const std::vector<bool>& has_reach,
+                const std::vector<int>& left_out, int rounds, int d, SampleOutcome* out) {
+  std::vector<int> failing = conditionedNotAtRest(out->not_at_rest, left_out);
+  if (out->failed || failing.empty() || rounds <= 0) return;
+  std::map<int, int> attempts;  // id -> redraws so far
+  Scene current = standingDraw(scene, seed, d, {});
+  while (!out->failed && !failing.empty() && out->rounds < rounds) {
+    for (int id : redrawBlock(current, failing, has_reach, left_out)) ++attempts[id];
+    out->redraws.clear();
+    for (const auto& [id, a] : attempts) out->redraws.push_back(ObjectRedraw{id, a});
+    current = standingDraw(scene, seed, d, out->redraws);
+    analyseInto(current, analysis, out);
+    ++out->rounds;
+    failing = conditionedNotAtRest(out->not_at_rest, left_out);
+  }
 }
 
 }  // namespace
@@ -253,41 +325,48 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
 
   const int m = options.samples;
   std::vector<SampleOutcome> outcomes;
-  int progress_done = 0;  // draws reported to options.progress
+  std::mutex progress_mutex;
+  int progress_done = 0;  // draws reported to options.progress (the first m)
+  // Draw i as drawn: the paper's prior (prob, and prob-rest's fallback) or the reach prior.
+  auto analyseDraws = [&](bool reach, int from, int to) {
+    parallelDraws(options.threads, from, to, [&](int i) {
+      SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+      out = SampleOutcome{};
+      Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(i)));
+      analyseInto(scene.sample(rng, reach), analysis, &out);
+      if (options.progress && i < m) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(++progress_done, m);
+      }
+    });
+  };
   // The draws (support_graph.h): prob, m; prob-rest, rounds sized by the acceptance so far
   // until m stand, the budget is spent or cannot give `enough`. The condition leaves out the
-  // objects at rest in none of the first round's draws; `stands` is decided once they are known.
+  // objects at rest in none of the first round's draws as drawn.
   const int budget = options.standing
                          ? std::max(m, static_cast<int>(std::min(
                                            std::ceil(options.max_draws * m), 2147483647.0)))
                          : m;
   std::vector<int> never_at_rest;  // ids, ascending
-  auto decide = [&](SampleOutcome& out) {
-    out.stands = !out.failed && std::all_of(out.not_at_rest.begin(), out.not_at_rest.end(),
-                                            [&](int id) {
-                                              return std::binary_search(never_at_rest.begin(),
-                                                                        never_at_rest.end(), id);
-                                            });
-  };
+  std::vector<bool> has_reach;     // per fitted object in scene order (the sampled scenes' order)
+  for (const auto& o : scene.objects) {
+    if (o.fit) has_reach.push_back(o.distribution.hasReach());
+  }
   const int enough = std::max(1, std::min(options.min_effective_samples, m));
-  // The first round: m draws (prob), a pilot of m / 4 (prob-rest) that decides which objects
-  // can be at rest and whether `enough` standing draws are within the budget at all.
-  const int pilot = options.standing ? std::max(1, (m + 3) / 4) : m;
   int drawn = 0, stood = 0;
   auto hopeless = [&] {  // the budget's expected standing draws at the acceptance so far
     return static_cast<double>(stood) / drawn * budget < enough;
   };
   while (drawn < budget &&
          (drawn == 0 || (options.standing && stood < m && !hopeless()))) {
-    int round = pilot;
+    int round = m;
     if (drawn > 0) {  // expected draws for the rest, at the acceptance so far (at least 1 %)
       const double rate = std::max(0.01, static_cast<double>(stood) / drawn);
       round = static_cast<int>(std::min<double>(std::ceil((m - stood) / rate), budget - drawn));
     }
     round = std::max(1, std::min(round, budget - drawn));
     outcomes.resize(static_cast<std::size_t>(drawn + round));
-    analyseDraws(scene, options, analysis, options.standing, drawn, drawn + round, &outcomes,
-                 &progress_done);
+    analyseDraws(options.standing, drawn, drawn + round);
     if (options.standing && drawn == 0) {
       std::map<int, int> not_at_rest;  // id -> draws in which it is not at rest
       int analysed = 0;
@@ -300,30 +379,53 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
         if (count == analysed) never_at_rest.push_back(id);
       }
     }
-    for (int i = drawn; i < drawn + round; ++i) {
-      if (options.standing) decide(outcomes[i]);
-      stood += outcomes[i].stands ? 1 : 0;
+    if (options.standing) {
+      for (int i = drawn; i < drawn + round; ++i) {
+        const SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+        graph.stood_as_drawn +=
+            !out.failed && conditionedNotAtRest(out.not_at_rest, never_at_rest).empty() ? 1 : 0;
+      }
+      if (options.max_redraw_rounds > 0) {
+        parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
+          repairDraw(scene, options.seed, analysis, has_reach, never_at_rest,
+                     options.max_redraw_rounds, i, &outcomes[static_cast<std::size_t>(i)]);
+        });
+      }
+      for (int i = drawn; i < drawn + round; ++i) {
+        SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+        out.stands =
+            !out.failed && conditionedNotAtRest(out.not_at_rest, never_at_rest).empty();
+        stood += out.stands ? 1 : 0;
+        graph.redraws += static_cast<int>(out.redraws.size());
+        graph.repair_analyses += out.rounds;
+      }
     }
     drawn += round;
   }
   graph.drawn = drawn;
   graph.stood = stood;
 
-  // The samples kept: the first m that stand; without a standing draw (or for the paper's
-  // posterior) the paper's draws 0 .. m-1, the unconditioned answer.
+  // The samples kept: the first m that stand; without enough standing draws (or for the
+  // paper's posterior) the paper's draws 0 .. m-1, the unconditioned answer.
   std::vector<int> kept;
   // Nothing to condition on when no object can be at rest.
   const bool some_can_rest = never_at_rest.size() < graph.objects.size();
   graph.conditioned = options.standing && stood >= enough && some_can_rest;
   if (graph.conditioned) {
+    bool any_redraw = false;
     for (int i = 0; i < drawn && static_cast<int>(kept.size()) < m; ++i) {
-      if (outcomes[i].stands) kept.push_back(i);
+      if (!outcomes[i].stands) continue;
+      kept.push_back(i);
+      any_redraw = any_redraw || !outcomes[i].redraws.empty();
     }
     graph.sample_draws = kept;
+    if (any_redraw) {
+      for (int i : kept) graph.sample_redraws.push_back(outcomes[i].redraws);
+    }
   } else {
     if (options.standing) {
       outcomes.resize(static_cast<std::size_t>(std::max(drawn, m)));
-      analyseDraws(scene, options, analysis, false, 0, m, &outcomes, &progress_done);
+      analyseDraws(false, 0, m);
     }
     for (int i = 0; i < m; ++i) kept.push_back(i);
   }
@@ -370,13 +472,13 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
       std::string ids;
       for (int id : never_at_rest) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
       graph.warnings.push_back("object(s) " + ids + " at rest in none of the first " +
-                               std::to_string(pilot) +
+                               std::to_string(std::min(m, drawn)) +
                                " draws: left out of the condition that the scene stands");
     }
     if (!graph.conditioned) {
       graph.warnings.push_back(
           std::string(!some_can_rest ? "no object is at rest in any of the first " +
-                                           std::to_string(pilot) + " draws"
+                                           std::to_string(std::min(m, drawn)) + " draws"
                       : stood == 0 ? "no sampled scene stands (0 of " + std::to_string(drawn) +
                                          " drawn)"
                                    : "only " + std::to_string(stood) + " of " +

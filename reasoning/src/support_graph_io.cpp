@@ -44,8 +44,20 @@ nlohmann::json toJson(const SupportGraph& graph, bool include_samples) {
                      {"drawn", graph.drawn},
                      {"stood", graph.stood},
                      {"acceptance", graph.acceptance()},
-                     {"effective_samples", graph.effectiveSampleSize()}};
+                     {"effective_samples", graph.effectiveSampleSize()},
+                     {"stood_as_drawn", graph.stood_as_drawn},
+                     {"redraws", graph.redraws},
+                     {"repair_analyses", graph.repair_analyses}};
     j["sample_draws"] = graph.sample_draws;
+    if (!graph.sample_redraws.empty()) {
+      nlohmann::json redraws = nlohmann::json::array();
+      for (const auto& one : graph.sample_redraws) {
+        nlohmann::json r = nlohmann::json::array();
+        for (const ObjectRedraw& o : one) r.push_back({o.object, o.attempt});
+        redraws.push_back(std::move(r));
+      }
+      j["sample_redraws"] = std::move(redraws);
+    }
   }
   j["objects"] = graph.objects;
   j["scene"] = toJson(graph.scene);
@@ -114,6 +126,12 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
       throwInputErrorUnless(i > previous, "support graph sample_draws must be ascending");
       g.sample_draws.push_back(previous = i);
     }
+    auto optionalCount = [&](const char* name, int hi) {
+      return st.contains(name) ? integerIn(st[name], std::string("standing ") + name, 0, hi) : 0;
+    };
+    g.stood_as_drawn = optionalCount("stood_as_drawn", g.stood);
+    g.redraws = optionalCount("redraws", 2147483647);
+    g.repair_analyses = optionalCount("repair_analyses", 2147483647);
   }
   const nlohmann::json& seed = field(j, "seed");
   throwInputErrorUnless(
@@ -152,6 +170,31 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
       return "support graph objects (" + list(known) + ") are not its scene's fitted objects (" +
              list(fitted) + ")";
     });
+  }
+  if (g.standing && j.contains("sample_redraws")) {
+    const nlohmann::json& all = j["sample_redraws"];
+    throwInputErrorUnless(all.is_array() && static_cast<int>(all.size()) == g.samples,
+                          "support graph sample_redraws must have one entry per sample");
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const std::string what = "sample_redraws[" + std::to_string(i) + "]";
+      throwInputErrorUnless(all[i].is_array(), "support graph " + what + " is not an array");
+      requireJsonSizeAtMost(all[i], limits::kMaxObjects, "kMaxObjects", "support graph " + what);
+      std::vector<ObjectRedraw> one;
+      for (const auto& r : all[i]) {
+        throwInputErrorUnless(r.is_array() && r.size() == 2,
+                              "support graph " + what + " entries must be [object id, attempt]");
+        ObjectRedraw o;
+        o.object = integerIn(r[0], what + " object", 2, 2147483647);
+        o.attempt = integerIn(r[1], what + " attempt", 1, 2147483647);
+        throwInputErrorUnless(known.count(o.object) > 0,
+                              "support graph " + what + " names unknown object " +
+                                  std::to_string(o.object));
+        throwInputErrorUnless(one.empty() || one.back().object < o.object,
+                              "support graph " + what + " object ids must be ascending");
+        one.push_back(o);
+      }
+      g.sample_redraws.push_back(std::move(one));
+    }
   }
   auto checkPair = [&](int a, int b, const std::string& what) {
     throwInputErrorUnless(

@@ -8,10 +8,12 @@
 #include <numeric>
 #include <optional>
 
+#include "cairn/core/error.h"
 #include "cairn/core/random.h"
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
 #include "cairn/reasoning/standing.h"
+#include "cairn/reasoning/standing_draw.h"
 #include "cairn/reasoning/support_graph.h"
 #include "cairn/reasoning/support_graph_io.h"
 #include "cairn/synthetic/camera.h"
@@ -67,7 +69,8 @@ TEST(StandingPosterior, BoxHiddenBehindAnotherStandsOnTheTable) {
   EXPECT_LT(paper.probability(kTableId, back), 0.5) << "the case the condition is for";
   EXPECT_TRUE(rest.conditioned);
   EXPECT_EQ(rest.samples, 100);
-  EXPECT_GT(rest.drawn, rest.samples) << "some draws float and are rejected";
+  EXPECT_LT(rest.stood_as_drawn, rest.drawn) << "some draws float as drawn";
+  EXPECT_GT(rest.redraws, 0) << "and their floating object is redrawn";
 }
 
 // Box (id 2) and post (id 3) carry a plank (id 4) at its two ends; the plank's centre of mass
@@ -174,8 +177,12 @@ TEST(StandingPosterior, WeightsSumToOneAndGiveTheProbabilities) {
     EXPECT_NEAR(p, g.edges[k].probability, 1e-12) << "edge " << k;
   }
   EXPECT_NEAR(g.acceptance(), static_cast<double>(g.stood) / g.drawn, 1e-15);
-  EXPECT_GT(g.acceptance(), 0.2);
-  EXPECT_LT(g.acceptance(), 0.9);
+  // As drawn about half the posts fall short of the plank; redrawn, they reach it.
+  EXPECT_GT(g.stood_as_drawn, 0.2 * g.drawn);
+  EXPECT_LT(g.stood_as_drawn, 0.9 * g.drawn);
+  EXPECT_GT(g.acceptance(), 0.9);
+  EXPECT_GE(g.redraws, 2 * (g.drawn - g.stood_as_drawn))
+      << "the tipping plank and the post under it, in every draw that did not stand";
 }
 
 TEST(StandingPosterior, SameSeedSameGraphOnOneAndTwoThreadsAndJsonRoundTrip) {
@@ -186,15 +193,27 @@ TEST(StandingPosterior, SameSeedSameGraphOnOneAndTwoThreadsAndJsonRoundTrip) {
   o.threads = 2;
   const SupportGraph two = estimateSupportGraph(p, o);
   EXPECT_EQ(toJson(one, true).dump(), toJson(two, true).dump());
-  EXPECT_GT(one.drawn, one.samples) << "more than one round of draws";
+  ASSERT_FALSE(one.sample_redraws.empty()) << "some samples have a redrawn post";
+  // Rejecting whole draws (no redraws) needs more than one round of draws; also independent
+  // of the thread count.
+  o.max_redraw_rounds = 0;
+  const SupportGraph whole_two = estimateSupportGraph(p, o);
+  o.threads = 1;
+  const SupportGraph whole_one = estimateSupportGraph(p, o);
+  EXPECT_EQ(toJson(whole_one, true).dump(), toJson(whole_two, true).dump());
+  EXPECT_GT(whole_one.drawn, whole_one.samples) << "more than one round of draws";
+  EXPECT_TRUE(whole_one.sample_redraws.empty());
 
   const SupportGraph back = supportGraphFromJson(toJson(one, true));
   EXPECT_TRUE(back.standing);
   EXPECT_EQ(back.sample_draws, one.sample_draws);
+  EXPECT_EQ(back.sample_redraws, one.sample_redraws);
+  EXPECT_EQ(back.stood_as_drawn, one.stood_as_drawn);
+  EXPECT_EQ(back.redraws, one.redraws);
   EXPECT_EQ(back.drawn, one.drawn);
   EXPECT_EQ(back.stood, one.stood);
   EXPECT_EQ(back.methodName(), "prob-rest");
-  for (int i : {0, one.samples - 1}) {
+  for (int i = 0; i < one.samples; ++i) {
     EXPECT_EQ(back.sampleScene(i).objects[1].primitive.state(),
               one.sampleScene(i).objects[1].primitive.state());
   }
@@ -205,6 +224,74 @@ TEST(StandingPosterior, SameSeedSameGraphOnOneAndTwoThreadsAndJsonRoundTrip) {
   EXPECT_FALSE(paper.standing);
   EXPECT_TRUE(paper.sample_draws.empty());
   EXPECT_EQ(paper.methodName(), "prob");
+}
+
+// Eight boxes 20 cm apart, each seen only from its top 4 cm: its bottom is hidden down to the
+// table, 6 cm below (beyond the snap distance), so it reaches the table in the reach
+// alternative and floats (touching nothing) in nearly every other draw. Each box is at rest in
+// about half the draws, all eight in about 1 of 256: rejecting whole draws finds too few, the
+// per-object redraws condition every box.
+ProbabilisticScene eightHiddenBottoms() {
+  Scene s = testing::tableScene();
+  ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const int box = static_cast<int>(PrimitiveType::kBox);
+  for (int k = 0; k < 8; ++k) {
+    Hypothesis top;
+    top.primitive = makeBox({0.2 * (k % 4), 0.2 * (k / 4), 0.08}, {0.06, 0.06, 0.04});
+    top.hidden = {HiddenExtent{-up, 0.06, false, true}};
+    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g, reach;
+    g[box] = internal::weightedGaussian(PrimitiveType::kBox, {top}, {1.0}, up);
+    reach[box] = internal::weightedGaussian(PrimitiveType::kBox, {top}, {1.0}, up, true);
+    ObjectDistribution o;
+    o.id = 2 + k;
+    o.point_count = 300;
+    o.fit = true;
+    o.distribution = PrimitiveDistribution({1.0, 0.0, 0.0}, g, reach);
+    o.best = top.primitive;
+    p.objects.push_back(o);
+  }
+  return p;
+}
+
+TEST(StandingPosterior, PerObjectRedrawsConditionWhereWholeDrawsRarelyStand) {
+  const ProbabilisticScene p = eightHiddenBottoms();
+  SupportGraphOptions o = graphOptions(true, 40);
+  const SupportGraph rest = estimateSupportGraph(p, o);
+  EXPECT_TRUE(rest.conditioned) << ::testing::PrintToString(rest.warnings);
+  EXPECT_EQ(rest.samples, 40);
+  EXPECT_LT(rest.stood_as_drawn, 4) << "almost no draw stands as drawn";
+  for (int id = 2; id < 10; ++id) EXPECT_DOUBLE_EQ(rest.probability(kTableId, id), 1.0) << id;
+  // Each kept sample stands as regenerated from its draw and redraws.
+  SupportAnalysisOptions analysis;
+  analysis.check_rest = true;
+  for (int i = 0; i < rest.samples; i += 7) {
+    EXPECT_TRUE(sceneStands(analyzeSupport(rest.sampleScene(i), analysis))) << "sample " << i;
+  }
+  o.max_redraw_rounds = 0;
+  const SupportGraph whole = estimateSupportGraph(p, o);
+  EXPECT_FALSE(whole.conditioned) << "too few whole draws stand";
+  EXPECT_LT(whole.probability(kTableId, 2), 0.9);
+}
+
+TEST(StandingDraw, RedrawsReplaceOnlyTheirObjectAndBadRedrawsThrow) {
+  const ProbabilisticScene p = eightHiddenBottoms();
+  const Scene base = standingDraw(p, 3, 11, {});
+  Rng rng(splitSeed(3, 11));
+  EXPECT_EQ(base.objects[4].primitive.state(), p.sample(rng, true).objects[4].primitive.state());
+  const Scene redrawn = standingDraw(p, 3, 11, {{4, 1}, {7, 2}});
+  ASSERT_EQ(redrawn.objects.size(), base.objects.size());
+  for (std::size_t k = 0; k < base.objects.size(); ++k) {
+    const bool changed = base.objects[k].id == 4 || base.objects[k].id == 7;
+    EXPECT_EQ(base.objects[k].primitive.state() != redrawn.objects[k].primitive.state(), changed)
+        << "object " << base.objects[k].id;
+  }
+  EXPECT_NE(standingDraw(p, 3, 11, {{4, 2}}).objects[2].primitive.state(),
+            redrawn.objects[2].primitive.state())
+      << "another attempt, another state";
+  EXPECT_THROW(standingDraw(p, 3, 11, {{99, 1}}), InputError);
+  EXPECT_THROW(standingDraw(p, 3, 11, {{4, 0}}), InputError);
+  EXPECT_THROW(standingDraw(p, 3, 11, {{4, 1}, {4, 2}}), InputError);
 }
 
 }  // namespace

@@ -10,20 +10,31 @@
 ///    analysed). This is P(SUPP | cloud).
 ///  - "prob-rest", conditioned on the scene standing: P(SUPP | cloud, at rest). The scenes are
 ///    drawn with the objects' reach alternatives (a face hidden up to a surface reaches it with
-///    prior probability PrimitiveDistribution::kReachPrior), and a draw in which some object is
-///    not at rest (standing.h) contradicts the observation and is rejected: the graph's samples
-///    are the first m draws that stand, each of weight 1/m (rejection sampling, so the
-///    probabilities are those of the conditioned distribution; the effective sample size is the
-///    number of samples kept). Draws are made in rounds, a pilot of m/4 first, then sized by the
-///    acceptance so far, until m stand, `max_draws` are spent, or the acceptance so far says the
-///    budget cannot give `min_effective_samples` (each round's size depends only on earlier
-///    rounds' outcomes: reproducible by seed and independent of the thread count). The first m
-///    draws that stand do not depend on the rounds. Objects at rest in none of the pilot's draws
-///    cannot be at rest under the model at all (a fit that contradicts the observation by
-///    itself): the condition leaves them out, with a warning. When fewer than m draws stand the graph has
-///    fewer samples and a warning; when fewer than `min_effective_samples` stand (or none, or
-///    no object can be at rest) it warns and gives the unconditioned answer, the paper's, over
-///    draws 0 .. m-1 (`conditioned` false).
+///    prior probability PrimitiveDistribution::kReachPrior, standing_draw.h), and a scene in
+///    which some object is not at rest (standing.h) contradicts the observation. The condition
+///    is applied object by object (per-object rejection): in draw d, every object that is not
+///    at rest is redrawn from its own distribution, on a stream of its own (standing_draw.h),
+///    the scene analysed again, and so on for at most `max_redraw_rounds` rounds; a draw whose
+///    objects all come to rest is a sample, one whose objects do not is rejected. An object's
+///    state in a sample is thus a draw of its distribution conditioned on its being at rest
+///    among the others: where each object's rest is decided by its own draw (an object floats
+///    because its own hidden extent falls short) this is exactly the conditioned distribution,
+///    P(x | at rest) = prod_o P(x_o | o at rest), and it needs about one redraw per object that
+///    failed, where rejecting whole scenes needs 1 / prod_o P(o at rest) draws (almost none of
+///    a 16-object scene's draws stand as drawn). Where an object's rest depends on another's
+///    draw (it lies on it), the other keeps its own distribution instead of being weighted by
+///    how easily its load can rest (docs/probabilistic-scene.md). With `max_redraw_rounds` = 0
+///    it is rejection of whole draws. The graph's samples are the first m draws that stand, each
+///    of weight 1/m; draws are made in rounds (m first, then sized by the acceptance so far)
+///    until m stand, `max_draws` are spent, or the acceptance so far says the budget cannot
+///    give `min_effective_samples`. Every draw's outcome depends on its index alone: the graph
+///    is reproducible by seed and independent of the thread count. Objects at rest in none of
+///    the first round's draws as drawn cannot be at rest under the model at all (a fit that
+///    contradicts the observation by itself): the condition leaves them out, with a warning,
+///    and they are not redrawn. When fewer than m draws stand the graph has fewer samples and
+///    a warning; when fewer than `min_effective_samples` stand (or no object can be at rest) it
+///    warns and gives the unconditioned answer, the paper's, over draws 0 .. m-1
+///    (`conditioned` false).
 /// The per-sample edge sets are kept (the removal planner reasons over them), flat, as indices
 /// into the graph's edge list (sample_edge_sets.h).
 
@@ -35,6 +46,7 @@
 
 #include "cairn/perception/probabilistic_scene.h"
 #include "cairn/reasoning/sample_edge_sets.h"
+#include "cairn/reasoning/standing_draw.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_probabilities.h"
 
@@ -64,6 +76,9 @@ struct SupportGraphOptions {
   bool standing = true;
   /// Standing posterior: the most scenes drawn, as a multiple of `samples` (>= 1).
   double max_draws = 2.0;
+  /// Standing posterior: the most rounds of redrawing the objects not at rest in one draw
+  /// (0: whole draws are rejected). Each round costs one analysis of the draw.
+  int max_redraw_rounds = 8;
   /// Standing posterior: fewer draws that stand than this (capped at `samples`) are too few for
   /// an estimate (25: a binomial standard error of at most 0.1); the graph then warns and gives
   /// the unconditioned answer.
@@ -101,11 +116,20 @@ struct SupportGraph {
   /// The probabilities are conditioned on the scene standing (false for "prob", and for
   /// "prob-rest" when no draw stood).
   bool conditioned = false;
-  int drawn = 0;  ///< scenes drawn and analysed (prob: = samples)
-  int stood = 0;  ///< of those, the ones that stand (prob: 0, not decided)
-  /// Per sample i, the draw it is (sample i was drawn with splitSeed(seed, sample_draws[i]));
-  /// empty when sample i is draw i.
+  int drawn = 0;  ///< scenes drawn (prob: = samples)
+  int stood = 0;  ///< of those, the ones that stand, after redrawing (prob: 0, not decided)
+  /// Standing posterior: of the draws, the ones that stand as drawn (no redraw needed).
+  int stood_as_drawn = 0;
+  /// Standing posterior: object redraws made in all draws (each round's redraws are analysed
+  /// once: `repair_analyses` analyses besides the `drawn` ones).
+  int redraws = 0;
+  int repair_analyses = 0;
+  /// Per sample i, the draw it is (sample i is draw sample_draws[i], standing_draw.h); empty
+  /// when sample i is draw i.
   std::vector<int> sample_draws;
+  /// Per sample i, its redrawn objects (ascending ids, standing_draw.h); empty altogether when
+  /// no sample has one.
+  std::vector<std::vector<ObjectRedraw>> sample_redraws;
   int failed_samples = 0;  ///< samples that could not be analysed (left out of P)
   int lp_failures = 0;     ///< samples in which some LP failed (still counted)
   /// Edges with count > 0, sorted by (supporter, supported).
@@ -131,6 +155,8 @@ struct SupportGraph {
   Scene sampleScene(int i) const;
   /// The draw index of sample i (see sample_draws).
   int drawOf(int i) const { return sample_draws.empty() ? i : sample_draws[i]; }
+  /// Sample i's redrawn objects (empty when none).
+  const std::vector<ObjectRedraw>& redrawsOf(int i) const;
   /// stood / drawn, the share of the draws that stand (0 when nothing was drawn).
   double acceptance() const { return drawn > 0 ? static_cast<double>(stood) / drawn : 0.0; }
   /// Weight of each sample in the probabilities: 1 / (samples analysed) for every sample that

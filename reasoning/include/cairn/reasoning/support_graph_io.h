@@ -10,8 +10,11 @@
 ///    "sample_method": "steq" | "steq-sp",     // the analysis of each sample
 ///    "samples": m, "seed": s (unsigned 64-bit), "failed_samples": n, "lp_failures": n,
 ///    "standing": {"conditioned": bool, "drawn": N, "stood": K,   // prob-rest only
-///                 "acceptance": K / N, "effective_samples": E},
+///                 "acceptance": K / N, "effective_samples": E,
+///                 "stood_as_drawn": K0, "redraws": R, "repair_analyses": A},  // optional
 ///    "sample_draws": [draw index of each sample, ascending],      // prob-rest only
+///    "sample_redraws": [[[id, attempt], ...], ...],  // prob-rest, optional: per sample its
+///                                             // redrawn objects (standing_draw.h)
 ///    "objects": [ids],
 ///    "scene": <cairn-probabilistic-scene/1: table, gravity and the object distributions>,
 ///    "edges": [{"supporter": A, "supported": B, "p": P, "count": c}, ...],  // table: A = 1
