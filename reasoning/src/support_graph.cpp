@@ -240,13 +240,12 @@ std::vector<int> conditionedNotAtRest(const std::vector<int>& not_at_rest,
   return out;
 }
 
-// The objects redrawn for the failing ones (ascending ids): each failing object, and each
-// object with a reach alternative (`has_reach`, by index into s.objects) whose bounding disc
-// across gravity overlaps a failing object's: its face hidden up or down may reach the failing
-// one, so the failing one's rest may depend on its draw (a post that falls short of the plank
-// it carries leaves the plank tipping). Objects in `left_out` are not redrawn.
+// The objects redrawn for the failing ones (ascending ids): each failing object and each
+// object whose bounding disc across gravity overlaps a failing one's, the objects that may
+// carry it or lean on it: its rest may depend on their draws (a post that falls short of the
+// plank it carries leaves the plank tipping; redrawing the plank alone would only find it
+// wedged in some unlikely way). Objects in `left_out` are not redrawn.
 std::vector<int> redrawBlock(const Scene& s, const std::vector<int>& failing,
-                             const std::vector<bool>& has_reach,
                              const std::vector<int>& left_out) {
   const Eigen::Vector3d down = s.gravity.normalized();
   auto disc = [&](const SceneObject& o) {
@@ -261,10 +260,7 @@ std::vector<int> redrawBlock(const Scene& s, const std::vector<int>& failing,
     const auto [cf, rf] = disc(s.objects[static_cast<std::size_t>(k)]);
     for (std::size_t j = 0; j < s.objects.size(); ++j) {
       const SceneObject& o = s.objects[j];
-      if (!has_reach[j] || o.id == id ||
-          std::binary_search(left_out.begin(), left_out.end(), o.id)) {
-        continue;
-      }
+      if (o.id == id || std::binary_search(left_out.begin(), left_out.end(), o.id)) continue;
       const auto [c, r] = disc(o);
       if ((c - cf).norm() < r + rf) out.push_back(o.id);
     }
@@ -275,17 +271,17 @@ std::vector<int> redrawBlock(const Scene& s, const std::vector<int>& failing,
 }
 
 // The standing posterior's repair of draw d (support_graph.h): rounds of redrawing the objects
-// the condition covers that are not at rest (with redrawBlock's), each round analysed, until
+// the condition covers that are not at rest and redrawBlock's, each round analysed, until
 // all are at rest or `rounds` are spent.
 void repairDraw(const ProbabilisticScene& scene, std::uint64_t seed,
-                const SupportAnalysisOptions& analysis, const std::vector<bool>& has_reach,
-                const std::vector<int>& left_out, int rounds, int d, SampleOutcome* out) {
+                const SupportAnalysisOptions& analysis, const std::vector<int>& left_out,
+                int rounds, int d, SampleOutcome* out) {
   std::vector<int> failing = conditionedNotAtRest(out->not_at_rest, left_out);
   if (out->failed || failing.empty() || rounds <= 0) return;
   std::map<int, int> attempts;  // id -> redraws so far
   Scene current = standingDraw(scene, seed, d, {});
   while (!out->failed && !failing.empty() && out->rounds < rounds) {
-    for (int id : redrawBlock(current, failing, has_reach, left_out)) ++attempts[id];
+    for (int id : redrawBlock(current, failing, left_out)) ++attempts[id];
     out->redraws.clear();
     for (const auto& [id, a] : attempts) out->redraws.push_back(ObjectRedraw{id, a});
     current = standingDraw(scene, seed, d, out->redraws);
@@ -348,10 +344,6 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
                                            std::ceil(options.max_draws * m), 2147483647.0)))
                          : m;
   std::vector<int> never_at_rest;  // ids, ascending
-  std::vector<bool> has_reach;     // per fitted object in scene order (the sampled scenes' order)
-  for (const auto& o : scene.objects) {
-    if (o.fit) has_reach.push_back(o.distribution.hasReach());
-  }
   const int enough = std::max(1, std::min(options.min_effective_samples, m));
   int drawn = 0, stood = 0;
   auto hopeless = [&] {  // the budget's expected standing draws at the acceptance so far
@@ -378,6 +370,7 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
       for (const auto& [id, count] : not_at_rest) {
         if (count == analysed) never_at_rest.push_back(id);
       }
+
     }
     if (options.standing) {
       for (int i = drawn; i < drawn + round; ++i) {
@@ -387,7 +380,7 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
       }
       if (options.max_redraw_rounds > 0) {
         parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
-          repairDraw(scene, options.seed, analysis, has_reach, never_at_rest,
+          repairDraw(scene, options.seed, analysis, never_at_rest,
                      options.max_redraw_rounds, i, &outcomes[static_cast<std::size_t>(i)]);
         });
       }
