@@ -338,7 +338,7 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   };
   // The draws (support_graph.h): prob, m; prob-rest, rounds sized by the acceptance so far
   // until m stand, the budget is spent or cannot give `enough`. The condition leaves out the
-  // objects at rest in none of the first round's draws as drawn.
+  // objects at rest in none of the pilot's draws as drawn.
   const int budget = options.standing
                          ? std::max(m, static_cast<int>(std::min(
                                            std::ceil(options.max_draws * m), 2147483647.0)))
@@ -349,9 +349,12 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   auto hopeless = [&] {  // the budget's expected standing draws at the acceptance so far
     return static_cast<double>(stood) / drawn * budget < enough;
   };
+  // The first round: m draws (prob), a pilot of m / 4 (prob-rest) that decides which objects
+  // can be at rest and whether `enough` standing draws are within the budget at all.
+  const int pilot = options.standing ? std::max(1, (m + 3) / 4) : m;
   while (drawn < budget &&
          (drawn == 0 || (options.standing && stood < m && !hopeless()))) {
-    int round = m;
+    int round = pilot;
     if (drawn > 0) {  // expected draws for the rest, at the acceptance so far (at least 1 %)
       const double rate = std::max(0.01, static_cast<double>(stood) / drawn);
       round = static_cast<int>(std::min<double>(std::ceil((m - stood) / rate), budget - drawn));
@@ -370,7 +373,6 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
       for (const auto& [id, count] : not_at_rest) {
         if (count == analysed) never_at_rest.push_back(id);
       }
-
     }
     if (options.standing) {
       for (int i = drawn; i < drawn + round; ++i) {
@@ -465,13 +467,13 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
       std::string ids;
       for (int id : never_at_rest) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
       graph.warnings.push_back("object(s) " + ids + " at rest in none of the first " +
-                               std::to_string(std::min(m, drawn)) +
+                               std::to_string(pilot) +
                                " draws: left out of the condition that the scene stands");
     }
     if (!graph.conditioned) {
       graph.warnings.push_back(
           std::string(!some_can_rest ? "no object is at rest in any of the first " +
-                                           std::to_string(std::min(m, drawn)) + " draws"
+                                           std::to_string(pilot) + " draws"
                       : stood == 0 ? "no sampled scene stands (0 of " + std::to_string(drawn) +
                                          " drawn)"
                                    : "only " + std::to_string(stood) + " of " +

@@ -25,11 +25,11 @@
 ///    draw (it lies on it), the other keeps its own distribution instead of being weighted by
 ///    how easily its load can rest (docs/probabilistic-scene.md). With `max_redraw_rounds` = 0
 ///    it is rejection of whole draws. The graph's samples are the first m draws that stand, each
-///    of weight 1/m; draws are made in rounds (m first, then sized by the acceptance so far)
-///    until m stand, `max_draws` are spent, or the acceptance so far says the budget cannot
+///    of weight 1/m; draws are made in rounds (a pilot of m/4 first, then sized by the
+///    acceptance so far) until m stand, `max_draws` are spent, or the acceptance so far says the budget cannot
 ///    give `min_effective_samples`. Every draw's outcome depends on its index alone: the graph
 ///    is reproducible by seed and independent of the thread count. Objects at rest in none of
-///    the first round's draws as drawn cannot be at rest under the model at all (a fit that
+///    the pilot's draws as drawn cannot be at rest under the model at all (a fit that
 ///    contradicts the observation by itself): the condition leaves them out, with a warning,
 ///    and they are not redrawn. When fewer than m draws stand the graph has fewer samples and
 ///    a warning; when fewer than `min_effective_samples` stand (or no object can be at rest) it
