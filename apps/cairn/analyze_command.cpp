@@ -124,10 +124,11 @@ int runAnalyze(const AnalyzeArgs& args) {
     std::cout << " (" << toString(graph.method) << " on m = " << graph.samples << " samples, seed "
               << graph.seed << ")";
   if (prob && graph.standing)
-    std::cout << "\nstanding: " << graph.stood << " of " << graph.drawn << " drawn scenes stand"
-              << " (acceptance " << std::fixed << std::setprecision(3) << graph.acceptance()
+    std::cout << "\nstanding: " << graph.stood << " of " << graph.drawn << " drawn scenes stand, "
+              << graph.stood_as_drawn << " as drawn, the others after " << graph.redraws
+              << " object redraws in " << graph.repair_analyses << " analyses (acceptance " << std::fixed << std::setprecision(3) << graph.acceptance()
               << ", effective samples " << std::setprecision(1) << graph.effectiveSampleSize()
-              << (graph.conditioned ? "" : "; NOT conditioned: no drawn scene stands") << ")";
+              << (graph.conditioned ? "" : "; NOT conditioned: too few drawn scenes stand") << ")";
   std::cout.unsetf(std::ios::fixed);
   std::cout << "\n\n"
             << std::left << std::setw(12) << "supporter" << std::setw(12) << "supported"
