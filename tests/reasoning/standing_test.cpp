@@ -217,6 +217,14 @@ TEST(StandingPosterior, SameSeedSameGraphOnOneAndTwoThreadsAndJsonRoundTrip) {
     EXPECT_EQ(back.sampleScene(i).objects[1].primitive.state(),
               one.sampleScene(i).objects[1].primitive.state());
   }
+  // Malformed redraws are refused with the field named.
+  nlohmann::json bad = toJson(one, true);
+  bad["sample_redraws"][0] = nlohmann::json::array({nlohmann::json::array({99, 1})});
+  EXPECT_THROW(supportGraphFromJson(bad), InputError) << "unknown object";
+  bad["sample_redraws"][0] = nlohmann::json::array({nlohmann::json::array({3, 0})});
+  EXPECT_THROW(supportGraphFromJson(bad), InputError) << "attempt 0";
+  bad["sample_redraws"].erase(0);
+  EXPECT_THROW(supportGraphFromJson(bad), InputError) << "one entry per sample";
   // A graph written before the standing posterior (no "standing") reads as the paper's.
   nlohmann::json old = toJson(estimateSupportGraph(p, graphOptions(false, 10)), true);
   ASSERT_FALSE(old.contains("standing"));
