@@ -13,22 +13,23 @@
 ///    prior probability PrimitiveDistribution::kReachPrior, standing_draw.h), and a scene in
 ///    which some object is not at rest (standing.h) contradicts the observation. The condition
 ///    is applied object by object (per-object rejection): in draw d, every object that is not
-///    at rest is redrawn from its own distribution, on a stream of its own (standing_draw.h),
-///    the scene analysed again, and so on for at most `max_redraw_rounds` rounds; a draw whose
-///    objects all come to rest is a sample, one whose objects do not is rejected. An object's
-///    state in a sample is thus a draw of its distribution conditioned on its being at rest
-///    among the others: where each object's rest is decided by its own draw (an object floats
-///    because its own hidden extent falls short) this is exactly the conditioned distribution,
-///    P(x | at rest) = prod_o P(x_o | o at rest), and it needs about one redraw per object that
-///    failed, where rejecting whole scenes needs 1 / prod_o P(o at rest) draws (almost none of
-///    a 16-object scene's draws stand as drawn). Where an object's rest depends on another's
-///    draw (it lies on it), the other keeps its own distribution instead of being weighted by
-///    how easily its load can rest (docs/probabilistic-scene.md). With `max_redraw_rounds` = 0
+///    at rest is redrawn from its own distribution, together with the objects whose footprint
+///    across gravity overlaps it (what may carry it or lean on it), each on a stream of its own
+///    (standing_draw.h); the scene is analysed again, and so on for at most
+///    `max_redraw_rounds` rounds; a draw whose objects all come to rest is a sample, one whose
+///    objects do not is rejected. Where each object's rest is decided by its own draw (an
+///    object floats because its own hidden extent falls short) each object ends as a draw of
+///    P(x_o | o at rest), and the posterior is P(x | at rest) = prod_o P(x_o | o at rest)
+///    (exact but for which neighbours a round redraws, which depends on their draws), at one
+///    analysis per round, where rejecting whole scenes needs 1 / prod_o P(o at rest) draws
+///    (almost none of a 16-object scene's draws stand as drawn). Where one object's rest
+///    depends on another's draw it is an approximation: the redrawn neighbours are not weighted
+///    by how easily their loads rest (docs/probabilistic-scene.md). With `max_redraw_rounds` = 0
 ///    it is rejection of whole draws. The graph's samples are the first m draws that stand, each
 ///    of weight 1/m; draws are made in rounds (a pilot of m/4 first, then sized by the
-///    acceptance so far) until m stand, `max_draws` are spent, or the acceptance so far says the budget cannot
-///    give `min_effective_samples`. Every draw's outcome depends on its index alone: the graph
-///    is reproducible by seed and independent of the thread count. Objects at rest in none of
+///    acceptance so far) until m stand, `max_draws` are spent, or the acceptance so far says
+///    the budget cannot give `min_effective_samples`. Every draw's outcome depends on its index
+///    alone: the graph is reproducible by seed and independent of the thread count. Objects at rest in none of
 ///    the pilot's draws as drawn cannot be at rest under the model at all (a fit that
 ///    contradicts the observation by itself): the condition leaves them out, with a warning,
 ///    and they are not redrawn. When fewer than m draws stand the graph has fewer samples and
