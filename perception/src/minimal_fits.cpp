@@ -453,6 +453,73 @@ Degeneracy sampleDegeneracy(const MinimalSample& s, double min_separation) {
   return Degeneracy::kNone;
 }
 
+// The in-plane axis of a box of which one vertical face (normal a1) is seen: `up` (in the
+// face's plane) for a box standing on the table, or the side of the points' minimum-area
+// rectangle in that plane for a board leaning in it (against a neighbour), whose face shows
+// tilted. The tilted axis is taken only when its rectangle is tighter than the upright one by
+// more than a band of half the inlier threshold along its perimeter (what noise and mixed pixels
+// at the edges add); otherwise `up` is kept, so a standing box is not turned by an occluder's
+// slanted outline. Rectangles of every ⌊n / 256⌋-th point (the convex hull, rotating calipers).
+Eigen::Vector3d faceInPlaneAxis(const Eigen::Vector3d& a1, const Eigen::Vector3d& up_in_plane,
+                                const std::vector<Eigen::Vector3d>& pts, double tau) {
+  const Eigen::Vector3d u = up_in_plane, w = a1.cross(u).normalized();
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 256);
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(pts.size() / stride + 1);
+  for (std::size_t i = 0; i < pts.size(); i += stride) q.emplace_back(pts[i].dot(w), pts[i].dot(u));
+  if (q.size() < 8) return u;
+  // Convex hull (monotone chain).
+  std::sort(q.begin(), q.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * q.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+    hull[k++] = q[i];
+  }
+  for (std::size_t i = q.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+    hull[k++] = q[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  if (hull.size() < 3) return u;
+  // The rectangle of the hull along direction d (unit, in (w, u) coordinates): area, perimeter.
+  const auto rectangle = [&](const Eigen::Vector2d& d, double* perimeter) {
+    const Eigen::Vector2d e(-d.y(), d.x());
+    double lo_d = 1e300, hi_d = -1e300, lo_e = 1e300, hi_e = -1e300;
+    for (const Eigen::Vector2d& h : hull) {
+      lo_d = std::min(lo_d, h.dot(d));
+      hi_d = std::max(hi_d, h.dot(d));
+      lo_e = std::min(lo_e, h.dot(e));
+      hi_e = std::max(hi_e, h.dot(e));
+    }
+    *perimeter = 2.0 * ((hi_d - lo_d) + (hi_e - lo_e));
+    return (hi_d - lo_d) * (hi_e - lo_e);
+  };
+  double perimeter_up = 0.0;
+  const double area_up = rectangle(Eigen::Vector2d(0.0, 1.0), &perimeter_up);
+  double best_area = area_up, best_perimeter = perimeter_up;
+  Eigen::Vector2d best(0.0, 1.0);
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
+    if (edge.norm() < 1e-9) continue;
+    Eigen::Vector2d d = edge.normalized();
+    // The side nearer to up (the rectangle is the same for d and its perpendicular).
+    if (std::abs(d.x()) > std::abs(d.y())) d = Eigen::Vector2d(-d.y(), d.x());
+    if (d.y() < 0.0) d = -d;
+    double perimeter = 0.0;
+    const double area = rectangle(d, &perimeter);
+    if (area < best_area) best_area = area, best_perimeter = perimeter, best = d;
+  }
+  if (area_up - best_area <= 0.5 * tau * best_perimeter) return u;
+  return (best.x() * w + best.y() * u).normalized();
+}
+
 std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
   const std::vector<Eigen::Vector3d>& pts = *ctx.points;
   if (pts.size() < 3) return std::nullopt;
@@ -474,7 +541,11 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
     a1 = m.normalized();
     const Eigen::Vector3d ref = std::abs(a1.dot(ctx.up)) < 0.9 ? ctx.up : ctx.major_horizontal;
     a2 = ref - ref.dot(a1) * a1;
-    if (a2.norm() < 0.1) a2 = anyPerpendicular(a1);
+    if (a2.norm() < 0.1) {
+      a2 = anyPerpendicular(a1);
+    } else if (std::abs(a1.dot(ctx.up)) < 0.9) {
+      a2 = faceInPlaneAxis(a1, a2.normalized(), pts, ctx.inlier_threshold);
+    }
   }
   if (!a1.allFinite() || a2.norm() < 1e-6) return std::nullopt;
   a1.normalize();
