@@ -139,3 +139,4 @@ cairn_add_test(trial_command_test SOURCES apps/trial_command_test.cpp LIBS cairn
 add_dependencies(trial_command_test cairn)
 cairn_add_test(standing_test SOURCES reasoning/standing_test.cpp LIBS cairn::reasoning cairn::synthetic cairn_test_support)
 target_include_directories(standing_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
+cairn_add_test(support_edge_model_test SOURCES reasoning/support_edge_model_test.cpp LIBS cairn::reasoning LABELS unit)

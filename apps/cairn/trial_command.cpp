@@ -21,6 +21,7 @@ struct TrialArgs {
   int hands = 0;  // 0: prob with 2 and with 1 hand, the other planners with 2
   std::string task = "clear";
   std::string labels = "mosd";
+  std::string method = defaultPosterior();  // the posterior of prob's graph
   int samples = SupportGraphOptions{}.samples;
   int iterations = FitterOptions{}.iterations;
   double epsilon = RemovalPlannerOptions{}.epsilon;
@@ -64,6 +65,7 @@ int runTrial(const TrialArgs& args) {
   options.pipeline =
       pipelineOptions(args.labels, args.iterations, args.samples, args.seed, args.threads);
   options.pipeline.plan.epsilon = args.epsilon;
+  options.pipeline.graph.standing = standingPosterior(args.method);
   options.seed = args.seed;
   std::string why;
   if (!options.isValid(&why)) throw InputError("trial options: " + why);
@@ -90,13 +92,14 @@ int runTrial(const TrialArgs& args) {
   }
   const std::vector<eval::PolicySummary> summaries = eval::summarize(trials, runs);
   std::cout << args.dataset << ": " << scenes.size() << " scenes, task " << args.task << ", labels "
-            << args.labels << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
+            << args.labels << ", posterior " << args.method << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
             << args.seed << "\n\n"
             << eval::trialTable(summaries, trials);
   if (!args.json.empty()) {
     nlohmann::json j = eval::toJson(summaries, trials, options);
     j["dataset"] = args.dataset;
     j["settings"] = {{"samples", args.samples},
+                     {"posterior", args.method},
                      {"iterations", args.iterations},
                      {"epsilon", args.epsilon},
                      {"seed", args.seed},
@@ -136,6 +139,11 @@ void addTrialCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--labels", args->labels,
                   "mosd: the renderer's labels; none: the segmenter (matched to the true objects)")
       ->check(CLI::IsMember({"mosd", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "posterior of prob's support graph: prob (the paper's) or prob-rest "
+                  "(conditioned on the scene standing)")
+      ->check(CLI::IsMember({"prob", "prob-rest"}))
       ->capture_default_str();
   cmd->add_option("-m,--samples", args->samples, "sampled scenes of prob's support graph")
       ->capture_default_str();

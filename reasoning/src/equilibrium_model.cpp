@@ -234,8 +234,11 @@ EquilibriumModel equilibriumModelOf(const SupportGraph& graph,
     samples.push_back(graph.scene.bestScene());
   } else {
     const bool known = static_cast<int>(graph.sample_edges.size()) == graph.samples;
+    // Failed samples have weight 0 (a lone unsupported object's samples have no edges but are
+    // not failed).
+    const std::vector<double> weights = known ? graph.sampleWeights() : std::vector<double>();
     for (int i = 0; i < graph.samples; ++i) {
-      if (known && graph.sample_edges[i].empty()) continue;  // failed sample
+      if (known && (static_cast<std::size_t>(i) >= weights.size() || weights[i] == 0.0)) continue;
       samples.push_back(graph.sampleScene(i));
     }
   }

@@ -204,8 +204,11 @@ SupportEdgeModel supportEdgeModelOf(const SupportGraph& graph) {
   std::vector<SampleSupport> samples;
   throwInputErrorUnless(graph.sample_edges.edgeBound() <= graph.edges.size(),
                         what + ": a sample's edge is outside the edge list");
+  // A failed sample has weight 0. A sample without edges is not failed as such: in a scene
+  // where nothing holds an object up (a lone object seen floating) every sample may be empty.
+  const std::vector<double> weights = graph.sampleWeights();
   for (std::size_t i = 0; i < graph.sample_edges.size(); ++i) {
-    if (graph.sample_edges[i].empty()) continue;  // a failed sample
+    if (i >= weights.size() || weights[i] == 0.0) continue;  // a failed sample
     SampleSupport s;
     s.edges = graph.sampleEdgePairs(i);
     const auto& edges = s.edges;

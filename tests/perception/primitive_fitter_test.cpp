@@ -242,6 +242,44 @@ TEST(PrimitiveFitter, HiddenDepthOfABoxOnTheTableIsNotPinnedByItsLean) {
   EXPECT_LT(mean.size[hidden], 0.12);
 }
 
+// A board leaning sideways in the plane of the one face the camera sees (as against a
+// neighbour): the face's normal does not show the lean, its outline does. The fit must lean with
+// it (it was fitted upright, 5 cm wide instead of 7, and lost its support edge), while a box
+// standing upright seen the same way stays upright.
+TEST(PrimitiveFitter, BoardLeaningInThePlaneOfItsOnlyVisibleFaceKeepsItsLean) {
+  const double lean = 22.0 * kDeg;
+  const Eigen::Vector3d size(0.07, 0.025, 0.16);
+  for (const double tilt : {lean, 0.0}) {
+    synthetic::SceneBuilder builder;
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+    X_WB.linear() = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    X_WB.translation() = Eigen::Vector3d(
+        0.0, 0.0, 0.5 * (size.z() * std::cos(tilt) + size.x() * std::sin(tilt)));
+    const int id = builder.addBox(size, X_WB);
+    const Eigen::Vector3d eye_W(0.0, -0.7, 0.12), target_W(0.0, 0.0, 0.08);
+    const Rendered r = render(builder, eye_W, target_W);
+    const ProbabilisticScene fit = fitScene(r.scene, FitterOptions{});
+    const ObjectDistribution& o = objectWithId(fit, id);
+    ASSERT_TRUE(o.fit) << o.problem;
+    ASSERT_GE(o.distribution.probability(PrimitiveType::kBox), 0.9);
+    const Box mean = *o.distribution.mean(PrimitiveType::kBox).box();
+    const Eigen::Matrix3d R = mean.R_CB.toRotationMatrix();
+    // The box axis nearest to the table normal is the board's long axis.
+    int axis;
+    (R.transpose() * r.scene.table.normal).cwiseAbs().maxCoeff(&axis);
+    EXPECT_NEAR(angleBetweenAxes(R.col(axis), r.scene.table.normal), tilt, 3.0 * kDeg)
+        << "tilt " << tilt / kDeg << " deg";
+    EXPECT_NEAR(mean.size[axis], size.z(), 0.015);
+    // The in-plane width (the other axis across the line of sight) is the board's 7 cm.
+    const Eigen::Isometry3d X_WC = synthetic::lookAt(eye_W, target_W);
+    const Eigen::Vector3d depth_C = X_WC.linear().transpose() * Eigen::Vector3d::UnitY();
+    int hidden;
+    (R.transpose() * depth_C).cwiseAbs().maxCoeff(&hidden);
+    ASSERT_NE(hidden, axis);
+    EXPECT_NEAR(mean.size[3 - axis - hidden], size.x(), 0.01);
+  }
+}
+
 TEST(PrimitiveFitter, ObjectsWithTooFewPointsAreUnfitWithTheReason) {
   ObjectPoints few;
   few.id = 5;
