@@ -30,6 +30,7 @@ struct TrialArgs {
   int max_scenes = 0;
   std::string json;
   bool quiet = false;
+  bool fresh = false;  // fit every object at every step (no re-perception)
 };
 
 std::vector<eval::PolicyRun> policyRuns(const TrialArgs& args) {
@@ -67,6 +68,7 @@ int runTrial(const TrialArgs& args) {
   options.pipeline.plan.epsilon = args.epsilon;
   options.pipeline.graph.standing = standingPosterior(args.method);
   options.seed = args.seed;
+  options.reuse_fits = !args.fresh;
   std::string why;
   if (!options.isValid(&why)) throw InputError("trial options: " + why);
   throwInputErrorUnless(args.max_scenes >= 0, "--scenes must be >= 0");
@@ -160,6 +162,9 @@ void addTrialCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--scenes", args->max_scenes, "only the first N scenes (0: all)")
       ->capture_default_str();
   cmd->add_option("--json", args->json, "write the results (cairn-trials/1 JSON; - stdout)");
+  cmd->add_flag("--fresh", args->fresh,
+               "fit every object at every step (default: re-perception keeps the fits of "
+               "objects whose points did not change)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   cmd->callback([args, &runner] { runner = [args] { return runTrial(*args); }; });
 }

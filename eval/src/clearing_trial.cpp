@@ -45,6 +45,10 @@ struct Perception {
   std::map<int, int> to_true;
   std::map<int, double> top;  ///< fitted objects: highest point above the table, m
   double seconds = 0.0;
+  /// The objects' points (no raw cloud, no table points): what re-perception compares with.
+  PointCloudScene objects;
+  int kept = 0, fitted = 0;  ///< fits kept from the previous perception, fits made
+  int id = 0;                ///< unique within the scene (a key of the next perception)
 
   int perceivedId(int true_id) const {
     for (const auto& [p, t] : to_true) {
@@ -113,11 +117,16 @@ class SceneContext {
 
   static std::string worldKey(const Scene& world) { return toJson(world).dump(); }
 
-  const Perception& perceive(const Scene& world, int step) {
-    const std::string key = std::to_string(step) + worldKey(world);
+  /// The perception of `world` at `step`; with `previous` (the run's last perception) and
+  /// reuse_fits, re-perception keeps the fits of the objects that did not change.
+  const Perception& perceive(const Scene& world, int step, const Perception* previous) {
+    if (!options_.reuse_fits || (previous && !previous->ok)) previous = nullptr;
+    const std::string key = std::to_string(step) + "/" +
+                            std::to_string(previous ? previous->id : -1) + worldKey(world);
     auto it = perception_.find(key);
     if (it != perception_.end()) return it->second;
     Perception& p = perception_[key];
+    p.id = static_cast<int>(perception_.size());
     Rng rng(streamSeed(options_.seed, index_, kRender, step));
     PointCloud cloud =
         synthetic::renderScene(world, scene_.X_WC, scene_.intrinsics, options_.render, rng);
@@ -134,7 +143,16 @@ class SceneContext {
         cs = pipeline::sceneFromCloud(std::move(cloud), scene_.name, stages_);
         for (const ObjectPoints& o : cs.objects) p.to_true[o.id] = o.id;
       }
-      p.scene = pipeline::fit(cs, stages_);
+      if (previous) {
+        pipeline::ReperceptionReport report;
+        p.scene = pipeline::refit(cs, previous->objects, previous->scene, stages_,
+                                  options_.reperception, &report);
+        p.kept = static_cast<int>(report.kept.size());
+        p.fitted = static_cast<int>(report.refitted.size());
+      } else {
+        p.scene = pipeline::fit(cs, stages_);
+        p.fitted = static_cast<int>(cs.objects.size());
+      }
     } catch (const InputError& e) {
       p.problem = e.what();
       p.seconds = since(start);
@@ -153,6 +171,10 @@ class SceneContext {
     }
     p.ok = !p.top.empty();
     if (!p.ok) p.problem = "no object could be fitted";
+    p.objects.source = cs.source;
+    p.objects.table = cs.table;
+    p.objects.gravity = cs.gravity;
+    p.objects.objects = std::move(cs.objects);
     return p;
   }
 
@@ -342,6 +364,7 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
   Scene world = scene.scene_W;
   std::vector<int> held;          // true ids held since the last step
   std::vector<Decision> pending;  // the rest of the plan followed while something is held
+  const Perception* last = nullptr;  // the run's last perception (re-perception compares with it)
   const int max_steps =
       options.max_steps > 0 ? options.max_steps : 2 * static_cast<int>(world.objects.size()) + 2;
   for (int k = 0;; ++k) {
@@ -367,8 +390,11 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
       d = pending.front();
       pending.erase(pending.begin());
     } else {
-      const Perception& p = ctx.perceive(world, k);
+      const Perception& p = ctx.perceive(world, k, last);
+      last = &p;
       step.perception_seconds = p.seconds;
+      step.kept_fits = p.kept;
+      step.fitted = p.fitted;
       if (!p.ok) {
         out.end = "nothing perceived (" + p.problem + ")";
         return out;

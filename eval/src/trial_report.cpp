@@ -36,6 +36,8 @@ std::vector<PolicySummary> summarize(const std::vector<SceneTrial>& scenes,
         s.overconfident += !step.refused && step.claimed_safe && step.collapse() ? 1 : 0;
         s.perception_seconds += step.perception_seconds;
         s.planning_seconds += step.planning_seconds;
+        s.kept_fits += step.kept_fits;
+        s.fitted += step.fitted;
       }
     }
     out.push_back(s);
@@ -127,7 +129,9 @@ nlohmann::json toJson(const std::vector<PolicySummary>& summaries,
                        {"braces", s.braces},
                        {"steps", s.steps},
                        {"perception_ms_per_step", 1e3 * s.perception_seconds / steps},
-                       {"planning_ms_per_step", 1e3 * s.planning_seconds / steps}});
+                       {"planning_ms_per_step", 1e3 * s.planning_seconds / steps},
+                       {"kept_fits", s.kept_fits},
+                       {"fitted", s.fitted}});
   }
   j["results"] = results;
   nlohmann::json per_scene = nlohmann::json::object();
@@ -145,7 +149,9 @@ nlohmann::json toJson(const std::vector<PolicySummary>& summaries,
                          {"disturbed", s.disturbed},
                          {"fell_off", s.fell_off},
                          {"causes", s.causes},
-                         {"reason", s.reason}});
+                         {"reason", s.reason},
+                         {"kept_fits", s.kept_fits},
+                         {"fitted", s.fitted}});
       }
       runs[run.run.key()] = {{"done", run.task_done},
                              {"completed_no_collapse", run.completedNoCollapse()},

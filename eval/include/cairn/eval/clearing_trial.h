@@ -9,7 +9,9 @@
 ///     (synthetic::renderScene, noise as `render`; the render generator of step k is
 ///     splitSeed(seed, k), so the same world at the same step looks the same to every policy),
 ///     with the renderer's labels (labels mosd) or through the segmenter (labels none);
-///  2. perception (pipeline load + fit) and the policy (cairn/eval/trial_policy.h) choose the next
+///  2. perception (pipeline load + fit; after the first step of a run, re-perception: the objects
+///     whose points did not change since the run's previous perception keep their fits,
+///     cairn/pipeline/reperception.h, unless reuse_fits is off) and the policy (cairn/eval/trial_policy.h) choose the next
 ///     step: the object to remove and the objects to brace; a planning policy plans the whole
 ///     task on what it perceives and takes the plan's first step, and *refuses* when that step is
 ///     not safe under its own model (risk > epsilon) or the planner finds nothing to do; while a
@@ -51,6 +53,7 @@
 #include "cairn/eval/trial_scene.h"
 #include "cairn/perception/point_cloud_scene.h"
 #include "cairn/pipeline/pipeline_options.h"
+#include "cairn/pipeline/reperception.h"
 #include "cairn/reasoning/removal_plan.h"
 #include "cairn/synthetic/physics.h"
 #include "cairn/synthetic/renderer.h"
@@ -71,6 +74,10 @@ struct TrialOptions {
   int max_steps = 0;
   /// Retrieve: the true id of the object to retrieve (-1: drawn, see drawRetrieveTarget).
   int retrieve_target = -1;
+  /// Re-perception: keep the fits of objects whose points did not change (see the file comment);
+  /// false: every step fits every object afresh.
+  bool reuse_fits = true;
+  pipeline::ReperceptionOptions reperception;  ///< when an object's points count as unchanged
 
   /// True when usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
@@ -89,7 +96,9 @@ struct TrialStep {
   std::vector<int> fell_off;        ///< true ids of objects that left the table
   std::vector<std::string> causes;  ///< per disturbed object, its cause (see the file comment)
   std::string reason;               ///< the planner's reason, or why the policy refused
-  double perception_seconds = 0.0;  ///< load + fit of this step's cloud
+  double perception_seconds = 0.0;  ///< load + fit (or re-perception) of this step's cloud
+  int kept_fits = 0;                ///< objects whose previous fit was kept (re-perception)
+  int fitted = 0;                   ///< objects fitted in this step
   double planning_seconds = 0.0;    ///< graph + plan (oracle: true graph by removal + plan)
   bool collapse() const { return !disturbed.empty(); }
 };

@@ -39,6 +39,8 @@ struct PolicySummary {
   int steps = 0;
   double perception_seconds = 0.0;  ///< summed over steps
   double planning_seconds = 0.0;
+  int kept_fits = 0;  ///< summed over steps: fits kept by re-perception
+  int fitted = 0;     ///< summed over steps: objects fitted
   double completedPercent() const;
   double collapsesPer100Removals() const;
 };
