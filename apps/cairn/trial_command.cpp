@@ -30,7 +30,8 @@ struct TrialArgs {
   int max_scenes = 0;
   std::string json;
   bool quiet = false;
-  bool fresh = false;  // fit every object at every step (no re-perception)
+  bool fresh = false;
+  std::string removal = "take-out";  // fit every object at every step (no re-perception)
 };
 
 std::vector<eval::PolicyRun> policyRuns(const TrialArgs& args) {
@@ -69,6 +70,8 @@ int runTrial(const TrialArgs& args) {
   options.pipeline.graph.standing = standingPosterior(args.method);
   options.seed = args.seed;
   options.reuse_fits = !args.fresh;
+  options.removal.kind =
+      args.removal == "lift" ? eval::RemovalMotion::Kind::kLift : eval::RemovalMotion::Kind::kTakeOut;
   std::string why;
   if (!options.isValid(&why)) throw InputError("trial options: " + why);
   throwInputErrorUnless(args.max_scenes >= 0, "--scenes must be >= 0");
@@ -94,7 +97,7 @@ int runTrial(const TrialArgs& args) {
   }
   const std::vector<eval::PolicySummary> summaries = eval::summarize(trials, runs);
   std::cout << args.dataset << ": " << scenes.size() << " scenes, task " << args.task << ", labels "
-            << args.labels << ", posterior " << args.method << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
+            << args.labels << ", posterior " << args.method << ", removal " << args.removal << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
             << args.seed << "\n\n"
             << eval::trialTable(summaries, trials);
   if (!args.json.empty()) {
@@ -105,9 +108,15 @@ int runTrial(const TrialArgs& args) {
                      {"iterations", args.iterations},
                      {"epsilon", args.epsilon},
                      {"seed", args.seed},
+                     {"removal", args.removal},
+                     {"reperception", !args.fresh},
                      {"execution",
-                      "braces fixed, removed object taken out at once (no lift), "
-                      "simulated to rest; braces released, simulated to rest"}};
+                      args.removal == "lift"
+                          ? "braces fixed, removed object lifted 10 cm straight up at 0.1 m/s "
+                            "(kinematic, friction drags), then taken out, simulated to rest; "
+                            "braces released, simulated to rest"
+                          : "braces fixed, removed object taken out at once (no lift), "
+                            "simulated to rest; braces released, simulated to rest"}};
     writeJsonFile(args.json, j);
   }
   for (const eval::PolicySummary& s : summaries) {
@@ -162,6 +171,12 @@ void addTrialCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--scenes", args->max_scenes, "only the first N scenes (0: all)")
       ->capture_default_str();
   cmd->add_option("--json", args->json, "write the results (cairn-trials/1 JSON; - stdout)");
+  cmd->add_option("--removal", args->removal,
+                  "take-out: the removed object leaves at once (as the ground truth by removal); "
+                  "lift: lifted 10 cm straight up as the grasp schedule's lift (friction drags "
+                  "its neighbours), then taken out")
+      ->check(CLI::IsMember({"take-out", "lift"}))
+      ->capture_default_str();
   cmd->add_flag("--fresh", args->fresh,
                "fit every object at every step (default: re-perception keeps the fits of "
                "objects whose points did not change)");

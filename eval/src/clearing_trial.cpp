@@ -426,7 +426,7 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
     for (int b : d.keep) {
       if (contains(step.brace, b)) command.keep.push_back(b);
     }
-    const StepOutcome outcome = executeStep(world, command, options.physics);
+    const StepOutcome outcome = executeStep(world, command, options.physics, options.removal);
     held = outcome.held;
     step.disturbed = outcome.disturbed;
     step.fell_off = outcome.fell_off;
@@ -463,6 +463,7 @@ bool TrialOptions::isValid(std::string* why) const {
   if (!pipeline.isValid(&reason)) return fail(reason);
   if (!render.isValid(&reason)) return fail("render options: " + reason);
   if (!physics.isValid(&reason)) return fail("physics options: " + reason);
+  if (!removal.isValid(&reason)) return fail("removal motion: " + reason);
   if (labels == LabelScheme::kPlain) return fail("labels: mosd (renderer) or none (segmenter)");
   if (max_steps < 0) return fail("max_steps must be >= 0");
   return true;

@@ -57,12 +57,58 @@ void simulate(const Scene& world, std::vector<Body>* bodies, const std::vector<B
   }
 }
 
+/// Lifts body `lifted` (fixed) straight up against gravity as a kinematic body by
+/// motion.lift_height at motion.lift_speed, the others simulated (the fixed ones held); updates
+/// the bodies' states and the motion from `start` (of every body but the lifted one).
+void lift(const Scene& world, std::vector<Body>* bodies, std::size_t lifted,
+          const std::vector<Body>& start, const synthetic::PhysicsOptions& options,
+          const RemovalMotion& removal, Motion* motion) {
+  synthetic::PhysicsWorld sim(world.table, world.gravity, options);
+  for (const Body& b : *bodies) sim.add(b);
+  const Eigen::Vector3d up = -world.gravity.normalized();
+  const Eigen::Vector3d from = (*bodies)[lifted].position;
+  const Eigen::Quaterniond rotation = (*bodies)[lifted].rotation;
+  const int steps = std::max(
+      1, static_cast<int>(std::ceil(removal.lift_height / removal.lift_speed / options.time_step)));
+  for (int s = 1; s <= steps; ++s) {
+    sim.moveKinematic(lifted, from + up * (removal.lift_height * s / steps), rotation);
+    sim.step();
+    for (std::size_t i = 0; i < sim.size(); ++i) {
+      if (i == lifted) continue;
+      motion->moved[i] = std::max(motion->moved[i], (sim.position(i) - start[i].position).norm());
+      motion->turned[i] =
+          std::max(motion->turned[i], start[i].rotation.angularDistance(sim.rotation(i)));
+    }
+  }
+  for (std::size_t i = 0; i < sim.size(); ++i) {
+    Body& b = (*bodies)[i];
+    b.position = sim.position(i);
+    b.rotation = sim.rotation(i);
+    b.velocity = b.fixed ? Eigen::Vector3d::Zero() : sim.velocity(i);
+    b.angular_velocity = b.fixed ? Eigen::Vector3d::Zero() : sim.angularVelocity(i);
+  }
+}
+
 }  // namespace
 
+bool RemovalMotion::isValid(std::string* why) const {
+  if (!(lift_height > 0.0) || !std::isfinite(lift_height) || !(lift_speed > 0.0) ||
+      !std::isfinite(lift_speed)) {
+    if (why) *why = "lift_height and lift_speed must be positive and finite";
+    return false;
+  }
+  return true;
+}
+
+const char* toString(RemovalMotion::Kind kind) {
+  return kind == RemovalMotion::Kind::kLift ? "lift" : "take-out";
+}
+
 StepOutcome executeStep(const Scene& world, const StepCommand& command,
-                        const synthetic::PhysicsOptions& options) {
+                        const synthetic::PhysicsOptions& options, const RemovalMotion& removal) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("trial physics: " + why);
+  if (!removal.isValid(&why)) throw InputError("trial removal motion: " + why);
   const std::string table_problem = world.table.problem();
   throwInputErrorUnless(table_problem.empty(), "trial physics: table: " + table_problem);
   const int remove = command.remove;
@@ -123,8 +169,14 @@ StepOutcome executeStep(const Scene& world, const StepCommand& command,
     simulate(world, &bodies, start, options, &motion, &shapes);
     disturbedNow(&on_release, {});
   }
-  // 1. The removed object is taken out with the braces fixed.
+  // 1. The removed object is taken out (lifted first) with the braces fixed.
   if (remove >= 0) {
+    if (removal.kind == RemovalMotion::Kind::kLift) {
+      for (Body& b : bodies) b.fixed = brace.count(b.id) > 0 || b.id == remove;
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+        if (bodies[i].id == remove) lift(world, &bodies, i, start, options, removal, &motion);
+      }
+    }
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       if (bodies[i].id != remove) continue;
       bodies.erase(bodies.begin() + static_cast<long>(i));

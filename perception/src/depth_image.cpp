@@ -57,6 +57,13 @@ double kinectAxialNoise(double z) {
   return N::kBase + N::kQuadratic * (z - N::kNearest) * (z - N::kNearest);
 }
 
+double kinectAxialNoise(double z, double theta) {
+  constexpr double kHalfPi = 1.57079632679489661923;
+  const double t = std::clamp(theta, 0.0, 85.0 / 90.0 * kHalfPi);
+  const double rest = kHalfPi - t;
+  return kinectAxialNoise(z) + (z > 0.0 ? 0.0001 / std::sqrt(z) * t * t / (rest * rest) : 0.0);
+}
+
 DepthImage::DepthImage(const PinholeIntrinsics& intrinsics, std::vector<float> depth)
     : intrinsics_(intrinsics), depth_(std::move(depth)) {
   std::string why;

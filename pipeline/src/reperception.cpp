@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <unordered_map>
 
 #include "cairn/core/error.h"
 #include "cairn/perception/depth_image.h"
@@ -12,21 +13,40 @@
 namespace cairn::pipeline {
 namespace {
 
-/// Nearly the same pixels, and nearly all common pixels' depths within the noise bound.
-bool unchanged(const ObjectPoints& now, const ObjectPoints& before, const ReperceptionOptions& o) {
-  std::map<std::int64_t, float> depth_before;
+/// The incidence angle (rad) of the surface at point `p` of pixel `pixel`, from the points of
+/// its right and lower neighbour pixels in `at` (organized clouds `width` wide); 0 when a
+/// neighbour is missing.
+double incidence(const Eigen::Vector3f& p, std::int64_t pixel, std::int64_t width,
+                 const std::unordered_map<std::int64_t, Eigen::Vector3f>& at) {
+  if (width <= 0) return 0.0;
+  const auto right = at.find(pixel + 1), down = at.find(pixel + width);
+  if (right == at.end() || down == at.end()) return 0.0;
+  const Eigen::Vector3d n =
+      (right->second - p).cast<double>().cross((down->second - p).cast<double>());
+  const double norm = n.norm() * static_cast<double>(p.norm());
+  if (!(norm > 0.0)) return 0.0;
+  return std::acos(std::min(1.0, std::abs(n.dot(p.cast<double>())) / norm));
+}
+
+/// Nearly the same pixels, and nearly all common pixels' depths within the noise bound (the
+/// Kinect's axial noise at the surface's incidence, from the previous points' neighbours).
+bool unchanged(const ObjectPoints& now, const ObjectPoints& before, std::int64_t width,
+               const ReperceptionOptions& o) {
+  std::unordered_map<std::int64_t, Eigen::Vector3f> point_before;
+  point_before.reserve(before.points.size());
   for (std::size_t i = 0; i < before.points.size(); ++i) {
     if (before.pixel[i] < 0) return false;  // unorganized: no pixel to compare by
-    depth_before[before.pixel[i]] = before.points[i].z();
+    point_before[before.pixel[i]] = before.points[i];
   }
   std::size_t common = 0, agree = 0;
   for (std::size_t i = 0; i < now.points.size(); ++i) {
-    const auto it = depth_before.find(now.pixel[i]);
-    if (it == depth_before.end()) continue;
+    const auto it = point_before.find(now.pixel[i]);
+    if (it == point_before.end()) continue;
     ++common;
-    const double z0 = it->second, z1 = now.points[i].z();
-    const double bound =
-        o.noise_sigmas * std::sqrt(2.0) * kinectAxialNoise(z0) + 2.0 * o.quantization_k * z0 * z0;
+    const double z0 = it->second.z(), z1 = now.points[i].z();
+    const double theta = incidence(it->second, it->first, width, point_before);
+    const double bound = o.noise_sigmas * std::sqrt(2.0) * kinectAxialNoise(z0, theta) +
+                         2.0 * o.quantization_k * z0 * z0;
     agree += std::abs(z1 - z0) <= bound ? 1 : 0;
   }
   const std::size_t all = now.points.size() + before.points.size() - common;
@@ -63,6 +83,7 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
   std::map<int, const ObjectDistribution*> fitted;
   for (const ObjectDistribution& o : previous.objects) fitted[o.id] = &o;
 
+  const std::int64_t width = cloud.cloud.isOrganized() ? cloud.cloud.width : 0;
   ReperceptionReport r;
   PointCloudScene todo = cloud;  // the whole cloud (free space); only changed objects to fit
   todo.objects.clear();
@@ -70,7 +91,7 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
   for (const ObjectPoints& o : cloud.objects) {
     const auto b = before.find(o.id);
     const auto f = fitted.find(o.id);
-    if (b != before.end() && f != fitted.end() && unchanged(o, *b->second, reuse)) {
+    if (b != before.end() && f != fitted.end() && unchanged(o, *b->second, width, reuse)) {
       result[o.id] = *f->second;
       r.kept.push_back(o.id);
     } else {

@@ -245,6 +245,16 @@ Primitive PhysicsWorld::primitiveAt(std::size_t i) const {
   return moved;
 }
 
+void PhysicsWorld::moveKinematic(std::size_t i, const Eigen::Vector3d& position,
+                                 const Eigen::Quaterniond& rotation) {
+  btRigidBody* body = impl_->bodies[i];
+  if (!(body->getCollisionFlags() & btCollisionObject::CF_KINEMATIC_OBJECT)) {
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    body->setActivationState(DISABLE_DEACTIVATION);
+  }
+  body->getMotionState()->setWorldTransform(btTransform(toBt(rotation), toBt(position)));
+}
+
 std::set<std::pair<int, int>> PhysicsWorld::touchingPairs() {
   Impl& w = *impl_;
   w.world.performDiscreteCollisionDetection();

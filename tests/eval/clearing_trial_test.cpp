@@ -4,11 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "cairn/core/error.h"
 #include "cairn/eval/step_execution.h"
 #include "cairn/eval/trial_report.h"
+#include "cairn/pipeline/pipeline.h"
+#include "cairn/pipeline/reperception.h"
+#include "cairn/synthetic/renderer.h"
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/physics.h"
 #include "cairn/synthetic/scene_builder.h"
@@ -135,6 +139,111 @@ TEST(StepExecutionTest, ABraceKeptIntoTheNextStepHoldsTheBoard) {
   StepOutcome next = executeStep(kept.after, {kept.held, f.board, {}, {}}, {});
   EXPECT_TRUE(next.disturbed.empty());
   EXPECT_EQ(next.after.objects.size(), 1u);
+}
+
+// The kinematic lift: what rests on the lifted object goes up with it (10 cm), where taking it
+// out at once only drops it by the support's height; the top of a stack lifted, or the can of
+// Fig. 5 lifted with the board braced, disturbs nothing.
+TEST(StepExecutionTest, ALiftCarriesWhatRestsOnTheLiftedObject) {
+  synthetic::SceneBuilder b;
+  const int bottom = b.addBoxOnTable({0.12, 0.12, 0.04}, 0.0, 0.0);
+  const int top = b.addBoxOn(bottom, {0.08, 0.08, 0.05});
+  synthetic::SettleSummary settled;
+  const Scene world = synthetic::settle(b.scene(), synthetic::PhysicsOptions{}, &settled);
+  ASSERT_TRUE(settled.at_rest);
+  RemovalMotion lift;
+  lift.kind = RemovalMotion::Kind::kLift;
+  const StepOutcome out = executeStep(world, {{}, bottom, {}, {}}, {}, {});
+  const StepOutcome lifted = executeStep(world, {{}, bottom, {}, {}}, {}, lift);
+  EXPECT_EQ(out.disturbed, std::vector<int>{top});
+  EXPECT_EQ(lifted.disturbed, std::vector<int>{top});
+  EXPECT_LT(out.max_displacement, 0.07);
+  EXPECT_GT(lifted.max_displacement, 0.09);
+  EXPECT_TRUE(executeStep(world, {{}, top, {}, {}}, {}, lift).disturbed.empty());
+
+  const testing::Fig5 f = testing::fig5();
+  const Scene fig5 = synthetic::settle(f.scene, synthetic::PhysicsOptions{}, &settled);
+  ASSERT_TRUE(settled.at_rest);
+  EXPECT_TRUE(executeStep(fig5, {{}, f.can, {f.board}, {f.board}}, {}, lift).disturbed.empty());
+  EXPECT_EQ(executeStep(fig5, {{}, f.can, {}, {}}, {}, lift).disturbed, std::vector<int>{f.board});
+  lift.lift_speed = 0.0;
+  EXPECT_THROW(executeStep(fig5, {{}, f.can, {}, {}}, {}, lift), InputError);
+}
+
+// Re-perception after a removal: an object far from the removed one keeps its fit, the one the
+// removal uncovered is fitted again, and the support graph and the plan agree with a fresh
+// perception of the same cloud (edge probabilities within Monte Carlo error).
+TEST(ReperceptionTest, KeptFitsGiveTheGraphAndPlanOfAFreshPerception) {
+  synthetic::SceneBuilder b;
+  const int bottom = b.addBoxOnTable({0.12, 0.12, 0.08}, -0.12, 0.0);
+  const int top = b.addBoxOn(bottom, {0.08, 0.08, 0.05});
+  const int apart = b.addBoxOnTable({0.08, 0.10, 0.12}, 0.14, 0.02);
+  synthetic::SettleSummary settled;
+  const Scene world = synthetic::settle(b.scene(), synthetic::PhysicsOptions{}, &settled);
+  ASSERT_TRUE(settled.at_rest);
+  const Scene after = executeStep(world, {{}, top, {}, {}}, {}).after;
+  const Eigen::Isometry3d X_WC =
+      synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.6), Eigen::Vector3d(0.0, 0.0, 0.05));
+  pipeline::PipelineOptions stages;
+  stages.graph.samples = 200;
+  Rng r0(1), r1(2);
+  const PointCloudScene before_cloud = pipeline::sceneFromCloud(
+      synthetic::renderScene(world, X_WC, {}, {}, r0), "before", stages);
+  const PointCloudScene after_cloud = pipeline::sceneFromCloud(
+      synthetic::renderScene(after, X_WC, {}, {}, r1), "after", stages);
+  const ProbabilisticScene fitted_before = pipeline::fit(before_cloud, stages);
+  pipeline::ReperceptionReport report;
+  const ProbabilisticScene reused =
+      pipeline::refit(after_cloud, before_cloud, fitted_before, stages, {}, &report);
+  EXPECT_EQ(report.kept, std::vector<int>{apart});
+  EXPECT_EQ(report.refitted, std::vector<int>{bottom});
+  const SupportGraph g_reused = pipeline::graph(reused, stages);
+  const SupportGraph g_fresh = pipeline::graph(pipeline::fit(after_cloud, stages), stages);
+  // 4 standard errors of a difference of two estimates at m = 200 and p = 1/2.
+  const double bound = 4.0 * std::sqrt(2.0 * 0.25 / 200);
+  for (const SupportGraph* g : {&g_reused, &g_fresh}) {
+    for (const SupportGraphEdge& e : g->edges) {
+      EXPECT_LE(std::abs(g_reused.probability(e.supporter, e.supported) -
+                         g_fresh.probability(e.supporter, e.supported)),
+                bound)
+          << e.supporter << " -> " << e.supported;
+    }
+  }
+  const RemovalPlan p_reused = pipeline::plan(g_reused, RemovalTask::clear(), stages);
+  const RemovalPlan p_fresh = pipeline::plan(g_fresh, RemovalTask::clear(), stages);
+  ASSERT_EQ(p_reused.steps.size(), p_fresh.steps.size());
+  for (std::size_t k = 0; k < p_fresh.steps.size(); ++k) {
+    EXPECT_EQ(p_reused.steps[k].remove, p_fresh.steps[k].remove);
+    EXPECT_EQ(p_reused.steps[k].brace, p_fresh.steps[k].brace);
+  }
+}
+
+// The trials use re-perception: after the first step the stack's untouched objects keep their
+// fits, and the run is the one of fresh perception at every step.
+TEST(ClearingTrialTest, ReperceptionKeepsFitsAndTheRunOfFreshPerception) {
+  synthetic::SceneBuilder b;
+  b.addBoxOnTable({0.10, 0.10, 0.10}, -0.14, 0.0);
+  const int bottom = b.addBoxOnTable({0.12, 0.12, 0.08}, 0.10, 0.0);
+  b.addBoxOn(bottom, {0.08, 0.08, 0.05});
+  const TrialScene scene =
+      trialScene(b.scene(), Eigen::Vector3d(0.0, -0.6, 0.6), Eigen::Vector3d(0.0, 0.0, 0.1));
+  TrialOptions reuse = smallOptions(), fresh = smallOptions();
+  fresh.reuse_fits = false;
+  const std::vector<PolicyRun> runs = {{TrialPolicy::kProb, 2}};
+  const SceneRun a = runSceneTrial(scene, 0, runs, reuse).runs.at(0);
+  const SceneRun f = runSceneTrial(scene, 0, runs, fresh).runs.at(0);
+  SCOPED_TRACE(describe(a) + "\n" + describe(f));
+  EXPECT_TRUE(a.completedNoCollapse());
+  ASSERT_EQ(a.steps.size(), f.steps.size());
+  int kept = 0;
+  for (std::size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_EQ(a.steps[k].remove, f.steps[k].remove);
+    EXPECT_EQ(a.steps[k].brace, f.steps[k].brace);
+    EXPECT_EQ(f.steps[k].kept_fits, 0);
+    kept += a.steps[k].kept_fits;
+  }
+  EXPECT_EQ(a.steps.at(0).kept_fits, 0);
+  EXPECT_GT(kept, 0);
 }
 
 TEST(StepExecutionTest, RejectsUnknownObjects) {

@@ -49,6 +49,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/eval/step_execution.h"
 #include "cairn/eval/trial_policy.h"
 #include "cairn/eval/trial_scene.h"
 #include "cairn/perception/point_cloud_scene.h"
@@ -69,6 +70,7 @@ struct TrialOptions {
   pipeline::PipelineOptions pipeline;
   synthetic::RenderOptions render;    ///< the sensor (noise on by default)
   synthetic::PhysicsOptions physics;  ///< execution and the true support graph
+  RemovalMotion removal;              ///< how the removed object leaves (step_execution.h)
   std::uint64_t seed = 1;             ///< see the file comment
   /// Steps per scene at most (0: twice the objects plus two).
   int max_steps = 0;

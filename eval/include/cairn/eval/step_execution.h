@@ -6,8 +6,10 @@
 ///  0. the objects held from the previous step that this step neither braces nor removes are
 ///     released (dynamic again at their poses) and the world is simulated, the other holds fixed;
 ///  1. the braced objects are fixed bodies at their poses; the removed object is taken out at
-///     once, without pushing its neighbours (as the ground truth by removal does: no lift, so no
-///     friction drag);
+///     once, without pushing its neighbours (RemovalMotion::kTakeOut, as the ground truth by
+///     removal does: no friction drag), or (kLift) lifted as the grasp schedule's lift does:
+///     straight up against gravity by lift_height at lift_speed, a kinematic body whose contacts
+///     drag its neighbours by friction, then carried away (taken out);
 ///  2. the braces not kept for the next step are released.
 /// After each change the world is simulated for removal_time and then until it is at rest
 /// (every body slower than rest_speed / rest_angular_speed for rest_time; at most settle_time).
@@ -18,6 +20,7 @@
 /// Frame: the scene's (normally the world frame W of cairn synth: table z = 0, +z up); metres,
 /// radians, seconds. Deterministic: the same scene and step give bit-identical results.
 
+#include <string>
 #include <vector>
 
 #include "cairn/core/scene.h"
@@ -37,6 +40,20 @@ struct StepOutcome {
   double max_rotation = 0.0;      ///< rad, largest turn of any remaining object
 };
 
+/// How the removed object leaves (see the file comment).
+struct RemovalMotion {
+  enum class Kind { kTakeOut, kLift };
+  Kind kind = Kind::kTakeOut;
+  double lift_height = 0.10;  ///< m, > 0 (the grasp scheduler's default lift)
+  double lift_speed = 0.10;   ///< m/s, > 0
+
+  /// True when usable; otherwise false with the reason in *why (if not null).
+  bool isValid(std::string* why) const;
+};
+
+/// "take-out" or "lift".
+const char* toString(RemovalMotion::Kind kind);
+
 /// What the robot does in one step (object ids of the scene).
 struct StepCommand {
   std::vector<int> held;   ///< held since the previous step
@@ -46,10 +63,11 @@ struct StepCommand {
 };
 
 /// Executes `command` (see the file comment).
-/// @throws InputError when the options are invalid, the scene is unusable, or the command names
+/// @throws InputError when the options or the motion are invalid, the scene is unusable, or the command names
 ///         an object that is not in the scene, braces the removed object, or keeps an object it
 ///         does not brace.
 StepOutcome executeStep(const Scene& world, const StepCommand& command,
-                        const synthetic::PhysicsOptions& options);
+                        const synthetic::PhysicsOptions& options,
+                        const RemovalMotion& motion = {});
 
 }  // namespace cairn::eval

@@ -43,6 +43,9 @@ struct KinectAxialNoise {
 /// Standard deviation of the Kinect v1 axial depth noise at depth z (m), in m:
 /// 0.0012 + 0.0019 (z - 0.4)^2 (KinectAxialNoise).
 double kinectAxialNoise(double z);
+/// The same with the model's incidence term for a surface seen at angle theta (rad, from its
+/// normal; clamped to 85 degrees): + 0.0001 / sqrt(z) theta^2 / (pi/2 - theta)^2.
+double kinectAxialNoise(double z, double theta);
 
 /// A depth image with its intrinsics.
 class DepthImage {

@@ -6,7 +6,8 @@
 /// least min_pixel_overlap of their union) and nearly every common pixel's depth agrees within
 /// the sensor's noise (a fraction min_depth_agreement of them):
 ///     |z_new - z_old| <= noise_sigmas * sqrt(2) * sigma(z) + 2 q(z),
-/// sigma the Kinect v1 axial noise (cairn/perception/depth_image.h), q(z) = k z^2 the
+/// sigma the Kinect v1 axial noise at the surface's incidence angle (from the previous points of
+/// the pixel's right and lower neighbours; cairn/perception/depth_image.h), q(z) = k z^2 the
 /// disparity quantization step (k = quantization_k; 0 turns it off). Every other object (one the
 /// removal uncovered, moved, or one not seen before) is fitted again with the fitter options; the
 /// fitter's per-object seeds (splitSeed(seed, id)) make a refitted object's result the one a

@@ -62,6 +62,11 @@ class PhysicsWorld {
   double angularSpeed(std::size_t i) const;          ///< |angular velocity|, rad/s
   /// The body's primitive at its current pose.
   Primitive primitiveAt(std::size_t i) const;
+  /// Moves body i, which must have been added fixed, to a pose before the next step, as a hand
+  /// carries it (a kinematic body): Bullet gives it the velocity of that motion, so its contacts
+  /// drag its neighbours by friction. @pre i < size() and body i was added fixed.
+  void moveKinematic(std::size_t i, const Eigen::Vector3d& position,
+                     const Eigen::Quaterniond& rotation);
 
   /// Unordered pairs of ids (a < b, the table is kTableId) nearer than options.contact_distance
   /// at the current poses: a contact point of Bullet's narrow phase (which finds penetrations)
