@@ -66,6 +66,10 @@ bool ReperceptionOptions::isValid(std::string* why) const {
     if (why) *why = "min_pixel_overlap and min_depth_agreement must be in (0, 1]";
     return false;
   }
+  if (!(neighbour_distance >= 0.0) || !std::isfinite(neighbour_distance)) {
+    if (why) *why = "neighbour_distance must be >= 0 and finite";
+    return false;
+  }
   if (!(quantization_k >= 0.0) || !std::isfinite(quantization_k)) {
     if (why) *why = "quantization_k must be >= 0 and finite";
     return false;
@@ -84,15 +88,72 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
   for (const ObjectDistribution& o : previous.objects) fitted[o.id] = &o;
 
   const std::int64_t width = cloud.cloud.isOrganized() ? cloud.cloud.width : 0;
+  const std::int64_t height = cloud.cloud.isOrganized() ? cloud.cloud.height : 0;
+  // Objects whose own points did not change.
+  std::map<int, bool> same;
+  for (const ObjectPoints& o : cloud.objects) {
+    const auto b = before.find(o.id);
+    same[o.id] = b != before.end() && fitted.count(o.id) > 0 && unchanged(o, *b->second, width, reuse);
+  }
+  // Changed pixels: those of objects that changed, now or before, and of objects gone.
+  std::vector<std::uint32_t> changed;  // integral image of the changed-pixel mask, (W+1) x (H+1)
+  if (width > 0 && height > 0) {
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(width * height), 0);
+    const auto mark = [&](const ObjectPoints& o) {
+      for (std::int64_t px : o.pixel) {
+        if (px >= 0 && px < width * height) mask[static_cast<std::size_t>(px)] = 1;
+      }
+    };
+    for (const ObjectPoints& o : cloud.objects) {
+      if (!same[o.id]) mark(o);
+    }
+    for (const ObjectPoints& o : previous_cloud.objects) {
+      const auto it = same.find(o.id);
+      if (it == same.end() || !it->second) mark(o);
+    }
+    changed.assign(static_cast<std::size_t>((width + 1) * (height + 1)), 0);
+    for (std::int64_t v = 0; v < height; ++v) {
+      std::uint32_t row = 0;
+      for (std::int64_t u = 0; u < width; ++u) {
+        row += mask[static_cast<std::size_t>(v * width + u)];
+        changed[static_cast<std::size_t>((v + 1) * (width + 1) + u + 1)] =
+            changed[static_cast<std::size_t>(v * (width + 1) + u + 1)] + row;
+      }
+    }
+  }
+  // Whether a changed pixel lies within the neighbourhood distance of one of o's pixels: its
+  // hidden extents may have been bounded by what changed there (an obstacle taken away, space
+  // seen free). Pixel radius from the Kinect's focal length (525 px at 640 wide) at o's depth.
+  const auto nearChange = [&](const ObjectPoints& o) {
+    if (changed.empty() || o.points.empty()) return false;
+    double z = 0.0;
+    for (const Eigen::Vector3f& p : o.points) z += p.z();
+    z /= static_cast<double>(o.points.size());
+    const double fx = 525.0 * static_cast<double>(width) / 640.0;
+    const std::int64_t radius = std::clamp<std::int64_t>(
+        static_cast<std::int64_t>(std::ceil(fx * reuse.neighbour_distance / std::max(z, 0.1))), 0,
+        std::max(width, height));
+    const auto at = [&](std::int64_t u, std::int64_t v) {
+      return changed[static_cast<std::size_t>(v * (width + 1) + u)];
+    };
+    for (std::int64_t px : o.pixel) {
+      if (px < 0) continue;
+      const std::int64_t u = px % width, v = px / width;
+      const std::int64_t u0 = std::max<std::int64_t>(0, u - radius);
+      const std::int64_t v0 = std::max<std::int64_t>(0, v - radius);
+      const std::int64_t u1 = std::min(width, u + radius + 1);
+      const std::int64_t v1 = std::min(height, v + radius + 1);
+      if (at(u1, v1) + at(u0, v0) - at(u0, v1) - at(u1, v0) > 0) return true;
+    }
+    return false;
+  };
   ReperceptionReport r;
   PointCloudScene todo = cloud;  // the whole cloud (free space); only changed objects to fit
   todo.objects.clear();
   std::map<int, ObjectDistribution> result;
   for (const ObjectPoints& o : cloud.objects) {
-    const auto b = before.find(o.id);
-    const auto f = fitted.find(o.id);
-    if (b != before.end() && f != fitted.end() && unchanged(o, *b->second, width, reuse)) {
-      result[o.id] = *f->second;
+    if (same[o.id] && !nearChange(o)) {
+      result[o.id] = *fitted.at(o.id);
       r.kept.push_back(o.id);
     } else {
       todo.objects.push_back(o);

@@ -9,7 +9,8 @@
 /// sigma the Kinect v1 axial noise at the surface's incidence angle (from the previous points of
 /// the pixel's right and lower neighbours; cairn/perception/depth_image.h), q(z) = k z^2 the
 /// disparity quantization step (k = quantization_k; 0 turns it off). Every other object (one the
-/// removal uncovered, moved, or one not seen before) is fitted again with the fitter options; the
+/// removal uncovered, moved, or one not seen before, or one next to such a change in the image,
+/// see ReperceptionOptions::neighbour_distance) is fitted again with the fitter options; the
 /// fitter's per-object seeds (splitSeed(seed, id)) make a refitted object's result the one a
 /// fresh fit of the whole cloud would give. Kept fits were made against the previous cloud's
 /// table and free space.
@@ -31,6 +32,10 @@ struct ReperceptionOptions {
   double quantization_k = 2.85e-3;    ///< 1/m, >= 0 (the Kinect's inverse-depth step)
   double min_pixel_overlap = 0.98;    ///< in (0, 1]: |common pixels| / |union|
   double min_depth_agreement = 0.99;  ///< in (0, 1]: common pixels within the bound
+  /// m, >= 0: an object is also fitted again when, in the image, a changed pixel (of an object
+  /// that changed or is gone) lies within this distance of its pixels (at its depth): its
+  /// hidden extents may have been bounded by what changed there. The fitter's snap distance.
+  double neighbour_distance = 0.03;
 
   /// True when usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
