@@ -464,7 +464,8 @@ ObjectDistribution fitObject(const ObjectPoints& object, const Table& table,
 
 ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& options,
                             FitSummary* summary,
-                            const std::function<void(const ObjectFitSummary&)>& progress) {
+                            const std::function<void(const ObjectFitSummary&)>& progress,
+                            const std::vector<Primitive>& other_obstacles) {
   validateInputs(scene.table, scene.gravity, options);
   const Clock::time_point start = Clock::now();
   DepthImage depth;
@@ -513,7 +514,7 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
     if (runs[i].problem.empty())
       if (const Hypothesis* best = mostInliers(runs[i])) observed[i] = best->primitive;
   parallelFor(n, threads, [&](std::size_t i) {
-    std::vector<Primitive> obstacles;
+    std::vector<Primitive> obstacles = other_obstacles;
     for (std::size_t j = 0; j < n; ++j)
       if (j != i && observed[j]) obstacles.push_back(*observed[j]);
     result.objects[i] = finishObject(scene.objects[i], runs[i], scene.table, options, obstacles,

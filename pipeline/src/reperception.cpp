@@ -167,7 +167,15 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
     out.table = cloud.table;
     out.gravity = cloud.gravity;
   } else {
-    out = fit(todo, options);
+    // The kept objects' observed volumes bound the refitted ones' hidden extents, as in a fresh
+    // fit of the whole scene.
+    std::vector<Primitive> kept_volumes;
+    for (const auto& [id, o] : result) {
+      if (o.fit && o.best) kept_volumes.push_back(*o.best);
+    }
+    std::string why_fit;
+    if (!options.fit.isValid(&why_fit)) throw InputError("fitter options: " + why_fit);
+    out = fitScene(todo, options.fit, nullptr, {}, kept_volumes);
   }
   r.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (ObjectDistribution& o : out.objects) result[o.id] = std::move(o);

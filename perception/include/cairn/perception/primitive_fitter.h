@@ -131,9 +131,13 @@ std::array<std::vector<Hypothesis>, kPrimitiveTypeCount> generateHypotheses(
 /// thread count). The free space comes from the scene's cloud. The result carries the scene's
 /// source, table and gravity. `summary`, when given, receives the statistics; `progress`, when
 /// given, is called (serialized, from the worker threads) as each object is done.
+/// `other_obstacles`: observed volumes of objects of the scene that are not fitted here (frame C;
+/// re-perception passes the kept fits' best hypotheses); they bound the hidden extents as the
+/// fitted objects' own observed volumes do.
 /// @throws InputError for invalid options or an unusable table / gravity.
 ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& options,
                             FitSummary* summary = nullptr,
-                            const std::function<void(const ObjectFitSummary&)>& progress = {});
+                            const std::function<void(const ObjectFitSummary&)>& progress = {},
+                            const std::vector<Primitive>& other_obstacles = {});
 
 }  // namespace cairn

@@ -11,9 +11,10 @@
 /// disparity quantization step (k = quantization_k; 0 turns it off). Every other object (one the
 /// removal uncovered, moved, or one not seen before, or one next to such a change in the image,
 /// see ReperceptionOptions::neighbour_distance) is fitted again with the fitter options; the
-/// fitter's per-object seeds (splitSeed(seed, id)) make a refitted object's result the one a
-/// fresh fit of the whole cloud would give. Kept fits were made against the previous cloud's
-/// table and free space.
+/// fitter's per-object seeds (splitSeed(seed, id)), and the kept objects' best hypotheses passed
+/// as obstacles of the hidden extents, make a refitted object's result the one a fresh fit of the
+/// whole cloud would give (up to the kept objects' own noise). Kept fits were made against the
+/// previous cloud's table and free space.
 ///
 /// Frames: camera frame C, metres.
 
