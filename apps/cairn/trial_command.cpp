@@ -21,7 +21,9 @@ struct TrialArgs {
   int hands = 0;  // 0: prob with 2 and with 1 hand, the other planners with 2
   std::string task = "clear";
   std::string labels = "mosd";
-  std::string method = defaultPosterior();  // the posterior of prob's graph
+  // The posterior of prob's graph: the paper's, which clears more scenes than prob-rest on the
+  // hard sets (hard: 100 % against 95.8 %, docs/trials.md).
+  std::string method = "prob";
   int samples = SupportGraphOptions{}.samples;
   int iterations = FitterOptions{}.iterations;
   double epsilon = RemovalPlannerOptions{}.epsilon;
