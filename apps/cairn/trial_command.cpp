@@ -32,8 +32,8 @@ struct TrialArgs {
   int max_scenes = 0;
   std::string json;
   bool quiet = false;
-  bool fresh = false;
-  std::string removal = "take-out";  // fit every object at every step (no re-perception)
+  bool fresh = false;                // fit every object at every step (no re-perception)
+  std::string removal = "take-out";  // or "lift"
 };
 
 std::vector<eval::PolicyRun> policyRuns(const TrialArgs& args) {
@@ -72,8 +72,8 @@ int runTrial(const TrialArgs& args) {
   options.pipeline.graph.standing = standingPosterior(args.method);
   options.seed = args.seed;
   options.reuse_fits = !args.fresh;
-  options.removal.kind =
-      args.removal == "lift" ? eval::RemovalMotion::Kind::kLift : eval::RemovalMotion::Kind::kTakeOut;
+  options.removal.kind = args.removal == "lift" ? eval::RemovalMotion::Kind::kLift
+                                                : eval::RemovalMotion::Kind::kTakeOut;
   std::string why;
   if (!options.isValid(&why)) throw InputError("trial options: " + why);
   throwInputErrorUnless(args.max_scenes >= 0, "--scenes must be >= 0");
@@ -99,7 +99,8 @@ int runTrial(const TrialArgs& args) {
   }
   const std::vector<eval::PolicySummary> summaries = eval::summarize(trials, runs);
   std::cout << args.dataset << ": " << scenes.size() << " scenes, task " << args.task << ", labels "
-            << args.labels << ", posterior " << args.method << ", removal " << args.removal << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
+            << args.labels << ", posterior " << args.method << ", removal " << args.removal
+            << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
             << args.seed << "\n\n"
             << eval::trialTable(summaries, trials);
   if (!args.json.empty()) {
