@@ -21,6 +21,9 @@ struct TrialArgs {
   int hands = 0;  // 0: prob with 2 and with 1 hand, the other planners with 2
   std::string task = "clear";
   std::string labels = "mosd";
+  // The posterior of prob's graph: the paper's, which clears more scenes than prob-rest on the
+  // hard sets (hard: 100 % against 95.8 %, docs/trials.md).
+  std::string method = "prob";
   int samples = SupportGraphOptions{}.samples;
   int iterations = FitterOptions{}.iterations;
   double epsilon = RemovalPlannerOptions{}.epsilon;
@@ -29,6 +32,8 @@ struct TrialArgs {
   int max_scenes = 0;
   std::string json;
   bool quiet = false;
+  bool fresh = false;                // fit every object at every step (no re-perception)
+  std::string removal = "take-out";  // or "lift"
 };
 
 std::vector<eval::PolicyRun> policyRuns(const TrialArgs& args) {
@@ -64,7 +69,11 @@ int runTrial(const TrialArgs& args) {
   options.pipeline =
       pipelineOptions(args.labels, args.iterations, args.samples, args.seed, args.threads);
   options.pipeline.plan.epsilon = args.epsilon;
+  options.pipeline.graph.standing = standingPosterior(args.method);
   options.seed = args.seed;
+  options.reuse_fits = !args.fresh;
+  options.removal.kind = args.removal == "lift" ? eval::RemovalMotion::Kind::kLift
+                                                : eval::RemovalMotion::Kind::kTakeOut;
   std::string why;
   if (!options.isValid(&why)) throw InputError("trial options: " + why);
   throwInputErrorUnless(args.max_scenes >= 0, "--scenes must be >= 0");
@@ -90,19 +99,27 @@ int runTrial(const TrialArgs& args) {
   }
   const std::vector<eval::PolicySummary> summaries = eval::summarize(trials, runs);
   std::cout << args.dataset << ": " << scenes.size() << " scenes, task " << args.task << ", labels "
-            << args.labels << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
+            << args.labels << ", posterior " << args.method << ", removal " << args.removal
+            << ", m = " << args.samples << ", epsilon " << args.epsilon << ", seed "
             << args.seed << "\n\n"
             << eval::trialTable(summaries, trials);
   if (!args.json.empty()) {
     nlohmann::json j = eval::toJson(summaries, trials, options);
     j["dataset"] = args.dataset;
     j["settings"] = {{"samples", args.samples},
+                     {"posterior", args.method},
                      {"iterations", args.iterations},
                      {"epsilon", args.epsilon},
                      {"seed", args.seed},
+                     {"removal", args.removal},
+                     {"reperception", !args.fresh},
                      {"execution",
-                      "braces fixed, removed object taken out at once (no lift), "
-                      "simulated to rest; braces released, simulated to rest"}};
+                      args.removal == "lift"
+                          ? "braces fixed, removed object lifted 10 cm straight up at 0.1 m/s "
+                            "(kinematic, friction drags), then taken out, simulated to rest; "
+                            "braces released, simulated to rest"
+                          : "braces fixed, removed object taken out at once (no lift), "
+                            "simulated to rest; braces released, simulated to rest"}};
     writeJsonFile(args.json, j);
   }
   for (const eval::PolicySummary& s : summaries) {
@@ -137,6 +154,11 @@ void addTrialCommand(CLI::App& app, Runner& runner) {
                   "mosd: the renderer's labels; none: the segmenter (matched to the true objects)")
       ->check(CLI::IsMember({"mosd", "none"}))
       ->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "posterior of prob's support graph: prob (the paper's) or prob-rest "
+                  "(conditioned on the scene standing)")
+      ->check(CLI::IsMember({"prob", "prob-rest"}))
+      ->capture_default_str();
   cmd->add_option("-m,--samples", args->samples, "sampled scenes of prob's support graph")
       ->capture_default_str();
   cmd->add_option("--iterations", args->iterations, "RANSAC iterations per object")
@@ -152,6 +174,15 @@ void addTrialCommand(CLI::App& app, Runner& runner) {
   cmd->add_option("--scenes", args->max_scenes, "only the first N scenes (0: all)")
       ->capture_default_str();
   cmd->add_option("--json", args->json, "write the results (cairn-trials/1 JSON; - stdout)");
+  cmd->add_option("--removal", args->removal,
+                  "take-out: the removed object leaves at once (as the ground truth by removal); "
+                  "lift: lifted 10 cm straight up as the grasp schedule's lift (friction drags "
+                  "its neighbours), then taken out")
+      ->check(CLI::IsMember({"take-out", "lift"}))
+      ->capture_default_str();
+  cmd->add_flag("--fresh", args->fresh,
+               "fit every object at every step (default: re-perception keeps the fits of "
+               "objects whose points did not change)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   cmd->callback([args, &runner] { runner = [args] { return runTrial(*args); }; });
 }

@@ -6,12 +6,15 @@
 /// least min_pixel_overlap of their union) and nearly every common pixel's depth agrees within
 /// the sensor's noise (a fraction min_depth_agreement of them):
 ///     |z_new - z_old| <= noise_sigmas * sqrt(2) * sigma(z) + 2 q(z),
-/// sigma the Kinect v1 axial noise (cairn/perception/depth_image.h), q(z) = k z^2 the
+/// sigma the Kinect v1 axial noise at the surface's incidence angle (from the previous points of
+/// the pixel's right and lower neighbours; cairn/perception/depth_image.h), q(z) = k z^2 the
 /// disparity quantization step (k = quantization_k; 0 turns it off). Every other object (one the
-/// removal uncovered, moved, or one not seen before) is fitted again with the fitter options; the
-/// fitter's per-object seeds (splitSeed(seed, id)) make a refitted object's result the one a
-/// fresh fit of the whole cloud would give. Kept fits were made against the previous cloud's
-/// table and free space.
+/// removal uncovered, moved, or one not seen before, or one next to such a change in the image,
+/// see ReperceptionOptions::neighbour_distance) is fitted again with the fitter options; the
+/// fitter's per-object seeds (splitSeed(seed, id)), and the kept objects' best hypotheses passed
+/// as obstacles of the hidden extents, make a refitted object's result the one a fresh fit of the
+/// whole cloud would give (up to the kept objects' own noise). Kept fits were made against the
+/// previous cloud's table and free space.
 ///
 /// Frames: camera frame C, metres.
 
@@ -30,6 +33,10 @@ struct ReperceptionOptions {
   double quantization_k = 2.85e-3;    ///< 1/m, >= 0 (the Kinect's inverse-depth step)
   double min_pixel_overlap = 0.98;    ///< in (0, 1]: |common pixels| / |union|
   double min_depth_agreement = 0.99;  ///< in (0, 1]: common pixels within the bound
+  /// m, >= 0: an object is also fitted again when, in the image, a changed pixel (of an object
+  /// that changed or is gone) lies within this distance of its pixels (at its depth): its
+  /// hidden extents may have been bounded by what changed there. The fitter's snap distance.
+  double neighbour_distance = 0.03;
 
   /// True when usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
