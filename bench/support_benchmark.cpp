@@ -31,7 +31,7 @@ Scene clutter(int n) {
   s.table.normal = Vector3d::UnitZ();
   s.table.offset = 0.0;
   s.table.hull = {{-1, -1, 0}, {2, -1, 0}, {2, 1, 0}, {-1, 1, 0}};
-  s.gravity = Vector3d(0, 0, -9.81);
+  s.gravity = cairn::defaultGravity();
   const int columns = 4;
   for (int k = 0; k < n; ++k) {
     const int cell = k / 2;

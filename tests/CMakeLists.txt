@@ -74,7 +74,7 @@ cairn_add_test(eval_command_test SOURCES apps/eval_command_test.cpp LIBS cairn::
 add_dependencies(eval_command_test cairn)
 cairn_add_test(planner_test
   SOURCES planner/grasp_scheduler_test.cpp planner/hand_model_test.cpp planner/grasp_candidate_test.cpp
-          planner/grasp_schedule_test.cpp planner/motion_planner_test.cpp
+          planner/grasp_schedule_test.cpp planner/motion_planner_test.cpp planner/gravity_default_test.cpp
   LIBS cairn::planner cairn::synthetic cairn_test_support fcl)
 cairn_add_test(dds_conversion_test SOURCES dds/conversion_test.cpp LIBS cairn::dds)
 cairn_add_test(dds_graph_wire_test SOURCES dds/graph_wire_test.cpp LIBS cairn::dds)

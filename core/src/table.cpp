@@ -31,6 +31,10 @@ std::string Table::problem() const {
   return {};
 }
 
-Eigen::Vector3d gravityFromTable(const Table& table) { return -9.81 * table.normal.normalized(); }
+Eigen::Vector3d gravityFromTable(const Table& table) {
+  return -kStandardGravity * table.normal.normalized();
+}
+
+Eigen::Vector3d defaultGravity() { return Eigen::Vector3d(0.0, 0.0, -kStandardGravity); }
 
 }  // namespace cairn

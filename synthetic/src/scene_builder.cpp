@@ -29,7 +29,7 @@ SceneBuilder::SceneBuilder(double length, double width) {
   const double hx = 0.5 * length, hy = 0.5 * width;
   scene_.table.hull = {Eigen::Vector3d(-hx, -hy, 0), Eigen::Vector3d(hx, -hy, 0),
                        Eigen::Vector3d(hx, hy, 0), Eigen::Vector3d(-hx, hy, 0)};
-  scene_.gravity = Eigen::Vector3d(0, 0, -9.81);
+  scene_.gravity = defaultGravity();
 }
 
 int SceneBuilder::add(const Primitive& primitive) {

@@ -121,7 +121,7 @@ class Draft {
     scene_.table.offset = 0.0;
     scene_.table.hull = {Eigen::Vector3d(-tx, -ty, 0), Eigen::Vector3d(tx, -ty, 0),
                          Eigen::Vector3d(tx, ty, 0), Eigen::Vector3d(-tx, ty, 0)};
-    scene_.gravity = Eigen::Vector3d(0, 0, -9.81);
+    scene_.gravity = defaultGravity();
   }
 
   const Scene& scene() const { return scene_; }

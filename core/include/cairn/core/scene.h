@@ -24,10 +24,13 @@ struct SceneObject {
   Primitive primitive;
 };
 
-/// A concrete scene in frame C. `gravity` is in m/s^2 in the same frame.
+/// A concrete scene in its frame C: the camera frame of the cloud it was perceived from (x right,
+/// y down, z forward, metres), or for synthetic scenes the world frame W (z up). `gravity` is in
+/// m/s^2 in the same frame: gravityFromTable(table) for perceived scenes; the default,
+/// defaultGravity(), matches the default table.
 struct Scene {
   Table table;
-  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
+  Eigen::Vector3d gravity = defaultGravity();
   std::vector<SceneObject> objects;
 
   /// Index into `objects` of the object with this id, or -1.

@@ -29,7 +29,17 @@ struct Table {
   std::string problem() const;
 };
 
-/// Gravity of magnitude 9.81 m/s^2 pointing against the table's upward normal.
+/// Standard gravity, m/s^2: the magnitude of every gravity cairn derives.
+inline constexpr double kStandardGravity = 9.81;
+
+/// Gravity of magnitude kStandardGravity m/s^2 pointing against the table's upward normal, in the
+/// table's frame. This is the gravity of every scene perceived from a cloud (frame C, the camera).
 Eigen::Vector3d gravityFromTable(const Table& table);
+
+/// The one default gravity of cairn's scene structs (Scene, PointCloudScene, ProbabilisticScene,
+/// PlanningScene): gravityFromTable(Table{}) = (0, 0, -kStandardGravity) m/s^2, so that a default
+/// scene's gravity agrees with its default table (normal +z). Scenes from clouds replace it by
+/// gravityFromTable(fitted table); synthetic world scenes (z up) keep it.
+Eigen::Vector3d defaultGravity();
 
 }  // namespace cairn

@@ -48,7 +48,9 @@ struct PointCloudScene {
   std::vector<Eigen::Vector3f> table_points;   ///< finite table points, frame C
   std::vector<ObjectPoints> objects;           ///< sorted by id
   Table table;                                 ///< fitted plane, normal towards the objects
-  Eigen::Vector3d gravity = Eigen::Vector3d(0, 9.81, 0);  ///< m/s^2, frame C
+  /// m/s^2, frame C (the camera: x right, y down, z forward). The loaders set it (their option or
+  /// gravityFromTable(table)); the default, defaultGravity(), matches the default table.
+  Eigen::Vector3d gravity = defaultGravity();
 };
 
 }  // namespace cairn

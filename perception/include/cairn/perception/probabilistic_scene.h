@@ -27,12 +27,12 @@ struct ObjectDistribution {
   std::optional<Primitive> best;
 };
 
-/// The probabilistic scene in frame C.
+/// The probabilistic scene in frame C, the camera frame of its cloud (x right, y down, z forward).
 struct ProbabilisticScene {
   static constexpr const char* kFormat = "cairn-probabilistic-scene/1";
   std::string source;
   Table table;
-  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  ///< m/s^2, frame C
+  Eigen::Vector3d gravity = defaultGravity();  ///< m/s^2, frame C; fit() copies the cloud's
   std::vector<ObjectDistribution> objects;                  ///< sorted by id
 
   /// A concrete scene with one sample per fitted object (unfit objects are left out).

@@ -33,7 +33,7 @@ struct PlanningObject {
 struct PlanningScene {
   std::string source;                                      ///< where it came from (for messages)
   Table table;                                             ///< the supporting table
-  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  ///< m/s^2, frame C
+  Eigen::Vector3d gravity = defaultGravity();               ///< m/s^2, frame C (core/table.h)
   std::vector<PlanningObject> objects;                     ///< sorted by id
   /// Objects of the source scene the planner cannot see (not fitted by perception); listed so
   /// that callers can warn: nothing collides with them.
