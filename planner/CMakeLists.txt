@@ -7,6 +7,9 @@ cairn_add_library(planner SOURCES
   src/collision_scene.cpp
   src/motion_planner.cpp
   src/grasp_schedule.cpp
+  src/schedule_context.cpp
+  src/pick_planner.cpp
+  src/brace_planner.cpp
   src/grasp_scheduler.cpp
   PUBLIC cairn::core cairn::perception cairn::reasoning
   PRIVATE fcl cairn_ompl
