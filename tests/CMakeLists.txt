@@ -50,7 +50,7 @@ cairn_add_test(equilibrium_check_test SOURCES reasoning/equilibrium_check_test.c
 cairn_add_test(equilibrium_relaxation_test SOURCES reasoning/equilibrium_relaxation_test.cpp LIBS cairn::reasoning)
 cairn_add_test(support_analysis_test SOURCES reasoning/support_analysis_test.cpp LIBS cairn::reasoning)
 cairn_add_test(support_graph_test SOURCES reasoning/support_graph_test.cpp LIBS cairn::reasoning)
-cairn_add_test(sample_edge_sets_test SOURCES reasoning/sample_edge_sets_test.cpp LIBS cairn::reasoning)
+cairn_add_test(sample_edge_sets_test SOURCES reasoning/sample_edge_sets_test.cpp reasoning/preconditions_test.cpp LIBS cairn::reasoning)
 cairn_add_test(lp_failure_test SOURCES reasoning/lp_failure_test.cpp LIBS cairn::reasoning cairn::synthetic cairn_test_support)
 add_dependencies(lp_failure_test cairn)
 cairn_add_test(support_mapping_test SOURCES eval/support_mapping_test.cpp LIBS cairn::eval)

@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "cairn/core/error.h"
+#include "cairn/core/precondition.h"
 #include "cairn/core/parallel_for.h"
 
 namespace cairn {
@@ -252,6 +253,8 @@ std::vector<ObjectMask> EquilibriumModel::interactions() const {
 }
 
 std::unique_ptr<StabilityView> EquilibriumModel::view(ObjectMask group) const {
+  requirePrecondition(isClosedGroup(group),
+                      "EquilibriumModel::view: group closed under interactions()");
   return std::make_unique<EquilibriumView>(group & allObjects(), ids_, samples_, data_);
 }
 

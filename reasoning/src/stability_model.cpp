@@ -22,6 +22,15 @@ ObjectMask StabilityModel::allObjects() const {
   return n >= 64 ? ~ObjectMask{0} : objectBit(n) - 1;
 }
 
+bool StabilityModel::isClosedGroup(ObjectMask group) const {
+  const std::vector<ObjectMask> links = interactions();
+  group &= allObjects();
+  for (ObjectMask g = group; g; g &= g - 1) {
+    if (links[__builtin_ctzll(g)] & ~group) return false;
+  }
+  return true;
+}
+
 std::vector<ObjectMask> StabilityModel::independentGroups() const {
   const std::vector<ObjectMask> links = interactions();
   const int n = static_cast<int>(objectIds().size());

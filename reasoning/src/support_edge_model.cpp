@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "cairn/core/error.h"
+#include "cairn/core/precondition.h"
 #include "cairn/core/scene.h"
 #include "cairn/reasoning/contact_detector.h"
 
@@ -287,6 +288,8 @@ std::vector<ObjectMask> SupportEdgeModel::interactions() const {
 }
 
 std::unique_ptr<StabilityView> SupportEdgeModel::view(ObjectMask group) const {
+  requirePrecondition(isClosedGroup(group),
+                      "SupportEdgeModel::view: group closed under interactions()");
   const int n = static_cast<int>(ids_.size());
   std::vector<ObjectMask> flat;
   flat.reserve(indexed_.size() * n);

@@ -10,6 +10,7 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/limits.h"
+#include "cairn/core/precondition.h"
 #include "cairn/reasoning/standing.h"
 
 namespace cairn {
@@ -115,6 +116,8 @@ double SupportGraph::probability(int a, int b) const {
 }
 
 std::vector<std::pair<int, int>> SupportGraph::sampleEdgePairs(std::size_t i) const {
+  requirePrecondition(sample_edges.edgeBound() <= edges.size(),
+                      "SupportGraph::sampleEdgePairs: sample_edges index into edges");
   std::vector<std::pair<int, int>> out;
   const SampleEdgeSets::Sample s = sample_edges[i];
   out.reserve(s.size());

@@ -55,8 +55,9 @@ class StabilityView {
   /// Which of the objects `present & ~fixed` are not motionless, per class, when exactly the
   /// objects `present` of the group are on the table and the objects `fixed` are held still.
   /// Objects of `group() & ~present` have been taken away. Results are cached; the reference
-  /// stays valid for the view's lifetime.
-  /// @pre present and fixed are subsets of group(), fixed a subset of present.
+  /// stays valid for the view's lifetime. Any masks are accepted: bits of `present` outside
+  /// group() and of `fixed` outside `present` are ignored (both implementations compute on
+  /// present & group() and fixed & present).
   virtual const InstabilityMap& unstable(ObjectMask present, ObjectMask fixed) = 0;
 };
 
@@ -78,9 +79,15 @@ class StabilityModel {
   /// the upward direction) in some sample. Holding such an object still while i is taken away
   /// would mean carrying it; the planner does not brace them unless allowed.
   virtual std::vector<ObjectMask> restingOn() const = 0;
-  /// The queries for `group`, a union of connected components of interactions().
-  /// @pre group is non-empty and closed under interactions().
+  /// The queries for `group`, a union of connected components of interactions() (bits outside
+  /// allObjects() are ignored; an empty group gives a view of no objects).
+  /// @throws std::logic_error (a violated precondition, cairn/core/precondition.h) unless
+  ///         isClosedGroup(group).
   virtual std::unique_ptr<StabilityView> view(ObjectMask group) const = 0;
+
+  /// Whether `group & allObjects()` is closed under interactions(), i.e. a union of
+  /// independentGroups(): what view() requires. Costs one interactions().
+  bool isClosedGroup(ObjectMask group) const;
 
   /// Index of object `id`, or -1.
   int indexOf(int id) const;

@@ -121,7 +121,7 @@ struct SupportGraph {
   /// The edges as probabilities (for the evaluation, cairn/eval/support_metrics.h).
   SupportProbabilities probabilities() const;
   /// Sample i's edges as (supporter, supported) pairs, sorted. @pre i < sample_edges.size()
-  /// and sample_edges.edgeBound() <= edges.size().
+  /// and sample_edges.edgeBound() <= edges.size() (checked: std::logic_error).
   std::vector<std::pair<int, int>> sampleEdgePairs(std::size_t i) const;
   /// Sets sample_edges from per-sample (supporter, supported) pairs (any order; each a set).
   /// @throws InputError when a pair is not among `edges` or repeats within a sample.
