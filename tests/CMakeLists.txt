@@ -1,7 +1,9 @@
 # Test labels, one per test program: `ctest -L unit` (in-process, seconds), `-L process` (runs the
 # cairn programs of the build), `-L network` (DDS participants: components, security, network
 # namespaces, recordings), `-L data` (whole mOSD dataset from ../shared, skipped without it). A
-# program not listed here is a unit test; cairn_add_test(... LABELS X) overrides the lists.
+# program not listed here is a unit test; cairn_add_test(... LABELS X) overrides the lists. A test
+# suite named *Mosd (TEST(SceneLoaderMosd, ...)) reads the whole dataset: it is labelled data
+# whatever its program's label, so that `ctest -L unit` stays short.
 set(CAIRN_PROCESS_TESTS lp_failure_test plan_command_test synth_command_test eval_command_test
     check_plan_command_test fit_analyze_command_test)
 set(CAIRN_NETWORK_TESTS dds_guarded_type_test dds_components_test dds_shared_participant_test
@@ -30,8 +32,10 @@ function(cairn_add_test name)
   target_compile_definitions(${name} PRIVATE
     CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Mosd.*" PROPERTIES
     ENVIRONMENT "CAIRN_BIN_DIR=${PROJECT_BINARY_DIR}/apps" LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Mosd.*" PROPERTIES
+    ENVIRONMENT "CAIRN_BIN_DIR=${PROJECT_BINARY_DIR}/apps" LABELS data)
 endfunction()
 
 # The shared test fixtures: the scene, plan and CLI fixture headers of tests/*/ and the process
