@@ -1,7 +1,9 @@
 # Test labels, one per test program: `ctest -L unit` (in-process, seconds), `-L process` (runs the
 # cairn programs of the build), `-L network` (DDS participants: components, security, network
 # namespaces, recordings), `-L data` (whole mOSD dataset from ../shared, skipped without it). A
-# program not listed here is a unit test; cairn_add_test(... LABELS X) overrides the lists.
+# program not listed here is a unit test; cairn_add_test(... LABELS X) overrides the lists. A test
+# suite named *Mosd (TEST(SceneLoaderMosd, ...)) reads the whole dataset: it is labelled data
+# whatever its program's label, so that `ctest -L unit` stays short.
 set(CAIRN_PROCESS_TESTS lp_failure_test plan_command_test synth_command_test eval_command_test
     check_plan_command_test fit_analyze_command_test)
 set(CAIRN_NETWORK_TESTS dds_guarded_type_test dds_components_test dds_shared_participant_test
@@ -30,8 +32,10 @@ function(cairn_add_test name)
   target_compile_definitions(${name} PRIVATE
     CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAIRN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Mosd.*" PROPERTIES
     ENVIRONMENT "CAIRN_BIN_DIR=${PROJECT_BINARY_DIR}/apps" LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Mosd.*" PROPERTIES
+    ENVIRONMENT "CAIRN_BIN_DIR=${PROJECT_BINARY_DIR}/apps" LABELS data)
 endfunction()
 
 # The shared test fixtures: the scene, plan and CLI fixture headers of tests/*/ and the process
@@ -50,7 +54,7 @@ cairn_add_test(equilibrium_check_test SOURCES reasoning/equilibrium_check_test.c
 cairn_add_test(equilibrium_relaxation_test SOURCES reasoning/equilibrium_relaxation_test.cpp LIBS cairn::reasoning)
 cairn_add_test(support_analysis_test SOURCES reasoning/support_analysis_test.cpp LIBS cairn::reasoning)
 cairn_add_test(support_graph_test SOURCES reasoning/support_graph_test.cpp LIBS cairn::reasoning)
-cairn_add_test(sample_edge_sets_test SOURCES reasoning/sample_edge_sets_test.cpp LIBS cairn::reasoning)
+cairn_add_test(sample_edge_sets_test SOURCES reasoning/sample_edge_sets_test.cpp reasoning/preconditions_test.cpp LIBS cairn::reasoning)
 cairn_add_test(lp_failure_test SOURCES reasoning/lp_failure_test.cpp LIBS cairn::reasoning cairn::synthetic cairn_test_support)
 add_dependencies(lp_failure_test cairn)
 cairn_add_test(support_mapping_test SOURCES eval/support_mapping_test.cpp LIBS cairn::eval)
@@ -74,7 +78,7 @@ cairn_add_test(eval_command_test SOURCES apps/eval_command_test.cpp LIBS cairn::
 add_dependencies(eval_command_test cairn)
 cairn_add_test(planner_test
   SOURCES planner/grasp_scheduler_test.cpp planner/hand_model_test.cpp planner/grasp_candidate_test.cpp
-          planner/grasp_schedule_test.cpp planner/motion_planner_test.cpp
+          planner/grasp_schedule_test.cpp planner/motion_planner_test.cpp planner/gravity_default_test.cpp
   LIBS cairn::planner cairn::synthetic cairn_test_support fcl)
 cairn_add_test(dds_conversion_test SOURCES dds/conversion_test.cpp LIBS cairn::dds)
 cairn_add_test(dds_graph_wire_test SOURCES dds/graph_wire_test.cpp LIBS cairn::dds)
