@@ -16,7 +16,7 @@
 #include "cairn/perception/pcd_io.h"
 #include "cairn/recording/recorded_inputs.h"
 #include "cairn/recording/recording_file.h"
-#include "cairn/recording/schedule_conversion.h"
+#include "cairn/dds/schedule_conversion.h"
 #include "cairn/reasoning/support_graph_io.h"
 #include "cairn_msgs/msg/GraspSchedulePubSubTypes.h"
 #include "cairn_msgs/msg/RemovalPlanPubSubTypes.h"
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
            serialize<cairn_msgs::msg::RemovalPlanPubSubType>(dds::toMsg(plan, header, 7)), t + 2);
     sample(dds::kScheduleTopic, recording::kScheduleType,
            serialize<cairn_msgs::msg::GraspSchedulePubSubType>(
-               recording::toMsg(schedule, header, 7)),
+               dds::toMsg(schedule, header, 7)),
            t + 3);
     w.close();
   }

@@ -4,7 +4,8 @@
 #                                    per target; fails on any finding
 #   scripts/fuzz.sh [TARGET ...]     longer runs: FUZZ_RUNS executions (default 1000000) per
 #                                    target (all targets when none is named), corpora kept in
-#                                    FUZZ_BUILD_DIR/corpus/
+#                                    FUZZ_BUILD_DIR/corpus/; FUZZ_MAX_SECONDS (default: none)
+#                                    stops a target earlier
 # Targets: pcd scene_json graph_json plan_json schedule_json config_json recording dds_graph
 # dds_cloud dds_request schedule_intake. Findings are written to FUZZ_BUILD_DIR/findings/.
 # Environment: FUZZ_BUILD_DIR (default build-fuzz/), JOBS (2), FUZZ_RSS_MB (2048: the
@@ -50,10 +51,12 @@ if [ "$CI" = 1 ]; then
   LIMIT="-max_total_time=${FUZZ_SECONDS:-5}"
 else
   LIMIT="-runs=${FUZZ_RUNS:-1000000}"
+  if [ -n "${FUZZ_MAX_SECONDS:-}" ]; then LIMIT="$LIMIT -max_total_time=$FUZZ_MAX_SECONDS"; fi
 fi
 failed=""
-printf '%-16s %10s %7s %7s %6s\n' target execs cov ft corpus
+printf '%-16s %10s %6s %7s %7s %7s %6s %7s\n' target execs s exec/s cov ft corpus rss_mb
 for t in $TARGETS; do
+  t0=$(date +%s)
   corpus="$BUILD_DIR/corpus/$t"
   mkdir -p "$corpus"
   log="$BUILD_DIR/findings/$t.log"
@@ -65,12 +68,16 @@ for t in $TARGETS; do
     status="  FAILED (see $log)"
     failed="$failed $t"
   fi
+  secs=$(( $(date +%s) - t0 ))
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -1)
   last=$(grep -E '^#[0-9]+' "$log" | tail -1)
   cov=$(echo "$last" | sed -n 's/.* cov: \([0-9]*\).*/\1/p')
   ft=$(echo "$last" | sed -n 's/.* ft: \([0-9]*\).*/\1/p')
   corp=$(echo "$last" | sed -n 's/.* corp: \([0-9]*\).*/\1/p')
-  printf '%-16s %10s %7s %7s %6s%s\n' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$status"
+  printf '%-16s %10s %6s %7s %7s %7s %6s %7s%s\n' "$t" "${execs:-?}" "$secs" "${rate:-?}" \
+    "${cov:-?}" "${ft:-?}" "${corp:-?}" "${rss:-?}" "$status"
 done
 echo "fuzz: total $(( $(date +%s) - start )) s"
 if [ -n "$failed" ]; then

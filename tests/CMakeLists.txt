@@ -128,6 +128,7 @@ cairn_add_test(recording_mcap_test SOURCES recording/mcap_file_test.cpp LIBS cai
   LABELS process)
 # Issue 23: hard input limits and cross-checks in every reader, and the CLI's bad-input classes.
 cairn_add_test(hardening_test SOURCES core/limits_test.cpp perception/pcd_strict_test.cpp reasoning/reader_limits_test.cpp checker/schedule_intake_test.cpp recording/recording_limits_test.cpp
+  dds/message_limits_test.cpp
   LIBS cairn::recording cairn::checker cairn::synthetic cairn_test_support)
 cairn_add_test(hardening_command_test SOURCES apps/hardening_command_test.cpp LIBS cairn::perception cairn::synthetic cairn_test_support
   LABELS process)

@@ -143,13 +143,7 @@ int runCheckPlan(const CheckPlanArgs& args) {
     recording::RecordedCheckInputs in;
     try {
       in = recording::checkInputsFromRecording(rec, seq, {}, options.collision.inflation);
-      if (in.plan) {
-        for (const std::string& d : checker::scheduleDeviationsFromPlan(in.schedule, *in.plan)) {
-          std::cerr << "check-plan: warning: the schedule deviates from the recorded removal "
-                       "plan: "
-                    << d << "\n";
-        }
-      }
+      if (in.plan) checker::requireScheduleOfPlan(in.schedule, *in.plan);
     } catch (const InputError& e) {
       throw InputError(args.log + ": " + e.what());
     }

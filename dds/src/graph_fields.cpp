@@ -309,7 +309,9 @@ void beginEdges(std::size_t edges, const MessageLimits& limits, SupportGraph* g)
            std::to_string(limits.max_edges);
   });
   g->edges.clear();
-  g->edges.reserve(edges);
+  // The count is the sender's: reserve no more than a small graph needs (the edges themselves
+  // must still be in the payload; the vector grows with them).
+  g->edges.reserve(std::min<std::size_t>(edges, 4096));
 }
 
 void readEdge(std::size_t k, std::int32_t supporter, std::int32_t supported, double probability,

@@ -262,6 +262,8 @@ class Cursor {
     pos_ += count * sizeof(T);
     return span;
   }
+  // Throws (truncated) unless `count` values of at least `size` bytes can follow.
+  void room(std::size_t count, std::size_t size, const char* field) { need(count, size, field); }
   Eigen::Vector3d vec3(const char* field) {
     const detail::DoubleSpan v = array<double>(3, field);
     return {v[0], v[1], v[2]};
@@ -380,6 +382,9 @@ void readGraphWire(const unsigned char* data, std::size_t length, const MessageL
   detail::readGravity(in.vec3("gravity"), &scene);
   const std::uint32_t objects = in.get<std::uint32_t>("objects");
   detail::checkObjectCount(objects, limits);
+  // An object takes at least 40 bytes on the wire (id, label, point count, fit, problem, type
+  // probabilities, counts): a forged count is refused before the objects are allocated.
+  in.room(objects, 40, "objects");
   scene.objects.resize(objects);
   detail::ObjectReader reader(limits);
   detail::ObjectView view;

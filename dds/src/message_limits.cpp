@@ -17,6 +17,24 @@ bool MessageLimits::isValid(std::string* why) const {
   if (max_braces == 0) return fail("max_braces");
   if (max_samples == 0) return fail("max_samples");
   if (max_string == 0) return fail("max_string");
+  auto above = [why](const char* what, std::uint64_t value, std::uint64_t limit,
+                     const char* name) {
+    if (why) {
+      *why = std::string("message limits: ") + what + " " + std::to_string(value) +
+             " exceeds the limit of " + std::to_string(limit) + " (cairn::limits::" + name + ")";
+    }
+    return false;
+  };
+  if (max_points > limits::kMaxCloudPoints)
+    return above("max_points", max_points, limits::kMaxCloudPoints, "kMaxCloudPoints");
+  if (max_objects > limits::kMaxObjects)
+    return above("max_objects", max_objects, limits::kMaxObjects, "kMaxObjects");
+  if (max_edges > limits::kMaxEdges)
+    return above("max_edges", max_edges, limits::kMaxEdges, "kMaxEdges");
+  if (max_steps > limits::kMaxSteps)
+    return above("max_steps", max_steps, limits::kMaxSteps, "kMaxSteps");
+  if (max_samples > limits::kMaxSamples)
+    return above("max_samples", max_samples, limits::kMaxSamples, "kMaxSamples");
   return true;
 }
 

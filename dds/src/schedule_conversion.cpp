@@ -6,6 +6,7 @@
 #include <set>
 
 #include "cairn/core/error.h"
+#include "cairn/core/limits.h"
 #include "cairn/planner/pose_path.h"
 
 namespace cairn::dds {
@@ -16,7 +17,7 @@ using planner::GraspAction;
 using planner::GraspActionKind;
 using planner::Hand;
 
-constexpr std::size_t kMaxWaypoints = 100000;
+constexpr std::size_t kMaxWaypoints = limits::kMaxPathWaypoints;
 
 geometry_msgs::msg::Pose poseMsg(const Eigen::Isometry3d& X) {
   geometry_msgs::msg::Pose p;
@@ -179,7 +180,8 @@ ScheduleMessage fromMsg(const cairn_msgs::msg::GraspSchedule& msg, const Message
 
     // What the message does not carry (see the file comment).
     const int h = static_cast<int>(a.hand);
-    a.step = step;
+    // A release follows the lift of its step (grasp_schedule.h): it belongs to that step.
+    a.step = a.kind == GraspActionKind::kRelease && step > 0 ? step - 1 : step;
     switch (a.kind) {
       case GraspActionKind::kBrace:
       case GraspActionKind::kRelease:

@@ -1,6 +1,7 @@
 #include "fit_kernels.h"
 
 #include "cpu_features.h"
+#include "target_clones.h"
 
 #include <immintrin.h>
 
@@ -472,10 +473,10 @@ std::size_t capValues(const double* t, const double* rho, std::size_t n, double 
   return m;
 }
 
-__attribute__((target_clones("avx2", "default"))) void boxFaceCodes(
-    const double* p0, const double* p1, const double* p2, std::size_t n, const double mid[3],
-    const double half[3], const double plane[3], const bool front[3], double tau,
-    long long* code) {
+CAIRN_CLONES_AVX2 void boxFaceCodes(const double* p0, const double* p1, const double* p2,
+                                    std::size_t n, const double mid[3], const double half[3],
+                                    const double plane[3], const bool front[3], double tau,
+                                    long long* code) {
   const double m0 = mid[0], m1 = mid[1], m2 = mid[2], h0 = half[0], h1 = half[1], h2 = half[2];
   const double l0 = plane[0], l1 = plane[1], l2 = plane[2];
   const long long f0 = front[0] ? 1 : 0, f1 = front[1] ? 1 : 0, f2 = front[2] ? 1 : 0;
@@ -580,9 +581,9 @@ void boxFaceValues(const double* p0, const double* p1, const double* p2, std::si
   for (int k = 0; k < 3; ++k) count[k] = c[k];
 }
 
-__attribute__((target_clones("avx2", "default"))) void boxFaceCounts(
-    const double* xyz, std::size_t n, const double Rt[9], const double c[3], const double h[3],
-    const double plane[3], const bool front[3], double tau, long long counts[3]) {
+CAIRN_CLONES_AVX2 void boxFaceCounts(const double* xyz, std::size_t n, const double Rt[9],
+                                     const double c[3], const double h[3], const double plane[3],
+                                     const bool front[3], double tau, long long counts[3]) {
   const double r00 = Rt[0], r01 = Rt[1], r02 = Rt[2], r10 = Rt[3], r11 = Rt[4], r12 = Rt[5],
                r20 = Rt[6], r21 = Rt[7], r22 = Rt[8];
   const double cx = c[0], cy = c[1], cz = c[2], h0 = h[0], h1 = h[1], h2 = h[2];
@@ -609,18 +610,14 @@ __attribute__((target_clones("avx2", "default"))) void boxFaceCounts(
   counts[2] = n2;
 }
 
-__attribute__((target_clones("avx2", "default"))) bool anyOutside(const double* v, std::size_t n,
-                                                                  double lo, double hi) {
+CAIRN_CLONES_AVX2 bool anyOutside(const double* v, std::size_t n, double lo, double hi) {
   long any = 0;
   for (std::size_t i = 0; i < n; ++i) any |= (v[i] < lo ? 1L : 0L) | (v[i] > hi ? 1L : 0L);
   return any != 0;
 }
 
-__attribute__((target_clones("avx2", "default"))) void projectPoints(const double* x,
-                                                                     const double* y,
-                                                                     const double* z, std::size_t n,
-                                                                     double ax, double ay,
-                                                                     double az, double* out) {
+CAIRN_CLONES_AVX2 void projectPoints(const double* x, const double* y, const double* z,
+                                     std::size_t n, double ax, double ay, double az, double* out) {
   for (std::size_t i = 0; i < n; ++i) out[i] = ax * x[i] + ay * y[i] + az * z[i];
 }
 
@@ -661,9 +658,9 @@ void projectPoints3(const double* x, const double* y, const double* z, std::size
   for (int k = 0; k < 3; ++k) projectPoints(x, y, z, n, a[k][0], a[k][1], a[k][2], out[k]);
 }
 
-__attribute__((target_clones("avx2", "default"))) void axialCoordinates(
-    const double* x, const double* y, const double* z, std::size_t n, const double a[3],
-    const double c[3], double* t, double* rho) {
+CAIRN_CLONES_AVX2 void axialCoordinates(const double* x, const double* y, const double* z,
+                                        std::size_t n, const double a[3], const double c[3],
+                                        double* t, double* rho) {
   const double ax = a[0], ay = a[1], az = a[2], cx = c[0], cy = c[1], cz = c[2];
   for (std::size_t i = 0; i < n; ++i) {
     const double wx = x[i] - cx, wy = y[i] - cy, wz = z[i] - cz;
@@ -698,9 +695,9 @@ __attribute__((target_clones("avx2", "default"))) void axialCoordinates(
     acc[13][J] += j3 * e;                                           \
   }
 
-__attribute__((target_clones("avx2", "default"))) void sphereStepSums(
-    const double* x, const double* y, const double* z, std::size_t n, double cx, double cy,
-    double cz, double r, double out[14]) {
+CAIRN_CLONES_AVX2 void sphereStepSums(const double* x, const double* y, const double* z,
+                                      std::size_t n, double cx, double cy, double cz, double r,
+                                      double out[14]) {
   double acc[14][kLanes] = {};
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes)

@@ -1,4 +1,5 @@
 #include "primitive_scoring.h"
+#include "target_clones.h"
 
 #include <algorithm>
 #include <cmath>
@@ -80,11 +81,9 @@ struct Sums {
 
 // Box: rotation R (row-major, columns are the box axes in C), centre c, half sizes h.
 // Outside: distance to the nearest point of the box; inside: to the nearest face.
-__attribute__((target_clones("avx2", "default"))) void boxKernel(const float* x, const float* y,
-                                                                 const float* z, std::size_t n,
-                                                                 const float* R, const float* c,
-                                                                 const float* h, float tau2,
-                                                                 Sums* out) {
+CAIRN_CLONES_AVX2 void boxKernel(const float* x, const float* y, const float* z, std::size_t n,
+                                 const float* R, const float* c, const float* h, float tau2,
+                                 Sums* out) {
   const float r00 = R[0], r01 = R[1], r02 = R[2], r10 = R[3], r11 = R[4], r12 = R[5], r20 = R[6],
               r21 = R[7], r22 = R[8];
   const float cx = c[0], cy = c[1], cz = c[2], hx = h[0], hy = h[1], hz = h[2];
@@ -102,9 +101,9 @@ __attribute__((target_clones("avx2", "default"))) void boxKernel(const float* x,
 }
 
 // Cylinder: unit axis a, centre c, radius r, half height h.
-__attribute__((target_clones("avx2", "default"))) void cylinderKernel(
-    const float* x, const float* y, const float* z, std::size_t n, const float* a, const float* c,
-    float r, float h, float tau2, Sums* out) {
+CAIRN_CLONES_AVX2 void cylinderKernel(const float* x, const float* y, const float* z, std::size_t n,
+                                      const float* a, const float* c, float r, float h, float tau2,
+                                      Sums* out) {
   const float ax = a[0], ay = a[1], az = a[2], cx = c[0], cy = c[1], cz = c[2];
   CAIRN_SCORE_LOOP({
     const float wx = x[p] - cx, wy = y[p] - cy, wz = z[p] - cz;
@@ -120,10 +119,8 @@ __attribute__((target_clones("avx2", "default"))) void cylinderKernel(
 }
 
 // Sphere: centre c, radius r.
-__attribute__((target_clones("avx2", "default"))) void sphereKernel(const float* x, const float* y,
-                                                                    const float* z, std::size_t n,
-                                                                    const float* c, float r,
-                                                                    float tau2, Sums* out) {
+CAIRN_CLONES_AVX2 void sphereKernel(const float* x, const float* y, const float* z, std::size_t n,
+                                    const float* c, float r, float tau2, Sums* out) {
   const float cx = c[0], cy = c[1], cz = c[2];
   CAIRN_SCORE_LOOP({
     const float dx = x[p] - cx, dy = y[p] - cy, dz = z[p] - cz;

@@ -2,9 +2,13 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -155,6 +159,20 @@ struct Recorder::Impl {
   std::atomic<std::uint64_t> count{0};
   Callback callback;
   std::string error;  // first write error (reported by close())
+  std::string path;   // the recording's name, replaced by `temp` when closed
+  std::string temp;   // what the writers write: "<path>.tmp-<pid>"
+
+  // Closes the writers (each writes its trailer). @throws InputError on a write error.
+  void closeWriters() {
+    if (file) {
+      std::unique_ptr<RecordingWriter> f = std::move(file);
+      f->close();
+    }
+    if (mcap) {
+      std::unique_ptr<McapWriter> m = std::move(mcap);
+      m->close();
+    }
+  }
 };
 
 Recorder::Recorder(const dds::DdsSettings& settings, const std::vector<std::string>& topics,
@@ -175,44 +193,68 @@ Recorder::Recorder(const dds::DdsSettings& settings, const std::vector<std::stri
   header.domain_id = settings.domain_id;
   header.topic_prefix = settings.topic_prefix;
   for (const TopicInfo* info : infos) header.topics.push_back(settings.topic(info->name));
-  // The participant first: a bad profile or QoS file is refused before `path` is touched.
+  // The participant first: a bad profile or QoS file is refused before `path` is touched. The
+  // records go to a temporary file that close() renames onto `path` (an existing recording stays
+  // as it was until then).
+  std::error_code ec;
+  throwInputErrorUnless(!std::filesystem::is_directory(path, ec),
+                        path + ": is a directory, not a file to write");
   impl_->participant = std::make_unique<dds::Participant>(settings, "cairn-record");
   loadRecordProfiles();
-  if (usesOldFormat(path)) {
-    impl_->file = std::make_unique<RecordingWriter>(path, header);
-  } else {
-    impl_->mcap = std::make_unique<McapWriter>(path, header);
+  impl_->path = path;
+  impl_->temp = path + ".tmp-" + std::to_string(::getpid());
+  try {
+    if (usesOldFormat(path)) {
+      impl_->file = std::make_unique<RecordingWriter>(impl_->temp, header);
+    } else {
+      impl_->mcap = std::make_unique<McapWriter>(impl_->temp, header);
+    }
+  } catch (const InputError&) {
+    std::remove(impl_->temp.c_str());
+    throw InputError(path + ": cannot open for writing");
   }
   impl_->callback = std::move(callback);
-  for (const TopicInfo* info : infos) {
-    const std::string topic = settings.topic(info->name);
-    const std::string type = info->type;
-    Impl* impl = impl_.get();
-    impl_->readers.push_back(std::make_unique<dds::ReaderBase>(
-        *impl_->participant, topic, new detail::RawType(info->type, info->type_size),
-        info->reader_profile,
-        [impl, topic, type](void* data, const dds::SampleMeta& meta) {
-          RecordedSample s;
-          s.topic = topic;
-          s.type_name = type;
-          s.receive_time_ns = meta.reception_timestamp_ns > 0 ? meta.reception_timestamp_ns
-                                                              : dds::nowNanoseconds();
-          s.source_time_ns = meta.source_timestamp_ns;
-          s.writer = meta.writer;
-          s.payload = std::move(static_cast<detail::RawSample*>(data)->bytes);
-          std::lock_guard<std::mutex> lock(impl->mutex);
-          if (!impl->file && !impl->mcap) return;
-          try {
-            if (impl->file) impl->file->write(s);
-            if (impl->mcap) impl->mcap->write(s);
-            ++impl->count;
-          } catch (const InputError& e) {
-            if (impl->error.empty()) impl->error = e.what();
-            return;
-          }
-          if (impl->callback) impl->callback(s);
-        },
-        dds::EndpointEvents{}));
+  try {
+    for (const TopicInfo* info : infos) {
+      const std::string topic = settings.topic(info->name);
+      const std::string type = info->type;
+      Impl* impl = impl_.get();
+      impl_->readers.push_back(std::make_unique<dds::ReaderBase>(
+          *impl_->participant, topic, new detail::RawType(info->type, info->type_size),
+          info->reader_profile,
+          [impl, topic, type](void* data, const dds::SampleMeta& meta) {
+            RecordedSample s;
+            s.topic = topic;
+            s.type_name = type;
+            s.receive_time_ns = meta.reception_timestamp_ns > 0 ? meta.reception_timestamp_ns
+                                                                : dds::nowNanoseconds();
+            s.source_time_ns = meta.source_timestamp_ns;
+            s.writer = meta.writer;
+            s.payload = std::move(static_cast<detail::RawSample*>(data)->bytes);
+            std::lock_guard<std::mutex> lock(impl->mutex);
+            if (!impl->file && !impl->mcap) return;
+            try {
+              if (impl->file) impl->file->write(s);
+              if (impl->mcap) impl->mcap->write(s);
+              ++impl->count;
+            } catch (const InputError& e) {
+              if (impl->error.empty()) impl->error = e.what();
+              return;
+            }
+            if (impl->callback) impl->callback(s);
+          },
+          dds::EndpointEvents{}));
+    }
+  } catch (...) {
+    // A reader Fast DDS refuses: nothing of the recording is kept, `path` was not touched.
+    impl_->readers.clear();
+    impl_->participant.reset();
+    try {
+      impl_->closeWriters();
+    } catch (const InputError&) {
+    }
+    std::remove(impl_->temp.c_str());
+    throw;
   }
 }
 
@@ -228,19 +270,21 @@ void Recorder::close() {
   impl_->readers.clear();
   impl_->participant.reset();
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  if (impl_->file) {
-    std::unique_ptr<RecordingWriter> file = std::move(impl_->file);
-    file->close();
+  if (!impl_->file && !impl_->mcap) return;  // closed before
+  std::string error = impl_->error;
+  impl_->error.clear();
+  try {
+    impl_->closeWriters();
+  } catch (const InputError& e) {
+    if (error.empty()) error = e.what();
   }
-  if (impl_->mcap) {
-    std::unique_ptr<McapWriter> mcap = std::move(impl_->mcap);
-    mcap->close();
+  // A failed write keeps the records so far in the temporary file, named in the error.
+  if (!error.empty()) {
+    throw InputError(error + " (the records written so far are in " + impl_->temp + ")");
   }
-  if (!impl_->error.empty()) {
-    const std::string e = impl_->error;
-    impl_->error.clear();
-    throw InputError(e);
-  }
+  throwInputErrorUnless(std::rename(impl_->temp.c_str(), impl_->path.c_str()) == 0,
+                        impl_->path + ": cannot replace the file (the recording is in " +
+                            impl_->temp + ")");
 }
 
 std::uint64_t Recorder::count() const { return impl_->count.load(); }

@@ -195,7 +195,6 @@ TEST_F(CheckPlanCommandTest, RecordingGivesTheSameVerdictAsTheFiles) {
     int code;
   };
   for (const Case& c : {Case{"stack.rec", "stack_graph.json", "stack.json", 0},
-                        Case{"swapped.rec", "stack_graph.json", "swapped.json", 1},
                         Case{"unbraced.rec", "brace_graph.json", "unbraced.json", 1}}) {
     SCOPED_TRACE(c.rec);
     ASSERT_EQ(check("--log " + path(c.rec) + " --json " + path("log.json")), c.code)
@@ -207,6 +206,20 @@ TEST_F(CheckPlanCommandTest, RecordingGivesTheSameVerdictAsTheFiles) {
     EXPECT_EQ(verdict("log.json").dump(1), verdict("files.json").dump(1));
     EXPECT_EQ(json("log.json")["input"]["log"], file(c.rec));
   }
+}
+
+TEST_F(CheckPlanCommandTest, RecordedScheduleReorderedAgainstItsPlanIsBadInput) {
+  // Bottom before top: unsafe on its own (the files), not the recorded plan (the recording).
+  const Inputs& in = *inputs_;
+  recording::testing::writeRecording(file("swapped.rec"),
+                                     recording::testing::samplesOf(in.stack, &in.swapped));
+  EXPECT_EQ(check("--scene " + path("stack_graph.json") + " --schedule " + path("swapped.json")),
+            1)
+      << out() << err();
+  EXPECT_EQ(check("--log " + path("swapped.rec")), 2) << out() << err();
+  EXPECT_NE(err().find("(grasp of object 2): in step 0, where the plan step 0 removes object 3"),
+            std::string::npos)
+      << err();
 }
 
 TEST_F(CheckPlanCommandTest, TruncatedOrTamperedRecordingIsBadInput) {
@@ -241,13 +254,18 @@ TEST_F(CheckPlanCommandTest, RecordAndReplayExitCodes) {
   EXPECT_EQ(run("record --out " + path("x.rec") + " --topics nosuch --duration 0.2" + dds), 2);
   EXPECT_NE(err().find("unknown topic"), std::string::npos) << err();
   EXPECT_EQ(run("record --out " + path("no/such/dir/x.rec") + " --duration 0.2" + dds), 2);
-  // Nothing is published: --count not reached (exit 1), but the file is a complete recording.
+  // Nothing is published: --count not reached (exit 1), but the file is a complete recording,
+  // renamed onto the existing file when closed (no temporary file is left).
+  writeText("empty.rec", "an older file");
   EXPECT_EQ(run("record --out " + path("empty.rec") + " --duration 0.5 --count 1 --json " +
                 path("summary.json") + dds),
             1)
       << out() << err();
   EXPECT_EQ(json("summary.json")["complete"], false);
   EXPECT_TRUE(recording::readRecording(file("empty.rec")).samples.empty());
+  for (const auto& e : fs::directory_iterator(root_)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
   EXPECT_EQ(run("replay --rate 0 --wait 0.2 --hold 0 " + path("empty.rec") + dds), 0) << err();
   EXPECT_EQ(run("replay --rate -1 " + path("empty.rec") + dds), 2);
 }

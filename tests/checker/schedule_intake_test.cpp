@@ -1,7 +1,7 @@
 // check-plan's intake of a schedule: an action's pose must be where its path ends (brace, grasp)
 // or starts (lift, release); a waypoint far away (or a tiny step) is refused before the dense
-// poses are built; a retrieve task must name a scene object. All are InputError (exit 2), not a
-// verdict.
+// poses are built; a retrieve task must name a scene object; a schedule must carry out its
+// recorded plan. All are InputError (exit 2), not a verdict.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -12,6 +12,7 @@
 #include "cairn/checker/schedule_plan_match.h"
 #include "cairn/core/error.h"
 #include "checker/checker_scenes.h"
+#include "recording/recording_fixtures.h"
 
 namespace cairn::checker {
 namespace {
@@ -102,29 +103,90 @@ TEST(ScheduleIntakeTest, RetrieveTargetMustBeASceneObject) {
             std::string::npos);
 }
 
-TEST(ScheduleIntakeTest, ScheduleIsComparedWithItsPlan) {
+TEST(ScheduleIntakeTest, ScheduleMustCarryOutItsPlan) {
   const Stack& in = stack();
   using testing::removalStep;
   const RemovalPlan plan = testing::plan(in.scene, RemovalTask::clear(),
                                          {removalStep(3), removalStep(2), removalStep(4)});
-  EXPECT_TRUE(scheduleDeviationsFromPlan(in.schedule, plan).empty());
-  // Another order: reported (check-plan warns), not refused; the verdict is the schedule's.
+  EXPECT_EQ(errorOf([&] { requireScheduleOfPlan(in.schedule, plan); }), "");
+  // Another order is not the recorded plan: refused, naming the action, its step and the ids.
   const RemovalPlan other = testing::plan(in.scene, RemovalTask::clear(),
                                           {removalStep(3), removalStep(4), removalStep(2)});
-  const std::vector<std::string> d = scheduleDeviationsFromPlan(in.schedule, other);
-  ASSERT_EQ(d.size(), 2u);
-  EXPECT_NE(d[0].find("lifts it in step 1, where the plan removes object 4"), std::string::npos)
-      << d[0];
+  const std::size_t first_of_step1 = testing::actionsOfStep(in.schedule, 1).front();
+  const std::string reordered = errorOf([&] { requireScheduleOfPlan(in.schedule, other); });
+  EXPECT_NE(reordered.find("schedule action " + std::to_string(first_of_step1) +
+                           " (grasp of object 2): in step 1, where the plan step 1 removes "
+                           "object 4"),
+            std::string::npos)
+      << reordered;
+  // The planner's schedule with two steps swapped, against the plan it was made from.
+  const std::string swapped =
+      errorOf([&] { requireScheduleOfPlan(testing::swapSteps(in.schedule, 0, 1), plan); });
+  EXPECT_NE(swapped.find("(grasp of object 2): in step 0, where the plan step 0 removes object 3"),
+            std::string::npos)
+      << swapped;
+  // Actions out of step order.
+  planner::GraspSchedule backwards = in.schedule;
+  std::swap(backwards.actions.front(), backwards.actions.back());
+  EXPECT_NE(errorOf([&] { requireScheduleOfPlan(backwards, plan); })
+                .find("comes after an action of step"),
+            std::string::npos);
   RemovalPlan shorter = plan;
   shorter.steps.pop_back();
-  EXPECT_NE(errorOf([&] { scheduleDeviationsFromPlan(in.schedule, shorter); })
+  EXPECT_NE(errorOf([&] { requireScheduleOfPlan(in.schedule, shorter); })
                 .find("step 2 but the plan has 2 steps"),
             std::string::npos);
   RemovalPlan retrieve = plan;
   retrieve.task = RemovalTask::retrieve(4);
-  EXPECT_NE(errorOf([&] { scheduleDeviationsFromPlan(in.schedule, retrieve); })
+  EXPECT_NE(errorOf([&] { requireScheduleOfPlan(in.schedule, retrieve); })
                 .find("is not its plan's (retrieve object 4)"),
             std::string::npos);
+  // A complete schedule that leaves out the last step.
+  planner::GraspSchedule cut = in.schedule;
+  cut.actions.resize(testing::actionsOfStep(in.schedule, 2).front());
+  EXPECT_NE(errorOf([&] { requireScheduleOfPlan(cut, plan); })
+                .find("complete but lifts 2 object(s) for the 3 steps"),
+            std::string::npos);
+}
+
+TEST(ScheduleIntakeTest, BracesAndReleasesMustBeThePlans) {
+  const testing::BraceScene f = testing::braceScene();
+  // Retrieve the can with the board braced, then let go of the board: brace, grasp, lift and
+  // release all belong to step 0.
+  const RemovalPlan plan = testing::plan(f.scene, RemovalTask::retrieve(f.can),
+                                         {testing::removalStep(f.can, {f.board})});
+  const planner::GraspSchedule s = testing::schedule(f.scene, plan);
+  ASSERT_TRUE(s.complete);
+  ASSERT_EQ(s.actions.back().kind, planner::GraspActionKind::kRelease);
+  EXPECT_EQ(s.actions.back().step, 0);
+  EXPECT_EQ(errorOf([&] { requireScheduleOfPlan(s, plan); }), "");
+  // Without its brace the schedule is still the plan's (the verdict judges the missing brace).
+  EXPECT_EQ(errorOf([&] { requireScheduleOfPlan(testing::withoutBrace(s, f.board), plan); }), "");
+
+  // Through the DDS edge (check-plan --log), which restores the steps: the release stays in step
+  // 0 (it was counted into step 1, one past the plan, before).
+  dds::ScheduleContext context;
+  context.scene = planner::planningSceneFrom(f.scene);
+  context.plan = plan;
+  const planner::GraspSchedule received =
+      dds::fromMsg(dds::toMsg(s, recording::testing::headerOf("brace", 1), 7), {}, context)
+          .schedule;
+  ASSERT_EQ(received.actions.size(), s.actions.size());
+  EXPECT_EQ(received.actions.back().step, 0);
+  EXPECT_EQ(errorOf([&] { requireScheduleOfPlan(received, plan); }), "");
+
+  planner::GraspSchedule other_brace = s;
+  other_brace.actions.front().object_id = f.support;
+  const std::string e1 = errorOf([&] { requireScheduleOfPlan(other_brace, plan); });
+  EXPECT_NE(e1.find("(brace of object 2): in step 0, where the plan step 0 braces 3"),
+            std::string::npos)
+      << e1;
+  planner::GraspSchedule other_release = s;
+  other_release.actions.back().object_id = f.support;
+  const std::string e2 = errorOf([&] { requireScheduleOfPlan(other_release, plan); });
+  EXPECT_NE(e2.find("(release of object 2): in step 0, but the plan braces 3 up to that step"),
+            std::string::npos)
+      << e2;
 }
 
 }  // namespace

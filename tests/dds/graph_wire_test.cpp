@@ -426,7 +426,7 @@ TEST(GraphWire, RejectsTruncatedCorruptedAndForeignPayloads) {
     ASSERT_EQ(n, 16u);
     Bytes b = good;
     putU32(&b, objects_at, 0xffffffffu);
-    EXPECT_NE(wireError(b).find("4294967295 objects, more than the limit 512"), std::string::npos);
+    EXPECT_NE(wireError(b).find("4294967295 objects, more than the limit 10000"), std::string::npos);
     putU32(&b, objects_at, 500);         // within the limit, beyond the payload: the graph's later
     EXPECT_FALSE(wireError(b).empty());  // fields read as objects fail their checks
   }

@@ -3,22 +3,19 @@
 /// Cross-check of a grasp schedule against the removal plan it claims to carry out (check-plan
 /// --log, where the recording holds both).
 
-#include <string>
-#include <vector>
-
 #include "cairn/planner/grasp_schedule.h"
 #include "cairn/reasoning/removal_plan.h"
 
 namespace cairn::checker {
 
-/// Checks that `schedule` is one of `plan`: the same task and at most the plan's steps (every
-/// action's step indexes one of them); returns where its removal order deviates from the plan
-/// (step k's lift removing another object than the plan's step k), one line each. A deviating
-/// schedule is still checked on its own merits (check-plan reports the deviations as warnings:
-/// an executor may have reordered the plan, and the verdict is about what it executes).
-/// @throws InputError naming the action, its step and the plan when the task differs or a step
-///         is not one of the plan's.
-std::vector<std::string> scheduleDeviationsFromPlan(const planner::GraspSchedule& schedule,
-                                                    const RemovalPlan& plan);
+/// Checks that `schedule` carries out `plan` as the grasp scheduler does (it never reorders a
+/// plan: cairn/planner/grasp_scheduler.h): the same task; every action's step indexes one of the
+/// plan's steps, in non-decreasing order; step k's grasp and lift take the object plan step k
+/// removes, its brace holds one of step k's braces, a release lets go of a brace of step k or
+/// an earlier step; a complete schedule lifts every step's object. A schedule that deviates
+/// (reordered, edited, or paired with another plan) is not the plan the recording says was
+/// checked, so it is refused rather than judged on its own merits.
+/// @throws InputError naming the action (index, kind, object), its step and the plan's ids.
+void requireScheduleOfPlan(const planner::GraspSchedule& schedule, const RemovalPlan& plan);
 
 }  // namespace cairn::checker

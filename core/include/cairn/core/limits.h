@@ -12,6 +12,9 @@
 
 namespace cairn::limits {
 
+/// Points of one cloud (a PCD file's WIDTH x HEIGHT, a DDS PointCloud2's width x height): 50
+/// million, about 1 GB of output.
+inline constexpr std::uint64_t kMaxCloudPoints = 50'000'000;
 /// Objects of one scene (a cloud's labels, a scene / graph / plan / schedule's objects).
 inline constexpr std::uint64_t kMaxObjects = 10'000;
 /// Object ids are positive ints: 1 is the table, objects are 2 .. kMaxObjectId.
@@ -23,7 +26,7 @@ inline constexpr std::uint64_t kMaxSamples = 100'000;
 inline constexpr std::uint64_t kMaxEdges = 1'000'000;
 /// Steps of a removal plan and actions of a grasp schedule.
 inline constexpr std::uint64_t kMaxSteps = 100'000;
-/// Waypoints of one grasp action's path.
+/// Waypoints of one grasp action's path (JSON and DDS schedules).
 inline constexpr std::uint64_t kMaxPathWaypoints = 100'000;
 /// Poses checked densely along one path (check-plan): a 2 m path at 0.1 mm steps is 20 000.
 inline constexpr std::uint64_t kMaxDensePoses = 200'000;

@@ -58,9 +58,9 @@ cairn_msgs::msg::GraspSchedule toMsg(const planner::GraspSchedule& schedule,
 /// @throws InputError naming the action and field when the sample is unusable: an unknown hand
 ///         or action code, an object that is not in the context's scene (unknown id), a pose
 ///         that is not finite or has a zero quaternion, a planned action with no waypoints, more
-///         than limits.max_steps * 8 actions or 100000 waypoints in one path, a probability
-///         outside [0, 1], a negative or non-finite planning time, or a string longer than
-///         limits.max_string; also when the context's scene is unusable.
+///         than limits.max_steps * 8 actions or limits::kMaxPathWaypoints waypoints in one
+///         path, a probability outside [0, 1], a negative or non-finite planning time, or a
+///         string longer than limits.max_string; also when the context's scene is unusable.
 ScheduleMessage fromMsg(const cairn_msgs::msg::GraspSchedule& msg, const MessageLimits& limits,
                         const ScheduleContext& context);
 

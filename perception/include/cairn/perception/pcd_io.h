@@ -19,13 +19,15 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/limits.h"
 #include "cairn/perception/point_cloud_scene.h"
 
 namespace cairn {
 
-/// The largest number of points (WIDTH x HEIGHT) the reader accepts: 50 million, about 1 GB of
-/// output. Files declaring more are rejected before any allocation.
-inline constexpr std::uint64_t kMaxPcdPoints = 50'000'000;
+/// The largest number of points (WIDTH x HEIGHT) the reader accepts: limits::kMaxCloudPoints
+/// (50 million, about 1 GB of output), as for a DDS cloud. Files declaring more are rejected
+/// before any allocation.
+inline constexpr std::uint64_t kMaxPcdPoints = limits::kMaxCloudPoints;
 
 /// How the writer stores the point data.
 enum class PcdEncoding {

@@ -44,11 +44,15 @@ class Recorder {
   /// Called for each sample after it was written (on a DDS listener thread).
   using Callback = std::function<void(const RecordedSample&)>;
 
-  /// Creates the file and subscribes to `topics` (relative names, see knownTopics()). The file
-  /// is MCAP (mcap_file.h) unless `path` ends in ".rec", which keeps the cairn-recording/1
-  /// format (recording_file.h); readRecording() reads both.
+  /// Subscribes to `topics` (relative names, see knownTopics()) and records into the temporary
+  /// file "<path>.tmp-<pid>", which close() renames onto `path`: an existing `path` is not
+  /// touched by a recorder that fails or has not closed yet (a recorder killed by SIGKILL leaves
+  /// its records in the temporary file, which reads as truncated). The file is MCAP
+  /// (mcap_file.h) unless `path` ends in ".rec", which keeps the cairn-recording/1 format
+  /// (recording_file.h); readRecording() reads both. Settings, topics and the participant are
+  /// checked before any file is created.
   /// @throws InputError for an unknown topic, invalid settings or an unwritable file;
-  ///         dds::DdsError when Fast DDS refuses an entity.
+  ///         dds::DdsError when Fast DDS refuses an entity (no file is left then).
   Recorder(const dds::DdsSettings& settings, const std::vector<std::string>& topics,
            const std::string& path, Callback callback = {});
   /// Stops the readers and closes the file (writes its trailer).
@@ -56,7 +60,9 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  /// Stops recording and closes the file. Idempotent. @throws InputError on a write error.
+  /// Stops recording, closes the file and renames it onto the path. Idempotent.
+  /// @throws InputError on a write error (the temporary file, named in the message, keeps the
+  ///         records written so far) or when the rename fails.
   void close();
   /// Samples written so far.
   std::uint64_t count() const;
