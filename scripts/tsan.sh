@@ -3,7 +3,7 @@
 # graph's sample workers (estimateSupportGraph), the equilibrium model, the plan checker's
 # sample threads and the DDS components (listener threads, workers, shutdown).
 #   scripts/tsan.sh              build (clang -fsanitize=thread, build-tsan/) and run the tests
-#   scripts/tsan.sh TEST_REGEX   only the tests matching the ctest regex
+#   scripts/tsan.sh 'A|B'        only these test executables
 # Fails when TSan reports a race (halt_on_error) or a test fails. Suppressions for races inside
 # Debian's uninstrumented libraries, none in cairn's code: scripts/tsan.supp (docs/fuzzing.md).
 set -eu
@@ -27,5 +27,18 @@ targets=$(echo "$TESTS" | sed 's/[\^$()]//g; s/|/ /g')
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j"$JOBS" --target $targets
 
-cd "$BUILD_DIR"
-ctest --output-on-failure -j1 --timeout 1800 -R "$TESTS"
+# The executables themselves (their ctest names are the GoogleTest names, not the executables').
+failed=""
+for t in $targets; do
+  start=$(date +%s)
+  if CAIRN_BIN_DIR="$BUILD_DIR/apps" "$BUILD_DIR/tests/$t" --gtest_brief=1; then
+    echo "tsan: $t passed, no report ($(( $(date +%s) - start )) s)"
+  else
+    echo "tsan: $t FAILED or reported ($(( $(date +%s) - start )) s)" >&2
+    failed="$failed $t"
+  fi
+done
+if [ -n "$failed" ]; then
+  echo "tsan: failed:$failed" >&2
+  exit 1
+fi

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -110,8 +112,23 @@ SupportGraph loadSupportGraph(const std::string& path, const std::string& labels
                               int samples, std::uint64_t seed, int threads, bool standing) {
   pipeline::PipelineOptions options = pipelineOptions(labels, iterations, samples, seed, threads);
   options.graph.standing = standing;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".pcd") {  // as pipeline::loadSupportGraph, with a progress line per 10 % of fits
+    std::string why;
+    if (!options.graph.isValid(&why)) throw InputError("support graph options: " + why);
+    const ProbabilisticScene scene = fitPcd(path, labels, iterations, seed, threads);
+    try {
+      return estimateSupportGraphWithProgress(scene, options.graph);
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
+  }
   Progress progress("support graph: m = " + std::to_string(samples) + " samples", samples);
-  options.graph.progress = [&](int, int) { progress.step(); };
+  // Draws past the m-th (prob-rest's later rounds) are not counted: the line stops at m / m.
+  options.graph.progress = [&](int done, int) {
+    if (done <= samples) progress.step();
+  };
   SupportGraph graph = pipeline::loadSupportGraph(path, options);
   progress.done();
   requireFitted(graph.scene, path);
@@ -122,7 +139,11 @@ SupportGraph estimateSupportGraphWithProgress(const ProbabilisticScene& scene,
                                               SupportGraphOptions options) {
   Progress progress("support graph: m = " + std::to_string(options.samples) + " samples",
                     options.samples);
-  options.progress = [&](int, int) { progress.step(); };
+  const int samples = options.samples;
+  // Draws past the m-th (prob-rest's later rounds) are not counted: the line stops at m / m.
+  options.progress = [&](int done, int) {
+    if (done <= samples) progress.step();
+  };
   SupportGraph graph = estimateSupportGraph(scene, options);
   progress.done();
   return graph;

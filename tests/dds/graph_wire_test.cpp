@@ -292,7 +292,7 @@ TEST(GraphWire, RejectsWhatFromMsgRejectsWithTheSameMessage) {
       {"id 1", [](Msg& m) { m.objects()[0].id(1); }},
       {"label long", [](Msg& m) { m.objects()[0].label(std::string(5000, 'x')); }},
       {"problem long", [](Msg& m) { m.objects()[6].problem(std::string(5000, 'x')); }},
-      {"point count", [](Msg& m) { m.objects()[0].point_count(4'000'001); }},
+      {"point count", [](Msg& m) { m.objects()[0].point_count(limits::kMaxCloudPoints + 1); }},
       {"unfit with P",
        [](Msg& m) {
          m.objects()[6].type_probability({1.0, 0.0, 0.0});
