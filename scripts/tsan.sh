@@ -22,7 +22,7 @@ cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE
   -DCAIRN_BUILD_BENCH=OFF $LAUNCHER >/dev/null
 # Set before the build: gtest_discover_tests runs each test executable when it is linked.
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp}
-# The test executables the regex names (ctest names are the executables' names).
+# The test executables the list names.
 targets=$(echo "$TESTS" | sed 's/[\^$()]//g; s/|/ /g')
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j"$JOBS" --target $targets
