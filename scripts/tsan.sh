@@ -3,7 +3,7 @@
 # graph's sample workers (estimateSupportGraph), the equilibrium model, the plan checker's
 # sample threads and the DDS components (listener threads, workers, shutdown).
 #   scripts/tsan.sh              build (clang -fsanitize=thread, build-tsan/) and run the tests
-#   scripts/tsan.sh TEST_REGEX   only the tests matching the ctest regex
+#   scripts/tsan.sh 'A|B'        only these test executables
 # Fails when TSan reports a race (halt_on_error) or a test fails. Suppressions for races inside
 # Debian's uninstrumented libraries, none in cairn's code: scripts/tsan.supp (docs/fuzzing.md).
 set -eu
@@ -20,11 +20,25 @@ cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread" "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread" \
   -DCAIRN_BUILD_BENCH=OFF $LAUNCHER >/dev/null
-# The test executables the regex names (ctest names are the executables' names).
+# Set before the build: gtest_discover_tests runs each test executable when it is linked.
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp}
+# The test executables the list names.
 targets=$(echo "$TESTS" | sed 's/[\^$()]//g; s/|/ /g')
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j"$JOBS" --target $targets
 
-export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp}
-cd "$BUILD_DIR"
-ctest --output-on-failure -j1 --timeout 1800 -R "$TESTS"
+# The executables themselves (their ctest names are the GoogleTest names, not the executables').
+failed=""
+for t in $targets; do
+  start=$(date +%s)
+  if CAIRN_BIN_DIR="$BUILD_DIR/apps" "$BUILD_DIR/tests/$t" --gtest_brief=1; then
+    echo "tsan: $t passed, no report ($(( $(date +%s) - start )) s)"
+  else
+    echo "tsan: $t FAILED or reported ($(( $(date +%s) - start )) s)" >&2
+    failed="$failed $t"
+  fi
+done
+if [ -n "$failed" ]; then
+  echo "tsan: failed:$failed" >&2
+  exit 1
+fi

@@ -292,7 +292,7 @@ TEST(GraphWire, RejectsWhatFromMsgRejectsWithTheSameMessage) {
       {"id 1", [](Msg& m) { m.objects()[0].id(1); }},
       {"label long", [](Msg& m) { m.objects()[0].label(std::string(5000, 'x')); }},
       {"problem long", [](Msg& m) { m.objects()[6].problem(std::string(5000, 'x')); }},
-      {"point count", [](Msg& m) { m.objects()[0].point_count(4'000'001); }},
+      {"point count", [](Msg& m) { m.objects()[0].point_count(limits::kMaxCloudPoints + 1); }},
       {"unfit with P",
        [](Msg& m) {
          m.objects()[6].type_probability({1.0, 0.0, 0.0});
@@ -426,7 +426,7 @@ TEST(GraphWire, RejectsTruncatedCorruptedAndForeignPayloads) {
     ASSERT_EQ(n, 16u);
     Bytes b = good;
     putU32(&b, objects_at, 0xffffffffu);
-    EXPECT_NE(wireError(b).find("4294967295 objects, more than the limit 512"), std::string::npos);
+    EXPECT_NE(wireError(b).find("4294967295 objects, more than the limit 10000"), std::string::npos);
     putU32(&b, objects_at, 500);         // within the limit, beyond the payload: the graph's later
     EXPECT_FALSE(wireError(b).empty());  // fields read as objects fail their checks
   }
