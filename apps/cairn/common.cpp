@@ -125,10 +125,7 @@ SupportGraph loadSupportGraph(const std::string& path, const std::string& labels
     }
   }
   Progress progress("support graph: m = " + std::to_string(samples) + " samples", samples);
-  // Draws past the m-th (prob-rest's later rounds) are not counted: the line stops at m / m.
-  options.graph.progress = [&](int done, int) {
-    if (done <= samples) progress.step();
-  };
+  options.graph.progress = [&](int, int) { progress.step(); };
   SupportGraph graph = pipeline::loadSupportGraph(path, options);
   progress.done();
   requireFitted(graph.scene, path);
@@ -139,11 +136,7 @@ SupportGraph estimateSupportGraphWithProgress(const ProbabilisticScene& scene,
                                               SupportGraphOptions options) {
   Progress progress("support graph: m = " + std::to_string(options.samples) + " samples",
                     options.samples);
-  const int samples = options.samples;
-  // Draws past the m-th (prob-rest's later rounds) are not counted: the line stops at m / m.
-  options.progress = [&](int done, int) {
-    if (done <= samples) progress.step();
-  };
+  options.progress = [&](int, int) { progress.step(); };
   SupportGraph graph = estimateSupportGraph(scene, options);
   progress.done();
   return graph;

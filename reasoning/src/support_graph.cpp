@@ -334,8 +334,9 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
       Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(i)));
       analyseInto(scene.sample(rng, reach), analysis, &out);
       if (options.progress && i < m) {
+        // At most m reports: the fallback analyses draws 0 .. m-1 again.
         std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(++progress_done, m);
+        if (progress_done < m) options.progress(++progress_done, m);
       }
     });
   };
