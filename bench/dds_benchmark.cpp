@@ -152,9 +152,9 @@ Pair& participants(int transport, bool create = true) {
 }
 
 // A support graph of `n` box objects in stacks of four, m = 200 sampled scenes.
-SupportGraph benchGraph(int n) {
-  SupportGraph g;
-  ProbabilisticScene& s = g.scene;
+reasoning::SupportGraph benchGraph(int n) {
+  reasoning::SupportGraph g;
+  perception::ProbabilisticScene& s = g.scene;
   s.table.normal = Eigen::Vector3d(0, -1, 0);
   s.table.offset = 0.7;
   s.gravity = Eigen::Vector3d(0, 9.81, 0);
@@ -163,16 +163,17 @@ SupportGraph benchGraph(int n) {
     const int id = k + 2;
     Eigen::VectorXd mean(10);
     mean << 0.2 * (k / 4), 0.65 - 0.1 * (k % 4), 1.0, 1, 0, 0, 0, 0.1, 0.1, 0.1;
-    TypeGaussian box;
+    perception::TypeGaussian box;
     box.type = PrimitiveType::kBox;
     box.mean = mean;
     Eigen::MatrixXd a = Eigen::MatrixXd::Random(10, 10) * 1e-3;
     box.covariance = a * a.transpose() + Eigen::MatrixXd::Identity(10, 10) * 1e-6;
-    ObjectDistribution o;
+    perception::ObjectDistribution o;
     o.id = id;
     o.point_count = 500;
     o.fit = true;
-    o.distribution = PrimitiveDistribution({1.0, 0.0, 0.0}, {box, std::nullopt, std::nullopt});
+    o.distribution =
+        perception::PrimitiveDistribution({1.0, 0.0, 0.0}, {box, std::nullopt, std::nullopt});
     s.objects.push_back(o);
     g.objects.push_back(id);
   }
@@ -308,7 +309,7 @@ class Channel {
 void BM_GraphLatency(benchmark::State& state) {
   const int transport = static_cast<int>(state.range(0));
   const int n = static_cast<int>(state.range(1));
-  const SupportGraph graph = benchGraph(n);
+  const reasoning::SupportGraph graph = benchGraph(n);
   MessageHeader header;
   header.source = "benchmark";
   cairn_msgs::msg::SupportGraph probe = toMsg(graph, header);
@@ -396,7 +397,7 @@ void BM_GraphLatency(benchmark::State& state) {
 // serialization each way, for the same graphs.
 void BM_GraphConversion(benchmark::State& state) {
   const int part = static_cast<int>(state.range(0));
-  const SupportGraph graph = benchGraph(static_cast<int>(state.range(1)));
+  const reasoning::SupportGraph graph = benchGraph(static_cast<int>(state.range(1)));
   MessageHeader header;
   cairn_msgs::msg::SupportGraph msg = toMsg(graph, header);
   cairn_msgs::msg::SupportGraphPubSubType type;
@@ -407,10 +408,10 @@ void BM_GraphConversion(benchmark::State& state) {
   // factor), from prepared arguments. The constructor takes the Gaussians by value: here they
   // are copied into it (two allocations each), fromMsg moves them in.
   std::vector<std::pair<std::array<double, kPrimitiveTypeCount>,
-                        std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>>>
+                        std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount>>>
       distributions;
-  for (const ObjectDistribution& o : graph.scene.objects) {
-    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g;
+  for (const perception::ObjectDistribution& o : graph.scene.objects) {
+    std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount> g;
     for (int t = 0; t < kPrimitiveTypeCount; ++t) {
       g[t] = o.distribution.gaussian(static_cast<PrimitiveType>(t));
     }
@@ -449,7 +450,7 @@ void BM_GraphConversion(benchmark::State& state) {
         break;
       case 4:
         for (const auto& [p, g] : distributions) {
-          PrimitiveDistribution d(p, g);
+          perception::PrimitiveDistribution d(p, g);
           benchmark::DoNotOptimize(d);
         }
         break;
@@ -513,7 +514,7 @@ void BM_ExampleSceneCloudToPlan(benchmark::State& state) {
     state.SkipWithError("examples/scene.pcd is missing");
     return;
   }
-  const PointCloud cloud = readPcd(path);
+  const perception::PointCloud cloud = perception::readPcd(path);
   DdsSettings s = benchSettings(0);
   s.domain_id = 172;  // its own domain: the components make their own participants
   std::ostringstream sink;  // the components' log lines

@@ -61,8 +61,8 @@ enum class Shape { kCylinder, kSphere };
 
 // A rendered object (about 20000 points up close) and its scene.
 struct Rendered {
-  cairn::PointCloudScene scene;
-  cairn::DepthImage depth;
+  cairn::perception::PointCloudScene scene;
+  cairn::perception::DepthImage depth;
 };
 
 const Rendered& rendered(Shape shape) {
@@ -79,19 +79,20 @@ const Rendered& rendered(Shape shape) {
     const Eigen::Isometry3d X_WC =
         syn::lookAt(Eigen::Vector3d(0.0, -0.45, 0.5), Eigen::Vector3d(0.0, 0.0, 0.1));
     cairn::Rng rng(3);
-    cairn::PointCloud cloud =
+    cairn::perception::PointCloud cloud =
         syn::renderScene(b.scene(), X_WC, syn::CameraIntrinsics{}, syn::RenderOptions{}, rng);
     auto* r = new Rendered;
-    r->scene = cairn::makeScene(std::move(cloud), "bench", cairn::SceneLoadOptions{});
-    r->depth = cairn::DepthImage::fromCloud(r->scene.cloud);
+    r->scene = cairn::perception::makeScene(std::move(cloud), "bench",
+                                            cairn::perception::SceneLoadOptions{});
+    r->depth = cairn::perception::DepthImage::fromCloud(r->scene.cloud);
     cache[i] = r;
   }
   return *cache[i];
 }
 
 // The object's points, randomly subsampled to n (all if fewer).
-cairn::ObjectPoints objectPoints(Shape shape, int n) {
-  cairn::ObjectPoints o = rendered(shape).scene.objects.front();
+cairn::perception::ObjectPoints objectPoints(Shape shape, int n) {
+  cairn::perception::ObjectPoints o = rendered(shape).scene.objects.front();
   cairn::Rng rng(11);
   std::shuffle(o.points.begin(), o.points.end(), rng);
   if (static_cast<int>(o.points.size()) > n) o.points.resize(static_cast<std::size_t>(n));
@@ -104,7 +105,7 @@ struct PclInput {
   pcl::PointCloud<pcl::Normal>::Ptr normals{new pcl::PointCloud<pcl::Normal>};
 };
 
-PclInput pclInput(const cairn::ObjectPoints& o) {
+PclInput pclInput(const cairn::perception::ObjectPoints& o) {
   PclInput in;
   for (const Eigen::Vector3f& p : o.points) in.cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
@@ -187,19 +188,20 @@ PclCounts pclSegment(const PclInput& in, PclModel model, int k) {
   return {};
 }
 
-cairn::FitterOptions fitterOptions(int k, bool score_all) {
-  cairn::FitterOptions o;
+cairn::perception::FitterOptions fitterOptions(int k, bool score_all) {
+  cairn::perception::FitterOptions o;
   o.iterations = k;
   o.inlier_threshold = kThreshold;
   if (score_all) o.scoring_points = 0;
   return o;
 }
 
-void cairnFit(const cairn::ObjectPoints& o, Shape shape, const cairn::FitterOptions& options) {
+void cairnFit(const cairn::perception::ObjectPoints& o, Shape shape,
+              const cairn::perception::FitterOptions& options) {
   const Rendered& r = rendered(shape);
   cairn::Rng rng(5);
-  const cairn::ObjectDistribution d =
-      cairn::fitObject(o, r.scene.table, r.scene.gravity, options, rng, &r.depth);
+  const cairn::perception::ObjectDistribution d =
+      cairn::perception::fitObject(o, r.scene.table, r.scene.gravity, options, rng, &r.depth);
   benchmark::DoNotOptimize(d.point_count);
 }
 
@@ -207,8 +209,8 @@ void cairnFit(const cairn::ObjectPoints& o, Shape shape, const cairn::FitterOpti
 /// point (0: the default subsample of 500).
 void BM_CairnFit(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0)), k = static_cast<int>(state.range(1));
-  const cairn::ObjectPoints o = objectPoints(Shape::kCylinder, n);
-  const cairn::FitterOptions options = fitterOptions(k, state.range(2) != 0);
+  const cairn::perception::ObjectPoints o = objectPoints(Shape::kCylinder, n);
+  const cairn::perception::FitterOptions options = fitterOptions(k, state.range(2) != 0);
   for (auto _ : state) cairnFit(o, Shape::kCylinder, options);
   state.counters["points"] = static_cast<double>(o.points.size());
   state.counters["hyp/s per type"] =
@@ -259,9 +261,9 @@ BENCHMARK(BM_PclRansac)
 void BM_RateRatio(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0)), k = static_cast<int>(state.range(1));
   const Shape shape = cloudOf(state.range(2));
-  const cairn::ObjectPoints o = objectPoints(shape, n);
+  const cairn::perception::ObjectPoints o = objectPoints(shape, n);
   const PclInput in = pclInput(o);
-  const cairn::FitterOptions options = fitterOptions(k, true);
+  const cairn::perception::FitterOptions options = fitterOptions(k, true);
   const Rendered& r = rendered(shape);
   double t_cairn = 0.0, t_pcl = 0.0;
   long cairn_iterations = 0;
@@ -269,9 +271,9 @@ void BM_RateRatio(benchmark::State& state) {
   for (auto _ : state) {
     const double a = cpuSeconds();
     cairn::Rng rng(5);
-    cairn::ObjectFitSummary summary;
-    const cairn::ObjectDistribution d =
-        cairn::fitObject(o, r.scene.table, r.scene.gravity, options, rng, &r.depth, &summary);
+    cairn::perception::ObjectFitSummary summary;
+    const cairn::perception::ObjectDistribution d = cairn::perception::fitObject(
+        o, r.scene.table, r.scene.gravity, options, rng, &r.depth, &summary);
     benchmark::DoNotOptimize(d.point_count);
     const double b = cpuSeconds();
     const PclCounts c = pclSegment(in, pclModel(state.range(2)), k);
@@ -309,14 +311,15 @@ void BM_MosdSceneFit(benchmark::State& state) {
     state.SkipWithError(("dataset not found: " + path).c_str());
     return;
   }
-  const cairn::PointCloudScene scene = cairn::loadScene(path, cairn::SceneLoadOptions{});
-  cairn::FitterOptions options;
+  const cairn::perception::PointCloudScene scene =
+      cairn::perception::loadScene(path, cairn::perception::SceneLoadOptions{});
+  cairn::perception::FitterOptions options;
   options.threads = static_cast<int>(state.range(0));
   double wall = 0.0, cpu = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpuSeconds();
-    const cairn::ProbabilisticScene p = cairn::fitScene(scene, options);
+    const cairn::perception::ProbabilisticScene p = cairn::perception::fitScene(scene, options);
     cpu += cpuSeconds() - c0;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     benchmark::DoNotOptimize(p.objects.data());

@@ -34,7 +34,7 @@ namespace {
 
 struct Problem {
   PlanningScene scene;
-  RemovalPlan plan;
+  reasoning::RemovalPlan plan;
   GraspSchedulerOptions options;
 };
 
@@ -58,13 +58,13 @@ const Problem& problem(const std::string& name) {
     gen.max_size = 0.08;
     Rng rng(splitSeed(2020, 16));
     const synthetic::GeneratedScene g = synthetic::generateScene(gen, rng);
-    SupportGraphOptions options;
+    reasoning::SupportGraphOptions options;
     options.samples = 200;
     options.seed = 7;
-    const SupportGraph graph =
-        estimateSupportGraph(cairn::testing::nearlyCertain(g.scene_W, 0.002), options);
+    const reasoning::SupportGraph graph =
+        reasoning::estimateSupportGraph(cairn::testing::nearlyCertain(g.scene_W, 0.002), options);
     p->scene = planningSceneFrom(graph.scene);
-    p->plan = planRemoval(graph, RemovalTask::clear());
+    p->plan = reasoning::planRemoval(graph, reasoning::RemovalTask::clear());
     for (HandWorkspace& w : p->options.hands.workspace) w.region_R.max().x() = 1.3;
   }
   return *p;

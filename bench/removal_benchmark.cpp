@@ -31,7 +31,7 @@ namespace {
 constexpr int kSamples = 1000;
 
 struct Fixture {
-  SupportGraph graph;
+  reasoning::SupportGraph graph;
   int target = -1;
 };
 
@@ -44,10 +44,10 @@ const Fixture& fixture(int objects) {
   gen.min_objects = gen.max_objects = objects;
   Rng rng(splitSeed(2020, static_cast<std::uint64_t>(objects)));
   const synthetic::GeneratedScene scene = synthetic::generateScene(gen, rng);
-  SupportGraphOptions options;
+  reasoning::SupportGraphOptions options;
   options.samples = kSamples;
   options.seed = 7;
-  f->graph = estimateSupportGraph(testing::nearlyCertain(scene.scene_W, 0.002), options);
+  f->graph = reasoning::estimateSupportGraph(testing::nearlyCertain(scene.scene_W, 0.002), options);
   // Target: the object with the most (transitive) supporters in the graph's edges.
   std::map<int, int> supporters;
   for (const auto& e : f->graph.edges) {
@@ -68,7 +68,8 @@ const Fixture& fixture(int objects) {
   return *f;
 }
 
-void report(benchmark::State& state, const RemovalPlan& plan, const RemovalPlannerStats& st) {
+void report(benchmark::State& state, const reasoning::RemovalPlan& plan,
+            const reasoning::RemovalPlannerStats& st) {
   state.counters["steps"] = static_cast<double>(plan.steps.size());
   state.counters["complete"] = plan.complete ? 1 : 0;
   state.counters["total_risk"] = plan.totalRisk();
@@ -84,10 +85,10 @@ void report(benchmark::State& state, const RemovalPlan& plan, const RemovalPlann
 
 void BM_PlanClear(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  RemovalPlan plan;
-  RemovalPlannerStats stats;
+  reasoning::RemovalPlan plan;
+  reasoning::RemovalPlannerStats stats;
   for (auto _ : state) {
-    plan = planRemoval(f.graph, RemovalTask::clear(), {}, &stats);
+    plan = reasoning::planRemoval(f.graph, reasoning::RemovalTask::clear(), {}, &stats);
     benchmark::DoNotOptimize(plan.steps.data());
   }
   report(state, plan, stats);
@@ -97,10 +98,10 @@ BENCHMARK(BM_PlanClear)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMill
 
 void BM_PlanRetrieve(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  RemovalPlan plan;
-  RemovalPlannerStats stats;
+  reasoning::RemovalPlan plan;
+  reasoning::RemovalPlannerStats stats;
   for (auto _ : state) {
-    plan = planRemoval(f.graph, RemovalTask::retrieve(f.target), {}, &stats);
+    plan = reasoning::planRemoval(f.graph, reasoning::RemovalTask::retrieve(f.target), {}, &stats);
     benchmark::DoNotOptimize(plan.steps.data());
   }
   report(state, plan, stats);
@@ -112,12 +113,12 @@ BENCHMARK(BM_PlanRetrieve)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kM
 // group has no safe plan.
 void BM_PlanClearOneHand(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  RemovalPlannerOptions options;
+  reasoning::RemovalPlannerOptions options;
   options.hands = 1;
-  RemovalPlan plan;
-  RemovalPlannerStats stats;
+  reasoning::RemovalPlan plan;
+  reasoning::RemovalPlannerStats stats;
   for (auto _ : state) {
-    plan = planRemoval(f.graph, RemovalTask::clear(), options, &stats);
+    plan = reasoning::planRemoval(f.graph, reasoning::RemovalTask::clear(), options, &stats);
     benchmark::DoNotOptimize(plan.steps.data());
   }
   report(state, plan, stats);
@@ -128,11 +129,12 @@ BENCHMARK(BM_PlanClearOneHand)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark
 // the LPs of every remaining scene), once per N.
 void BM_VerifyClearWithEquilibrium(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  const RemovalPlan plan = planRemoval(f.graph, RemovalTask::clear());
-  RemovalVerification v;
+  const reasoning::RemovalPlan plan =
+      reasoning::planRemoval(f.graph, reasoning::RemovalTask::clear());
+  reasoning::RemovalVerification v;
   for (auto _ : state) {
-    const EquilibriumModel model = equilibriumModelOf(f.graph);
-    v = verifyRemovalPlan(plan, model);
+    const reasoning::EquilibriumModel model = reasoning::equilibriumModelOf(f.graph);
+    v = reasoning::verifyRemovalPlan(plan, model);
     benchmark::DoNotOptimize(v.risk.data());
   }
   double worst = 0.0;

@@ -28,8 +28,8 @@ double ms(Clock::time_point start) {
 
 struct Fixture {
   cairn::pipeline::PipelineOptions stages;
-  cairn::PointCloudScene before, after, after_other_noise;
-  cairn::ProbabilisticScene fitted_before;
+  cairn::perception::PointCloudScene before, after, after_other_noise;
+  cairn::perception::ProbabilisticScene fitted_before;
   int removed = -1;
 };
 
@@ -64,7 +64,8 @@ const Fixture& fixture() {
   return f;
 }
 
-double largestDifference(const cairn::SupportGraph& a, const cairn::SupportGraph& b) {
+double largestDifference(const cairn::reasoning::SupportGraph& a,
+                         const cairn::reasoning::SupportGraph& b) {
   double d = 0.0;
   for (const auto& e : a.edges)
     d = std::max(d, std::abs(e.probability - b.probability(e.supporter, e.supported)));
@@ -79,21 +80,23 @@ void BM_StepPerception(benchmark::State& state) {
   std::size_t kept = 0, objects = 0;
   for (auto _ : state) {
     auto t0 = Clock::now();
-    const cairn::ProbabilisticScene fresh = cairn::pipeline::fit(f.after, f.stages);
+    const cairn::perception::ProbabilisticScene fresh = cairn::pipeline::fit(f.after, f.stages);
     fresh_fit_ms += ms(t0);
-    const cairn::SupportGraph g_fresh = cairn::pipeline::graph(fresh, f.stages);
+    const cairn::reasoning::SupportGraph g_fresh = cairn::pipeline::graph(fresh, f.stages);
     benchmark::DoNotOptimize(
-        cairn::pipeline::plan(g_fresh, cairn::RemovalTask::clear(), f.stages).steps.data());
+        cairn::pipeline::plan(g_fresh, cairn::reasoning::RemovalTask::clear(), f.stages)
+            .steps.data());
     fresh_ms += ms(t0);
 
     t0 = Clock::now();
     cairn::pipeline::ReperceptionReport report;
-    const cairn::ProbabilisticScene reused =
+    const cairn::perception::ProbabilisticScene reused =
         cairn::pipeline::refit(f.after, f.before, f.fitted_before, f.stages, {}, &report);
     reuse_fit_ms += ms(t0);
-    const cairn::SupportGraph g_reuse = cairn::pipeline::graph(reused, f.stages);
+    const cairn::reasoning::SupportGraph g_reuse = cairn::pipeline::graph(reused, f.stages);
     benchmark::DoNotOptimize(
-        cairn::pipeline::plan(g_reuse, cairn::RemovalTask::clear(), f.stages).steps.data());
+        cairn::pipeline::plan(g_reuse, cairn::reasoning::RemovalTask::clear(), f.stages)
+            .steps.data());
     reuse_ms += ms(t0);
     kept = report.kept.size();
     objects = f.after.objects.size();
@@ -110,9 +113,9 @@ void BM_StepPerception(benchmark::State& state) {
   state.counters["reuse_vs_fresh_step"] = fresh_ms > 0 ? reuse_ms / fresh_ms : 0.0;
   state.counters["max_edge_dp"] = diff;
   // For scale: the same world seen with other sensor noise, perceived fresh.
-  const cairn::SupportGraph g_fresh =
+  const cairn::reasoning::SupportGraph g_fresh =
       cairn::pipeline::graph(cairn::pipeline::fit(f.after, f.stages), f.stages);
-  const cairn::SupportGraph g_noise =
+  const cairn::reasoning::SupportGraph g_noise =
       cairn::pipeline::graph(cairn::pipeline::fit(f.after_other_noise, f.stages), f.stages);
   state.counters["noise_max_edge_dp"] = largestDifference(g_fresh, g_noise);
 }

@@ -19,11 +19,13 @@ const std::string kScene = std::string(CAIRN_SHARED_DIR) + "/datasets/mosd/test/
 
 cairn::report::SceneReportInput reportInput(const std::string& path) {
   cairn::report::SceneReportInput input;
-  input.cloud = cairn::loadScene(path, cairn::SceneLoadOptions{});
-  const cairn::ProbabilisticScene scene = cairn::fitScene(*input.cloud, cairn::FitterOptions{});
-  input.graph = cairn::estimateSupportGraph(scene, cairn::SupportGraphOptions{});
-  input.plan = cairn::planRemoval(input.graph, cairn::RemovalTask::clear(),
-                                  cairn::RemovalPlannerOptions{});
+  input.cloud = cairn::perception::loadScene(path, cairn::perception::SceneLoadOptions{});
+  const cairn::perception::ProbabilisticScene scene =
+      cairn::perception::fitScene(*input.cloud, cairn::perception::FitterOptions{});
+  input.graph =
+      cairn::reasoning::estimateSupportGraph(scene, cairn::reasoning::SupportGraphOptions{});
+  input.plan = cairn::reasoning::planRemoval(input.graph, cairn::reasoning::RemovalTask::clear(),
+                                             cairn::reasoning::RemovalPlannerOptions{});
   input.version = "bench";
   return input;
 }

@@ -90,14 +90,14 @@ Scene clutter(int n) {
 }
 
 // Gaussians around the clutter: 3 mm on centres, 2 mm on sizes, 0.01 on rotations / axes.
-cairn::ProbabilisticScene uncertain(const Scene& scene) {
-  cairn::ProbabilisticScene p;
+cairn::perception::ProbabilisticScene uncertain(const Scene& scene) {
+  cairn::perception::ProbabilisticScene p;
   p.table = scene.table;
   p.gravity = scene.gravity;
   for (const auto& o : scene.objects) {
     const cairn::PrimitiveType type = o.primitive.type();
     const int n = cairn::stateDimension(type);
-    cairn::TypeGaussian g;
+    cairn::perception::TypeGaussian g;
     g.type = type;
     g.mean = o.primitive.state();
     Eigen::VectorXd sd = Eigen::VectorXd::Constant(n, 0.002);
@@ -109,13 +109,13 @@ cairn::ProbabilisticScene uncertain(const Scene& scene) {
     g.effective_samples = 50;
     std::array<double, cairn::kPrimitiveTypeCount> prob{0, 0, 0};
     prob[static_cast<int>(type)] = 1.0;
-    std::array<std::optional<cairn::TypeGaussian>, cairn::kPrimitiveTypeCount> gs;
+    std::array<std::optional<cairn::perception::TypeGaussian>, cairn::kPrimitiveTypeCount> gs;
     gs[static_cast<int>(type)] = g;
-    cairn::ObjectDistribution od;
+    cairn::perception::ObjectDistribution od;
     od.id = o.id;
     od.point_count = 1000;
     od.fit = true;
-    od.distribution = cairn::PrimitiveDistribution(prob, gs);
+    od.distribution = cairn::perception::PrimitiveDistribution(prob, gs);
     od.best = o.primitive;
     p.objects.push_back(od);
   }
@@ -125,22 +125,22 @@ cairn::ProbabilisticScene uncertain(const Scene& scene) {
 /// One deterministic analysis (range(0): 0 steq, 1 steq-sp) of range(1) objects.
 void BM_Deterministic(benchmark::State& state) {
   const Scene scene = clutter(static_cast<int>(state.range(1)));
-  cairn::SupportAnalysisOptions options;
-  options.method = state.range(0) == 0 ? cairn::SupportMethod::kStaticEquilibrium
-                                       : cairn::SupportMethod::kSupportPolygon;
+  cairn::reasoning::SupportAnalysisOptions options;
+  options.method = state.range(0) == 0 ? cairn::reasoning::SupportMethod::kStaticEquilibrium
+                                       : cairn::reasoning::SupportMethod::kSupportPolygon;
   // One analysis as a single run does it: repeating the same scene would let every LP be
   // decided by its own basis from the previous iteration (EquilibriumOptions::reuse_bases).
   options.equilibrium.reuse_bases = false;
   int lps = 0;
   size_t edges = 0, contacts = 0;
   for (auto _ : state) {
-    const cairn::SupportRelation r = cairn::analyzeSupport(scene, options);
+    const cairn::reasoning::SupportRelation r = cairn::reasoning::analyzeSupport(scene, options);
     lps = r.lp_solved;
     edges = r.edges.size();
     contacts = r.contacts.size();
     benchmark::DoNotOptimize(r.edges.data());
   }
-  state.SetLabel(cairn::toString(options.method));
+  state.SetLabel(toString(options.method));
   state.counters["contacts"] = static_cast<double>(contacts);
   state.counters["edges"] = static_cast<double>(edges);
   state.counters["lps"] = lps;
@@ -151,13 +151,14 @@ BENCHMARK(BM_Deterministic)
 
 /// The probabilistic graph of range(0) objects with m = range(1) samples on 2 threads.
 void BM_SupportGraph(benchmark::State& state) {
-  const cairn::ProbabilisticScene p = uncertain(clutter(static_cast<int>(state.range(0))));
-  cairn::SupportGraphOptions options;
+  const cairn::perception::ProbabilisticScene p =
+      uncertain(clutter(static_cast<int>(state.range(0))));
+  cairn::reasoning::SupportGraphOptions options;
   options.samples = static_cast<int>(state.range(1));
   options.threads = 2;
   size_t edges = 0;
   for (auto _ : state) {
-    const cairn::SupportGraph g = cairn::estimateSupportGraph(p, options);
+    const cairn::reasoning::SupportGraph g = cairn::reasoning::estimateSupportGraph(p, options);
     edges = g.edges.size();
     benchmark::DoNotOptimize(g.edges.data());
   }
@@ -205,10 +206,10 @@ void BM_MosdEndToEnd(benchmark::State& state) {
   size_t objects = 0;
   {
     auto t0 = std::chrono::steady_clock::now();
-    const cairn::PointCloudScene scene = cairn::pipeline::loadCloud(path, stages);
+    const cairn::perception::PointCloudScene scene = cairn::pipeline::loadCloud(path, stages);
     state.counters["cold_load_ms"] = millisecondsSince(t0);
     t0 = std::chrono::steady_clock::now();
-    const cairn::ProbabilisticScene p = cairn::pipeline::fit(scene, stages);
+    const cairn::perception::ProbabilisticScene p = cairn::pipeline::fit(scene, stages);
     state.counters["cold_fit_ms"] = millisecondsSince(t0);
     t0 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(cairn::pipeline::graph(p, stages).edges.data());
@@ -217,17 +218,17 @@ void BM_MosdEndToEnd(benchmark::State& state) {
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     double c0 = processCpuMs();
-    const cairn::PointCloudScene scene = cairn::pipeline::loadCloud(path, stages);
+    const cairn::perception::PointCloudScene scene = cairn::pipeline::loadCloud(path, stages);
     load_ms += millisecondsSince(t0);
     load_cpu += processCpuMs() - c0;
     t0 = std::chrono::steady_clock::now();
     c0 = processCpuMs();
-    const cairn::ProbabilisticScene p = cairn::pipeline::fit(scene, stages);
+    const cairn::perception::ProbabilisticScene p = cairn::pipeline::fit(scene, stages);
     fit_ms += millisecondsSince(t0);
     fit_cpu += processCpuMs() - c0;
     t0 = std::chrono::steady_clock::now();
     c0 = processCpuMs();
-    const cairn::SupportGraph g = cairn::pipeline::graph(p, stages);
+    const cairn::reasoning::SupportGraph g = cairn::pipeline::graph(p, stages);
     graph_ms += millisecondsSince(t0);
     graph_cpu += processCpuMs() - c0;
     objects = g.objects.size();
@@ -260,36 +261,36 @@ void BM_MosdGraphPosteriors(benchmark::State& state) {
     state.SkipWithError(("dataset not found: " + path).c_str());
     return;
   }
-  cairn::FitterOptions fit;
+  cairn::perception::FitterOptions fit;
   fit.threads = 2;
-  const cairn::ProbabilisticScene p =
-      cairn::fitScene(cairn::loadScene(path, cairn::SceneLoadOptions{}), fit);
-  cairn::SupportGraphOptions paper;
+  const cairn::perception::ProbabilisticScene p = cairn::perception::fitScene(
+      cairn::perception::loadScene(path, cairn::perception::SceneLoadOptions{}), fit);
+  cairn::reasoning::SupportGraphOptions paper;
   paper.samples = static_cast<int>(state.range(0));
   paper.threads = 2;
   paper.standing = false;
-  cairn::SupportGraphOptions rest = paper;
+  cairn::reasoning::SupportGraphOptions rest = paper;
   rest.standing = true;
   // prob-rest by rejecting whole draws (no redraws, the algorithm before issue 19's second
   // round), for the before / after comparison in the same run.
-  cairn::SupportGraphOptions whole = rest;
+  cairn::reasoning::SupportGraphOptions whole = rest;
   whole.max_redraw_rounds = 0;
   // Untimed first pass of each (as BM_MosdEndToEnd: the process has run the stage before).
-  benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, paper).edges.data());
-  benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, rest).edges.data());
-  benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, whole).edges.data());
+  benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, paper).edges.data());
+  benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, rest).edges.data());
+  benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, whole).edges.data());
   double paper_ms = 0, rest_ms = 0, paper_cpu = 0, rest_cpu = 0, whole_ms = 0, whole_cpu = 0;
   int drawn = 0, stood = 0, stood_as_drawn = 0, repair_analyses = 0, conditioned = 0,
       whole_conditioned = 0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     double c0 = processCpuMs();
-    benchmark::DoNotOptimize(cairn::estimateSupportGraph(p, paper).edges.data());
+    benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, paper).edges.data());
     paper_ms += millisecondsSince(t0);
     paper_cpu += processCpuMs() - c0;
     t0 = std::chrono::steady_clock::now();
     c0 = processCpuMs();
-    const cairn::SupportGraph g = cairn::estimateSupportGraph(p, rest);
+    const cairn::reasoning::SupportGraph g = cairn::reasoning::estimateSupportGraph(p, rest);
     rest_ms += millisecondsSince(t0);
     rest_cpu += processCpuMs() - c0;
     drawn = g.drawn;
@@ -300,7 +301,7 @@ void BM_MosdGraphPosteriors(benchmark::State& state) {
     benchmark::DoNotOptimize(g.edges.data());
     t0 = std::chrono::steady_clock::now();
     c0 = processCpuMs();
-    const cairn::SupportGraph w = cairn::estimateSupportGraph(p, whole);
+    const cairn::reasoning::SupportGraph w = cairn::reasoning::estimateSupportGraph(p, whole);
     whole_ms += millisecondsSince(t0);
     whole_cpu += processCpuMs() - c0;
     whole_conditioned = w.conditioned ? 1 : 0;

@@ -7,8 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto j = cairn::fuzz::jsonOf(data, size);
   if (!j) return 0;
   cairn::fuzz::expectValueOrInputError([&] {
-    const cairn::SupportGraph g = cairn::supportGraphFromJson(*j);
-    cairn::supportGraphFromJson(cairn::toJson(g, !g.sample_edges.empty()));  // must not throw
+    const cairn::reasoning::SupportGraph g = cairn::reasoning::supportGraphFromJson(*j);
+    cairn::reasoning::supportGraphFromJson(toJson(g, !g.sample_edges.empty()));  // must not throw
   });
   return 0;
 }

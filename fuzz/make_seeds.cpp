@@ -54,8 +54,8 @@ std::vector<std::uint8_t> serialize(const typename PubSubType::type& msg) {
 
 std::string text(const std::vector<std::uint8_t>& b) { return std::string(b.begin(), b.end()); }
 
-PointCloud smallCloud() {
-  PointCloud c;
+cairn::perception::PointCloud smallCloud() {
+  cairn::perception::PointCloud c;
   c.width = 6;
   c.height = 4;
   for (int i = 0; i < 24; ++i) {
@@ -79,29 +79,31 @@ int main(int argc, char** argv) {
   fs::create_directories(scratch);
 
   // PCD: the three encodings of one small organized cloud, and an old-style header.
-  const PointCloud cloud = smallCloud();
-  for (PcdEncoding e : {PcdEncoding::kAscii, PcdEncoding::kBinary, PcdEncoding::kBinaryCompressed}) {
+  const cairn::perception::PointCloud cloud = smallCloud();
+  for (cairn::perception::PcdEncoding e :
+       {cairn::perception::PcdEncoding::kAscii, cairn::perception::PcdEncoding::kBinary,
+        cairn::perception::PcdEncoding::kBinaryCompressed}) {
     const fs::path p = scratch / "c.pcd";
-    writePcd(p.string(), cloud, e);
+    cairn::perception::writePcd(p.string(), cloud, e);
     put("pcd", std::string(toString(e)) + ".pcd", bytesOf(p));
   }
   put("pcd", "columns.pcd", "VERSION .5\nCOLUMNS x y z label\nSIZE 4 4 4 2\nTYPE F F F U\n"
                             "POINTS 2\nDATA ascii\n0.1 0.2 0.9 3\n0.2 0.1 1.1 4\n");
 
   // The stack scene through reasoning and planning.
-  const ProbabilisticScene scene = checker::testing::stackScene();
-  SupportGraphOptions go;
+  const cairn::perception::ProbabilisticScene scene = checker::testing::stackScene();
+  cairn::reasoning::SupportGraphOptions go;
   go.samples = 8;
   go.seed = 3;
   go.threads = 1;
-  const SupportGraph graph = estimateSupportGraph(scene, go);
-  const RemovalPlan plan = checker::testing::plan(
-      scene, RemovalTask::clear(),
+  const cairn::reasoning::SupportGraph graph = cairn::reasoning::estimateSupportGraph(scene, go);
+  const cairn::reasoning::RemovalPlan plan = checker::testing::plan(
+      scene, cairn::reasoning::RemovalTask::clear(),
       {checker::testing::removalStep(3), checker::testing::removalStep(2, {4}),
        checker::testing::removalStep(4)});
-  RemovalPlan retrieve = checker::testing::plan(scene, RemovalTask::retrieve(2),
-                                                {checker::testing::removalStep(3),
-                                                 checker::testing::removalStep(2)});
+  cairn::reasoning::RemovalPlan retrieve =
+      checker::testing::plan(scene, cairn::reasoning::RemovalTask::retrieve(2),
+                             {checker::testing::removalStep(3), checker::testing::removalStep(2)});
   const planner::GraspSchedule schedule = checker::testing::stackSchedule(scene);
 
   put("scene_json", "probabilistic.json", toJson(scene).dump());
@@ -140,10 +142,10 @@ int main(int argc, char** argv) {
   dds::TaskRequest request;
   request.header = header;
   request.request_id = 9;
-  request.task = RemovalTask::retrieve(3);
+  request.task = cairn::reasoning::RemovalTask::retrieve(3);
   put("dds_request", "retrieve.bin",
       text(serialize<cairn_msgs::msg::TaskRequestPubSubType>(dds::toMsg(request))));
-  request.task = RemovalTask::clear();
+  request.task = cairn::reasoning::RemovalTask::clear();
   put("dds_request", "clear.bin",
       text(serialize<cairn_msgs::msg::TaskRequestPubSubType>(dds::toMsg(request))));
 

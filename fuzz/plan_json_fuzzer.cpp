@@ -7,9 +7,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto j = cairn::fuzz::jsonOf(data, size);
   if (!j) return 0;
   cairn::fuzz::expectValueOrInputError([&] {
-    const cairn::RemovalPlan plan = cairn::removalPlanFromJson(*j);
-    cairn::removalPlanFromJson(cairn::toJson(plan));  // what it wrote reads back
-    cairn::checkPlanObjects(plan, {2, 3, 4});
+    const cairn::reasoning::RemovalPlan plan = cairn::reasoning::removalPlanFromJson(*j);
+    cairn::reasoning::removalPlanFromJson(toJson(plan));  // what it wrote reads back
+    cairn::reasoning::checkPlanObjects(plan, {2, 3, 4});
   });
   return 0;
 }

@@ -7,7 +7,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto j = cairn::fuzz::jsonOf(data, size);
   if (!j) return 0;
-  cairn::fuzz::expectValueOrInputError([&] { cairn::probabilisticSceneFromJson(*j); });
+  cairn::fuzz::expectValueOrInputError([&] { cairn::perception::probabilisticSceneFromJson(*j); });
   cairn::fuzz::expectValueOrInputError([&] { cairn::sceneFromJson(*j); });
   return 0;
 }

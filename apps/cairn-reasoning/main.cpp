@@ -33,12 +33,12 @@ int main(int argc, char** argv) {
     dds::ComponentConfig c = apps::loadConfig(config, overrides);
     dds::ReasoningComponentOptions& o = c.reasoning;
     if (task == "clear") {
-      o.default_task = RemovalTask::clear();
+      o.default_task = cairn::reasoning::RemovalTask::clear();
     } else if (task == "none") {
       o.default_task.reset();
     } else if (task.rfind("retrieve:", 0) == 0) {
       try {
-        o.default_task = RemovalTask::retrieve(std::stoi(task.substr(9)));
+        o.default_task = cairn::reasoning::RemovalTask::retrieve(std::stoi(task.substr(9)));
       } catch (const std::exception&) {
         throw InputError("--task: '" + task + "' is not retrieve:ID");
       }

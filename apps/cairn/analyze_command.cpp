@@ -23,20 +23,20 @@ struct AnalyzeArgs {
   std::string scene;
   std::string labels = "mosd";
   std::string method = defaultPosterior();
-  int samples = SupportGraphOptions{}.samples;
+  int samples = reasoning::SupportGraphOptions{}.samples;
   std::uint64_t seed = 1;
   int threads = 0;
-  int iterations = FitterOptions{}.iterations;
-  double delta = ContactOptions{}.delta;
-  double friction = EquilibriumOptions{}.friction;
-  int lp_iterations = EquilibriumOptions{}.max_iterations;
+  int iterations = perception::FitterOptions{}.iterations;
+  double delta = reasoning::ContactOptions{}.delta;
+  double friction = reasoning::EquilibriumOptions{}.friction;
+  int lp_iterations = reasoning::EquilibriumOptions{}.max_iterations;
   std::string json;
   std::string dot;
   bool with_samples = false;
 };
 
-SupportAnalysisOptions analysisOptions(const AnalyzeArgs& args) {
-  SupportAnalysisOptions options;
+reasoning::SupportAnalysisOptions analysisOptions(const AnalyzeArgs& args) {
+  reasoning::SupportAnalysisOptions options;
   options.contact.delta = args.delta;
   options.equilibrium.friction = args.friction;
   options.equilibrium.max_iterations = args.lp_iterations;
@@ -45,13 +45,13 @@ SupportAnalysisOptions analysisOptions(const AnalyzeArgs& args) {
   return options;
 }
 
-ProbabilisticScene loadProbabilisticScene(const AnalyzeArgs& args) {
+perception::ProbabilisticScene loadProbabilisticScene(const AnalyzeArgs& args) {
   const std::string ext = lowerExtension(args.scene);
   if (ext == ".json") {
     const nlohmann::json j = readJsonFile(args.scene);
-    ProbabilisticScene scene;
+    perception::ProbabilisticScene scene;
     try {
-      scene = probabilisticSceneFromJson(j);
+      scene = perception::probabilisticSceneFromJson(j);
     } catch (const InputError& e) {
       throw InputError(args.scene + ": " + e.what());
     }
@@ -66,7 +66,7 @@ ProbabilisticScene loadProbabilisticScene(const AnalyzeArgs& args) {
 
 std::string name(int id) { return id == kTableId ? "table" : std::to_string(id); }
 
-void printRelation(const SupportRelation& r) {
+void printRelation(const reasoning::SupportRelation& r) {
   std::cout << "\nobject  motionless  residual  support polygon\n";
   for (const auto& o : r.objects) {
     std::cout << std::left << std::setw(8) << o.id;
@@ -76,7 +76,7 @@ void printRelation(const SupportRelation& r) {
     }
     std::cout << std::setw(12) << (o.motionless_known ? (o.motionless ? "yes" : "no") : "-")
               << std::setw(10) << std::setprecision(3) << (o.motionless_known ? o.residual : 0.0)
-              << (r.method == SupportMethod::kSupportPolygon
+              << (r.method == reasoning::SupportMethod::kSupportPolygon
                       ? (o.outside_support_polygon ? "centre outside" : "centre inside")
                       : "")
               << (o.floating ? "  (floating)" : "") << "\n";
@@ -85,20 +85,20 @@ void printRelation(const SupportRelation& r) {
 
 int runAnalyze(const AnalyzeArgs& args) {
   const bool prob = args.method == "prob" || args.method == "prob-rest";
-  const auto method = supportMethodFromString(args.method);
+  const auto method = reasoning::supportMethodFromString(args.method);
   throwInputErrorUnless(prob || method.has_value(),
                         "--method: unknown method \"" + args.method +
                             "\" (steq, steq-sp, prob, prob-rest)");
   requireSamples(args.samples);
   throwInputErrorUnless(args.threads >= 0, "--threads must be >= 0");
-  const ProbabilisticScene scene = loadProbabilisticScene(args);
+  const perception::ProbabilisticScene scene = loadProbabilisticScene(args);
   const auto fitted = std::count_if(scene.objects.begin(), scene.objects.end(),
-                                    [](const ObjectDistribution& o) { return o.fit; });
+                                    [](const perception::ObjectDistribution& o) { return o.fit; });
 
-  SupportGraph graph;
-  SupportRelation relation;
+  reasoning::SupportGraph graph;
+  reasoning::SupportRelation relation;
   if (prob) {
-    SupportGraphOptions options;
+    reasoning::SupportGraphOptions options;
     options.samples = args.samples;
     options.seed = args.seed;
     options.threads = args.threads;
@@ -113,9 +113,9 @@ int runAnalyze(const AnalyzeArgs& args) {
              (graph.warnings.empty() ? std::string() : " (" + graph.warnings.front() + ")");
     });
   } else {
-    SupportAnalysisOptions options = analysisOptions(args);
+    reasoning::SupportAnalysisOptions options = analysisOptions(args);
     options.method = *method;
-    graph = deterministicSupportGraph(scene, options, &relation);
+    graph = reasoning::deterministicSupportGraph(scene, options, &relation);
   }
 
   std::cout << "scene " << (scene.source.empty() ? args.scene : scene.source) << ": " << fitted
@@ -142,7 +142,7 @@ int runAnalyze(const AnalyzeArgs& args) {
   if (!prob) printRelation(relation);
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
   if (!args.json.empty()) writeJsonFile(args.json, toJson(graph, args.with_samples));
-  if (!args.dot.empty()) writeTextFile(args.dot, toDot(graph));
+  if (!args.dot.empty()) writeTextFile(args.dot, reasoning::toDot(graph));
   return 0;
 }
 

@@ -63,12 +63,12 @@ std::string name(int id) { return id == kTableId ? "table" : std::to_string(id);
 
 std::string describeGraph(const dds::GraphMessage& g) {
   std::ostringstream out;
-  const SupportGraph& graph = g.graph;
+  const reasoning::SupportGraph& graph = g.graph;
   out << "support graph  scene " << g.header.scene_seq << "  (" << g.header.source << ")\n"
       << "  " << graph.scene.objects.size() << " objects, " << graph.edges.size() << " edges, m = "
       << graph.samples << " sampled scenes (" << toString(graph.method) << ")\n"
       << "  object  points  P(box) P(cyl) P(sph)  most likely\n";
-  for (const ObjectDistribution& o : graph.scene.objects) {
+  for (const perception::ObjectDistribution& o : graph.scene.objects) {
     char line[160];
     if (o.fit && !o.distribution.empty()) {
       const auto& p = o.distribution.probabilities();
@@ -81,7 +81,7 @@ std::string describeGraph(const dds::GraphMessage& g) {
     out << line;
   }
   out << "  edges (P(A supports B)):";
-  for (const SupportGraphEdge& e : graph.edges) {
+  for (const reasoning::SupportGraphEdge& e : graph.edges) {
     out << "  " << name(e.supporter) << "->" << name(e.supported) << " " << fixed(e.probability);
   }
   out << "\n";
@@ -90,16 +90,16 @@ std::string describeGraph(const dds::GraphMessage& g) {
 
 std::string describePlan(const dds::PlanMessage& p) {
   std::ostringstream out;
-  const RemovalPlan& plan = p.plan;
+  const reasoning::RemovalPlan& plan = p.plan;
   out << "removal plan   scene " << p.header.scene_seq << "  request " << p.request_id << "  ("
-      << (plan.task.kind == RemovalTask::Kind::kClear
+      << (plan.task.kind == reasoning::RemovalTask::Kind::kClear
               ? std::string("clear the table")
               : "retrieve object " + std::to_string(plan.task.target))
       << ")\n  " << plan.steps.size() << " steps, " << (plan.complete ? "complete" : "INCOMPLETE")
       << ", max step risk " << fixed(plan.maxRisk(), 3) << " (epsilon " << fixed(plan.epsilon)
       << ", " << plan.hands << " hands, model " << plan.model << ")\n";
   int k = 0;
-  for (const RemovalStep& s : plan.steps) {
+  for (const reasoning::RemovalStep& s : plan.steps) {
     out << "  " << ++k << ". remove " << s.remove;
     if (!s.brace.empty()) {
       out << ", brace";

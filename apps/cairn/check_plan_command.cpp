@@ -50,15 +50,16 @@ struct CheckPlanArgs {
   double sigma = planner::UncertaintyInflation{}.sigma_multiplier;
   // .pcd scenes: fitted as `cairn schedule` fits them.
   std::int64_t fit_seed = -1;  // -1: the schedule's seed (what `cairn schedule --seed` used)
-  int iterations = FitterOptions{}.iterations;
+  int iterations = perception::FitterOptions{}.iterations;
   std::string json;
   bool quiet = false;
 };
 
 /// The probabilistic scene of --scene (a .pcd fitted as `cairn schedule` fits it).
 /// `graph_standing`: set to the graph's posterior when the scene comes from a support graph.
-ProbabilisticScene loadCheckScene(const CheckPlanArgs& args, std::uint64_t schedule_seed,
-                                  std::optional<bool>* graph_standing) {
+perception::ProbabilisticScene loadCheckScene(const CheckPlanArgs& args,
+                                              std::uint64_t schedule_seed,
+                                              std::optional<bool>* graph_standing) {
   pipeline::PipelineOptions options;
   options.fit.iterations = args.iterations;
   options.fit.seed = args.fit_seed >= 0 ? static_cast<std::uint64_t>(args.fit_seed) : schedule_seed;
@@ -67,9 +68,9 @@ ProbabilisticScene loadCheckScene(const CheckPlanArgs& args, std::uint64_t sched
   if (ext == ".json") {
     const nlohmann::json j = readJsonFile(args.scene);
     const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
-    if (format == SupportGraph::kFormat) {
+    if (format == reasoning::SupportGraph::kFormat) {
       try {
-        SupportGraph graph = supportGraphFromJson(j);
+        reasoning::SupportGraph graph = reasoning::supportGraphFromJson(j);
         *graph_standing = graph.standing;
         return std::move(graph.scene);
       } catch (const InputError& e) {
@@ -123,7 +124,7 @@ int runCheckPlan(const CheckPlanArgs& args) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("plan check options: " + why);
 
-  ProbabilisticScene scene;
+  perception::ProbabilisticScene scene;
   planner::GraspSchedule schedule;
   nlohmann::json input;
   if (files) {
@@ -131,8 +132,9 @@ int runCheckPlan(const CheckPlanArgs& args) {
     std::optional<bool> graph_standing;
     scene = loadCheckScene(args, schedule.seed, &graph_standing);
     // The posterior the schedule was planned on: the graph's, else the default.
-    options.standing = args.method.empty() ? graph_standing.value_or(SupportGraphOptions{}.standing)
-                                           : standingPosterior(args.method);
+    options.standing = args.method.empty()
+                           ? graph_standing.value_or(reasoning::SupportGraphOptions{}.standing)
+                           : standingPosterior(args.method);
     input = {{"scene", args.scene}, {"schedule", args.schedule}};
   } else {
     const recording::Recording rec = recording::readRecording(args.log);

@@ -62,7 +62,7 @@ void Progress::done() {
 pipeline::PipelineOptions pipelineOptions(const std::string& labels, int iterations, int samples,
                                           std::uint64_t seed, int threads) {
   pipeline::PipelineOptions options;
-  options.load.labels = labelSchemeFromString(labels);
+  options.load.labels = perception::labelSchemeFromString(labels);
   options.fit.iterations = iterations;
   options.fit.seed = seed;
   options.fit.threads = threads;
@@ -72,24 +72,25 @@ pipeline::PipelineOptions pipelineOptions(const std::string& labels, int iterati
   return options;
 }
 
-ProbabilisticScene fitPcd(const std::string& path, const std::string& labels, int iterations,
-                          std::uint64_t seed, int threads) {
+perception::ProbabilisticScene fitPcd(const std::string& path, const std::string& labels,
+                                      int iterations, std::uint64_t seed, int threads) {
   const pipeline::PipelineOptions options =
-      pipelineOptions(labels, iterations, SupportGraphOptions{}.samples, seed, threads);
-  const PointCloudScene cloud = pipeline::loadCloud(path, options);
+      pipelineOptions(labels, iterations, reasoning::SupportGraphOptions{}.samples, seed, threads);
+  const perception::PointCloudScene cloud = pipeline::loadCloud(path, options);
   Progress progress("fitting " + std::to_string(cloud.objects.size()) + " objects",
                     static_cast<int>(cloud.objects.size()));
-  ProbabilisticScene scene = pipeline::fit(cloud, options, nullptr, [&](const ObjectFitSummary& s) {
-    progress.step("object " + std::to_string(s.id));
-  });
+  perception::ProbabilisticScene scene =
+      pipeline::fit(cloud, options, nullptr, [&](const perception::ObjectFitSummary& s) {
+        progress.step("object " + std::to_string(s.id));
+      });
   progress.done();
   requireFitted(scene, path);
   return scene;
 }
 
-void requireFitted(const ProbabilisticScene& scene, const std::string& what) {
+void requireFitted(const perception::ProbabilisticScene& scene, const std::string& what) {
   bool any_fit = false;
-  for (const ObjectDistribution& o : scene.objects) {
+  for (const perception::ObjectDistribution& o : scene.objects) {
     if (!o.fit) {
       std::cerr << "cairn: warning: object " << o.id << " not fitted: " << o.problem << "\n";
     }
@@ -106,10 +107,13 @@ bool standingPosterior(const std::string& name, const std::string& option) {
   return false;
 }
 
-std::string defaultPosterior() { return SupportGraphOptions{}.standing ? "prob-rest" : "prob"; }
+std::string defaultPosterior() {
+  return reasoning::SupportGraphOptions{}.standing ? "prob-rest" : "prob";
+}
 
-SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
-                              int samples, std::uint64_t seed, int threads, bool standing) {
+reasoning::SupportGraph loadSupportGraph(const std::string& path, const std::string& labels,
+                                         int iterations, int samples, std::uint64_t seed,
+                                         int threads, bool standing) {
   pipeline::PipelineOptions options = pipelineOptions(labels, iterations, samples, seed, threads);
   options.graph.standing = standing;
   std::string ext = std::filesystem::path(path).extension().string();
@@ -117,7 +121,7 @@ SupportGraph loadSupportGraph(const std::string& path, const std::string& labels
   if (ext == ".pcd") {  // as pipeline::loadSupportGraph, with a progress line per 10 % of fits
     std::string why;
     if (!options.graph.isValid(&why)) throw InputError("support graph options: " + why);
-    const ProbabilisticScene scene = fitPcd(path, labels, iterations, seed, threads);
+    const perception::ProbabilisticScene scene = fitPcd(path, labels, iterations, seed, threads);
     try {
       return estimateSupportGraphWithProgress(scene, options.graph);
     } catch (const InputError& e) {
@@ -126,18 +130,18 @@ SupportGraph loadSupportGraph(const std::string& path, const std::string& labels
   }
   Progress progress("support graph: m = " + std::to_string(samples) + " samples", samples);
   options.graph.progress = [&](int, int) { progress.step(); };
-  SupportGraph graph = pipeline::loadSupportGraph(path, options);
+  reasoning::SupportGraph graph = pipeline::loadSupportGraph(path, options);
   progress.done();
   requireFitted(graph.scene, path);
   return graph;
 }
 
-SupportGraph estimateSupportGraphWithProgress(const ProbabilisticScene& scene,
-                                              SupportGraphOptions options) {
+reasoning::SupportGraph estimateSupportGraphWithProgress(
+    const perception::ProbabilisticScene& scene, reasoning::SupportGraphOptions options) {
   Progress progress("support graph: m = " + std::to_string(options.samples) + " samples",
                     options.samples);
   options.progress = [&](int, int) { progress.step(); };
-  SupportGraph graph = estimateSupportGraph(scene, options);
+  reasoning::SupportGraph graph = reasoning::estimateSupportGraph(scene, options);
   progress.done();
   return graph;
 }

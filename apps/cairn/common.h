@@ -40,7 +40,7 @@ class Progress {
 
 /// Names the objects of `scene` that were not fitted on stderr.
 /// @throws InputError (naming `what`) when no object was fitted.
-void requireFitted(const ProbabilisticScene& scene, const std::string& what);
+void requireFitted(const perception::ProbabilisticScene& scene, const std::string& what);
 
 /// Pipeline options (cairn/pipeline/) with the CLI's common settings: the label scheme (mosd,
 /// plain or none), RANSAC iterations, support-graph samples, one seed for fitting and sampling,
@@ -52,17 +52,18 @@ pipeline::PipelineOptions pipelineOptions(const std::string& labels, int iterati
 /// or none) and fitted (FitterOptions defaults with these iterations, seed and threads). Objects
 /// that cannot be fitted are named on stderr. @throws InputError for an unusable cloud, invalid
 /// fitter options, or when no object could be fitted.
-ProbabilisticScene fitPcd(const std::string& path, const std::string& labels, int iterations,
-                          std::uint64_t seed, int threads);
+perception::ProbabilisticScene fitPcd(const std::string& path, const std::string& labels,
+                                      int iterations, std::uint64_t seed, int threads);
 
 /// The support graph a command works on: a support graph .json (cairn-support-graph/1) as it
 /// is, or one estimated (SupportGraphOptions defaults with these samples, seed and threads) from
 /// a probabilistic scene .json (cairn-probabilistic-scene/1) or a .pcd cloud fitted as fitPcd.
 /// @throws InputError naming `path` for an unknown extension or format, an unusable file, or
 ///         invalid options.
-SupportGraph loadSupportGraph(const std::string& path, const std::string& labels, int iterations,
-                              int samples, std::uint64_t seed, int threads,
-                              bool standing = SupportGraphOptions{}.standing);
+reasoning::SupportGraph loadSupportGraph(const std::string& path, const std::string& labels,
+                                         int iterations, int samples, std::uint64_t seed,
+                                         int threads,
+                                         bool standing = reasoning::SupportGraphOptions{}.standing);
 
 /// The probabilistic posteriors by name: "prob" (the paper's) false, "prob-rest" (conditioned
 /// on the scene standing) true. @throws InputError naming `option` for another name.
@@ -71,8 +72,8 @@ bool standingPosterior(const std::string& name, const std::string& option = "--m
 std::string defaultPosterior();
 
 /// estimateSupportGraph with a progress line per 10 % of the samples on stderr.
-SupportGraph estimateSupportGraphWithProgress(const ProbabilisticScene& scene,
-                                              SupportGraphOptions options);
+reasoning::SupportGraph estimateSupportGraphWithProgress(
+    const perception::ProbabilisticScene& scene, reasoning::SupportGraphOptions options);
 
 /// "1,2,5" ("-" when empty): object ids in a table cell or a message.
 std::string idList(const std::vector<int>& ids);

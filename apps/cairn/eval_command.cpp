@@ -39,9 +39,9 @@ struct EvalArgs {
   std::string gt;
   std::vector<std::string> methods{"all"};
   std::vector<std::string> scenes;
-  int samples = SupportGraphOptions{}.samples;
+  int samples = reasoning::SupportGraphOptions{}.samples;
   std::uint64_t seed = 1;
-  int iterations = FitterOptions{}.iterations;
+  int iterations = perception::FitterOptions{}.iterations;
   std::string json;
   bool segment = false;            // segment the clouds instead of using their labels
   std::string segmenter = "lccp";  // lccp or euclidean (with --segment)
@@ -58,7 +58,7 @@ struct StandingTally {
   long long drawn = 0, stood = 0, stood_as_drawn = 0, redraws = 0, repair_analyses = 0;
   double min_ess = -1.0, sum_acceptance = 0.0;
   std::string none_names;
-  void add(const std::string& name, const SupportGraph& g) {
+  void add(const std::string& name, const reasoning::SupportGraph& g) {
     ++scenes;
     drawn += g.drawn;
     stood += g.stood;
@@ -77,10 +77,10 @@ struct StandingTally {
 
 // Scores of one method: overall and per category, each with and without the table's pairs.
 struct MethodScores {
-  SceneScore all;
-  std::map<std::string, SceneScore> categories;
-  void add(const std::string& category, const SceneScore& s) {
-    for (SceneScore* t : {&all, &categories[category]}) {
+  eval::SceneScore all;
+  std::map<std::string, eval::SceneScore> categories;
+  void add(const std::string& category, const eval::SceneScore& s) {
+    for (eval::SceneScore* t : {&all, &categories[category]}) {
       t->all.merge(s.all);
       t->no_table.merge(s.no_table);
       t->unknown_ids += s.unknown_ids;
@@ -88,7 +88,7 @@ struct MethodScores {
   }
 };
 
-nlohmann::json scoreJson(const SceneScore& s) {
+nlohmann::json scoreJson(const eval::SceneScore& s) {
   return {{"all", s.all.toJson()}, {"no_table", s.no_table.toJson()}};
 }
 
@@ -116,9 +116,9 @@ struct SegmentationTally {
   int over_segmented = 0;    // objects split into >= 2 significant segments
   int under_segmenting = 0;  // segments holding >= 2 objects
   int spurious = 0;          // segments matched to no object
-  std::map<std::string, SupportMappingReport> mapping;  // per method, summed
+  std::map<std::string, eval::SupportMappingReport> mapping;  // per method, summed
 
-  void add(const SceneSegmentationScore& s) {
+  void add(const eval::SceneSegmentationScore& s) {
     segments += s.segments;
     spurious += s.spurious_segments;
     under_segmenting += s.under_segmented;
@@ -147,14 +147,14 @@ struct SegmentationTally {
   }
 };
 
-void add(SupportMappingReport& sum, const SupportMappingReport& r) {
+void add(eval::SupportMappingReport& sum, const eval::SupportMappingReport& r) {
   sum.edges += r.edges;
   sum.internal_edges += r.internal_edges;
   sum.unmatched_edges += r.unmatched_edges;
   sum.merged_pairs += r.merged_pairs;
 }
 
-nlohmann::json edgesJson(const SupportProbabilities& p) {
+nlohmann::json edgesJson(const reasoning::SupportProbabilities& p) {
   nlohmann::json edges = nlohmann::json::array();
   for (const auto& [pair, prob] : p) {
     if (prob <= 0.0) continue;
@@ -248,15 +248,15 @@ int runEval(const EvalArgs& args) {
   requireSamples(args.samples);
   throwInputErrorUnless(args.min_fraction > 0 && args.min_fraction <= 1,
                         "--min-fraction must be in (0, 1]");
-  SceneLoadOptions segment_load;  // --segment: the cloud's labels are ignored
-  segment_load.labels = LabelScheme::kNone;
-  segment_load.segmentation.method = segmentationMethodFromString(args.segmenter);
+  perception::SceneLoadOptions segment_load;  // --segment: the cloud's labels are ignored
+  segment_load.labels = perception::LabelScheme::kNone;
+  segment_load.segmentation.method = perception::segmentationMethodFromString(args.segmenter);
   std::string load_why;
   if (!segment_load.isValid(&load_why)) throw InputError("segmentation options: " + load_why);
-  const SupportGroundTruth truth = supportGroundTruthFromJson(readJsonFile(args.gt));
+  const eval::SupportGroundTruth truth = eval::supportGroundTruthFromJson(readJsonFile(args.gt));
   const auto files = indexPcdFiles(args.dataset);
 
-  std::vector<const SceneSupportTruth*> todo;
+  std::vector<const eval::SceneSupportTruth*> todo;
   for (const auto& [name, scene] : truth.scenes) {
     if (!args.scenes.empty() &&
         std::find(args.scenes.begin(), args.scenes.end(), name) == args.scenes.end()) {
@@ -274,7 +274,8 @@ int runEval(const EvalArgs& args) {
   std::string why;
   if (!stages.isValid(&why)) throw InputError(why);
 
-  SceneLoadOptions truth_load;  // --segment: the labelled objects the segments are matched to
+  perception::SceneLoadOptions
+      truth_load;  // --segment: the labelled objects the segments are matched to
   truth_load.min_object_points = 0;
 
   std::map<std::string, MethodScores> scores;
@@ -286,20 +287,21 @@ int runEval(const EvalArgs& args) {
   Progress progress("eval", static_cast<int>(todo.size()));
   std::unique_ptr<report::EvalPage> page;
   if (!args.html.empty()) page = std::make_unique<report::EvalPage>(methods, "cairn eval: " + args.gt);
-  for (const SceneSupportTruth* t : todo) {
+  for (const eval::SceneSupportTruth* t : todo) {
     const std::string& path = files.at(t->name);
     nlohmann::json sj = {{"category", t->category}};
-    std::optional<PointCloudScene> cloud_scene;
+    std::optional<perception::PointCloudScene> cloud_scene;
     std::map<int, int> segment_to_object;
     if (!args.segment) {
       cloud_scene = pipeline::loadCloud(path, stages);
     } else {
-      const PointCloud cloud = readPcd(path);
-      const PointCloudScene truth_scene = makeScene(cloud, path, truth_load);
+      const perception::PointCloud cloud = perception::readPcd(path);
+      const perception::PointCloudScene truth_scene =
+          perception::makeScene(cloud, path, truth_load);
       ++seg_tally.scenes;
       seg_tally.objects += static_cast<int>(truth_scene.objects.size());
       try {
-        cloud_scene = makeScene(cloud, path, segment_load);
+        cloud_scene = perception::makeScene(cloud, path, segment_load);
       } catch (const InputError& e) {
         // Nothing to analyse: every true edge of the scene is missed.
         ++seg_tally.failed_scenes;
@@ -309,10 +311,11 @@ int runEval(const EvalArgs& args) {
         std::cerr << "eval: " << e.what() << " (scored as no support found)\n";
       }
       if (cloud_scene) {
-        const SegmentOverlap overlap =
-            computeSegmentOverlap(cloud_scene->objects, truth_scene.objects);
-        segment_to_object = matchSegmentsToGroundTruth(overlap);
-        const SceneSegmentationScore score = scoreSegmentation(overlap, args.min_fraction);
+        const eval::SegmentOverlap overlap =
+            eval::computeSegmentOverlap(cloud_scene->objects, truth_scene.objects);
+        segment_to_object = eval::matchSegmentsToGroundTruth(overlap);
+        const eval::SceneSegmentationScore score =
+            eval::scoreSegmentation(overlap, args.min_fraction);
         seg_tally.add(score);
         nlohmann::json match = nlohmann::json::object();
         for (const auto& [segment, object] : segment_to_object) {
@@ -324,13 +327,13 @@ int runEval(const EvalArgs& args) {
                               {"under_segmenting_segments", score.under_segmented}};
       }
     }
-    std::optional<ProbabilisticScene> scene;
+    std::optional<perception::ProbabilisticScene> scene;
     if (cloud_scene) scene = pipeline::fit(*cloud_scene, stages);
     if (page) page->addScene(*t, cloud_scene ? &*cloud_scene : nullptr);
     for (const auto& m : methods) {
-      SupportProbabilities p;
+      reasoning::SupportProbabilities p;
       if (scene) {
-        SupportGraph graph;
+        reasoning::SupportGraph graph;
         if (m == "prob" || m == "prob-rest") {
           pipeline::PipelineOptions g = stages;
           g.graph.standing = m == "prob-rest";
@@ -347,21 +350,21 @@ int runEval(const EvalArgs& args) {
                               {"conditioned", graph.conditioned}};
           }
         } else {
-          SupportAnalysisOptions a;
-          a.method =
-              m == "steq" ? SupportMethod::kStaticEquilibrium : SupportMethod::kSupportPolygon;
-          graph = deterministicSupportGraph(*scene, a);
+          reasoning::SupportAnalysisOptions a;
+          a.method = m == "steq" ? reasoning::SupportMethod::kStaticEquilibrium
+                                 : reasoning::SupportMethod::kSupportPolygon;
+          graph = reasoning::deterministicSupportGraph(*scene, a);
         }
         if (args.segment) {
-          SupportMappingReport report;
-          p = mapSupportToObjects(graph, segment_to_object, &report);
+          eval::SupportMappingReport report;
+          p = eval::mapSupportToObjects(graph, segment_to_object, &report);
           add(seg_tally.mapping[m], report);
         } else {
           p = graph.probabilities();
         }
       }
       if (page) page->addResult(m, p);
-      const SceneScore s = scoreScene(*t, p);
+      const eval::SceneScore s = eval::scoreScene(*t, p);
       scores[m].add(t->category, s);
       sj[m] = {{"edges", edgesJson(p)}, {"f1", s.all.f1()}, {"brier", s.all.brier()}};
     }

@@ -26,7 +26,7 @@ struct EvalSegArgs {
   std::string json;
   std::string support;  // categories; default DATASET/support.json when present
   double min_fraction = 0.1;
-  SegmentationOptions options;
+  perception::SegmentationOptions options;
 };
 
 // Sums over objects and segments of a set of scenes.
@@ -43,7 +43,7 @@ struct Tally {
   double recall_sum = 0;
   std::size_t points = 0, predicted = 0, correct = 0;  // point counts (micro averages)
 
-  void add(const SceneSegmentationScore& s) {
+  void add(const eval::SceneSegmentationScore& s) {
     ++scenes;
     segments += s.segments;
     under_segmented += s.under_segmented;
@@ -155,8 +155,8 @@ std::string tableRow(const std::string& name, const Tally& t) {
 }
 
 int run(const EvalSegArgs& a) {
-  SegmentationOptions options = a.options;
-  options.method = segmentationMethodFromString(a.method);
+  perception::SegmentationOptions options = a.options;
+  options.method = perception::segmentationMethodFromString(a.method);
   std::string why;
   if (!options.isValid(&why)) throw InputError("eval-seg: " + why);
   throwInputErrorUnless(a.min_fraction > 0 && a.min_fraction <= 1,
@@ -167,7 +167,7 @@ int run(const EvalSegArgs& a) {
   Tally overall;
   std::map<std::string, Tally> by_category;
   nlohmann::json scenes = nlohmann::json::array();
-  SceneLoadOptions gt_options;  // mOSD labels
+  perception::SceneLoadOptions gt_options;  // mOSD labels
   gt_options.min_object_points = 0;
   gt_options.table = options.table;
   int index = 0;
@@ -180,9 +180,9 @@ int run(const EvalSegArgs& a) {
     const std::string category = c == categories.end() ? "uncategorized" : c->second;
     nlohmann::json scene_json = {{"name", name}, {"file", file.string()}, {"category", category}};
     std::cerr << "eval-seg [" << index << "/" << files.size() << "] " << name << ": " << std::flush;
-    PointCloudScene gt;
+    perception::PointCloudScene gt;
     try {
-      gt = makeScene(readPcd(file.string()), file.string(), gt_options);
+      gt = perception::makeScene(perception::readPcd(file.string()), file.string(), gt_options);
     } catch (const InputError& e) {
       // No usable ground truth: not part of the evaluation.
       std::cerr << "skipped (" << e.what() << ")\n";
@@ -193,13 +193,14 @@ int run(const EvalSegArgs& a) {
     const auto start = std::chrono::steady_clock::now();
     Tally scene_tally;
     try {
-      SegmentationReport report;
-      const PointCloudScene segmented = segmentScene(gt.cloud, file.string(), options, &report);
+      perception::SegmentationReport report;
+      const perception::PointCloudScene segmented =
+          perception::segmentScene(gt.cloud, file.string(), options, &report);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       total_seconds += seconds;
-      const SceneSegmentationScore score =
-          scoreSegmentation(computeSegmentOverlap(segmented.objects, gt.objects), a.min_fraction);
+      const eval::SceneSegmentationScore score = eval::scoreSegmentation(
+          eval::computeSegmentOverlap(segmented.objects, gt.objects), a.min_fraction);
       scene_tally.add(score);
       nlohmann::json objects = nlohmann::json::array();
       for (const auto& o : score.objects) {
@@ -297,7 +298,7 @@ void addEvalSegCommand(CLI::App& app, Runner& runner) {
                   "share of an object's points that makes a segment count for over/under-"
                   "segmentation")
       ->capture_default_str();
-  SegmentationOptions& o = args->options;
+  perception::SegmentationOptions& o = args->options;
   cmd->add_option("--voxel", o.voxel_resolution, "LCCP supervoxel voxel size, m")
       ->capture_default_str();
   cmd->add_option("--seed-resolution", o.seed_resolution, "LCCP supervoxel seed spacing, m")

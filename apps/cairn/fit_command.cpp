@@ -25,7 +25,7 @@ struct FitArgs {
   std::string labels = "mosd";
   std::string gravity;
   std::string json;
-  FitterOptions fitter;
+  perception::FitterOptions fitter;
 };
 
 // "gx,gy,gz" -> vector. @throws InputError.
@@ -68,9 +68,10 @@ std::string cm(double metres) {
 }
 
 // "box 12.1 x 8.0 x 20.3 cm" and the 1-sigma spread of that type's Gaussian.
-void describe(const ObjectDistribution& o, std::string* primitive, std::string* spread) {
+void describe(const perception::ObjectDistribution& o, std::string* primitive,
+              std::string* spread) {
   const PrimitiveType type = o.distribution.mostLikelyType();
-  const TypeGaussian& g = *o.distribution.gaussian(type);
+  const perception::TypeGaussian& g = *o.distribution.gaussian(type);
   const Primitive p = o.distribution.mostLikely();
   std::ostringstream prim, sp;
   sp << "pos " << cm(largestSd(g.covariance.topLeftCorner(3, 3))) << " cm";
@@ -100,21 +101,22 @@ void describe(const ObjectDistribution& o, std::string* primitive, std::string* 
 
 int runFit(const FitArgs& args) {
   pipeline::PipelineOptions options;
-  options.load.labels = labelSchemeFromString(args.labels);
+  options.load.labels = perception::labelSchemeFromString(args.labels);
   if (!args.gravity.empty()) options.load.gravity = parseGravity(args.gravity);
   options.fit = args.fitter;
   std::string why;
   if (!options.fit.isValid(&why)) throw InputError("fitter options: " + why);
-  SceneLoadReport report;
-  const PointCloudScene scene = pipeline::loadCloud(args.scene, options, &report);
+  perception::SceneLoadReport report;
+  const perception::PointCloudScene scene = pipeline::loadCloud(args.scene, options, &report);
   for (const std::string& w : report.warnings) std::cerr << "cairn fit: warning: " << w << "\n";
 
   Progress progress("fitting " + std::to_string(scene.objects.size()) + " objects",
                     static_cast<int>(scene.objects.size()));
-  FitSummary summary;
-  const ProbabilisticScene fit =
-      pipeline::fit(scene, options, &summary,
-               [&](const ObjectFitSummary& s) { progress.step("object " + std::to_string(s.id)); });
+  perception::FitSummary summary;
+  const perception::ProbabilisticScene fit =
+      pipeline::fit(scene, options, &summary, [&](const perception::ObjectFitSummary& s) {
+        progress.step("object " + std::to_string(s.id));
+      });
   progress.done();
 
   // With the JSON on standard output, the table goes to standard error.
@@ -127,7 +129,7 @@ int runFit(const FitArgs& args) {
                t.offset, fit.gravity.x(), fit.gravity.y(), fit.gravity.z());
   std::fprintf(out, "%6s %7s %6s %6s %6s  %-34s %s\n", "object", "points", "P(box)", "P(cyl)",
                "P(sph)", "most likely", "spread (1 sd)");
-  for (const ObjectDistribution& o : fit.objects) {
+  for (const perception::ObjectDistribution& o : fit.objects) {
     if (!o.fit) {
       std::fprintf(out, "%6d %7d  unfit: %s\n", o.id, o.point_count, o.problem.c_str());
       continue;
@@ -145,12 +147,12 @@ int runFit(const FitArgs& args) {
   // One unfit object is reported and the others go on; a scene of which nothing can be fitted
   // is unusable input.
   const bool any_fit = std::any_of(fit.objects.begin(), fit.objects.end(),
-                                   [](const ObjectDistribution& o) { return o.fit; });
+                                   [](const perception::ObjectDistribution& o) { return o.fit; });
   throwInputErrorUnless(any_fit, args.scene + ": no object could be fitted (see the table)");
 
   if (!args.json.empty()) {
     nlohmann::json j = toJson(fit);
-    const FitterOptions& f = args.fitter;
+    const perception::FitterOptions& f = args.fitter;
     j["fitter"] = {{"iterations", f.iterations},
                    {"beta", f.beta},
                    {"inlier_threshold", f.inlier_threshold},
@@ -159,7 +161,7 @@ int runFit(const FitArgs& args) {
                    {"seed", f.seed},
                    {"labels", args.labels}};
     nlohmann::json objects = nlohmann::json::array();
-    for (const ObjectFitSummary& s : summary.objects) {
+    for (const perception::ObjectFitSummary& s : summary.objects) {
       objects.push_back({{"id", s.id},
                          {"iterations", s.iterations},
                          {"redraws", s.redraws},

@@ -30,23 +30,23 @@ struct PlanArgs {
   std::string input;
   std::string labels = "mosd";
   int target = -1;  // -1: clear the table
-  double epsilon = RemovalPlannerOptions{}.epsilon;
-  int hands = RemovalPlannerOptions{}.hands;
-  int samples = SupportGraphOptions{}.samples;
+  double epsilon = reasoning::RemovalPlannerOptions{}.epsilon;
+  int hands = reasoning::RemovalPlannerOptions{}.hands;
+  int samples = reasoning::SupportGraphOptions{}.samples;
   std::string method = defaultPosterior();
   std::uint64_t seed = 1;
   int threads = 0;
-  int iterations = FitterOptions{}.iterations;
+  int iterations = perception::FitterOptions{}.iterations;
   std::string model = "support-edges";
   bool verify = false;
   bool allow_carrying = false;
   std::string json;
 };
 
-void printPlan(const RemovalPlan& plan, const std::string& source,
-               const RemovalVerification* verified) {
+void printPlan(const reasoning::RemovalPlan& plan, const std::string& source,
+               const reasoning::RemovalVerification* verified) {
   std::cout << "plan for " << source << ": "
-            << (plan.task.kind == RemovalTask::Kind::kClear
+            << (plan.task.kind == reasoning::RemovalTask::Kind::kClear
                     ? std::string("clear the table")
                     : "retrieve object " + std::to_string(plan.task.target))
             << " (" << plan.objects.size() << " objects), hands " << plan.hands << ", epsilon "
@@ -57,7 +57,7 @@ void printPlan(const RemovalPlan& plan, const std::string& source,
   if (verified) std::cout << std::setw(10) << "verified";
   std::cout << "why\n";
   for (std::size_t k = 0; k < plan.steps.size(); ++k) {
-    const RemovalStep& s = plan.steps[k];
+    const reasoning::RemovalStep& s = plan.steps[k];
     std::ostringstream risk;
     risk << std::fixed << std::setprecision(3) << s.risk;
     std::cout << std::left << std::setw(6) << k + 1 << std::setw(8) << s.remove << std::setw(8)
@@ -90,7 +90,7 @@ int runPlan(const PlanArgs& args) {
                         "--model: unknown model \"" + args.model +
                             "\" (support-edges, equilibrium)");
   throwInputErrorUnless(args.threads >= 0, "--threads must be >= 0");
-  RemovalPlannerOptions options;
+  reasoning::RemovalPlannerOptions options;
   options.hands = args.hands;
   options.epsilon = args.epsilon;
   options.allow_carrying = args.allow_carrying;
@@ -98,12 +98,13 @@ int runPlan(const PlanArgs& args) {
   if (!options.isValid(&why)) throw InputError("planner options: " + why);
   requireTarget(args.target);
 
-  const SupportGraph graph = loadSupportGraph(args.input, args.labels, args.iterations,
-                                              args.samples, args.seed, args.threads,
-                                              standingPosterior(args.method));
+  const reasoning::SupportGraph graph =
+      loadSupportGraph(args.input, args.labels, args.iterations, args.samples, args.seed,
+                       args.threads, standingPosterior(args.method));
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
-  const RemovalTask task =
-      args.target < 0 ? RemovalTask::clear() : RemovalTask::retrieve(args.target);
+  const reasoning::RemovalTask task = args.target < 0
+                                          ? reasoning::RemovalTask::clear()
+                                          : reasoning::RemovalTask::retrieve(args.target);
   if (args.target >= 0) {
     throwInputErrorUnless(
         std::find(graph.objects.begin(), graph.objects.end(), args.target) != graph.objects.end(),
@@ -112,26 +113,26 @@ int runPlan(const PlanArgs& args) {
   }
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
 
-  std::unique_ptr<EquilibriumModel> equilibrium;
-  auto equilibriumModel = [&]() -> const EquilibriumModel& {
+  std::unique_ptr<reasoning::EquilibriumModel> equilibrium;
+  auto equilibriumModel = [&]() -> const reasoning::EquilibriumModel& {
     if (!equilibrium) {
-      equilibrium = std::make_unique<EquilibriumModel>(
-          equilibriumModelOf(graph, EquilibriumOptions{}, args.threads));
+      equilibrium = std::make_unique<reasoning::EquilibriumModel>(
+          reasoning::equilibriumModelOf(graph, reasoning::EquilibriumOptions{}, args.threads));
     }
     return *equilibrium;
   };
-  RemovalPlan plan;
+  reasoning::RemovalPlan plan;
   if (args.model == "support-edges") {
     throwInputErrorUnless(!graph.sample_edges.empty(),
                           args.input + ": the support graph has no per-sample edges (write it "
                                        "with `cairn analyze --json OUT --with-samples`)");
-    plan = planRemoval(graph, task, options);
+    plan = reasoning::planRemoval(graph, task, options);
   } else {
-    plan = planRemoval(equilibriumModel(), task, options);
+    plan = reasoning::planRemoval(equilibriumModel(), task, options);
     plan.seed = graph.seed;
   }
-  std::optional<RemovalVerification> verified;
-  if (args.verify) verified = verifyRemovalPlan(plan, equilibriumModel());
+  std::optional<reasoning::RemovalVerification> verified;
+  if (args.verify) verified = reasoning::verifyRemovalPlan(plan, equilibriumModel());
   printPlan(plan, graph.scene.source.empty() ? args.input : graph.scene.source,
             verified ? &*verified : nullptr);
   if (verified) {

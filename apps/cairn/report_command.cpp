@@ -42,21 +42,21 @@ struct ReportArgs {
   bool no_schedule = false;
   std::string labels = "mosd";
   int target = -1;
-  double epsilon = RemovalPlannerOptions{}.epsilon;
-  int samples = SupportGraphOptions{}.samples;
+  double epsilon = reasoning::RemovalPlannerOptions{}.epsilon;
+  int samples = reasoning::SupportGraphOptions{}.samples;
   std::uint64_t seed = 1;
   int threads = 0;
-  int iterations = FitterOptions{}.iterations;
+  int iterations = perception::FitterOptions{}.iterations;
   int outline_samples = report::SceneReportOptions{}.outline_samples;
   int max_points = report::SceneReportOptions{}.max_points_3d;
   std::string three_js = report::kDefaultThreeJsPath;
   std::string json;
 };
 
-PointCloudScene loadCloud(const std::string& path, const std::string& labels) {
-  SceneLoadOptions load;
-  load.labels = labelSchemeFromString(labels);
-  return loadScene(path, load);
+perception::PointCloudScene loadCloud(const std::string& path, const std::string& labels) {
+  perception::SceneLoadOptions load;
+  load.labels = perception::labelSchemeFromString(labels);
+  return perception::loadScene(path, load);
 }
 
 template <class T, class Read>
@@ -96,26 +96,26 @@ int runReport(const ReportArgs& args) {
     throwInputErrorUnless(args.cloud.empty(), "--cloud: the input is a cloud already");
     std::cerr << "report: loading and fitting " << args.input << "\n";
     input.cloud = loadCloud(args.input, args.labels);
-    FitterOptions fit;
+    perception::FitterOptions fit;
     fit.iterations = args.iterations;
     fit.seed = args.seed;
     fit.threads = args.threads;
     if (!fit.isValid(&why)) throw InputError("fitter options: " + why);
-    const ProbabilisticScene scene = fitScene(*input.cloud, fit);
+    const perception::ProbabilisticScene scene = perception::fitScene(*input.cloud, fit);
     requireFitted(scene, args.input);
-    SupportGraphOptions graph;
+    reasoning::SupportGraphOptions graph;
     graph.samples = args.samples;
     graph.seed = args.seed;
     graph.threads = args.threads;
     if (!graph.isValid(&why)) throw InputError("support graph options: " + why);
     std::cerr << "report: support graph (m = " << args.samples << ")\n";
-    input.graph = estimateSupportGraph(scene, graph);
+    input.graph = reasoning::estimateSupportGraph(scene, graph);
   } else {
     input.graph = loadSupportGraph(args.input, args.labels, args.iterations, args.samples,
                                    args.seed, args.threads);
     if (!args.cloud.empty()) input.cloud = loadCloud(args.cloud, args.labels);
   }
-  const SupportGraph& graph = input.graph;
+  const reasoning::SupportGraph& graph = input.graph;
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
   if (args.target >= 0) {
@@ -126,20 +126,22 @@ int runReport(const ReportArgs& args) {
   }
 
   if (!args.plan.empty()) {
-    input.plan = readDocument<RemovalPlan>(args.plan, removalPlanFromJson);
+    input.plan = readDocument<reasoning::RemovalPlan>(args.plan, reasoning::removalPlanFromJson);
   } else if (!args.no_plan) {
     if (graph.sample_edges.empty()) {
       std::cerr << "report: no removal plan (" << args.input
                 << " has no per-sample edges; give --plan or a graph written with "
                    "`cairn analyze --with-samples`)\n";
     } else {
-      RemovalPlannerOptions removal;
+      reasoning::RemovalPlannerOptions removal;
       removal.epsilon = args.epsilon;
       if (!removal.isValid(&why)) throw InputError("removal planner options: " + why);
       std::cerr << "report: removal plan\n";
-      input.plan = planRemoval(graph, args.target < 0 ? RemovalTask::clear()
-                                                      : RemovalTask::retrieve(args.target),
-                               removal);
+      input.plan =
+          reasoning::planRemoval(graph,
+                                 args.target < 0 ? reasoning::RemovalTask::clear()
+                                                 : reasoning::RemovalTask::retrieve(args.target),
+                                 removal);
     }
   }
   if (!args.schedule.empty()) {

@@ -33,20 +33,20 @@ struct ScheduleArgs {
   std::uint64_t seed = 1;
   std::string json;
   std::string plan;  // removal plan JSON to use instead of planning
-  double epsilon = RemovalPlannerOptions{}.epsilon;
-  int samples = SupportGraphOptions{}.samples;
+  double epsilon = reasoning::RemovalPlannerOptions{}.epsilon;
+  int samples = reasoning::SupportGraphOptions{}.samples;
   std::string method = defaultPosterior();
   int threads = 0;
-  int iterations = FitterOptions{}.iterations;
+  int iterations = perception::FitterOptions{}.iterations;
   std::string planner = planner::MotionPlannerOptions{}.planner;
   double time_budget = planner::MotionPlannerOptions{}.time_budget;
   long iteration_budget = planner::MotionPlannerOptions{}.iteration_budget;
   double sigma = planner::UncertaintyInflation{}.sigma_multiplier;
 };
 
-void printSchedule(const planner::GraspSchedule& s, const RemovalPlan& plan) {
+void printSchedule(const planner::GraspSchedule& s, const reasoning::RemovalPlan& plan) {
   std::cout << "grasp schedule for " << s.source << ": "
-            << (plan.task.kind == RemovalTask::Kind::kClear
+            << (plan.task.kind == reasoning::RemovalTask::Kind::kClear
                     ? std::string("clear the table")
                     : "retrieve object " + std::to_string(plan.task.target))
             << ", " << s.steps_total << " removal steps, planner " << s.planner << ", seed "
@@ -97,9 +97,9 @@ int runSchedule(const ScheduleArgs& args) {
   inflation.sigma_multiplier = args.sigma;
   if (!inflation.isValid(&why)) throw InputError("--sigma: " + why);
 
-  const SupportGraph graph = loadSupportGraph(args.input, args.labels, args.iterations,
-                                              args.samples, args.seed, args.threads,
-                                              standingPosterior(args.method));
+  const reasoning::SupportGraph graph =
+      loadSupportGraph(args.input, args.labels, args.iterations, args.samples, args.seed,
+                       args.threads, standingPosterior(args.method));
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
   if (args.target >= 0) {
@@ -114,11 +114,11 @@ int runSchedule(const ScheduleArgs& args) {
               << " was not fitted: the grasp planner cannot see it\n";
   }
 
-  RemovalPlan plan;
+  reasoning::RemovalPlan plan;
   if (!args.plan.empty()) {
     try {
-      plan = removalPlanFromJson(readJsonFile(args.plan));
-      checkPlanObjects(plan, graph.objects);
+      plan = reasoning::removalPlanFromJson(readJsonFile(args.plan));
+      reasoning::checkPlanObjects(plan, graph.objects);
     } catch (const InputError& e) {
       throw InputError(args.plan + ": " + e.what());
     }
@@ -126,13 +126,14 @@ int runSchedule(const ScheduleArgs& args) {
     throwInputErrorUnless(!graph.sample_edges.empty(),
                           args.input + ": the support graph has no per-sample edges (write it "
                                        "with `cairn analyze --json OUT --with-samples`)");
-    RemovalPlannerOptions removal;
+    reasoning::RemovalPlannerOptions removal;
     removal.hands = 2;
     removal.epsilon = args.epsilon;
     if (!removal.isValid(&why)) throw InputError("removal planner options: " + why);
-    const RemovalTask task =
-        args.target < 0 ? RemovalTask::clear() : RemovalTask::retrieve(args.target);
-    plan = planRemoval(graph, task, removal);
+    const reasoning::RemovalTask task = args.target < 0
+                                            ? reasoning::RemovalTask::clear()
+                                            : reasoning::RemovalTask::retrieve(args.target);
+    plan = reasoning::planRemoval(graph, task, removal);
     throwInputErrorUnless(!plan.steps.empty(),
                           args.input + ": the removal planner found nothing to do");
   }

@@ -120,8 +120,8 @@ int runSynth(const SynthArgs& args) {
   render.quantize = args.noise;
   const synthetic::CameraIntrinsics intrinsics;
 
-  SupportGroundTruth direct;
-  SupportGroundTruth transitive;
+  eval::SupportGroundTruth direct;
+  eval::SupportGroundTruth transitive;
   nlohmann::json per_scene = nlohmann::json::array();
   std::map<std::string, std::string> notes;
   int total_objects = 0, total_direct = 0, total_attempts = 0, invisible = 0;
@@ -133,10 +133,11 @@ int runSynth(const SynthArgs& args) {
     Rng generator_rng(splitSeed(args.seed, 2 * static_cast<std::uint64_t>(i)));
     Rng render_rng(splitSeed(args.seed, 2 * static_cast<std::uint64_t>(i) + 1));
     const synthetic::GeneratedScene generated = synthetic::generateScene(options, generator_rng);
-    const PointCloud cloud =
+    const perception::PointCloud cloud =
         synthetic::renderScene(generated.scene_W, generated.X_WC, intrinsics, render, render_rng);
     const std::filesystem::path dir(args.out);
-    writePcd((dir / (name + ".pcd")).string(), cloud, PcdEncoding::kBinaryCompressed);
+    perception::writePcd((dir / (name + ".pcd")).string(), cloud,
+                         perception::PcdEncoding::kBinaryCompressed);
 
     // Visible points per object.
     std::map<int, int> points;
@@ -167,13 +168,13 @@ int runSynth(const SynthArgs& args) {
     }
     if (!note.empty()) note.resize(note.size() - 2);
 
-    SceneSupportTruth d;
+    eval::SceneSupportTruth d;
     d.name = name;
     d.category = generated.category;
     d.objects = generated.truth.objects;
     d.support = generated.truth.direct;
     d.confidence = note.empty() ? "certain" : "uncertain";
-    SceneSupportTruth t = d;
+    eval::SceneSupportTruth t = d;
     t.support = generated.truth.transitive;
     direct.scenes.emplace(name, d);
     transitive.scenes.emplace(name, t);

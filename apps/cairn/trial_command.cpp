@@ -24,9 +24,9 @@ struct TrialArgs {
   // The posterior of prob's graph: the paper's, which clears more scenes than prob-rest on the
   // hard sets (hard: 100 % against 95.8 %, docs/trials.md).
   std::string method = "prob";
-  int samples = SupportGraphOptions{}.samples;
-  int iterations = FitterOptions{}.iterations;
-  double epsilon = RemovalPlannerOptions{}.epsilon;
+  int samples = reasoning::SupportGraphOptions{}.samples;
+  int iterations = perception::FitterOptions{}.iterations;
+  double epsilon = reasoning::RemovalPlannerOptions{}.epsilon;
   std::uint64_t seed = 1;
   int threads = 0;
   int max_scenes = 0;
@@ -64,8 +64,9 @@ std::vector<eval::PolicyRun> policyRuns(const TrialArgs& args) {
 int runTrial(const TrialArgs& args) {
   const std::vector<eval::PolicyRun> runs = policyRuns(args);
   eval::TrialOptions options;
-  options.task = args.task == "retrieve" ? RemovalTask::Kind::kRetrieve : RemovalTask::Kind::kClear;
-  options.labels = labelSchemeFromString(args.labels);
+  options.task = args.task == "retrieve" ? reasoning::RemovalTask::Kind::kRetrieve
+                                         : reasoning::RemovalTask::Kind::kClear;
+  options.labels = perception::labelSchemeFromString(args.labels);
   options.pipeline =
       pipelineOptions(args.labels, args.iterations, args.samples, args.seed, args.threads);
   options.pipeline.plan.epsilon = args.epsilon;

@@ -36,12 +36,11 @@ int main(int argc, char** argv) {
       cairn::synthetic::lookAt(Eigen::Vector3d(0.0, -0.75, 0.55), Eigen::Vector3d(0.0, 0.0, 0.06));
   cairn::synthetic::RenderOptions options;
   options.seed = 5;
-  const cairn::PointCloud cloud =
+  const cairn::perception::PointCloud cloud =
       cairn::synthetic::renderScene(b.scene(), X_WC, cairn::synthetic::CameraIntrinsics{}, options);
-  cairn::writePcd(argv[1], cloud, cairn::PcdEncoding::kBinaryCompressed);
+  cairn::perception::writePcd(argv[1], cloud, cairn::perception::PcdEncoding::kBinaryCompressed);
   std::ofstream truth(argv[2]);
-  truth << cairn::toJson(cairn::synthetic::transformScene(b.scene(), X_WC.inverse())).dump(2)
-        << "\n";
+  truth << toJson(cairn::synthetic::transformScene(b.scene(), X_WC.inverse())).dump(2) << "\n";
   std::cerr << "wrote " << argv[1] << " (" << cloud.points.size() << " points) and " << argv[2]
             << "\n";
   return truth ? 0 : 1;

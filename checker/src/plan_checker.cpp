@@ -57,7 +57,7 @@ std::string describeAction(const GraspAction& a, int index) {
 }
 
 /// The hand model of the schedule: the options' robot placed where the schedule says (X_CR).
-planner::HandModel scheduleHands(const ProbabilisticScene& scene,
+planner::HandModel scheduleHands(const perception::ProbabilisticScene& scene,
                                  const planner::GraspSchedule& schedule,
                                  const planner::HandModelOptions& options) {
   planner::HandModelOptions o = options;
@@ -118,8 +118,8 @@ std::vector<ObjectProbability> fallFractions(const std::map<int, int>& counts, i
 
 }  // namespace
 
-PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspSchedule& schedule,
-                          const PlanCheckOptions& options) {
+PlanCheckReport checkPlan(const perception::ProbabilisticScene& scene,
+                          const planner::GraspSchedule& schedule, const PlanCheckOptions& options) {
   const auto t0 = Clock::now();
   std::string why;
   if (!options.isValid(&why)) throw InputError("plan check options: " + why);
@@ -136,7 +136,7 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
                                              " but " + where + " has " + idList(ids) +
                                              " (a schedule of another scene?)");
   }
-  if (schedule.task.kind == RemovalTask::Kind::kRetrieve) {
+  if (schedule.task.kind == reasoning::RemovalTask::Kind::kRetrieve) {
     throwInputErrorUnless(std::binary_search(ids.begin(), ids.end(), schedule.task.target), [&] {
       return "the schedule retrieves object " + std::to_string(schedule.task.target) +
              " but " + where + " has " + idList(ids) + " (a schedule of another scene?)";
@@ -183,14 +183,14 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
   const auto tr = Clock::now();
   progress("risk", 0, 1);
   // The support graph's samples (plan_check_options.h): with `standing`, the draws that stand.
-  SupportGraphOptions sampling;
+  reasoning::SupportGraphOptions sampling;
   sampling.samples = options.samples;
   sampling.seed = options.seed;
   sampling.threads = options.threads;
   sampling.standing = options.standing;
   sampling.analysis.contact = options.contact;
   sampling.analysis.equilibrium = options.equilibrium;
-  const SupportGraph graph = estimateSupportGraph(scene, sampling);
+  const reasoning::SupportGraph graph = reasoning::estimateSupportGraph(scene, sampling);
   report.samples = graph.samples;
   report.standing = graph.standing;
   report.drawn = graph.drawn;
@@ -199,7 +199,8 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
   std::vector<Scene> samples;
   samples.reserve(static_cast<std::size_t>(graph.samples));
   for (int i = 0; i < graph.samples; ++i) samples.push_back(graph.sampleScene(i));
-  const EquilibriumModel model(samples, options.contact, options.equilibrium, options.threads);
+  const reasoning::EquilibriumModel model(samples, options.contact, options.equilibrium,
+                                          options.threads);
   const ScheduleRisk risk = scheduleRisk(model, steps, options.epsilon);
   report.risk_time = secondsSince(tr);
   progress("risk", 1, 1);
@@ -360,7 +361,7 @@ PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspS
   }
   std::set<int> left(ids.begin(), ids.end());
   for (const ScheduleStep& s : steps.steps) left.erase(s.remove);
-  if (schedule.task.kind == RemovalTask::Kind::kClear) {
+  if (schedule.task.kind == reasoning::RemovalTask::Kind::kClear) {
     if (!left.empty() && steps.first_unplanned < 0) {
       report.problems.push_back("the task (clear the table) is not achieved: objects " +
                                 idList({left.begin(), left.end()}) + " stay on the table");

@@ -9,9 +9,10 @@
 namespace cairn::checker {
 namespace {
 
-std::string taskName(const RemovalTask& t) {
-  return t.kind == RemovalTask::Kind::kClear ? std::string("clear the table")
-                                             : "retrieve object " + std::to_string(t.target);
+std::string taskName(const reasoning::RemovalTask& t) {
+  return t.kind == reasoning::RemovalTask::Kind::kClear
+             ? std::string("clear the table")
+             : "retrieve object " + std::to_string(t.target);
 }
 
 std::string idList(const std::vector<int>& ids) {
@@ -27,11 +28,13 @@ bool contains(const std::vector<int>& v, int x) {
 
 }  // namespace
 
-void requireScheduleOfPlan(const planner::GraspSchedule& schedule, const RemovalPlan& plan) {
-  const RemovalTask& a = schedule.task;
-  const RemovalTask& b = plan.task;
+void requireScheduleOfPlan(const planner::GraspSchedule& schedule,
+                           const reasoning::RemovalPlan& plan) {
+  const reasoning::RemovalTask& a = schedule.task;
+  const reasoning::RemovalTask& b = plan.task;
   throwInputErrorUnless(
-      a.kind == b.kind && (a.kind == RemovalTask::Kind::kClear || a.target == b.target), [&] {
+      a.kind == b.kind && (a.kind == reasoning::RemovalTask::Kind::kClear || a.target == b.target),
+      [&] {
         return "the schedule's task (" + taskName(a) + ") is not its plan's (" + taskName(b) + ")";
       });
   const int steps = static_cast<int>(plan.steps.size());
@@ -56,7 +59,7 @@ void requireScheduleOfPlan(const planner::GraspSchedule& schedule, const Removal
       braced.insert(braced.end(), more.begin(), more.end());
     }
     previous_step = x.step;
-    const RemovalStep& step = plan.steps[static_cast<std::size_t>(x.step)];
+    const reasoning::RemovalStep& step = plan.steps[static_cast<std::size_t>(x.step)];
     const std::string in_step = "plan step " + std::to_string(x.step);
     switch (x.kind) {
       case planner::GraspActionKind::kGrasp:

@@ -12,11 +12,11 @@ namespace {
 /// Sample classes in which some counted object lost its state, and per object.
 class LossCounter {
  public:
-  LossCounter(StabilityView& view, int samples)
+  LossCounter(reasoning::StabilityView& view, int samples)
       : view_(view), weights_(view.classWeights()), samples_(samples) {}
 
   /// Starts an event from the state (S, H).
-  void begin(ObjectMask S, ObjectMask H) {
+  void begin(reasoning::ObjectMask S, reasoning::ObjectMask H) {
     before_ = &view_.unstable(S, H);
     words_ = before_->words;
     lost_.assign(words_, 0);
@@ -25,9 +25,10 @@ class LossCounter {
 
   /// Adds the objects of `counted` that are not motionless with `present` on the table and
   /// `fixed` held, but were before.
-  void add(ObjectMask present, ObjectMask fixed, ObjectMask counted) {
-    const InstabilityMap& now = view_.unstable(present, fixed);
-    for (ObjectMask mv = now.objects & counted; mv; mv &= mv - 1) {
+  void add(reasoning::ObjectMask present, reasoning::ObjectMask fixed,
+           reasoning::ObjectMask counted) {
+    const reasoning::InstabilityMap& now = view_.unstable(present, fixed);
+    for (reasoning::ObjectMask mv = now.objects & counted; mv; mv &= mv - 1) {
       const int o = lowest(mv);
       const std::uint64_t* a = now.row(o);
       const std::uint64_t* b = before_->row(o);
@@ -55,7 +56,7 @@ class LossCounter {
   }
 
  private:
-  static int lowest(ObjectMask m) { return __builtin_ctzll(m); }
+  static int lowest(reasoning::ObjectMask m) { return __builtin_ctzll(m); }
 
   double weight(const std::vector<std::uint64_t>& row) const {
     long w = 0;
@@ -67,10 +68,10 @@ class LossCounter {
     return static_cast<double>(w);
   }
 
-  StabilityView& view_;
+  reasoning::StabilityView& view_;
   const std::vector<int>& weights_;
   double samples_;
-  const InstabilityMap* before_ = nullptr;
+  const reasoning::InstabilityMap* before_ = nullptr;
   int words_ = 0;
   std::vector<std::uint64_t> lost_;
   std::map<int, std::vector<std::uint64_t>> per_object_;
@@ -78,7 +79,7 @@ class LossCounter {
 
 }  // namespace
 
-ScheduleRisk scheduleRisk(const StabilityModel& model, const ScheduleSteps& steps,
+ScheduleRisk scheduleRisk(const reasoning::StabilityModel& model, const ScheduleSteps& steps,
                           double epsilon) {
   const int m = model.sampleCount();
   throwInputErrorUnless(m > 0, "plan check: the stability model has no samples");
@@ -87,30 +88,30 @@ ScheduleRisk scheduleRisk(const StabilityModel& model, const ScheduleSteps& step
     const int i = model.indexOf(id);
     throwInputErrorUnless(i >= 0, who + ": object " + std::to_string(id) +
                                       " is not an object of the scene");
-    return objectBit(i);
+    return reasoning::objectBit(i);
   };
   auto mask = [&](const std::vector<int>& objects, const std::string& who) {
-    ObjectMask out = 0;
+    reasoning::ObjectMask out = 0;
     for (int id : objects) out |= bit(id, who);
     return out;
   };
 
-  const ObjectMask all = model.allObjects();
-  std::unique_ptr<StabilityView> view = model.view(all);
+  const reasoning::ObjectMask all = model.allObjects();
+  std::unique_ptr<reasoning::StabilityView> view = model.view(all);
   LossCounter counter(*view, m);
   ScheduleRisk out;
   out.samples = m;
-  ObjectMask S = all;
+  reasoning::ObjectMask S = all;
   for (const ScheduleStep& step : steps.steps) {
     const std::string who = "schedule step " + std::to_string(step.index);
-    const ObjectMask r = bit(step.remove, who);
-    const ObjectMask H = mask(step.held_before, who) & S;
-    const ObjectMask released = mask(step.released, who);
-    const ObjectMask B = mask(step.brace, who);
+    const reasoning::ObjectMask r = bit(step.remove, who);
+    const reasoning::ObjectMask H = mask(step.held_before, who) & S;
+    const reasoning::ObjectMask released = mask(step.released, who);
+    const reasoning::ObjectMask B = mask(step.brace, who);
     throwInputErrorUnless((S & r) != 0, who + ": removes object " + std::to_string(step.remove) +
                                             ", which is no longer on the table");
     throwInputErrorUnless((B & ~S) == 0, who + ": braces an object no longer on the table");
-    const ObjectMask kept = H & ~released;
+    const reasoning::ObjectMask kept = H & ~released;
 
     EventRisk e;
     counter.begin(S, H);
@@ -128,9 +129,9 @@ ScheduleRisk scheduleRisk(const StabilityModel& model, const ScheduleSteps& step
       // The best single brace for this removal (with the same releases before it).
       // Objects resting on the removed one are not candidates: holding them while their
       // support is pulled out would be carrying them (the removal planner's rule).
-      const ObjectMask resting = model.restingOn()[__builtin_ctzll(r)];
-      for (ObjectMask cand = S & ~r & ~resting; cand; cand &= cand - 1) {
-        const ObjectMask b = cand & (~cand + 1);
+      const reasoning::ObjectMask resting = model.restingOn()[__builtin_ctzll(r)];
+      for (reasoning::ObjectMask cand = S & ~r & ~resting; cand; cand &= cand - 1) {
+        const reasoning::ObjectMask b = cand & (~cand + 1);
         counter.begin(S, H);
         if (released) counter.add(S, kept, S & ~kept);
         counter.add(S & ~r, b, S & ~r & ~b);
@@ -148,9 +149,9 @@ ScheduleRisk scheduleRisk(const StabilityModel& model, const ScheduleSteps& step
   // Final releases.
   if (!steps.final_releases.empty()) {
     const std::string who = "schedule end";
-    const ObjectMask released = mask(steps.final_releases, who) & S;
-    const ObjectMask held = mask(steps.held_at_end, who) & S;
-    const ObjectMask H = held | released;
+    const reasoning::ObjectMask released = mask(steps.final_releases, who) & S;
+    const reasoning::ObjectMask held = mask(steps.held_at_end, who) & S;
+    const reasoning::ObjectMask H = held | released;
     counter.begin(S, H);
     counter.add(S, held, S & ~held);
     out.final_releases.risk = counter.risk();

@@ -58,14 +58,14 @@ void readPerception(const nlohmann::json& p, const std::string& base_dir,
 
   std::string labels = toString(o->scene.labels);
   readJsonField(p, "labels", w, &labels);
-  o->scene.labels = labelSchemeFromString(labels);
+  o->scene.labels = perception::labelSchemeFromString(labels);
   if (p.contains("gravity")) o->scene.gravity = vectorFromJson(p.at("gravity"), w + ".gravity", 3);
   readJsonField(p, "first_sequence", w, &o->first_sequence);
   readJsonField(p, "stats_period_s", w, &o->stats_period_s);
 
   const nlohmann::json& f = section(p, "fitter", w);
   const std::string wf = w + ".fitter";
-  FitterOptions& fit = o->fitter;
+  perception::FitterOptions& fit = o->fitter;
   readJsonField(f, "iterations", wf, &fit.iterations);
   readJsonField(f, "beta", wf, &fit.beta);
   readJsonField(f, "inlier_threshold", wf, &fit.inlier_threshold);
@@ -80,13 +80,13 @@ void readPerception(const nlohmann::json& p, const std::string& base_dir,
 
   const nlohmann::json& s = section(p, "support", w);
   const std::string ws = w + ".support";
-  SupportGraphOptions& sup = o->support;
+  reasoning::SupportGraphOptions& sup = o->support;
   readJsonField(s, "samples", ws, &sup.samples);
   readJsonField(s, "seed", ws, &sup.seed);
   readJsonField(s, "threads", ws, &sup.threads);
   std::string method = toString(sup.method);
   readJsonField(s, "method", ws, &method);
-  const auto m = supportMethodFromString(method);
+  const auto m = reasoning::supportMethodFromString(method);
   throwInputErrorUnless(m.has_value(), ws + ".method: unknown '" + method + "' (steq, steq-sp)");
   sup.method = *m;
 }
@@ -102,11 +102,11 @@ void readReasoning(const nlohmann::json& r, ReasoningComponentOptions* o) {
       std::string kind = "clear";
       readJsonField(t, "kind", w + ".task", &kind);
       if (kind == "clear") {
-        o->default_task = RemovalTask::clear();
+        o->default_task = reasoning::RemovalTask::clear();
       } else if (kind == "retrieve") {
         int target = -1;
         readJsonField(t, "target", w + ".task", &target);
-        o->default_task = RemovalTask::retrieve(target);
+        o->default_task = reasoning::RemovalTask::retrieve(target);
       } else {
         throw InputError(w + ".task.kind: unknown '" + kind + "' (clear, retrieve)");
       }

@@ -77,7 +77,7 @@ namespace {
 
 // One cloud waiting to be processed.
 struct PendingCloud {
-  PointCloud cloud;
+  perception::PointCloud cloud;
   MessageHeader header;  // stamp and frame of the cloud
   std::string source;
 };
@@ -320,10 +320,10 @@ class PerceptionComponent::Impl {
   }
 
   void processFile(const std::string& path) {
-    PointCloudScene scene;
+    perception::PointCloudScene scene;
     const auto t0 = Clock::now();
     try {
-      scene = loadScene(path, options_.scene);
+      scene = perception::loadScene(path, options_.scene);
     } catch (const InputError& e) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -345,9 +345,9 @@ class PerceptionComponent::Impl {
 
   void process(PendingCloud pending) {
     const auto t0 = Clock::now();
-    PointCloudScene scene;
+    perception::PointCloudScene scene;
     try {
-      scene = makeScene(std::move(pending.cloud), pending.source, options_.scene);
+      scene = perception::makeScene(std::move(pending.cloud), pending.source, options_.scene);
     } catch (const InputError& e) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -360,12 +360,13 @@ class PerceptionComponent::Impl {
     publishScene(std::move(scene), std::move(pending.header), t0);
   }
 
-  void publishScene(PointCloudScene scene, MessageHeader header, Clock::time_point t0) {
+  void publishScene(perception::PointCloudScene scene, MessageHeader header, Clock::time_point t0) {
     header.scene_seq = next_sequence_++;
     try {
-      const ProbabilisticScene fitted = fitScene(scene, options_.fitter);
+      const perception::ProbabilisticScene fitted = perception::fitScene(scene, options_.fitter);
       const auto t1 = Clock::now();
-      const SupportGraph graph = estimateSupportGraph(fitted, options_.support);
+      const reasoning::SupportGraph graph =
+          reasoning::estimateSupportGraph(fitted, options_.support);
       const auto t2 = Clock::now();
       // Written straight from the graph into the payload (graph_wire.h: the generated
       // type's bytes); set() checks it as toMsg does.

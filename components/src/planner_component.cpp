@@ -80,12 +80,12 @@ struct SceneEntry {
 };
 
 // Why `plan` cannot be scheduled in `scene` before planning starts; empty when it can.
-std::string planProblem(const RemovalPlan& plan, const planner::PlanningScene& scene,
+std::string planProblem(const reasoning::RemovalPlan& plan, const planner::PlanningScene& scene,
                         std::uint64_t seq) {
   const std::vector<int> ids = scene.objectIds();
   auto known = [&](int id) { return std::binary_search(ids.begin(), ids.end(), id); };
   const std::string of_scene = " (scene " + std::to_string(seq) + " has objects " + idList(ids) + ")";
-  for (const RemovalStep& s : plan.steps) {
+  for (const reasoning::RemovalStep& s : plan.steps) {
     for (int id : s.brace) {
       if (!known(id)) return "unknown object " + std::to_string(id) + ": a step braces it" + of_scene;
     }

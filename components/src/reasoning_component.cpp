@@ -39,7 +39,7 @@ bool ReasoningComponentOptions::isValid(std::string* why) const {
     if (why) *why = "reasoning.model: '" + model + "' (support-edges, equilibrium)";
     return false;
   }
-  if (default_task && default_task->kind == RemovalTask::Kind::kRetrieve &&
+  if (default_task && default_task->kind == reasoning::RemovalTask::Kind::kRetrieve &&
       default_task->target <= kTableId) {
     if (why) *why = "reasoning.task: a retrieval needs a target id >= 2";
     return false;
@@ -62,8 +62,8 @@ nlohmann::json countersJson(const ReasoningCounters& c) {
           {"deadline_missed", c.deadline_missed},   {"last_sequence", c.last_sequence}};
 }
 
-nlohmann::json taskJson(const RemovalTask& t) {
-  if (t.kind == RemovalTask::Kind::kClear) return {{"kind", "clear"}};
+nlohmann::json taskJson(const reasoning::RemovalTask& t) {
+  if (t.kind == reasoning::RemovalTask::Kind::kClear) return {{"kind", "clear"}};
   return {{"kind", "retrieve"}, {"target", t.target}};
 }
 
@@ -274,13 +274,14 @@ class ReasoningComponent::Impl {
     }
   }
 
-  RemovalPlan makePlan(const SupportGraph& graph, const RemovalTask& task) const {
+  reasoning::RemovalPlan makePlan(const reasoning::SupportGraph& graph,
+                                  const reasoning::RemovalTask& task) const {
     if (graph.objects.empty()) {
       // Nothing on the table: clearing it is done; there is nothing to retrieve.
-      throwInputErrorUnless(task.kind == RemovalTask::Kind::kClear,
-                            "retrieve " + std::to_string(task.target) +
-                                ": the scene has no objects");
-      RemovalPlan plan;
+      throwInputErrorUnless(
+          task.kind == reasoning::RemovalTask::Kind::kClear,
+          "retrieve " + std::to_string(task.target) + ": the scene has no objects");
+      reasoning::RemovalPlan plan;
       plan.task = task;
       plan.complete = true;
       plan.epsilon = options_.planner.epsilon;
@@ -291,18 +292,18 @@ class ReasoningComponent::Impl {
       return plan;
     }
     if (options_.model == "equilibrium") {
-      const EquilibriumModel model = equilibriumModelOf(graph);
-      RemovalPlan plan = planRemoval(model, task, options_.planner);
+      const reasoning::EquilibriumModel model = reasoning::equilibriumModelOf(graph);
+      reasoning::RemovalPlan plan = reasoning::planRemoval(model, task, options_.planner);
       plan.seed = graph.seed;
       return plan;
     }
-    return planRemoval(graph, task, options_.planner);
+    return reasoning::planRemoval(graph, task, options_.planner);
   }
 
   void plan(const Job& job) {
     const std::uint64_t seq = job.graph->header.scene_seq;
     const auto t0 = Clock::now();
-    RemovalPlan plan;
+    reasoning::RemovalPlan plan;
     try {
       plan = makePlan(job.graph->graph, job.request.task);
     } catch (const InputError& e) {
@@ -343,7 +344,7 @@ class ReasoningComponent::Impl {
           [&] { return planMarkers(plan, job.graph->graph, header, options_.markers); }, seq);
     }
     nlohmann::json order = nlohmann::json::array();
-    for (const RemovalStep& s : plan.steps) order.push_back(s.remove);
+    for (const reasoning::RemovalStep& s : plan.steps) order.push_back(s.remove);
     log_.info("plan_published", {{"scene_seq", seq},
                                  {"request_id", job.request.request_id},
                                  {"task", taskJson(plan.task)},

@@ -10,13 +10,14 @@
 
 namespace cairn::dds {
 
-cairn_msgs::msg::SupportGraph toMsg(const SupportGraph& graph, const MessageHeader& header) {
+cairn_msgs::msg::SupportGraph toMsg(const reasoning::SupportGraph& graph,
+                                    const MessageHeader& header) {
   cairn_msgs::msg::SupportGraph msg;
   toMsg(graph, header, &msg);
   return msg;
 }
 
-void toMsg(const SupportGraph& graph, const MessageHeader& header,
+void toMsg(const reasoning::SupportGraph& graph, const MessageHeader& header,
            cairn_msgs::msg::SupportGraph* out) {
   cairn_msgs::msg::SupportGraph& msg = *out;
   // Checked first, so that a failure leaves *out as it was.
@@ -33,7 +34,7 @@ void toMsg(const SupportGraph& graph, const MessageHeader& header,
   auto& edges = msg.edges();
   edges.resize(graph.edges.size());
   for (std::size_t k = 0; k < graph.edges.size(); ++k) {
-    const SupportGraphEdge& e = graph.edges[k];
+    const reasoning::SupportGraphEdge& e = graph.edges[k];
     edges[k].supporter(e.supporter);
     edges[k].supported(e.supported);
     edges[k].probability(e.probability);
@@ -59,7 +60,7 @@ void fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limi
   const auto& h = msg.header();
   detail::readHeader(h.stamp().sec(), h.stamp().nanosec(), h.frame_id(), h.scene_seq(),
                      h.source(), limits, &out.header);
-  SupportGraph& g = out.graph;
+  reasoning::SupportGraph& g = out.graph;
   sceneFromMsg(msg, limits, &g.scene);
   g.scene.source = out.header.source;
   detail::readObjectIds(detail::PodSpan<std::int32_t>(msg.object_ids()), limits, &g);

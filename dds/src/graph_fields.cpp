@@ -84,8 +84,9 @@ bool covariancePassesQuickChecks(const Eigen::MatrixXd& c) {
 // conditions for positive semi-definiteness (see covariancePassesQuickChecks): only for the
 // error message, after PrimitiveDistribution (the full test) has rejected the object.
 template <class FieldFn>
-void readGaussians(const ObjectView& m, const FieldFn& field, bool full_checks,
-                   std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount>* gaussians) {
+void readGaussians(
+    const ObjectView& m, const FieldFn& field, bool full_checks,
+    std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount>* gaussians) {
   std::array<bool, kPrimitiveTypeCount> present{};
   const std::size_t viewed = std::min(m.gaussian_count, ObjectView::kMaxGaussianViews);
   for (std::size_t k = 0; k < viewed; ++k) {
@@ -121,7 +122,7 @@ void readGaussians(const ObjectView& m, const FieldFn& field, bool full_checks,
     throwInputErrorUnless(gm.hypotheses >= 0, [&] { return gfield() + ".hypotheses: negative"; });
     present[gm.type] = true;
     if (!(*gaussians)[gm.type]) (*gaussians)[gm.type].emplace();
-    TypeGaussian& g = *(*gaussians)[gm.type];
+    perception::TypeGaussian& g = *(*gaussians)[gm.type];
     g.type = type;
     g.mean.resize(dim);
     gm.mean.copyTo(g.mean.data());
@@ -184,12 +185,12 @@ void checkHullSize(std::size_t points, const MessageLimits& limits) {
   });
 }
 
-void checkTable(const ProbabilisticScene& scene) {
+void checkTable(const perception::ProbabilisticScene& scene) {
   const std::string table_problem = scene.table.problem();
   throwInputErrorUnless(table_problem.empty(), [&] { return kWhat + "table: " + table_problem; });
 }
 
-void readGravity(const Eigen::Vector3d& gravity, ProbabilisticScene* scene) {
+void readGravity(const Eigen::Vector3d& gravity, perception::ProbabilisticScene* scene) {
   scene->gravity = gravity;
   throwInputErrorUnless(gravity.allFinite() && gravity.norm() > 0.0,
                         [&] { return kWhat + "gravity: not a finite non-zero vector"; });
@@ -202,7 +203,7 @@ void checkObjectCount(std::size_t objects, const MessageLimits& limits) {
   });
 }
 
-void ObjectReader::read(const ObjectView& m, ObjectDistribution* out) {
+void ObjectReader::read(const ObjectView& m, perception::ObjectDistribution* out) {
   // Error messages are built only on failure (throwInputErrorUnless with a message function):
   // this runs per object and per Gaussian on every received graph.
   const auto field = [&] { return kWhat + "object " + std::to_string(m.id); };
@@ -216,7 +217,7 @@ void ObjectReader::read(const ObjectView& m, ObjectDistribution* out) {
       [&] { return field() + ": label or problem longer than the limit"; });
   throwInputErrorUnless(m.point_count <= limits_.max_points,
                         [&] { return field() + ": point_count beyond the cloud limit"; });
-  ObjectDistribution& o = *out;
+  perception::ObjectDistribution& o = *out;
   o.id = m.id;
   o.point_count = static_cast<int>(m.point_count);
   o.fit = m.fit;
@@ -232,14 +233,14 @@ void ObjectReader::read(const ObjectView& m, ObjectDistribution* out) {
     readGaussians(m, field, false, &gaussians_);
     if (o.fit) {
       try {
-        o.distribution = PrimitiveDistribution(p, std::move(gaussians_));
+        o.distribution = perception::PrimitiveDistribution(p, std::move(gaussians_));
       } catch (const InputError& e) {
         throw InputError(field() + ": " + e.what());
       }
     } else {
       throwInputErrorUnless(!any_probability && m.gaussian_count == 0,
                             [&] { return field() + ": unfit but has a type distribution"; });
-      o.distribution = PrimitiveDistribution();
+      o.distribution = perception::PrimitiveDistribution();
     }
   } catch (const InputError&) {
     // Rejected: the Gaussians' checks again, now all of them, in the sample's order, so that
@@ -257,7 +258,8 @@ void ObjectReader::read(const ObjectView& m, ObjectDistribution* out) {
   }
 }
 
-void readObjectIds(PodSpan<std::int32_t> ids, const MessageLimits& limits, SupportGraph* g) {
+void readObjectIds(PodSpan<std::int32_t> ids, const MessageLimits& limits,
+                   reasoning::SupportGraph* g) {
   // The scene's objects are sorted by id (ObjectReader checks it) and object_ids must be
   // ascending: one merge walk finds each id among the fitted objects.
   throwInputErrorUnless(ids.size <= limits.max_objects,
@@ -282,11 +284,11 @@ void readObjectIds(PodSpan<std::int32_t> ids, const MessageLimits& limits, Suppo
 
 void readSummary(bool probabilistic, std::string_view method, std::uint32_t samples,
                  std::uint64_t seed, std::uint32_t failed_samples, std::uint32_t lp_failures,
-                 const MessageLimits& limits, SupportGraph* g) {
+                 const MessageLimits& limits, reasoning::SupportGraph* g) {
   g->probabilistic = probabilistic;
   throwInputErrorUnless(method.size() <= limits.max_string,
                         [&] { return kWhat + "method: too long"; });
-  const auto m = supportMethodFromString(method);
+  const auto m = reasoning::supportMethodFromString(method);
   throwInputErrorUnless(m.has_value(), [&] {
     return kWhat + "method: unknown '" + std::string(method) + "' (steq, steq-sp)";
   });
@@ -303,7 +305,7 @@ void readSummary(bool probabilistic, std::string_view method, std::uint32_t samp
   g->lp_failures = static_cast<int>(lp_failures);
 }
 
-void beginEdges(std::size_t edges, const MessageLimits& limits, SupportGraph* g) {
+void beginEdges(std::size_t edges, const MessageLimits& limits, reasoning::SupportGraph* g) {
   throwInputErrorUnless(edges <= limits.max_edges, [&] {
     return kWhat + std::to_string(edges) + " edges, more than the limit " +
            std::to_string(limits.max_edges);
@@ -315,7 +317,7 @@ void beginEdges(std::size_t edges, const MessageLimits& limits, SupportGraph* g)
 }
 
 void readEdge(std::size_t k, std::int32_t supporter, std::int32_t supported, double probability,
-              std::uint32_t count, SupportGraph* g) {
+              std::uint32_t count, reasoning::SupportGraph* g) {
   const std::vector<int>& known = g->objects;  // ascending (readObjectIds)
   auto field = [&](const std::string& problem) {
     return kWhat + "edges[" + std::to_string(k) + "] " + std::to_string(supporter) + " -> " +
@@ -335,7 +337,7 @@ void readEdge(std::size_t k, std::int32_t supporter, std::int32_t supported, dou
       [&] { return field("probability " + std::to_string(probability) + " is not in [0, 1]"); });
   throwInputErrorUnless(count <= static_cast<std::uint32_t>(g->samples),
                         [&] { return field("count exceeds samples"); });
-  SupportGraphEdge e;
+  reasoning::SupportGraphEdge e;
   e.supporter = supporter;
   e.supported = supported;
   e.probability = probability;
@@ -344,7 +346,7 @@ void readEdge(std::size_t k, std::int32_t supporter, std::int32_t supported, dou
 }
 
 void readSampleEdges(const std::vector<std::uint32_t>& offsets,
-                     const std::vector<std::uint32_t>& indices, SupportGraph* g) {
+                     const std::vector<std::uint32_t>& indices, reasoning::SupportGraph* g) {
   // O(size), into the graph's own storage: offsets, index range, each sample a set.
   try {
     g->sample_edges.assign(offsets, indices, static_cast<std::size_t>(g->samples), g->edges.size());
@@ -363,7 +365,7 @@ void checkWarning(std::string_view line, const MessageLimits& limits) {
                         [&] { return kWhat + "warnings: a line is too long"; });
 }
 
-void checkGraphToWrite(const SupportGraph& graph) {
+void checkGraphToWrite(const reasoning::SupportGraph& graph) {
   throwInputErrorUnless(
       graph.sample_edges.empty() ||
           graph.sample_edges.size() == static_cast<std::size_t>(std::max(graph.samples, 0)),
@@ -378,7 +380,7 @@ void checkGraphToWrite(const SupportGraph& graph) {
   });
 }
 
-const char* objectLabel(const ObjectDistribution& o) {
+const char* objectLabel(const perception::ObjectDistribution& o) {
   return o.fit && !o.distribution.empty() ? toString(o.distribution.mostLikelyType()) : "unfit";
 }
 

@@ -85,8 +85,8 @@ void readHeader(std::int32_t sec, std::uint32_t nanosec, std::string_view frame_
 /// The scene fields, in order (sceneFromMsg): the hull's size, then the table (normal, offset
 /// and hull already in scene->table), gravity, the object count, then each object.
 void checkHullSize(std::size_t points, const MessageLimits& limits);
-void checkTable(const ProbabilisticScene& scene);
-void readGravity(const Eigen::Vector3d& gravity, ProbabilisticScene* scene);
+void checkTable(const perception::ProbabilisticScene& scene);
+void readGravity(const Eigen::Vector3d& gravity, perception::ProbabilisticScene* scene);
 void checkObjectCount(std::size_t objects, const MessageLimits& limits);
 
 /// Reads the objects of one scene in order: ids ascending from 2, each object's fields and its
@@ -95,30 +95,31 @@ class ObjectReader {
  public:
   explicit ObjectReader(const MessageLimits& limits) : limits_(limits) {}
   /// The next object into *o (every field overwritten). @throws InputError naming the object.
-  void read(const ObjectView& m, ObjectDistribution* o);
+  void read(const ObjectView& m, perception::ObjectDistribution* o);
 
  private:
   const MessageLimits& limits_;
   int previous_id_ = kTableId;
-  std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gaussians_;
+  std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount> gaussians_;
 };
 
 /// The graph fields after the scene, in order (fromMsg): object_ids (against the scene's fitted
 /// objects) into g->objects; then the summary (method, samples and the counters).
-void readObjectIds(PodSpan<std::int32_t> ids, const MessageLimits& limits, SupportGraph* g);
+void readObjectIds(PodSpan<std::int32_t> ids, const MessageLimits& limits,
+                   reasoning::SupportGraph* g);
 void readSummary(bool probabilistic, std::string_view method, std::uint32_t samples,
                  std::uint64_t seed, std::uint32_t failed_samples, std::uint32_t lp_failures,
-                 const MessageLimits& limits, SupportGraph* g);
+                 const MessageLimits& limits, reasoning::SupportGraph* g);
 
 /// The edges: the count, then each edge in order (appended to g->edges, cleared and reserved
 /// by checkEdgeCount; g->objects and g->samples already read).
-void beginEdges(std::size_t edges, const MessageLimits& limits, SupportGraph* g);
+void beginEdges(std::size_t edges, const MessageLimits& limits, reasoning::SupportGraph* g);
 void readEdge(std::size_t k, std::int32_t supporter, std::int32_t supported, double probability,
-              std::uint32_t count, SupportGraph* g);
+              std::uint32_t count, reasoning::SupportGraph* g);
 
 /// The sample edge sets (g->edges and g->samples already read).
 void readSampleEdges(const std::vector<std::uint32_t>& offsets,
-                     const std::vector<std::uint32_t>& indices, SupportGraph* g);
+                     const std::vector<std::uint32_t>& indices, reasoning::SupportGraph* g);
 
 /// The warnings: the count, then each line.
 void checkWarningCount(std::size_t lines, const MessageLimits& limits);
@@ -128,9 +129,9 @@ void checkWarning(std::string_view line, const MessageLimits& limits);
 
 /// toMsg's checks of a graph before anything is written: one sample edge set per sample (or
 /// none) and every index inside the edge list. @throws InputError.
-void checkGraphToWrite(const SupportGraph& graph);
+void checkGraphToWrite(const reasoning::SupportGraph& graph);
 /// An object's label on the wire: its most likely type, or "unfit".
-const char* objectLabel(const ObjectDistribution& o);
+const char* objectLabel(const perception::ObjectDistribution& o);
 /// A count or id field written as uint32: negative values as 0.
 inline std::uint32_t nonNegative(int v) { return static_cast<std::uint32_t>(v < 0 ? 0 : v); }
 

@@ -95,7 +95,7 @@ void vec3(Sink& s, const Eigen::Vector3d& v) {
 // labels, zero type probabilities and no Gaussians for an unfit object, packed covariances).
 // The graph was checked (detail::checkGraphToWrite) and its stamp split (toTimeMsg).
 template <class Sink>
-void emit(const SupportGraph& graph, const MessageHeader& header, std::int32_t sec,
+void emit(const reasoning::SupportGraph& graph, const MessageHeader& header, std::int32_t sec,
           std::uint32_t nanosec, Sink& s) {
   // header
   s.template put<std::int32_t>(sec);
@@ -104,7 +104,7 @@ void emit(const SupportGraph& graph, const MessageHeader& header, std::int32_t s
   s.template put<std::uint64_t>(header.scene_seq);
   s.str(header.source);
   // table, gravity
-  const ProbabilisticScene& scene = graph.scene;
+  const perception::ProbabilisticScene& scene = graph.scene;
   vec3(s, scene.table.normal);
   s.template put<double>(scene.table.offset);
   s.length(scene.table.hull.size(), sizeof(double));
@@ -112,7 +112,7 @@ void emit(const SupportGraph& graph, const MessageHeader& header, std::int32_t s
   vec3(s, scene.gravity);
   // objects
   s.template put<std::uint32_t>(static_cast<std::uint32_t>(scene.objects.size()));
-  for (const ObjectDistribution& o : scene.objects) {
+  for (const perception::ObjectDistribution& o : scene.objects) {
     s.template put<std::int32_t>(o.id);
     s.str(detail::objectLabel(o));
     s.template put<std::uint32_t>(detail::nonNegative(o.point_count));
@@ -165,7 +165,7 @@ void emit(const SupportGraph& graph, const MessageHeader& header, std::int32_t s
   s.template put<std::uint32_t>(detail::nonNegative(graph.failed_samples));
   s.template put<std::uint32_t>(detail::nonNegative(graph.lp_failures));
   s.template put<std::uint32_t>(static_cast<std::uint32_t>(graph.edges.size()));
-  for (const SupportGraphEdge& e : graph.edges) {
+  for (const reasoning::SupportGraphEdge& e : graph.edges) {
     s.template put<std::int32_t>(e.supporter);
     s.template put<std::int32_t>(e.supported);
     s.template put<double>(e.probability);
@@ -188,7 +188,7 @@ struct Prepared {
 };
 
 // toMsg's checks, the stamp and the size. @throws InputError as toMsg.
-Prepared prepare(const SupportGraph& graph, const MessageHeader& header) {
+Prepared prepare(const reasoning::SupportGraph& graph, const MessageHeader& header) {
   detail::checkGraphToWrite(graph);
   Prepared p;
   toTimeMsg(header.stamp_ns, &p.sec, &p.nanosec);
@@ -198,8 +198,8 @@ Prepared prepare(const SupportGraph& graph, const MessageHeader& header) {
   return p;
 }
 
-std::size_t write(const SupportGraph& graph, const MessageHeader& header, const Prepared& p,
-                  unsigned char* out, std::size_t capacity) {
+std::size_t write(const reasoning::SupportGraph& graph, const MessageHeader& header,
+                  const Prepared& p, unsigned char* out, std::size_t capacity) {
   if (capacity < p.size) return 0;
   std::memcpy(out, kCdrLe, kEncapsulation);
   WriteSink sink{out + kEncapsulation};
@@ -331,11 +331,11 @@ void copyU32(detail::PodSpan<std::uint32_t> span, std::vector<std::uint32_t>* ou
 
 }  // namespace
 
-std::size_t graphWireSize(const SupportGraph& graph, const MessageHeader& header) {
+std::size_t graphWireSize(const reasoning::SupportGraph& graph, const MessageHeader& header) {
   return prepare(graph, header).size;
 }
 
-std::size_t writeGraphWire(const SupportGraph& graph, const MessageHeader& header,
+std::size_t writeGraphWire(const reasoning::SupportGraph& graph, const MessageHeader& header,
                            unsigned char* out, std::size_t capacity) {
   return write(graph, header, prepare(graph, header), out, capacity);
 }
@@ -366,8 +366,8 @@ void readGraphWire(const unsigned char* data, std::size_t length, const MessageL
     const std::string_view source = in.str("header.source");
     detail::readHeader(sec, nanosec, frame, seq, source, limits, &out.header);
   }
-  SupportGraph& g = out.graph;
-  ProbabilisticScene& scene = g.scene;
+  reasoning::SupportGraph& g = out.graph;
+  perception::ProbabilisticScene& scene = g.scene;
   scene.table.normal = in.vec3("table.normal");
   scene.table.offset = in.get<double>("table.offset");
   const std::uint32_t hull = in.get<std::uint32_t>("table.hull");
@@ -429,7 +429,7 @@ void readGraphWire(const unsigned char* data, std::size_t length, const MessageL
 
 // ---- the sample and the type
 
-void GraphWireSample::set(const SupportGraph& graph, const MessageHeader& header) {
+void GraphWireSample::set(const reasoning::SupportGraph& graph, const MessageHeader& header) {
   const Prepared p = prepare(graph, header);
   to_write_ = &graph;
   header_to_write_ = &header;

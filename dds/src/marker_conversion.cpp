@@ -129,9 +129,9 @@ Marker textMarker(const Frame& f, const char* ns, int id, const Eigen::Vector3d&
 }
 
 // The most likely primitive of every fitted object of the graph, by id.
-std::map<int, Primitive> fittedPrimitives(const SupportGraph& graph) {
+std::map<int, Primitive> fittedPrimitives(const reasoning::SupportGraph& graph) {
   std::map<int, Primitive> out;
-  for (const ObjectDistribution& o : graph.scene.objects) {
+  for (const perception::ObjectDistribution& o : graph.scene.objects) {
     if (o.fit && !o.distribution.empty()) out.emplace(o.id, o.distribution.mostLikely());
   }
   return out;
@@ -160,7 +160,7 @@ Eigen::Isometry3d tableFrameOf(const Table& table) {
   return X_CT.inverse();
 }
 
-MarkerArray sceneMarkers(const SupportGraph& graph, const MessageHeader& header,
+MarkerArray sceneMarkers(const reasoning::SupportGraph& graph, const MessageHeader& header,
                          const MarkerOptions& options) {
   const Table& table = graph.scene.table;
   const Frame f = frameOf(table, header, options);
@@ -168,7 +168,7 @@ MarkerArray sceneMarkers(const SupportGraph& graph, const MessageHeader& header,
   out.markers().push_back(deleteAll(f));
   const std::map<int, Primitive> prims = fittedPrimitives(graph);
   std::size_t k = 0;
-  for (const ObjectDistribution& o : graph.scene.objects) {
+  for (const perception::ObjectDistribution& o : graph.scene.objects) {
     const auto it = prims.find(o.id);
     if (it != prims.end()) {
       out.markers().push_back(
@@ -177,7 +177,7 @@ MarkerArray sceneMarkers(const SupportGraph& graph, const MessageHeader& header,
     ++k;
   }
   for (std::size_t e = 0; e < graph.edges.size(); ++e) {
-    const SupportGraphEdge& edge = graph.edges[e];
+    const reasoning::SupportGraphEdge& edge = graph.edges[e];
     const auto b = prims.find(edge.supported);
     const auto a = prims.find(edge.supporter);
     if (b == prims.end() || (edge.supporter != kTableId && a == prims.end())) continue;
@@ -202,7 +202,7 @@ MarkerArray sceneMarkers(const SupportGraph& graph, const MessageHeader& header,
   return out;
 }
 
-MarkerArray planMarkers(const RemovalPlan& plan, const SupportGraph& graph,
+MarkerArray planMarkers(const reasoning::RemovalPlan& plan, const reasoning::SupportGraph& graph,
                         const MessageHeader& header, const MarkerOptions& options) {
   const Table& table = graph.scene.table;
   const Frame f = frameOf(table, header, options);
@@ -210,7 +210,7 @@ MarkerArray planMarkers(const RemovalPlan& plan, const SupportGraph& graph,
   out.markers().push_back(deleteAll(f));
   const std::map<int, Primitive> prims = fittedPrimitives(graph);
   for (std::size_t k = 0; k < plan.steps.size(); ++k) {
-    const RemovalStep& s = plan.steps[k];
+    const reasoning::RemovalStep& s = plan.steps[k];
     const auto it = prims.find(s.remove);
     if (it == prims.end()) continue;
     out.markers().push_back(textMarker(f, "cairn/plan_order", s.remove,
@@ -219,7 +219,7 @@ MarkerArray planMarkers(const RemovalPlan& plan, const SupportGraph& graph,
                                        colour(0.1, 0.1, 0.1, 1.0)));
   }
   if (!plan.steps.empty()) {
-    const RemovalStep& first = plan.steps.front();
+    const reasoning::RemovalStep& first = plan.steps.front();
     if (const auto it = prims.find(first.remove); it != prims.end()) {
       out.markers().push_back(primitiveMarker(f, "cairn/plan_remove", first.remove, it->second,
                                               1.05, colour(0.87, 0.0, 0.0, 0.8)));

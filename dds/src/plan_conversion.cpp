@@ -12,18 +12,19 @@ namespace {
 
 namespace tc = cairn_msgs::msg::TaskRequest_Constants;
 
-std::uint8_t taskCode(RemovalTask::Kind kind) {
-  return kind == RemovalTask::Kind::kClear ? tc::CLEAR_TABLE : tc::RETRIEVE;
+std::uint8_t taskCode(reasoning::RemovalTask::Kind kind) {
+  return kind == reasoning::RemovalTask::Kind::kClear ? tc::CLEAR_TABLE : tc::RETRIEVE;
 }
 
-RemovalTask taskFromCode(std::uint8_t code, std::int32_t target, const std::string& what) {
-  if (code == tc::CLEAR_TABLE) return RemovalTask::clear();
+reasoning::RemovalTask taskFromCode(std::uint8_t code, std::int32_t target,
+                                    const std::string& what) {
+  if (code == tc::CLEAR_TABLE) return reasoning::RemovalTask::clear();
   throwInputErrorUnless(code == tc::RETRIEVE,
                         what + "task: unknown code " + std::to_string(code) +
                             " (0 clear table, 1 retrieve)");
   throwInputErrorUnless(target > kTableId, what + "target_id: " + std::to_string(target) +
                                                " is not an object id (>= 2)");
-  return RemovalTask::retrieve(target);
+  return reasoning::RemovalTask::retrieve(target);
 }
 
 void checkProbability(double p, const std::string& field) {
@@ -42,15 +43,15 @@ std::vector<int> toInts(const std::vector<std::int32_t>& v) { return {v.begin(),
 
 }  // namespace
 
-cairn_msgs::msg::RemovalPlan toMsg(const RemovalPlan& plan, const MessageHeader& header,
+cairn_msgs::msg::RemovalPlan toMsg(const reasoning::RemovalPlan& plan, const MessageHeader& header,
                                    std::uint32_t request_id) {
   cairn_msgs::msg::RemovalPlan msg;
   msg.header(toMsg(header));
   msg.request_id(request_id);
   msg.task(taskCode(plan.task.kind));
-  msg.target_id(plan.task.kind == RemovalTask::Kind::kRetrieve ? plan.task.target : -1);
+  msg.target_id(plan.task.kind == reasoning::RemovalTask::Kind::kRetrieve ? plan.task.target : -1);
   msg.objects({plan.objects.begin(), plan.objects.end()});
-  for (const RemovalStep& step : plan.steps) {
+  for (const reasoning::RemovalStep& step : plan.steps) {
     cairn_msgs::msg::RemovalStep s;
     s.remove(step.remove);
     s.brace({step.brace.begin(), step.brace.end()});
@@ -81,7 +82,7 @@ PlanMessage fromMsg(const cairn_msgs::msg::RemovalPlan& msg, const MessageLimits
   PlanMessage out;
   out.header = fromMsg(msg.header(), limits);
   out.request_id = msg.request_id();
-  RemovalPlan& plan = out.plan;
+  reasoning::RemovalPlan& plan = out.plan;
   plan.task = taskFromCode(msg.task(), msg.target_id(), what);
 
   throwInputErrorUnless(msg.objects().size() <= limits.max_objects,
@@ -94,7 +95,8 @@ PlanMessage fromMsg(const cairn_msgs::msg::RemovalPlan& msg, const MessageLimits
     throwInputErrorUnless(known.count(id) == 1,
                           field + ": unknown object id " + std::to_string(id));
   };
-  if (plan.task.kind == RemovalTask::Kind::kRetrieve) checkKnown(plan.task.target, what + "target_id");
+  if (plan.task.kind == reasoning::RemovalTask::Kind::kRetrieve)
+    checkKnown(plan.task.target, what + "target_id");
 
   throwInputErrorUnless(msg.hands() >= 1, what + "hands: " + std::to_string(msg.hands()) +
                                               " (need at least 1)");
@@ -117,7 +119,7 @@ PlanMessage fromMsg(const cairn_msgs::msg::RemovalPlan& msg, const MessageLimits
   for (std::size_t k = 0; k < msg.steps().size(); ++k) {
     const cairn_msgs::msg::RemovalStep& s = msg.steps()[k];
     const std::string field = what + "steps[" + std::to_string(k) + "]";
-    RemovalStep step;
+    reasoning::RemovalStep step;
     checkKnown(s.remove(), field + ".remove");
     step.remove = s.remove();
     for (const auto* list : {&s.brace(), &s.release(), &s.would_move(), &s.at_risk()}) {
@@ -169,7 +171,8 @@ cairn_msgs::msg::TaskRequest toMsg(const TaskRequest& request) {
   msg.header(toMsg(request.header));
   msg.request_id(request.request_id);
   msg.task(taskCode(request.task.kind));
-  msg.target_id(request.task.kind == RemovalTask::Kind::kRetrieve ? request.task.target : -1);
+  msg.target_id(request.task.kind == reasoning::RemovalTask::Kind::kRetrieve ? request.task.target
+                                                                             : -1);
   return msg;
 }
 

@@ -62,7 +62,8 @@ detail::ObjectView view(const cairn_msgs::msg::ObjectDistribution& m) {
 
 }  // namespace
 
-void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGraph* msg) {
+void setSceneFields(const perception::ProbabilisticScene& scene,
+                    cairn_msgs::msg::SupportGraph* msg) {
   // Written in place: every sequence is resized and its elements overwritten, so a message kept
   // between writes keeps its storage.
   cairn_msgs::msg::Table& table = msg->table();
@@ -76,7 +77,7 @@ void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGra
   auto& objects = msg->objects();
   objects.resize(scene.objects.size());
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const ObjectDistribution& o = scene.objects[i];
+    const perception::ObjectDistribution& o = scene.objects[i];
     cairn_msgs::msg::ObjectDistribution& m = objects[i];
     m.id(o.id);
     m.point_count(static_cast<std::uint32_t>(std::max(o.point_count, 0)));
@@ -124,17 +125,17 @@ void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGra
   }
 }
 
-ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
-                                const MessageLimits& limits) {
-  ProbabilisticScene scene;
+perception::ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
+                                            const MessageLimits& limits) {
+  perception::ProbabilisticScene scene;
   sceneFromMsg(msg, limits, &scene);
   return scene;
 }
 
 void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limits,
-                  ProbabilisticScene* out) {
+                  perception::ProbabilisticScene* out) {
   // Every check is detail's (graph_fields.h), shared with the wire type (graph_wire.h).
-  ProbabilisticScene& scene = *out;
+  perception::ProbabilisticScene& scene = *out;
   scene.source.clear();
 
   const auto& t = msg.table();

@@ -225,8 +225,8 @@ ScheduleMessage fromMsg(const cairn_msgs::msg::GraspSchedule& msg, const Message
     s.steps_total = static_cast<int>(context.plan->steps.size());
   } else {
     s.task = lifted.size() == s.objects.size() || last_lifted < 0
-                 ? RemovalTask::clear()
-                 : RemovalTask::retrieve(last_lifted);
+                 ? reasoning::RemovalTask::clear()
+                 : reasoning::RemovalTask::retrieve(last_lifted);
     for (int o : holding) {
       if (o >= 0) s.held_at_end.push_back(o);
     }

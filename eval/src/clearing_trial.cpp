@@ -41,12 +41,12 @@ std::uint64_t streamSeed(std::uint64_t seed, int scene_index, Stream stream, int
 struct Perception {
   bool ok = false;
   std::string problem;
-  ProbabilisticScene scene;
+  perception::ProbabilisticScene scene;
   std::map<int, int> to_true;
   std::map<int, double> top;  ///< fitted objects: highest point above the table, m
   double seconds = 0.0;
   /// The objects' points (no raw cloud, no table points): what re-perception compares with.
-  PointCloudScene objects;
+  perception::PointCloudScene objects;
   int kept = 0, fitted = 0;  ///< fits kept from the previous perception, fits made
   int id = 0;                ///< unique within the scene (a key of the next perception)
 
@@ -59,7 +59,7 @@ struct Perception {
 };
 
 struct TimedGraph {
-  SupportGraph graph;
+  reasoning::SupportGraph graph;
   double seconds = 0.0;
 };
 
@@ -128,20 +128,21 @@ class SceneContext {
     Perception& p = perception_[key];
     p.id = static_cast<int>(perception_.size());
     Rng rng(streamSeed(options_.seed, index_, kRender, step));
-    PointCloud cloud =
+    perception::PointCloud cloud =
         synthetic::renderScene(world, scene_.X_WC, scene_.intrinsics, options_.render, rng);
     const auto start = Clock::now();
-    PointCloudScene cs;
+    perception::PointCloudScene cs;
     try {
-      if (options_.labels == LabelScheme::kNone) {
-        SceneLoadOptions truth_load;
+      if (options_.labels == perception::LabelScheme::kNone) {
+        perception::SceneLoadOptions truth_load;
         truth_load.min_object_points = 0;
-        const PointCloudScene truth = makeScene(cloud, scene_.name, truth_load);
+        const perception::PointCloudScene truth =
+            perception::makeScene(cloud, scene_.name, truth_load);
         cs = pipeline::sceneFromCloud(std::move(cloud), scene_.name, stages_);
         p.to_true = matchSegmentsToGroundTruth(cs.objects, truth.objects);
       } else {
         cs = pipeline::sceneFromCloud(std::move(cloud), scene_.name, stages_);
-        for (const ObjectPoints& o : cs.objects) p.to_true[o.id] = o.id;
+        for (const perception::ObjectPoints& o : cs.objects) p.to_true[o.id] = o.id;
       }
       if (previous) {
         pipeline::ReperceptionReport report;
@@ -159,9 +160,10 @@ class SceneContext {
       return p;
     }
     p.seconds = since(start);
-    for (const ObjectPoints& o : cs.objects) {
-      const auto d = std::find_if(p.scene.objects.begin(), p.scene.objects.end(),
-                                  [&](const ObjectDistribution& x) { return x.id == o.id; });
+    for (const perception::ObjectPoints& o : cs.objects) {
+      const auto d =
+          std::find_if(p.scene.objects.begin(), p.scene.objects.end(),
+                       [&](const perception::ObjectDistribution& x) { return x.id == o.id; });
       if (d == p.scene.objects.end() || !d->fit) continue;
       double top = -1e9;
       for (const Eigen::Vector3f& q : o.points) {
@@ -187,10 +189,10 @@ class SceneContext {
     if (policy == TrialPolicy::kProb) {
       g.graph = pipeline::graph(p.scene, stages_);
     } else {
-      SupportAnalysisOptions analysis = stages_.graph.analysis;
-      analysis.method = policy == TrialPolicy::kSteq ? SupportMethod::kStaticEquilibrium
-                                                     : SupportMethod::kSupportPolygon;
-      g.graph = deterministicSupportGraph(p.scene, analysis);
+      reasoning::SupportAnalysisOptions analysis = stages_.graph.analysis;
+      analysis.method = policy == TrialPolicy::kSteq ? reasoning::SupportMethod::kStaticEquilibrium
+                                                     : reasoning::SupportMethod::kSupportPolygon;
+      g.graph = reasoning::deterministicSupportGraph(p.scene, analysis);
     }
     g.seconds = since(start);
     return graphs_[key] = std::move(g);
@@ -208,10 +210,10 @@ class SceneContext {
   }
 
   /// The oracle's step: the planner on the true support edges of `world`.
-  Decision oracle(const Scene& world, const RemovalTask& task, int hands) {
+  Decision oracle(const Scene& world, const reasoning::RemovalTask& task, int hands) {
     const TimedTruth& t = truth(world);
     const auto start = Clock::now();
-    SampleSupport sample;
+    reasoning::SampleSupport sample;
     std::vector<int> ids;
     for (const SceneObject& o : world.objects) ids.push_back(o.id);
     for (const auto& [a, b] : t.truth.direct) {
@@ -223,18 +225,19 @@ class SceneContext {
         sample.rests_on.push_back({a, b});
       }
     }
-    const SupportEdgeModel model(ids, {sample});
-    RemovalPlannerOptions planner = stages_.plan;
+    const reasoning::SupportEdgeModel model(ids, {sample});
+    reasoning::RemovalPlannerOptions planner = stages_.plan;
     planner.hands = hands;
-    Decision d = fromPlan(planRemoval(model, task, planner));
+    Decision d = fromPlan(reasoning::planRemoval(model, task, planner));
     d.planning_seconds = t.seconds + since(start);
     return d;
   }
 
-  Decision planned(const SupportGraph& graph, const RemovalTask& task, int hands) const {
-    RemovalPlannerOptions planner = stages_.plan;
+  Decision planned(const reasoning::SupportGraph& graph, const reasoning::RemovalTask& task,
+                   int hands) const {
+    reasoning::RemovalPlannerOptions planner = stages_.plan;
     planner.hands = hands;
-    return fromPlan(planRemoval(graph, task, planner));
+    return fromPlan(reasoning::planRemoval(graph, task, planner));
   }
 
   const TrialOptions& options() const { return options_; }
@@ -242,7 +245,7 @@ class SceneContext {
 
  private:
   /// The plan's first step, with the rest of the plan in `rest` (to follow while holding).
-  static Decision fromPlan(const RemovalPlan& plan) {
+  static Decision fromPlan(const reasoning::RemovalPlan& plan) {
     if (plan.steps.empty()) {
       Decision d;
       d.refuse = true;
@@ -251,7 +254,7 @@ class SceneContext {
     }
     std::vector<Decision> steps;
     for (std::size_t k = 0; k < plan.steps.size(); ++k) {
-      const RemovalStep& s = plan.steps[k];
+      const reasoning::RemovalStep& s = plan.steps[k];
       Decision d;
       d.remove = s.remove;
       d.brace = s.brace;
@@ -301,7 +304,8 @@ std::string causeOf(int m, int r, const synthetic::RemovalSupportTruth& truth, T
 Decision decide(SceneContext& ctx, const Scene& world, int k, const PolicyRun& run, int target,
                 const Perception& p) {
   const TrialOptions& options = ctx.options();
-  const RemovalTask true_task = target >= 0 ? RemovalTask::retrieve(target) : RemovalTask::clear();
+  const reasoning::RemovalTask true_task =
+      target >= 0 ? reasoning::RemovalTask::retrieve(target) : reasoning::RemovalTask::clear();
   if (run.policy == TrialPolicy::kOracle) {
     Decision d = ctx.oracle(world, true_task, run.hands);
     for (const SceneObject& o : world.objects) d.perceived.push_back(o.id);
@@ -316,8 +320,9 @@ Decision decide(SceneContext& ctx, const Scene& world, int k, const PolicyRun& r
       const int seen_target = target >= 0 ? p.perceivedId(target) : -1;
       const bool planned_target = seen_target >= 0 && contains(g.graph.objects, seen_target);
       // An unseen target: the policy uncovers it (plans the clear task).
-      const RemovalTask task =
-          planned_target ? RemovalTask::retrieve(seen_target) : RemovalTask::clear();
+      const reasoning::RemovalTask task = planned_target
+                                              ? reasoning::RemovalTask::retrieve(seen_target)
+                                              : reasoning::RemovalTask::clear();
       d = ctx.planned(g.graph, task, run.hands);
       d.planning_seconds = g.seconds + since(start);
     } catch (const InputError& e) {
@@ -357,7 +362,7 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
   const TrialOptions& options = ctx.options();
   SceneRun out;
   out.run = run;
-  if (options.task == RemovalTask::Kind::kRetrieve && target < 0) {
+  if (options.task == reasoning::RemovalTask::Kind::kRetrieve && target < 0) {
     out.end = "no target";
     return out;
   }
@@ -369,7 +374,7 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
       options.max_steps > 0 ? options.max_steps : 2 * static_cast<int>(world.objects.size()) + 2;
   for (int k = 0;; ++k) {
     if (world.objects.empty()) {
-      out.task_done = options.task == RemovalTask::Kind::kClear;
+      out.task_done = options.task == reasoning::RemovalTask::Kind::kClear;
       out.end = out.task_done ? "done" : "target lost";
       return out;
     }
@@ -409,8 +414,10 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
     if (d.refuse) {
       step.refused = true;
       if (run.policy != TrialPolicy::kOracle) {
-        const Decision o = ctx.oracle(
-            world, target >= 0 ? RemovalTask::retrieve(target) : RemovalTask::clear(), run.hands);
+        const Decision o = ctx.oracle(world,
+                                      target >= 0 ? reasoning::RemovalTask::retrieve(target)
+                                                  : reasoning::RemovalTask::clear(),
+                                      run.hands);
         step.over_cautious = !o.refuse;
       }
       out.steps.push_back(step);
@@ -464,7 +471,8 @@ bool TrialOptions::isValid(std::string* why) const {
   if (!render.isValid(&reason)) return fail("render options: " + reason);
   if (!physics.isValid(&reason)) return fail("physics options: " + reason);
   if (!removal.isValid(&reason)) return fail("removal motion: " + reason);
-  if (labels == LabelScheme::kPlain) return fail("labels: mosd (renderer) or none (segmenter)");
+  if (labels == perception::LabelScheme::kPlain)
+    return fail("labels: mosd (renderer) or none (segmenter)");
   if (max_steps < 0) return fail("max_steps must be >= 0");
   return true;
 }
@@ -510,12 +518,12 @@ SceneTrial runSceneTrial(const TrialScene& scene, int scene_index,
   out.name = scene.name;
   out.category = scene.category;
   out.objects = static_cast<int>(scene.scene_W.objects.size());
-  if (options.task == RemovalTask::Kind::kRetrieve && options.retrieve_target >= 0) {
+  if (options.task == reasoning::RemovalTask::Kind::kRetrieve && options.retrieve_target >= 0) {
     throwInputErrorUnless(
         scene.scene_W.indexOf(options.retrieve_target) >= 0,
         scene.name + ": no object " + std::to_string(options.retrieve_target) + " to retrieve");
     out.target = options.retrieve_target;
-  } else if (options.task == RemovalTask::Kind::kRetrieve) {
+  } else if (options.task == reasoning::RemovalTask::Kind::kRetrieve) {
     out.target =
         drawRetrieveTarget(scene, options.physics, streamSeed(options.seed, scene_index, kTarget));
   }

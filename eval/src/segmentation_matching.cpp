@@ -6,16 +6,16 @@
 
 #include <unordered_map>
 
-namespace cairn {
+namespace cairn::eval {
 
-SegmentOverlap computeSegmentOverlap(const std::vector<ObjectPoints>& segments,
-                                     const std::vector<ObjectPoints>& ground_truth,
+SegmentOverlap computeSegmentOverlap(const std::vector<perception::ObjectPoints>& segments,
+                                     const std::vector<perception::ObjectPoints>& ground_truth,
                                      double max_distance) {
   SegmentOverlap overlap;
   std::unordered_map<std::int64_t, int> pixel_to_object;
   pcl::PointCloud<pcl::PointXYZ>::Ptr gt_cloud(new pcl::PointCloud<pcl::PointXYZ>);
   std::vector<int> gt_id;  // object of each gt_cloud point
-  for (const ObjectPoints& o : ground_truth) {
+  for (const perception::ObjectPoints& o : ground_truth) {
     overlap.object_points[o.id] += o.points.size();
     for (std::size_t k = 0; k < o.points.size(); ++k) {
       if (k < o.pixel.size() && o.pixel[k] >= 0) pixel_to_object[o.pixel[k]] = o.id;
@@ -29,7 +29,7 @@ SegmentOverlap computeSegmentOverlap(const std::vector<ObjectPoints>& segments,
   const double max_sq = max_distance * max_distance;
   std::vector<int> index(1);
   std::vector<float> sq_distance(1);
-  for (const ObjectPoints& s : segments) {
+  for (const perception::ObjectPoints& s : segments) {
     overlap.segment_points[s.id] += s.points.size();
     for (std::size_t k = 0; k < s.points.size(); ++k) {
       const std::int64_t pixel = k < s.pixel.size() ? s.pixel[k] : -1;
@@ -68,9 +68,9 @@ std::map<int, int> matchSegmentsToGroundTruth(const SegmentOverlap& overlap) {
   return match;
 }
 
-std::map<int, int> matchSegmentsToGroundTruth(const std::vector<ObjectPoints>& segments,
-                                              const std::vector<ObjectPoints>& ground_truth,
-                                              double max_distance) {
+std::map<int, int> matchSegmentsToGroundTruth(
+    const std::vector<perception::ObjectPoints>& segments,
+    const std::vector<perception::ObjectPoints>& ground_truth, double max_distance) {
   return matchSegmentsToGroundTruth(computeSegmentOverlap(segments, ground_truth, max_distance));
 }
 
@@ -113,4 +113,4 @@ SceneSegmentationScore scoreSegmentation(const SegmentOverlap& overlap, double m
   return score;
 }
 
-}  // namespace cairn
+}  // namespace cairn::eval

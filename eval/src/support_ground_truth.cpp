@@ -5,7 +5,7 @@
 #include "cairn/core/error.h"
 #include "cairn/core/scene.h"
 
-namespace cairn {
+namespace cairn::eval {
 namespace {
 
 int endpointId(const nlohmann::json& j, const std::string& where) {
@@ -79,4 +79,4 @@ nlohmann::json toJson(const SupportGroundTruth& truth) {
   return {{"format", SupportGroundTruth::kFormat}, {"scenes", scenes}};
 }
 
-}  // namespace cairn
+}  // namespace cairn::eval

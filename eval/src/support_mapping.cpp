@@ -8,7 +8,7 @@
 #include "cairn/core/error.h"
 #include "cairn/core/scene.h"
 
-namespace cairn {
+namespace cairn::eval {
 namespace {
 
 enum class Fate { kKept, kInternal, kUnmatched };
@@ -31,17 +31,17 @@ std::pair<Fate, std::pair<int, int>> mapEdge(const std::pair<int, int>& edge,
 
 }  // namespace
 
-SupportProbabilities mapSupportToObjects(const SupportGraph& graph,
-                                         const std::map<int, int>& segment_to_object,
-                                         SupportMappingReport* report) {
+reasoning::SupportProbabilities mapSupportToObjects(const reasoning::SupportGraph& graph,
+                                                    const std::map<int, int>& segment_to_object,
+                                                    SupportMappingReport* report) {
   for (const auto& [segment, object] : segment_to_object) {
     throwInputErrorUnless(object != kTableId, "segment " + std::to_string(segment) +
                                                   " is mapped to the table id");
   }
   SupportMappingReport r;
   std::map<std::pair<int, int>, int> sources;  // object pair -> distinct segment edges
-  SupportProbabilities p;
-  for (const SupportGraphEdge& e : graph.edges) {
+  reasoning::SupportProbabilities p;
+  for (const reasoning::SupportGraphEdge& e : graph.edges) {
     ++r.edges;
     const auto [fate, pair] = mapEdge({e.supporter, e.supported}, segment_to_object);
     if (fate == Fate::kInternal) ++r.internal_edges;
@@ -60,7 +60,7 @@ SupportProbabilities mapSupportToObjects(const SupportGraph& graph,
     for (std::size_t i = 0; i < graph.sample_edges.size(); ++i) {
       std::set<std::pair<int, int>> hit;
       for (std::uint32_t k : graph.sample_edges[i]) {
-        const SupportGraphEdge& e = graph.edges.at(k);
+        const reasoning::SupportGraphEdge& e = graph.edges.at(k);
         const auto [fate, pair] = mapEdge({e.supporter, e.supported}, segment_to_object);
         if (fate == Fate::kKept) hit.insert(pair);
       }
@@ -74,4 +74,4 @@ SupportProbabilities mapSupportToObjects(const SupportGraph& graph,
   return p;
 }
 
-}  // namespace cairn
+}  // namespace cairn::eval

@@ -6,7 +6,7 @@
 
 #include "cairn/core/scene.h"
 
-namespace cairn {
+namespace cairn::eval {
 
 void SupportScore::addPair(double p, bool truth) {
   ++pairs_;
@@ -65,7 +65,8 @@ nlohmann::json SupportScore::toJson() const {
           {"edges", truth_},          {"hypothesis_edges", hyp_}, {"tp", tp_}};
 }
 
-SceneScore scoreScene(const SceneSupportTruth& truth, const SupportProbabilities& hypothesis) {
+SceneScore scoreScene(const SceneSupportTruth& truth,
+                      const reasoning::SupportProbabilities& hypothesis) {
   SceneScore score;
   const std::set<std::pair<int, int>> edges(truth.support.begin(), truth.support.end());
   const std::set<int> objects(truth.objects.begin(), truth.objects.end());
@@ -88,4 +89,4 @@ SceneScore scoreScene(const SceneSupportTruth& truth, const SupportProbabilities
   return score;
 }
 
-}  // namespace cairn
+}  // namespace cairn::eval

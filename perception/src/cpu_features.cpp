@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <cstring>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 namespace {
 
 // 0: portable, 1: up to AVX, 2: up to AVX2.
@@ -29,4 +29,4 @@ bool cpuHasAvx2() {
   return avx2;
 }
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

@@ -5,9 +5,9 @@
 // its portable fallback, so the limit changes only speed; tests use it to compare the paths on
 // one machine. Read once, at the first call.
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 bool cpuHasAvx();
 bool cpuHasAvx2();
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

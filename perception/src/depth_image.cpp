@@ -7,7 +7,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 constexpr float kNoData = std::numeric_limits<float>::quiet_NaN();
@@ -181,4 +181,4 @@ int DepthImage::validPixels() const {
       std::count_if(depth_.begin(), depth_.end(), [](float d) { return std::isfinite(d); }));
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

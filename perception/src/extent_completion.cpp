@@ -11,7 +11,7 @@
 #include <Eigen/Geometry>
 #include <limits>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -722,4 +722,4 @@ std::vector<HiddenExtent> hiddenExtents(const Primitive& p,
   return hidden;
 }
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

@@ -21,7 +21,7 @@
 #include "cairn/perception/depth_image.h"
 #include "cairn/perception/hypothesis.h"
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 /// Options of the extent completion (snap_distance also bounds the contact of hidden faces, see
 /// HiddenExtent) (see FitterOptions for the meaning and defaults).
@@ -62,4 +62,4 @@ std::vector<HiddenExtent> hiddenExtents(const Primitive& primitive,
 /// unchanged.
 Primitive extendFace(const Primitive& primitive, const Eigen::Vector3d& direction_C, double amount);
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

@@ -8,7 +8,7 @@
 // Compiled with -fno-math-errno -fno-trapping-math (perception/CMakeLists.txt): square roots and
 // selects vectorize; no reassociation beyond the explicit lanes.
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 namespace {
 constexpr std::size_t kLanes = 8;
 }  // namespace
@@ -717,4 +717,4 @@ CAIRN_CLONES_AVX2 void sphereStepSums(const double* x, const double* y, const do
 }
 #undef CAIRN_SPHERE_STEP
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

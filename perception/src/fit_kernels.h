@@ -6,7 +6,7 @@
 
 #include <cstddef>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 /// Sums of the Kasa circle fit over the points (x, y) relative to (mx, my), d = p - m,
 /// s = |d|²: out = {Σdx², Σdx dy, Σdx, Σdy², Σdy, n, Σdx s, Σdy s, Σs}.
@@ -83,4 +83,4 @@ void axialCoordinates(const double* x, const double* y, const double* z, std::si
 void sphereStepSums(const double* x, const double* y, const double* z, std::size_t n, double cx,
                     double cy, double cz, double r, double out[14]);
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

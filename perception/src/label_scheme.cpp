@@ -1,7 +1,7 @@
 #include "cairn/core/error.h"
 #include "cairn/perception/point_cloud_scene.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 const char* toString(LabelScheme scheme) {
   switch (scheme) {
@@ -22,4 +22,4 @@ LabelScheme labelSchemeFromString(const std::string& name) {
   throw InputError("unknown label scheme '" + name + "' (expected mosd, plain or none)");
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -8,7 +8,7 @@
 #include "cairn/core/error.h"
 #include "cairn/perception/pcd_io.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 void lzfDecompressInto(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
                        std::size_t expected_size) {
@@ -134,4 +134,4 @@ std::vector<std::uint8_t> lzfDecompress(const std::uint8_t* data, std::size_t si
   return out;
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

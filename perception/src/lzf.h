@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace cairn {
+namespace cairn::perception {
 
 /// LZF encodes at most 264 output bytes in 3 input bytes, so no valid stream expands beyond 88x.
 inline constexpr std::uint64_t kMaxLzfRatio = 88;
@@ -15,4 +15,4 @@ inline constexpr std::uint64_t kMaxLzfRatio = 88;
 void lzfDecompressInto(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
                        std::size_t expected_size);
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -9,7 +9,7 @@
 #include "fit_kernels.h"
 #include "selection.h"
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 namespace {
 
 // The first n values of a buffer (the scratch buffers only grow: no refill of their tails).
@@ -717,4 +717,4 @@ std::optional<Sphere> fitSphere(const MinimalSample& s, const FitContext& ctx) {
   return sphere;
 }
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

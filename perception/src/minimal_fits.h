@@ -10,7 +10,7 @@
 
 #include "cairn/core/primitive.h"
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 /// A sample point with its unit normal (towards the camera, i.e. outwards).
 struct OrientedPoint {
@@ -89,4 +89,4 @@ inline constexpr std::size_t kMaxCylinderCandidates = 2;
 /// of range.
 std::optional<Sphere> fitSphere(const MinimalSample& sample, const FitContext& context);
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

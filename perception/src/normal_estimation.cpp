@@ -18,7 +18,7 @@
 #include <vector>
 #include <utility>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 namespace {
 
@@ -592,4 +592,4 @@ std::vector<PointNormal> estimateNormals(const std::vector<Eigen::Vector3f>& poi
   return radiusNormals(points, query, radius);
 }
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 /// A normal and its surface variation (PCL "curvature": λ0 / (λ0 + λ1 + λ2)).
 struct PointNormal {
@@ -23,4 +23,4 @@ std::vector<PointNormal> estimateNormals(const std::vector<Eigen::Vector3f>& poi
                                          const std::vector<int>& query, double radius,
                                          int neighbors);
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

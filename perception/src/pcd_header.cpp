@@ -11,7 +11,7 @@
 #include "cairn/perception/pcd_io.h"
 #include "pcd_tokens.h"
 
-namespace cairn::pcd {
+namespace cairn::perception::pcd {
 namespace {
 
 // The header's keyword lines as read (each once, in any order); the views point into `buffer`.
@@ -266,4 +266,4 @@ Header parseHeader(const std::string& path, std::istream& in, std::uint64_t file
   return header;
 }
 
-}  // namespace cairn::pcd
+}  // namespace cairn::perception::pcd

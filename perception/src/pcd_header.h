@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace cairn::pcd {
+namespace cairn::perception::pcd {
 
 // Limits on what a header may declare; all checked before anything is allocated.
 inline constexpr std::size_t kMaxHeaderBytes = 1 << 20;   // the header must end within 1 MiB
@@ -50,4 +50,4 @@ struct Header {
 /// kMaxPcdPoints points, or missing x / y / z.
 Header parseHeader(const std::string& path, std::istream& in, std::uint64_t file_size);
 
-}  // namespace cairn::pcd
+}  // namespace cairn::perception::pcd

@@ -20,7 +20,7 @@
 #include "pcd_header.h"
 #include "pcd_tokens.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 using pcd::DataKind;
@@ -593,4 +593,4 @@ void writePcd(const std::string& path, const PointCloud& cloud, PcdEncoding enco
   file.commit();
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -4,7 +4,7 @@
 #include <limits>
 #include <system_error>
 
-namespace cairn::pcd {
+namespace cairn::perception::pcd {
 
 std::vector<std::string_view> splitTokens(std::string_view line) {
   std::vector<std::string_view> tokens;
@@ -66,4 +66,4 @@ std::string quoted(std::string_view s) {
   return out + "'";
 }
 
-}  // namespace cairn::pcd
+}  // namespace cairn::perception::pcd

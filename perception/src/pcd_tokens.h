@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace cairn::pcd {
+namespace cairn::perception::pcd {
 
 /// The tokens of `line` separated by spaces, tabs or CRs.
 std::vector<std::string_view> splitTokens(std::string_view line);
@@ -23,4 +23,4 @@ std::optional<float> parseFloat(std::string_view token);
 /// At most 40 printable characters of `s` in single quotes, for messages.
 std::string quoted(std::string_view s);
 
-}  // namespace cairn::pcd
+}  // namespace cairn::perception::pcd

@@ -8,7 +8,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 // The size components (kept positive) of a state vector are its last ones, from this index on.
@@ -312,4 +312,4 @@ Primitive PrimitiveDistribution::drawFrom(PrimitiveType type, bool reach, Rng& r
   return Primitive::fromState(type, x);
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -21,14 +21,14 @@
 #include "primitive_scoring.h"
 #include "state_alignment.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
-using internal::ExtentOptions;
-using internal::FitContext;
-using internal::MinimalSample;
-using internal::OrientedPoint;
-using internal::ScoringPoints;
+using detail::ExtentOptions;
+using detail::FitContext;
+using detail::MinimalSample;
+using detail::OrientedPoint;
+using detail::ScoringPoints;
 
 // Relative weights below this are treated as zero (they cannot move mean or covariance).
 constexpr double kWeightCutoff = 1e-4;
@@ -115,10 +115,10 @@ void prepare(const ObjectPoints& object, const Table& table, const Eigen::Vector
   run->completion.assign(run->scoring.begin(), run->scoring.begin() + n_complete);
 
   const std::vector<int> pool = randomSubset(n, std::min(options.sample_pool, n), rng);
-  const std::vector<internal::PointNormal> normals =
-      internal::estimateNormals(finite, pool, options.normal_radius, options.normal_neighbors);
+  const std::vector<detail::PointNormal> normals =
+      detail::estimateNormals(finite, pool, options.normal_radius, options.normal_neighbors);
   std::vector<double> curvature;
-  for (const internal::PointNormal& pn : normals)
+  for (const detail::PointNormal& pn : normals)
     if (pn.valid) curvature.push_back(pn.curvature);
   if (curvature.size() < 3) {
     run->problem =
@@ -203,21 +203,20 @@ void iterate(const Table& table, const FitterOptions& options, Rng& rng, ObjectR
       while (i1 == i0) i1 = pick(rng);
       while (i2 == i0 || i2 == i1) i2 = pick(rng);
       const MinimalSample sample = {run->pool[i0], run->pool[i1], run->pool[i2]};
-      const internal::Degeneracy why = internal::sampleDegeneracy(sample, run->min_separation);
-      if (why != internal::Degeneracy::kNone) {
+      const detail::Degeneracy why = detail::sampleDegeneracy(sample, run->min_separation);
+      if (why != detail::Degeneracy::kNone) {
         ++run->degenerate[static_cast<int>(why)];
         // A one-face sample is still good for a box: use it when redraws are exhausted (an
         // object seen from one face only). Other degenerate samples are never used.
-        if (!last || why != internal::Degeneracy::kParallelNormals) {
+        if (!last || why != detail::Degeneracy::kParallelNormals) {
           ++run->redraws;
           continue;
         }
       }
       for (auto& f : fits) f.clear();
-      if (auto b = internal::fitBox(sample, run->context)) fits[0].emplace_back(*b);
-      for (const Cylinder& c : internal::fitCylinders(sample, run->context))
-        fits[1].emplace_back(c);
-      if (auto sp = internal::fitSphere(sample, run->context)) fits[2].emplace_back(*sp);
+      if (auto b = detail::fitBox(sample, run->context)) fits[0].emplace_back(*b);
+      for (const Cylinder& c : detail::fitCylinders(sample, run->context)) fits[1].emplace_back(c);
+      if (auto sp = detail::fitSphere(sample, run->context)) fits[2].emplace_back(*sp);
       any = !fits[0].empty() || !fits[1].empty() || !fits[2].empty();
       if (any || last) break;
       ++run->redraws;
@@ -229,9 +228,9 @@ void iterate(const Table& table, const FitterOptions& options, Rng& rng, ObjectR
       std::optional<Hypothesis> chosen;
       for (const Primitive& fit : fits[t]) {
         Hypothesis h;
-        h.primitive = internal::touchTable(fit, table, *run->depth, eo);
-        const internal::Score s =
-            internal::scorePrimitive(h.primitive, points, options.inlier_threshold);
+        h.primitive = detail::touchTable(fit, table, *run->depth, eo);
+        const detail::Score s =
+            detail::scorePrimitive(h.primitive, points, options.inlier_threshold);
         h.inliers = s.inliers;
         h.sse = s.sse;
         if (!chosen || h.sse < chosen->sse) chosen = std::move(h);
@@ -283,7 +282,7 @@ ObjectRun runObject(const ObjectPoints& object, const Table& table, const Eigen:
       for (int d = 1; d < 4; ++d) {
         if (run.degenerate[d] == 0) continue;
         m << sep << run.degenerate[d] << " "
-          << internal::toString(static_cast<internal::Degeneracy>(d));
+          << detail::toString(static_cast<detail::Degeneracy>(d));
         sep = ", ";
       }
       m << ")";
@@ -357,7 +356,7 @@ std::array<std::vector<Hypothesis>, kPrimitiveTypeCount> generateHypotheses(
   const ExtentOptions eo = extentOptions(options);
   for (auto& hyps : run.hypotheses)
     for (Hypothesis& h : hyps)
-      h.hidden = internal::hiddenExtents(h.primitive, run.completion, table, *run.depth, eo);
+      h.hidden = detail::hiddenExtents(h.primitive, run.completion, table, *run.depth, eo);
   if (wins) *wins = run.wins;
   return run.hypotheses;
 }
@@ -399,22 +398,22 @@ ObjectDistribution finishObject(const ObjectPoints& object, ObjectRun& run, cons
         if (w[j] < kWeightCutoff) continue;
         Hypothesis h = hyps[j];
         h.hidden =
-            internal::hiddenExtents(h.primitive, run.completion, table, *run.depth, eo, obstacles);
+            detail::hiddenExtents(h.primitive, run.completion, table, *run.depth, eo, obstacles);
         kept.push_back(std::move(h));
         kept_w.push_back(w[j]);
       }
       sum.weighted[t] = static_cast<int>(kept.size());
       const PrimitiveType type = static_cast<PrimitiveType>(t);
-      gaussians[t] = internal::weightedGaussian(type, kept, kept_w, run.up);
+      gaussians[t] = detail::weightedGaussian(type, kept, kept_w, run.up);
       const bool surfaces = std::any_of(kept.begin(), kept.end(), [](const Hypothesis& h) {
         return std::any_of(h.hidden.begin(), h.hidden.end(),
                            [](const HiddenExtent& e) { return e.surface; });
       });
-      if (surfaces) reach[t] = internal::weightedGaussian(type, kept, kept_w, run.up, true);
+      if (surfaces) reach[t] = detail::weightedGaussian(type, kept, kept_w, run.up, true);
     }
     result.distribution = PrimitiveDistribution(p, gaussians, reach);
     if (const Hypothesis* best = mostInliers(run)) {
-      result.best = internal::canonical(best->primitive, run.up);
+      result.best = detail::canonical(best->primitive, run.up);
     }
     result.fit = true;
   } else {
@@ -537,4 +536,4 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
   return result;
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

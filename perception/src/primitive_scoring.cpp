@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 // Distances are computed in single precision on coordinates relative to the points' centroid
 // (nothing is lost at table-top scales) in plain loops that GCC vectorizes (SSE2, and AVX2 where
@@ -187,4 +187,4 @@ Score scorePrimitive(const Primitive& primitive, const ScoringPoints& points, do
   return scoreSphere(*primitive.sphere(), points, tau);
 }
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

@@ -7,7 +7,7 @@
 
 #include "cairn/core/primitive.h"
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 /// The points a hypothesis is scored on, stored by coordinate (single precision, relative to
 /// their centroid `origin()`) for vectorized loops.
@@ -35,4 +35,4 @@ struct Score {
 /// the unsigned distance to the solid's surface (faces, side and caps).
 Score scorePrimitive(const Primitive& primitive, const ScoringPoints& points, double tau);
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

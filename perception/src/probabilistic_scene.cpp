@@ -9,7 +9,7 @@
 #include "cairn/core/limits.h"
 #include "cairn/core/json.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 std::string objectName(const nlohmann::json& o, std::size_t index) {
@@ -201,4 +201,4 @@ ProbabilisticScene probabilisticSceneFromJson(const nlohmann::json& j) {
   return s;
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

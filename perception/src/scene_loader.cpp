@@ -8,7 +8,7 @@
 #include "cairn/core/error.h"
 #include "cairn/perception/pcd_io.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 bool SceneLoadOptions::isValid(std::string* why) const {
   std::string table_why;
@@ -239,4 +239,4 @@ PointCloudScene loadScene(const std::string& pcd_path, const SceneLoadOptions& o
   return makeScene(readPcd(pcd_path), pcd_path, options, report);
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

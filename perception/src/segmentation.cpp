@@ -15,7 +15,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 const char* toString(SegmentationMethod method) {
   switch (method) {
@@ -258,4 +258,4 @@ PointCloudScene segmentScene(PointCloud cloud, std::string source,
   return scene;
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

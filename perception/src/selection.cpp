@@ -5,7 +5,7 @@
 
 #include "fit_kernels.h"
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 double kthSmallest(double* v, std::size_t n, std::size_t k) {
   auto select = [](double* u, std::size_t m, std::size_t rank) {
@@ -39,4 +39,4 @@ double kthSmallest(double* v, std::size_t n, std::size_t k) {
   return select(v, m, k - below);
 }
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

@@ -4,7 +4,7 @@
 
 #include <cstddef>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 /// The k-th smallest of v[0, n) (0-based, k < n): the value std::nth_element puts at v + k.
 /// Reorders v. The values must not be NaN (as for nth_element). From kBucketSelectMin values
@@ -17,4 +17,4 @@ double kthSmallest(double* v, std::size_t n, std::size_t k);
 /// Below this many values kthSmallest is nth_element itself.
 inline constexpr std::size_t kBucketSelectMin = 48;
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

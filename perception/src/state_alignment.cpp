@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 namespace {
 
 Eigen::Quaterniond negated(const Eigen::Quaterniond& q) {
@@ -190,4 +190,4 @@ TypeGaussian weightedGaussian(PrimitiveType type, const std::vector<Hypothesis>&
   return g;
 }
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

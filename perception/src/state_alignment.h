@@ -19,7 +19,7 @@
 #include "cairn/perception/hypothesis.h"
 #include "cairn/perception/primitive_distribution.h"
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 
 /// The 24 rotation matrices that map the coordinate axes onto themselves (signed permutation
 /// matrices with determinant +1).
@@ -53,4 +53,4 @@ TypeGaussian weightedGaussian(PrimitiveType type, const std::vector<Hypothesis>&
                               const std::vector<double>& weights, const Eigen::Vector3d& up,
                               bool reach_surfaces = false);
 
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

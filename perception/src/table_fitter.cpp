@@ -17,7 +17,7 @@
 #include "cairn/core/error.h"
 #include "cairn/core/random.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 bool TableFitOptions::isValid(std::string* why) const {
   auto bad = [&](const char* reason) {
@@ -218,4 +218,4 @@ Table fitTable(const std::vector<Eigen::Vector3f>& points_C,
   return fitTablePlane(points_C, object_points_C, options).table;
 }
 
-}  // namespace cairn
+}  // namespace cairn::perception

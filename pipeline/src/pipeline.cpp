@@ -38,37 +38,41 @@ double since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-PointCloudScene loadCloud(const std::string& pcd_path, const PipelineOptions& options,
-                          SceneLoadReport* report) {
+perception::PointCloudScene loadCloud(const std::string& pcd_path, const PipelineOptions& options,
+                                      perception::SceneLoadReport* report) {
   requireValid(options.load, "scene load");
-  return loadScene(pcd_path, options.load, report);
+  return perception::loadScene(pcd_path, options.load, report);
 }
 
-PointCloudScene sceneFromCloud(PointCloud cloud, std::string source, const PipelineOptions& options,
-                               SceneLoadReport* report) {
+perception::PointCloudScene sceneFromCloud(perception::PointCloud cloud, std::string source,
+                                           const PipelineOptions& options,
+                                           perception::SceneLoadReport* report) {
   requireValid(options.load, "scene load");
-  return makeScene(std::move(cloud), std::move(source), options.load, report);
+  return perception::makeScene(std::move(cloud), std::move(source), options.load, report);
 }
 
-ProbabilisticScene fit(const PointCloudScene& cloud, const PipelineOptions& options,
-                       FitSummary* summary,
-                       const std::function<void(const ObjectFitSummary&)>& on_object) {
+perception::ProbabilisticScene fit(
+    const perception::PointCloudScene& cloud, const PipelineOptions& options,
+    perception::FitSummary* summary,
+    const std::function<void(const perception::ObjectFitSummary&)>& on_object) {
   requireValid(options.fit, "fitter");
-  return fitScene(cloud, options.fit, summary, on_object);
+  return perception::fitScene(cloud, options.fit, summary, on_object);
 }
 
-SupportGraph graph(const ProbabilisticScene& scene, const PipelineOptions& options) {
+reasoning::SupportGraph graph(const perception::ProbabilisticScene& scene,
+                              const PipelineOptions& options) {
   requireValid(options.graph, "support graph");
-  return estimateSupportGraph(scene, options.graph);
+  return reasoning::estimateSupportGraph(scene, options.graph);
 }
 
-RemovalPlan plan(const SupportGraph& graph, const RemovalTask& task,
-                 const PipelineOptions& options) {
+reasoning::RemovalPlan plan(const reasoning::SupportGraph& graph,
+                            const reasoning::RemovalTask& task, const PipelineOptions& options) {
   requireValid(options.plan, "removal planner");
-  return planRemoval(graph, task, options.plan);
+  return reasoning::planRemoval(graph, task, options.plan);
 }
 
-planner::GraspSchedule schedule(const SupportGraph& graph, const RemovalPlan& plan,
+planner::GraspSchedule schedule(const reasoning::SupportGraph& graph,
+                                const reasoning::RemovalPlan& plan,
                                 const PipelineOptions& options) {
   requireValid(options.inflation, "uncertainty inflation");
   requireValid(options.schedule, "grasp planner");
@@ -76,18 +80,20 @@ planner::GraspSchedule schedule(const SupportGraph& graph, const RemovalPlan& pl
   return planner::scheduleGrasps(scene, plan, options.schedule);
 }
 
-ProbabilisticScene loadProbabilisticScene(const std::string& path, const PipelineOptions& options) {
+perception::ProbabilisticScene loadProbabilisticScene(const std::string& path,
+                                                      const PipelineOptions& options) {
   const std::string ext = extension(path);
   if (ext == ".json") {
     const nlohmann::json j = readJson(path);
     const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
     try {
-      if (format == SupportGraph::kFormat) return supportGraphFromJson(j).scene;
-      throwInputErrorUnless(format == ProbabilisticScene::kFormat,
-                            "neither a support graph (" + std::string(SupportGraph::kFormat) +
-                                ") nor a probabilistic scene (" + ProbabilisticScene::kFormat +
-                                ")");
-      return probabilisticSceneFromJson(j);
+      if (format == reasoning::SupportGraph::kFormat)
+        return reasoning::supportGraphFromJson(j).scene;
+      throwInputErrorUnless(
+          format == perception::ProbabilisticScene::kFormat,
+          "neither a support graph (" + std::string(reasoning::SupportGraph::kFormat) +
+              ") nor a probabilistic scene (" + perception::ProbabilisticScene::kFormat + ")");
+      return perception::probabilisticSceneFromJson(j);
     } catch (const InputError& e) {
       throw InputError(path + ": " + e.what());
     } catch (const nlohmann::json::exception& e) {
@@ -97,9 +103,9 @@ ProbabilisticScene loadProbabilisticScene(const std::string& path, const Pipelin
   throwInputErrorUnless(ext == ".pcd", path +
                                            ": expected a .pcd cloud, a support graph .json or a "
                                            "probabilistic scene .json");
-  ProbabilisticScene scene = fit(loadCloud(path, options), options);
+  perception::ProbabilisticScene scene = fit(loadCloud(path, options), options);
   std::string unfit;
-  for (const ObjectDistribution& o : scene.objects) {
+  for (const perception::ObjectDistribution& o : scene.objects) {
     if (o.fit) return scene;
     unfit += (unfit.empty() ? "" : "; ") + ("object " + std::to_string(o.id) + ": " + o.problem);
   }
@@ -107,20 +113,20 @@ ProbabilisticScene loadProbabilisticScene(const std::string& path, const Pipelin
                    (unfit.empty() ? "" : " (" + unfit + ")"));
 }
 
-SupportGraph loadSupportGraph(const std::string& path, const PipelineOptions& options) {
+reasoning::SupportGraph loadSupportGraph(const std::string& path, const PipelineOptions& options) {
   requireValid(options.graph, "support graph");
   if (extension(path) == ".json") {
     const nlohmann::json j = readJson(path);
     const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
-    if (format == SupportGraph::kFormat) {
+    if (format == reasoning::SupportGraph::kFormat) {
       try {
-        return supportGraphFromJson(j);
+        return reasoning::supportGraphFromJson(j);
       } catch (const InputError& e) {
         throw InputError(path + ": " + e.what());
       }
     }
   }
-  const ProbabilisticScene scene = loadProbabilisticScene(path, options);
+  const perception::ProbabilisticScene scene = loadProbabilisticScene(path, options);
   try {
     return graph(scene, options);
   } catch (const InputError& e) {
@@ -128,7 +134,7 @@ SupportGraph loadSupportGraph(const std::string& path, const PipelineOptions& op
   }
 }
 
-PipelineResult run(const std::string& pcd_path, const RemovalTask& task,
+PipelineResult run(const std::string& pcd_path, const reasoning::RemovalTask& task,
                    const PipelineOptions& options, Stage last) {
   PipelineResult r;
   auto start = std::chrono::steady_clock::now();

@@ -30,8 +30,8 @@ double incidence(const Eigen::Vector3f& p, std::int64_t pixel, std::int64_t widt
 
 /// Nearly the same pixels, and nearly all common pixels' depths within the noise bound (the
 /// Kinect's axial noise at the surface's incidence, from the previous points' neighbours).
-bool unchanged(const ObjectPoints& now, const ObjectPoints& before, std::int64_t width,
-               const ReperceptionOptions& o) {
+bool unchanged(const perception::ObjectPoints& now, const perception::ObjectPoints& before,
+               std::int64_t width, const ReperceptionOptions& o) {
   std::unordered_map<std::int64_t, Eigen::Vector3f> point_before;
   point_before.reserve(before.points.size());
   for (std::size_t i = 0; i < before.points.size(); ++i) {
@@ -45,7 +45,7 @@ bool unchanged(const ObjectPoints& now, const ObjectPoints& before, std::int64_t
     ++common;
     const double z0 = it->second.z(), z1 = now.points[i].z();
     const double theta = incidence(it->second, it->first, width, point_before);
-    const double bound = o.noise_sigmas * std::sqrt(2.0) * kinectAxialNoise(z0, theta) +
+    const double bound = o.noise_sigmas * std::sqrt(2.0) * perception::kinectAxialNoise(z0, theta) +
                          2.0 * o.quantization_k * z0 * z0;
     agree += std::abs(z1 - z0) <= bound ? 1 : 0;
   }
@@ -77,21 +77,23 @@ bool ReperceptionOptions::isValid(std::string* why) const {
   return true;
 }
 
-ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& previous_cloud,
-                         const ProbabilisticScene& previous, const PipelineOptions& options,
-                         const ReperceptionOptions& reuse, ReperceptionReport* report) {
+perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
+                                     const perception::PointCloudScene& previous_cloud,
+                                     const perception::ProbabilisticScene& previous,
+                                     const PipelineOptions& options,
+                                     const ReperceptionOptions& reuse, ReperceptionReport* report) {
   std::string why;
   if (!reuse.isValid(&why)) throw InputError("reperception options: " + why);
-  std::map<int, const ObjectPoints*> before;
-  for (const ObjectPoints& o : previous_cloud.objects) before[o.id] = &o;
-  std::map<int, const ObjectDistribution*> fitted;
-  for (const ObjectDistribution& o : previous.objects) fitted[o.id] = &o;
+  std::map<int, const perception::ObjectPoints*> before;
+  for (const perception::ObjectPoints& o : previous_cloud.objects) before[o.id] = &o;
+  std::map<int, const perception::ObjectDistribution*> fitted;
+  for (const perception::ObjectDistribution& o : previous.objects) fitted[o.id] = &o;
 
   const std::int64_t width = cloud.cloud.isOrganized() ? cloud.cloud.width : 0;
   const std::int64_t height = cloud.cloud.isOrganized() ? cloud.cloud.height : 0;
   // Objects whose own points did not change.
   std::map<int, bool> same;
-  for (const ObjectPoints& o : cloud.objects) {
+  for (const perception::ObjectPoints& o : cloud.objects) {
     const auto b = before.find(o.id);
     same[o.id] = b != before.end() && fitted.count(o.id) > 0 && unchanged(o, *b->second, width, reuse);
   }
@@ -99,15 +101,15 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
   std::vector<std::uint32_t> changed;  // integral image of the changed-pixel mask, (W+1) x (H+1)
   if (width > 0 && height > 0) {
     std::vector<std::uint8_t> mask(static_cast<std::size_t>(width * height), 0);
-    const auto mark = [&](const ObjectPoints& o) {
+    const auto mark = [&](const perception::ObjectPoints& o) {
       for (std::int64_t px : o.pixel) {
         if (px >= 0 && px < width * height) mask[static_cast<std::size_t>(px)] = 1;
       }
     };
-    for (const ObjectPoints& o : cloud.objects) {
+    for (const perception::ObjectPoints& o : cloud.objects) {
       if (!same[o.id]) mark(o);
     }
-    for (const ObjectPoints& o : previous_cloud.objects) {
+    for (const perception::ObjectPoints& o : previous_cloud.objects) {
       const auto it = same.find(o.id);
       if (it == same.end() || !it->second) mark(o);
     }
@@ -124,7 +126,7 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
   // Whether a changed pixel lies within the neighbourhood distance of one of o's pixels: its
   // hidden extents may have been bounded by what changed there (an obstacle taken away, space
   // seen free). Pixel radius from the Kinect's focal length (525 px at 640 wide) at o's depth.
-  const auto nearChange = [&](const ObjectPoints& o) {
+  const auto nearChange = [&](const perception::ObjectPoints& o) {
     if (changed.empty() || o.points.empty()) return false;
     double z = 0.0;
     for (const Eigen::Vector3f& p : o.points) z += p.z();
@@ -148,10 +150,11 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
     return false;
   };
   ReperceptionReport r;
-  PointCloudScene todo = cloud;  // the whole cloud (free space); only changed objects to fit
+  perception::PointCloudScene todo =
+      cloud;  // the whole cloud (free space); only changed objects to fit
   todo.objects.clear();
-  std::map<int, ObjectDistribution> result;
-  for (const ObjectPoints& o : cloud.objects) {
+  std::map<int, perception::ObjectDistribution> result;
+  for (const perception::ObjectPoints& o : cloud.objects) {
     if (same[o.id] && !nearChange(o)) {
       result[o.id] = *fitted.at(o.id);
       r.kept.push_back(o.id);
@@ -161,7 +164,7 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
     }
   }
   const auto start = std::chrono::steady_clock::now();
-  ProbabilisticScene out;
+  perception::ProbabilisticScene out;
   if (todo.objects.empty()) {
     out.source = cloud.source;
     out.table = cloud.table;
@@ -175,10 +178,10 @@ ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& pr
     }
     std::string why_fit;
     if (!options.fit.isValid(&why_fit)) throw InputError("fitter options: " + why_fit);
-    out = fitScene(todo, options.fit, nullptr, {}, kept_volumes);
+    out = perception::fitScene(todo, options.fit, nullptr, {}, kept_volumes);
   }
   r.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (ObjectDistribution& o : out.objects) result[o.id] = std::move(o);
+  for (perception::ObjectDistribution& o : out.objects) result[o.id] = std::move(o);
   out.objects.clear();
   for (auto& [id, o] : result) out.objects.push_back(std::move(o));
   if (report) *report = std::move(r);

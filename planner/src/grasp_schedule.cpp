@@ -151,7 +151,7 @@ json toJson(const GraspSchedule& s) {
                        {"expected_success", a.expected_success}});
   }
   json task = {{"kind", toString(s.task.kind)}};
-  if (s.task.kind == RemovalTask::Kind::kRetrieve) task["target"] = s.task.target;
+  if (s.task.kind == reasoning::RemovalTask::Kind::kRetrieve) task["target"] = s.task.target;
   return {{"format", GraspSchedule::kFormat},
           {"source", s.source},
           {"frame", "C"},
@@ -186,10 +186,10 @@ GraspSchedule graspScheduleFromJson(const json& j) {
     const json& t = j["task"];
     const std::string kind = text(field(t, "kind", what + ".task"), what + ".task.kind");
     if (kind == "clear") {
-      s.task = RemovalTask::clear();
+      s.task = reasoning::RemovalTask::clear();
     } else if (kind == "retrieve") {
-      s.task =
-          RemovalTask::retrieve(jsonObjectId(field(t, "target", what + ".task"), what + ".task.target"));
+      s.task = reasoning::RemovalTask::retrieve(
+          jsonObjectId(field(t, "target", what + ".task"), what + ".task.target"));
     } else {
       throw InputError(what + ".task.kind: unknown value \"" + kind + "\"");
     }

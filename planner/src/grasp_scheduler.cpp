@@ -42,7 +42,7 @@ int failureRank(PlanningFailure f) {
 
 class Scheduler {
  public:
-  Scheduler(const PlanningScene& scene, const RemovalPlan& plan,
+  Scheduler(const PlanningScene& scene, const reasoning::RemovalPlan& plan,
             const GraspSchedulerOptions& options, GraspSchedulerStats* stats)
       : scene_(scene), plan_(plan), o_(options), ctx_(scene, options, stats) {}
 
@@ -59,7 +59,7 @@ class Scheduler {
     out.held_at_end = plan_.held_at_end;
     out.complete = true;
     for (size_t k = 0; k < plan_.steps.size() && out.complete; ++k) {
-      const RemovalStep& step = plan_.steps[k];
+      const reasoning::RemovalStep& step = plan_.steps[k];
       const double expected = std::clamp(1.0 - step.risk, 0.0, 1.0);
       Outcome done = planStep(static_cast<int>(k), step, expected);
       if (!done.ok) {
@@ -70,7 +70,8 @@ class Scheduler {
       for (GraspAction& a : done.actions) out.actions.push_back(std::move(a));
       ++out.steps_planned;
       // Releases: braces the next step does not keep (after the last step: not held at end).
-      const RemovalStep* next = k + 1 < plan_.steps.size() ? &plan_.steps[k + 1] : nullptr;
+      const reasoning::RemovalStep* next =
+          k + 1 < plan_.steps.size() ? &plan_.steps[k + 1] : nullptr;
       for (int h = 0; h < kHandCount; ++h) {
         const int held = ctx_.state(static_cast<Hand>(h)).holding;
         if (held < 0) continue;
@@ -110,7 +111,7 @@ class Scheduler {
     return a;
   }
 
-  Outcome planStep(int k, const RemovalStep& step, double expected) {
+  Outcome planStep(int k, const reasoning::RemovalStep& step, double expected) {
     if (scene_.indexOf(step.remove) < 0) {
       return ctx_.failed(
           Hand::kLeft, step.remove, GraspActionKind::kGrasp, PlanningFailure::kNoCollisionFreeGrasp,
@@ -198,12 +199,12 @@ class Scheduler {
   }
 
   const PlanningScene& scene_;
-  const RemovalPlan& plan_;
+  const reasoning::RemovalPlan& plan_;
   const GraspSchedulerOptions& o_;
   ScheduleContext ctx_;
 };
 
-void validatePlan(const PlanningScene& scene, const RemovalPlan& plan) {
+void validatePlan(const PlanningScene& scene, const reasoning::RemovalPlan& plan) {
   throwInputErrorUnless(!plan.steps.empty(), "removal plan has no steps: nothing to schedule");
   std::vector<int> known = scene.objectIds();
   known.insert(known.end(), scene.unmodelled.begin(), scene.unmodelled.end());
@@ -218,7 +219,7 @@ void validatePlan(const PlanningScene& scene, const RemovalPlan& plan) {
   }
   std::vector<int> removed;
   for (size_t k = 0; k < plan.steps.size(); ++k) {
-    const RemovalStep& s = plan.steps[k];
+    const reasoning::RemovalStep& s = plan.steps[k];
     const std::string step = "removal plan step " + std::to_string(k) + ": ";
     throwInputErrorUnless(std::binary_search(known.begin(), known.end(), s.remove),
                           step + "object " + std::to_string(s.remove) + " is not in " + where +
@@ -266,7 +267,7 @@ bool GraspSchedulerOptions::isValid(std::string* why) const {
   return true;
 }
 
-GraspSchedule scheduleGrasps(const PlanningScene& scene, const RemovalPlan& plan,
+GraspSchedule scheduleGrasps(const PlanningScene& scene, const reasoning::RemovalPlan& plan,
                              const GraspSchedulerOptions& options, GraspSchedulerStats* stats) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("grasp scheduler options: " + why);

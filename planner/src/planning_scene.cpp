@@ -66,7 +66,7 @@ bool UncertaintyInflation::isValid(std::string* why) const {
   return true;
 }
 
-double positionInflation(const PrimitiveDistribution& distribution,
+double positionInflation(const perception::PrimitiveDistribution& distribution,
                          const UncertaintyInflation& options) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("uncertainty inflation: " + why);
@@ -84,7 +84,7 @@ double positionInflation(const PrimitiveDistribution& distribution,
   return std::min(options.max_inflation, options.sigma_multiplier * sigma + options.margin);
 }
 
-PlanningScene planningSceneFrom(const ProbabilisticScene& scene,
+PlanningScene planningSceneFrom(const perception::ProbabilisticScene& scene,
                                 const UncertaintyInflation& options) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("uncertainty inflation: " + why);
@@ -92,7 +92,7 @@ PlanningScene planningSceneFrom(const ProbabilisticScene& scene,
   out.source = scene.source;
   out.table = scene.table;
   out.gravity = scene.gravity;
-  for (const ObjectDistribution& o : scene.objects) {
+  for (const perception::ObjectDistribution& o : scene.objects) {
     if (!o.fit || o.distribution.empty()) {
       out.unmodelled.push_back(o.id);
       continue;

@@ -9,7 +9,7 @@
 #include "narrow_phase.h"
 #include "polygon2d.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using detail::ConvexBody;
@@ -284,4 +284,4 @@ std::vector<Contact> findContacts(const Scene& scene, const ContactOptions& opti
   return Detector(scene, options).run();
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

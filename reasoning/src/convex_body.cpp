@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 namespace {
 
 double sgn(double x) { return x >= 0.0 ? 1.0 : -1.0; }
@@ -253,4 +253,4 @@ void appendFeature(const ConvexBody& body, const Eigen::Vector3d& u, double wind
   }
 }
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

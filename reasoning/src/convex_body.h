@@ -11,7 +11,7 @@
 #include "cairn/core/primitive.h"
 #include "cairn/core/table.h"
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 
 /// One body: the table (a half-space below its plane, bounded laterally by its hull) or a
 /// box / cylinder / sphere.
@@ -113,4 +113,4 @@ struct FeatureTolerance {
 void appendFeature(const ConvexBody& body, const Eigen::Vector3d& u, double window,
                    const FeatureTolerance& tol, std::vector<Eigen::Vector3d>* out);
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

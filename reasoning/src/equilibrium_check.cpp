@@ -11,7 +11,7 @@
 #include "convex_body.h"
 #include "equilibrium_lp.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 // Per-thread work space of check(): one analysis per Monte Carlo sample asks several checks,
@@ -356,4 +356,4 @@ EquilibriumResult checkEquilibrium(const Scene& scene, const std::vector<Contact
   return EquilibriumCheck(scene, contacts, options).check(query);
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <unordered_map>
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace detail {
 namespace {
 
@@ -493,4 +493,4 @@ LpOutcome EquilibriumLp::solve(const EquilibriumData& m, const std::vector<int>&
 }
 
 }  // namespace detail
-}  // namespace cairn
+}  // namespace cairn::reasoning

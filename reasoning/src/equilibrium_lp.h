@@ -17,7 +17,7 @@
 #include "lp_certificate.h"
 #include "object_index.h"
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 
 // One contact: its points and the edges of its friction cone (unit force directions on
 // body_b), the same at every point. Built for every sampled scene, so it holds no storage of
@@ -122,4 +122,4 @@ class EquilibriumLp {
 // This thread's EquilibriumLp.
 EquilibriumLp& threadEquilibriumLp();
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

@@ -10,7 +10,7 @@
 #include "cairn/core/precondition.h"
 #include "cairn/core/parallel_for.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 struct EquilibriumModel::SampleData {
   std::unique_ptr<EquilibriumCheck> check;
@@ -261,4 +261,4 @@ std::unique_ptr<StabilityView> EquilibriumModel::view(ObjectMask group) const {
   return std::make_unique<EquilibriumView>(group & allObjects(), ids_, samples_, data_);
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

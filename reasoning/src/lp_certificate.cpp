@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 namespace {
 
 // The LU of a 6 x 6 basis (one object: most LPs) and its solves, with the arithmetic of
@@ -326,4 +326,4 @@ void basisOf(ClpSimplex& model, int rows, int cols, std::vector<int>* basis) {
   if (static_cast<int>(basis->size()) != rows) basis->clear();
 }
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

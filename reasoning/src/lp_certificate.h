@@ -28,7 +28,7 @@
 #include <ClpSimplex.hpp>
 #include <vector>
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 
 /// One component LP in CLP's column-major form (see the file comment).
 struct ComponentLp {
@@ -60,4 +60,4 @@ void certifyFromBasis(const ComponentLp& lp, const std::vector<int>& basis, doub
 /// if CLP's status arrays do not hold exactly `rows` basic variables.
 void basisOf(ClpSimplex& model, int rows, int cols, std::vector<int>* basis);
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

@@ -11,7 +11,7 @@
 #include <exception>
 #include <vector>
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 namespace {
 
 using Kind = ConvexBody::Kind;
@@ -344,4 +344,4 @@ Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refin
   return best;
 }
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

@@ -7,7 +7,7 @@
 
 #include "convex_body.h"
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 
 /// The best separating direction found and its separation.
 struct Separation {
@@ -30,4 +30,4 @@ Separation tableSeparation(const ConvexBody& table, const ConvexBody& b);
 Separation objectSeparation(const ConvexBody& a, const ConvexBody& b, bool refine = false,
                             double apart_at = std::numeric_limits<double>::infinity());
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

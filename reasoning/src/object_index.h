@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 
 class ObjectIndex {
  public:
@@ -39,4 +39,4 @@ class ObjectIndex {
   std::vector<std::pair<int, int>> entries_;  // (id, position), sorted by id after finish()
 };
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

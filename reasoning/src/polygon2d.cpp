@@ -5,7 +5,7 @@
 #include <limits>
 #include <utility>
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 namespace {
 
 double cross(const Point2& a, const Point2& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -330,4 +330,4 @@ double area(const Polygon2& poly) {
   return 0.5 * a;
 }
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

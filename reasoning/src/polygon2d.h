@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace cairn::detail {
+namespace cairn::reasoning::detail {
 
 using Point2 = Eigen::Vector2d;
 using Polygon2 = std::vector<Point2, Eigen::aligned_allocator<Point2>>;
@@ -40,4 +40,4 @@ double signedDistanceInside(const Polygon2& poly, const Point2& p);
 /// Area of a convex polygon (0 for points and segments).
 double area(const Polygon2& poly);
 
-}  // namespace cairn::detail
+}  // namespace cairn::reasoning::detail

@@ -8,7 +8,7 @@
 #include "cairn/core/json_read.h"
 #include "cairn/core/limits.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 double probability(const nlohmann::json& j, const std::string& what) {
@@ -183,4 +183,4 @@ RemovalPlan removalPlanFromJson(const nlohmann::json& j) {
   return plan;
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

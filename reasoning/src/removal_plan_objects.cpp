@@ -7,7 +7,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 std::string idList(const std::set<int>& ids) {
@@ -72,4 +72,4 @@ void checkPlanObjects(const RemovalPlan& plan, const std::vector<int>& objects) 
   }
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

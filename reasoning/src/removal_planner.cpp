@@ -13,7 +13,7 @@
 #include "cairn/core/scene.h"
 #include "cairn/reasoning/support_edge_model.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 int popcount(ObjectMask m) { return static_cast<int>(std::bitset<64>(m).count()); }
@@ -677,4 +677,4 @@ RemovalVerification verifyRemovalPlan(const RemovalPlan& plan, const StabilityMo
   return out;
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

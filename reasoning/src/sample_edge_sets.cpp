@@ -7,7 +7,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 void SampleEdgeSets::clear() {
   offsets_.clear();
@@ -114,4 +114,4 @@ void SampleEdgeSets::checkSamples(std::size_t samples, std::size_t edge_count) {
   }
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

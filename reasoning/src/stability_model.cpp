@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <bitset>
 
-namespace cairn {
+namespace cairn::reasoning {
 
 const std::uint64_t* InstabilityMap::row(int i) const {
   if (!(objects & objectBit(i))) return nullptr;
@@ -52,4 +52,4 @@ std::vector<ObjectMask> StabilityModel::independentGroups() const {
   return groups;
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

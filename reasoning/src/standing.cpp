@@ -4,7 +4,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 std::vector<int> objectsNotAtRest(const SupportRelation& relation) {
   std::vector<int> out;
@@ -20,4 +20,4 @@ std::vector<int> objectsNotAtRest(const SupportRelation& relation) {
 
 bool sceneStands(const SupportRelation& relation) { return objectsNotAtRest(relation).empty(); }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -5,7 +5,7 @@
 #include "cairn/core/error.h"
 #include "cairn/core/random.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 std::uint64_t objectRedrawSeed(std::uint64_t seed, int draw, int id, int attempt) {
   // Distinct from every draw's stream splitSeed(seed, d): two more levels of splitting.
@@ -14,7 +14,7 @@ std::uint64_t objectRedrawSeed(std::uint64_t seed, int draw, int id, int attempt
                    static_cast<std::uint64_t>(attempt));
 }
 
-Scene standingDraw(const ProbabilisticScene& scene, std::uint64_t seed, int draw,
+Scene standingDraw(const perception::ProbabilisticScene& scene, std::uint64_t seed, int draw,
                    const std::vector<ObjectRedraw>& redraws) {
   Rng rng(splitSeed(seed, static_cast<std::uint64_t>(draw)));
   Scene s = scene.sample(rng, true);
@@ -26,8 +26,8 @@ Scene standingDraw(const ProbabilisticScene& scene, std::uint64_t seed, int draw
     const int k = s.indexOf(r.object);  // s holds the fitted objects only
     throwInputErrorUnless(k >= 0, "standing draw: redrawn object " + std::to_string(r.object) +
                                       " is not a fitted object of the scene");
-    const ObjectDistribution* dist = nullptr;
-    for (const ObjectDistribution& o : scene.objects) {
+    const perception::ObjectDistribution* dist = nullptr;
+    for (const perception::ObjectDistribution& o : scene.objects) {
       if (o.fit && o.id == r.object) dist = &o;
     }
     throwInputErrorUnless(!done[k], "standing draw: object " + std::to_string(r.object) +
@@ -39,4 +39,4 @@ Scene standingDraw(const ProbabilisticScene& scene, std::uint64_t seed, int draw
   return s;
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -13,7 +13,7 @@
 #include "object_index.h"
 #include "polygon2d.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 class Analysis {
@@ -437,4 +437,4 @@ SupportRelation analyzeSupport(const Scene& scene, const SupportAnalysisOptions&
   return Analysis(scene, options).run();
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -10,7 +10,7 @@
 #include "cairn/core/scene.h"
 #include "cairn/reasoning/contact_detector.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 struct MaskPairHash {
@@ -305,4 +305,4 @@ std::unique_ptr<StabilityView> SupportEdgeModel::view(ObjectMask group) const {
   return std::make_unique<SupportEdgeView>(group & allObjects(), flat, base, n);
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

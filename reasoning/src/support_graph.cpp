@@ -14,7 +14,7 @@
 #include "cairn/core/precondition.h"
 #include "cairn/reasoning/standing.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 bool fail(std::string* why, const std::string& message) {
@@ -85,7 +85,7 @@ void recordSampleEdges(const std::vector<SampleOutcome>& outcomes, SupportGraph*
       outcomes.size(), [&](std::size_t i) -> const auto& { return outcomes[i].edges; }, graph);
 }
 
-void checkSceneFrame(const ProbabilisticScene& scene) {
+void checkSceneFrame(const perception::ProbabilisticScene& scene) {
   const std::string why = scene.table.problem();
   throwInputErrorUnless(why.empty(), "probabilistic scene table: " + why);
   throwInputErrorUnless(scene.gravity.allFinite() && scene.gravity.norm() > 1e-9,
@@ -276,7 +276,7 @@ std::vector<int> redrawBlock(const Scene& s, const std::vector<int>& failing,
 // The standing posterior's repair of draw d (support_graph.h): rounds of redrawing the objects
 // the condition covers that are not at rest and redrawBlock's, each round analysed, until
 // all are at rest or `rounds` are spent.
-void repairDraw(const ProbabilisticScene& scene, std::uint64_t seed,
+void repairDraw(const perception::ProbabilisticScene& scene, std::uint64_t seed,
                 const SupportAnalysisOptions& analysis, const std::vector<int>& left_out,
                 int rounds, int d, SampleOutcome* out) {
   std::vector<int> failing = conditionedNotAtRest(out->not_at_rest, left_out);
@@ -296,7 +296,7 @@ void repairDraw(const ProbabilisticScene& scene, std::uint64_t seed,
 
 }  // namespace
 
-SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
+SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
                                   const SupportGraphOptions& options) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("support graph options: " + why);
@@ -498,7 +498,7 @@ SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
   return graph;
 }
 
-SupportGraph deterministicSupportGraph(const ProbabilisticScene& scene,
+SupportGraph deterministicSupportGraph(const perception::ProbabilisticScene& scene,
                                        const SupportAnalysisOptions& options,
                                        SupportRelation* relation) {
   checkSceneFrame(scene);
@@ -520,4 +520,4 @@ SupportGraph deterministicSupportGraph(const ProbabilisticScene& scene,
   return graph;
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

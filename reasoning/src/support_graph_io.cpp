@@ -12,7 +12,7 @@
 #include "cairn/core/json_read.h"
 #include "cairn/core/limits.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 const nlohmann::json& field(const nlohmann::json& j, const char* name) {
@@ -155,10 +155,10 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j) {
     g.objects.push_back(id);
   }
   std::sort(g.objects.begin(), g.objects.end());
-  g.scene = probabilisticSceneFromJson(field(j, "scene"));
+  g.scene = perception::probabilisticSceneFromJson(field(j, "scene"));
   {
     std::set<int> fitted;
-    for (const ObjectDistribution& o : g.scene.objects) {
+    for (const perception::ObjectDistribution& o : g.scene.objects) {
       if (o.fit) fitted.insert(o.id);
     }
     throwInputErrorUnless(fitted == known, [&] {
@@ -313,4 +313,4 @@ std::string toDot(const SupportGraph& graph) {
   return out.str();
 }
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -44,17 +44,18 @@ bool CameraImageOptions::isValid(std::string* why) const {
   return true;
 }
 
-CameraImage cameraImageOf(const PointCloudScene& scene, const CameraImageOptions& options) {
+CameraImage cameraImageOf(const perception::PointCloudScene& scene,
+                          const CameraImageOptions& options) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("camera image options: " + why);
-  const PointCloud& cloud = scene.cloud;
+  const perception::PointCloud& cloud = scene.cloud;
   const bool colours = cloud.colors.size() == cloud.points.size();
   CameraImage image;
   // Pixel code of every object point, by the index into the cloud.
   std::unordered_map<std::int64_t, std::uint8_t> code_of_pixel;
   std::vector<std::pair<Eigen::Vector3f, std::uint8_t>> loose;  // unorganized: point and code
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
-    const ObjectPoints& o = scene.objects[k];
+    const perception::ObjectPoints& o = scene.objects[k];
     image.objects.push_back(o.id);
     const std::uint8_t code =
         static_cast<std::uint8_t>(std::min<std::size_t>(CameraImage::kFirstObject + k, 255));

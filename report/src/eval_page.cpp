@@ -24,9 +24,9 @@ constexpr int kBins = 10;
 constexpr int kThumbnailStep = 5;
 
 struct SceneEntry {
-  SceneSupportTruth truth;
+  eval::SceneSupportTruth truth;
   std::optional<CameraImage> thumbnail;
-  std::map<std::string, SupportProbabilities> hypotheses;
+  std::map<std::string, reasoning::SupportProbabilities> hypotheses;
 };
 
 // Predicted P against observed frequency, 10 equal-width bins (P = 1 in the last).
@@ -54,7 +54,7 @@ struct Reliability {
   }
 };
 
-json scoreJson(const SupportScore& s) {
+json scoreJson(const eval::SupportScore& s) {
   return {{"precision", rounded(s.precision(), 4)}, {"recall", rounded(s.recall(), 4)},
           {"f1", rounded(s.f1(), 4)},               {"brier", rounded(s.brier(), 4)},
           {"ece", rounded(s.ece(), 4)},             {"edges", s.truthEdges()},
@@ -82,7 +82,8 @@ EvalPage::EvalPage(std::vector<std::string> methods, std::string title)
 
 EvalPage::~EvalPage() = default;
 
-void EvalPage::addScene(const SceneSupportTruth& truth, const PointCloudScene* cloud) {
+void EvalPage::addScene(const eval::SceneSupportTruth& truth,
+                        const perception::PointCloudScene* cloud) {
   SceneEntry e;
   e.truth = truth;
   if (cloud) {
@@ -93,7 +94,8 @@ void EvalPage::addScene(const SceneSupportTruth& truth, const PointCloudScene* c
   d_->scenes.push_back(std::move(e));
 }
 
-void EvalPage::addResult(const std::string& method, const SupportProbabilities& hypothesis) {
+void EvalPage::addResult(const std::string& method,
+                         const reasoning::SupportProbabilities& hypothesis) {
   if (d_->scenes.empty()) throw std::logic_error("EvalPage::addResult before addScene");
   if (std::find(d_->methods.begin(), d_->methods.end(), method) == d_->methods.end()) {
     throw std::logic_error("EvalPage::addResult: unknown method " + method);
@@ -108,21 +110,21 @@ std::string EvalPage::html() const {
   const bool has_prob =
       std::find(d_->methods.begin(), d_->methods.end(), "prob") != d_->methods.end();
   const std::string primary = has_prob ? std::string("prob") : d_->methods.front();
-  std::map<std::string, SceneScore> totals;
-  std::map<std::string, std::map<std::string, SceneScore>> categories;
+  std::map<std::string, eval::SceneScore> totals;
+  std::map<std::string, std::map<std::string, eval::SceneScore>> categories;
   std::map<std::string, Reliability> reliability;
   json scenes = json::array();
   for (const SceneEntry& e : d_->scenes) {
-    const SceneSupportTruth& t = e.truth;
+    const eval::SceneSupportTruth& t = e.truth;
     const std::set<std::pair<int, int>> truth(t.support.begin(), t.support.end());
     json sj = {{"name", t.name}, {"category", t.category}, {"objects", t.objects},
                {"scores", json::object()}};
     for (const std::string& m : d_->methods) {
       const auto it = e.hypotheses.find(m);
-      const SupportProbabilities none;
-      const SupportProbabilities& p = it == e.hypotheses.end() ? none : it->second;
-      const SceneScore s = scoreScene(t, p);
-      for (SceneScore* sum : {&totals[m], &categories[m][t.category]}) {
+      const reasoning::SupportProbabilities none;
+      const reasoning::SupportProbabilities& p = it == e.hypotheses.end() ? none : it->second;
+      const eval::SceneScore s = eval::scoreScene(t, p);
+      for (eval::SceneScore* sum : {&totals[m], &categories[m][t.category]}) {
         sum->all.merge(s.all);
         sum->no_table.merge(s.no_table);
       }

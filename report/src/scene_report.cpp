@@ -24,7 +24,7 @@ json vec(const Eigen::Vector3d& v, int digits = 4) {
 
 // The spread of an object's most likely type: standard deviations of centre and sizes (m) and
 // the RMS orientation angle (degrees; small-angle: 2 |dq| for a box, |d axis| for a cylinder).
-json spreadJson(const TypeGaussian& g) {
+json spreadJson(const perception::TypeGaussian& g) {
   const Eigen::VectorXd sd = g.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   json s = {{"center", vec(sd.head<3>(), 5)}};
   constexpr double kDeg = 57.29577951308232;  // degrees per radian
@@ -44,14 +44,15 @@ json spreadJson(const TypeGaussian& g) {
   return s;
 }
 
-json objectJson(const ObjectDistribution& o, const SceneReportOptions& options, int* samples) {
+json objectJson(const perception::ObjectDistribution& o, const SceneReportOptions& options,
+                int* samples) {
   json j = {{"id", o.id}, {"points", o.point_count}, {"fit", o.fit}};
   if (!o.fit || o.distribution.empty()) {
     j["fit"] = false;
     j["problem"] = o.problem.empty() ? std::string("not fitted") : o.problem;
     return j;
   }
-  const PrimitiveDistribution& d = o.distribution;
+  const perception::PrimitiveDistribution& d = o.distribution;
   j["p"] = json::array();
   for (double p : d.probabilities()) j["p"].push_back(rounded(p, 4));
   const PrimitiveType type = d.mostLikelyType();
@@ -80,9 +81,9 @@ json cameraJson(const CameraImage& image) {
 
 // The cloud's table and object points, thinned to at most `max_points` (every k-th), as float32
 // positions and one pixel code per point (CameraImage's codes: kOther, kFirstObject + k).
-json cloud3dJson(const PointCloudScene& cloud, int max_points, int* drawn) {
+json cloud3dJson(const perception::PointCloudScene& cloud, int max_points, int* drawn) {
   std::size_t total = cloud.table_points.size();
-  for (const ObjectPoints& o : cloud.objects) total += o.points.size();
+  for (const perception::ObjectPoints& o : cloud.objects) total += o.points.size();
   const std::size_t stride =
       max_points <= 0 ? 0 : std::max<std::size_t>(1, (total + max_points - 1) / max_points);
   std::vector<float> xyz;
@@ -102,7 +103,7 @@ json cloud3dJson(const PointCloudScene& cloud, int max_points, int* drawn) {
   }
   *drawn = static_cast<int>(code.size());
   json objects = json::array();
-  for (const ObjectPoints& o : cloud.objects) objects.push_back(o.id);
+  for (const perception::ObjectPoints& o : cloud.objects) objects.push_back(o.id);
   return {{"count", code.size()},
           {"objects", objects},
           {"xyz", base64Floats(xyz)},
@@ -118,9 +119,9 @@ void requireObject(const std::set<int>& objects, int id, const std::string& wher
 json stepsJson(const SceneReportInput& input, const std::set<int>& objects, int* actions) {
   json steps = json::array();
   if (!input.plan) return steps;
-  const RemovalPlan& plan = *input.plan;
+  const reasoning::RemovalPlan& plan = *input.plan;
   for (std::size_t k = 0; k < plan.steps.size(); ++k) {
-    const RemovalStep& s = plan.steps[k];
+    const reasoning::RemovalStep& s = plan.steps[k];
     const std::string where = "removal plan step " + std::to_string(k + 1);
     requireObject(objects, s.remove, where);
     for (int b : s.brace) requireObject(objects, b, where);
@@ -185,19 +186,19 @@ std::string buildSceneReport(const SceneReportInput& input, const SceneReportOpt
   throwInputErrorUnless(!input.schedule || input.plan,
                         "report: a grasp schedule needs the removal plan it carries out");
   const std::string three = readThreeJs(options.three_js_path);
-  const SupportGraph& graph = input.graph;
-  const ProbabilisticScene& scene = graph.scene;
+  const reasoning::SupportGraph& graph = input.graph;
+  const perception::ProbabilisticScene& scene = graph.scene;
   SceneReportSummary counts;
 
   std::set<int> fitted;
   json objects = json::array();
-  for (const ObjectDistribution& o : scene.objects) {
+  for (const perception::ObjectDistribution& o : scene.objects) {
     objects.push_back(objectJson(o, options, &counts.samples));
     if (objects.back()["fit"].get<bool>()) fitted.insert(o.id);
   }
   counts.objects = static_cast<int>(fitted.size());
   json edges = json::array();
-  for (const SupportGraphEdge& e : graph.edges) {
+  for (const reasoning::SupportGraphEdge& e : graph.edges) {
     edges.push_back({{"a", e.supporter}, {"b", e.supported}, {"p", rounded(e.probability, 4)},
                      {"count", e.count}});
   }
@@ -214,8 +215,8 @@ std::string buildSceneReport(const SceneReportInput& input, const SceneReportOpt
                  {"failed_samples", graph.failed_samples},
                  {"version", input.version}};
   if (input.plan) {
-    const RemovalPlan& p = *input.plan;
-    header["plan"] = {{"task", p.task.kind == RemovalTask::Kind::kClear
+    const reasoning::RemovalPlan& p = *input.plan;
+    header["plan"] = {{"task", p.task.kind == reasoning::RemovalTask::Kind::kClear
                                    ? std::string("clear the table")
                                    : "retrieve object " + std::to_string(p.task.target)},
                       {"model", p.model},

@@ -102,8 +102,9 @@ std::uint32_t objectColor(int id) {
   return kPalette[static_cast<std::size_t>(index)];
 }
 
-PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
-                       const CameraIntrinsics& intrinsics, const RenderOptions& options, Rng& rng) {
+perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
+                                   const CameraIntrinsics& intrinsics, const RenderOptions& options,
+                                   Rng& rng) {
   std::string why;
   if (!intrinsics.isValid(&why)) throw InputError("renderScene: " + why);
   if (!options.isValid(&why)) throw InputError("renderScene: " + why);
@@ -130,7 +131,7 @@ PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
     rects.push_back(imageBounds(object.primitive, intrinsics));
   }
 
-  PointCloud cloud;
+  perception::PointCloud cloud;
   cloud.width = static_cast<std::uint32_t>(intrinsics.width);
   cloud.height = static_cast<std::uint32_t>(intrinsics.height);
   const std::size_t n = static_cast<std::size_t>(intrinsics.width) * intrinsics.height;
@@ -176,8 +177,9 @@ PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
   return cloud;
 }
 
-PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
-                       const CameraIntrinsics& intrinsics, const RenderOptions& options) {
+perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
+                                   const CameraIntrinsics& intrinsics,
+                                   const RenderOptions& options) {
   Rng rng(options.seed);
   return renderScene(scene_W, X_WC, intrinsics, options, rng);
 }

@@ -31,21 +31,21 @@ class EvalCommandTest : public testing::CliTest {
 
 
   // A one-scene dataset DIR/NAME.pcd with DIR/support.json naming `objects` (no edges).
-  void writeDataset(const std::string& dir, const PointCloud& cloud,
+  void writeDataset(const std::string& dir, const perception::PointCloud& cloud,
                     const std::vector<int>& objects) const {
     fs::create_directories(root_ / dir);
-    writePcd((root_ / dir / "scene.pcd").string(), cloud, PcdEncoding::kBinary);
+    perception::writePcd((root_ / dir / "scene.pcd").string(), cloud,
+                         perception::PcdEncoding::kBinary);
     const nlohmann::json gt = {
         {"format", "support-ground-truth/1"},
         {"scenes", {{"scene", {{"category", "test"}, {"objects", objects}, {"support",
                                                                            nlohmann::json::array()}}}}}};
     std::ofstream(root_ / dir / "support.json") << gt.dump();
   }
-
 };
 
 // A table seen from about 1 m, with the objects `builder` holds.
-PointCloud render(const synthetic::SceneBuilder& builder) {
+perception::PointCloud render(const synthetic::SceneBuilder& builder) {
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(-0.7, 0.1, 0.75), Eigen::Vector3d(0.0, 0.0, 0.05));
   synthetic::RenderOptions options;
@@ -137,7 +137,7 @@ TEST_F(EvalCommandTest, NoTableOrNothingAboveItExitsTwoWithAClearMessage) {
   EXPECT_NE(err().find("no object above the table"), std::string::npos) << err();
 
   // No table at all: a few scattered points, labelled as an object.
-  PointCloud scatter;
+  perception::PointCloud scatter;
   std::mt19937 rng(2);
   std::uniform_real_distribution<float> u(-0.5f, 0.5f);
   for (int i = 0; i < 300; ++i) {

@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 using testing::readFile;
 
 // A box, an upright cylinder and a sphere on a table, rendered as a Kinect would see them.
-PointCloud renderedScene() {
+perception::PointCloud renderedScene() {
   synthetic::SceneBuilder b;
   b.addBoxOnTable({0.1, 0.08, 0.12}, -0.15, 0.0, 0.3);
   b.addUprightCylinderOnTable(0.035, 0.12, 0.0, 0.05);
@@ -46,8 +46,10 @@ class FitAnalyzeCommandTest : public testing::CliTest {
     CliTest::SetUp();
     if (IsSkipped()) return;
     cloud_ = renderedScene();
-    writePcd((root_ / "scene.pcd").string(), cloud_, PcdEncoding::kBinaryCompressed);
-    writePcd((root_ / "scene_binary.pcd").string(), cloud_, PcdEncoding::kBinary);
+    perception::writePcd((root_ / "scene.pcd").string(), cloud_,
+                         perception::PcdEncoding::kBinaryCompressed);
+    perception::writePcd((root_ / "scene_binary.pcd").string(), cloud_,
+                         perception::PcdEncoding::kBinary);
   }
 
 
@@ -61,7 +63,7 @@ class FitAnalyzeCommandTest : public testing::CliTest {
     EXPECT_EQ(err().find("internal error"), std::string::npos) << err();
   }
 
-  PointCloud cloud_;
+  perception::PointCloud cloud_;
 };
 
 TEST_F(FitAnalyzeCommandTest, FitPrintsTheTableAndWritesTheProbabilisticScene) {
@@ -74,8 +76,8 @@ TEST_F(FitAnalyzeCommandTest, FitPrintsTheTableAndWritesTheProbabilisticScene) {
   }
   EXPECT_NE(out().find(" cm"), std::string::npos) << out();
   const nlohmann::json j = nlohmann::json::parse(readFile(root_ / "fit.json"));
-  EXPECT_EQ(j["format"], ProbabilisticScene::kFormat);
-  const ProbabilisticScene back = probabilisticSceneFromJson(j);
+  EXPECT_EQ(j["format"], perception::ProbabilisticScene::kFormat);
+  const perception::ProbabilisticScene back = perception::probabilisticSceneFromJson(j);
   ASSERT_EQ(back.objects.size(), 3u);
   for (const auto& o : back.objects) {
     EXPECT_TRUE(o.fit) << o.id;
@@ -85,8 +87,8 @@ TEST_F(FitAnalyzeCommandTest, FitPrintsTheTableAndWritesTheProbabilisticScene) {
   ASSERT_EQ(run("fit " + path("scene_binary.pcd") + " --iterations 150 --seed 4 --json " +
                 path("fit2.json")),
             0);
-  ProbabilisticScene again =
-      probabilisticSceneFromJson(nlohmann::json::parse(readFile(root_ / "fit2.json")));
+  perception::ProbabilisticScene again =
+      perception::probabilisticSceneFromJson(nlohmann::json::parse(readFile(root_ / "fit2.json")));
   EXPECT_NE(again.source, back.source);  // the file names differ, nothing else
   again.source = back.source;
   EXPECT_EQ(toJson(again).dump(), toJson(back).dump());
@@ -119,9 +121,9 @@ TEST_F(FitAnalyzeCommandTest, VectorAndPortableKernelsGiveTheSameFit) {
     const int rc = run("fit " + path("scene.pcd") + " --iterations 150 --json " + path("simd.json"));
     ::unsetenv("CAIRN_SIMD");
     ASSERT_EQ(rc, 0) << err();
-    const std::string fit =
-        toJson(probabilisticSceneFromJson(nlohmann::json::parse(readFile(root_ / "simd.json"))))
-            .dump();
+    const std::string fit = toJson(perception::probabilisticSceneFromJson(
+                                       nlohmann::json::parse(readFile(root_ / "simd.json"))))
+                                .dump();
     if (reference.empty()) {
       reference = fit;
     } else {
@@ -148,24 +150,24 @@ TEST_F(FitAnalyzeCommandTest, UnusablePcdFilesExitTwoNamingTheFileAndTheProblem)
   writeText("huge.pcd", header + "WIDTH 100000\nHEIGHT 100000\nPOINTS 10000000000\nDATA "
                                  "binary\nabcd");
   writeText("garbage.pcd", std::string(200, '\x07'));
-  PointCloud no_labels = cloud_;
+  perception::PointCloud no_labels = cloud_;
   no_labels.labels.clear();
-  writePcd(file("no_label.pcd"), no_labels, PcdEncoding::kBinary);
+  perception::writePcd(file("no_label.pcd"), no_labels, perception::PcdEncoding::kBinary);
   // No table: every table point (labels 1-9) relabelled as no data.
-  PointCloud no_table = cloud_;
+  perception::PointCloud no_table = cloud_;
   for (auto& l : no_table.labels) {
     if (l < 10) l = 0;
   }
-  writePcd(file("no_table.pcd"), no_table, PcdEncoding::kBinary);
+  perception::writePcd(file("no_table.pcd"), no_table, perception::PcdEncoding::kBinary);
   // Only one object and it has 5 points: nothing can be fitted.
-  PointCloud tiny = cloud_;
+  perception::PointCloud tiny = cloud_;
   int kept = 0;
   for (std::size_t i = 0; i < tiny.labels.size(); ++i) {
     if (tiny.labels[i] >= 20 && (tiny.labels[i] != 20 || ++kept > 5)) {
       tiny.labels[i] = 0;
     }
   }
-  writePcd(file("tiny_only.pcd"), tiny, PcdEncoding::kBinary);
+  perception::writePcd(file("tiny_only.pcd"), tiny, perception::PcdEncoding::kBinary);
 
   for (const std::string command : {"fit", "analyze --method steq -m 5", "plan -m 5"}) {
     expectUnusable(command, "missing.pcd", "no such file");
@@ -184,7 +186,7 @@ TEST_F(FitAnalyzeCommandTest, UnusablePcdFilesExitTwoNamingTheFileAndTheProblem)
 }
 
 TEST_F(FitAnalyzeCommandTest, OneTinySegmentIsUnfitAndTheOthersGoOn) {
-  PointCloud with_tiny = cloud_;
+  perception::PointCloud with_tiny = cloud_;
   int added = 0;
   for (std::size_t i = 0; i < with_tiny.labels.size() && added < 5; ++i) {
     if (with_tiny.labels[i] == 0 && std::isfinite(with_tiny.points[i].x())) {
@@ -196,13 +198,13 @@ TEST_F(FitAnalyzeCommandTest, OneTinySegmentIsUnfitAndTheOthersGoOn) {
     }
   }
   ASSERT_EQ(added, 5);
-  writePcd(file("with_tiny.pcd"), with_tiny, PcdEncoding::kBinary);
+  perception::writePcd(file("with_tiny.pcd"), with_tiny, perception::PcdEncoding::kBinary);
   ASSERT_EQ(run("fit " + path("with_tiny.pcd") + " --iterations 100 --json " + path("fit.json")),
             0)
       << err();
   EXPECT_NE(out().find("unfit"), std::string::npos) << out();
-  const ProbabilisticScene back =
-      probabilisticSceneFromJson(nlohmann::json::parse(readFile(root_ / "fit.json")));
+  const perception::ProbabilisticScene back =
+      perception::probabilisticSceneFromJson(nlohmann::json::parse(readFile(root_ / "fit.json")));
   ASSERT_EQ(back.objects.size(), 4u);
   int fitted = 0;
   for (const auto& o : back.objects) {

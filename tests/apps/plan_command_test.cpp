@@ -29,22 +29,22 @@ class PlanCommandTest : public testing::CliTest {
     if (IsSkipped()) return;
     // The Fig. 5 scene as a probabilistic scene, its support graph with and without samples.
     fig_ = testing::fig5();
-    const ProbabilisticScene scene = testing::nearlyCertain(fig_.scene, 1e-4);
-    SupportGraphOptions options;
+    const perception::ProbabilisticScene scene = testing::nearlyCertain(fig_.scene, 1e-4);
+    reasoning::SupportGraphOptions options;
     options.samples = 30;
     options.seed = 3;
-    const SupportGraph graph = estimateSupportGraph(scene, options);
+    const reasoning::SupportGraph graph = reasoning::estimateSupportGraph(scene, options);
     write("graph.json", toJson(graph, /*include_samples=*/true));
     write("graph_no_samples.json", toJson(graph, false));
     write("scene.json", toJson(scene));
-    ProbabilisticScene empty = scene;
+    perception::ProbabilisticScene empty = scene;
     empty.objects.clear();
     write("empty.json", toJson(empty));
   }
 
   int run(const std::string& args) { return CliTest::run("plan " + args); }
-  RemovalPlan plan(const std::string& name) const {
-    return removalPlanFromJson(nlohmann::json::parse(readFile(root_ / name)));
+  reasoning::RemovalPlan plan(const std::string& name) const {
+    return reasoning::removalPlanFromJson(nlohmann::json::parse(readFile(root_ / name)));
   }
 
   testing::Fig5 fig_;
@@ -55,7 +55,7 @@ TEST_F(PlanCommandTest, RetrievingTheCanBracesTheBoard) {
                 path("plan.json")),
             0)
       << err();
-  const RemovalPlan p = plan("plan.json");
+  const reasoning::RemovalPlan p = plan("plan.json");
   ASSERT_EQ(p.steps.size(), 1u);
   EXPECT_EQ(p.steps[0].remove, fig_.can);
   EXPECT_EQ(p.steps[0].brace, std::vector<int>{fig_.board});
@@ -70,7 +70,7 @@ TEST_F(PlanCommandTest, OneHandCannotDoItSafely) {
                 " --json " + path("plan.json")),
             1)
       << err();
-  const RemovalPlan p = plan("plan.json");
+  const reasoning::RemovalPlan p = plan("plan.json");
   EXPECT_FALSE(p.complete);
   ASSERT_FALSE(p.steps.empty());
   EXPECT_FALSE(p.steps.back().safe);
@@ -82,7 +82,7 @@ TEST_F(PlanCommandTest, ClearFromAProbabilisticSceneWithTheEquilibriumModelVerif
                 path("plan.json")),
             0)
       << err() << out();
-  const RemovalPlan p = plan("plan.json");
+  const reasoning::RemovalPlan p = plan("plan.json");
   EXPECT_TRUE(p.complete);
   EXPECT_EQ(p.steps.size(), 3u);
   EXPECT_EQ(p.model, "equilibrium");
@@ -109,7 +109,7 @@ TEST_F(PlanCommandTest, BadInputExitsTwoWithAClearMessage) {
 TEST_F(PlanCommandTest, RawCloudIsSegmentedThenPlanned) {
   const std::string pcd = std::string(CAIRN_SOURCE_DIR) + "/examples/scene.pcd";
   ASSERT_EQ(run("'" + pcd + "' --labels none -m 50 --json " + path("raw.json")), 0) << err();
-  const RemovalPlan p = plan("raw.json");
+  const reasoning::RemovalPlan p = plan("raw.json");
   EXPECT_TRUE(p.complete);
   EXPECT_GE(p.steps.size(), 3u);  // at least the separated objects
   EXPECT_EQ(run("'" + pcd + "' --labels bogus"), 2);

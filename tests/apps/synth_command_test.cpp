@@ -70,16 +70,16 @@ TEST_F(SynthCommandTest, WritesReadableFilesAndIsReproducible) {
   EXPECT_NE(readFile(a / "synth000.pcd"), readFile(c / "synth000.pcd"));
 
   // The ground truth reads with the mOSD reader; the clouds' labels name exactly its objects.
-  const SupportGroundTruth truth =
-      supportGroundTruthFromJson(nlohmann::json::parse(readFile(a / "support.json")));
-  const SupportGroundTruth closure =
-      supportGroundTruthFromJson(nlohmann::json::parse(readFile(a / "support_transitive.json")));
+  const eval::SupportGroundTruth truth =
+      eval::supportGroundTruthFromJson(nlohmann::json::parse(readFile(a / "support.json")));
+  const eval::SupportGroundTruth closure = eval::supportGroundTruthFromJson(
+      nlohmann::json::parse(readFile(a / "support_transitive.json")));
   ASSERT_EQ(truth.scenes.size(), 2u);
   for (const auto& [name, scene] : truth.scenes) {
     EXPECT_GE(scene.objects.size(), 2u);
     EXPECT_LE(scene.objects.size(), 4u);
     EXPECT_GE(closure.scenes.at(name).support.size(), scene.support.size());
-    const PointCloud cloud = readPcd((a / (name + ".pcd")).string());
+    const perception::PointCloud cloud = perception::readPcd((a / (name + ".pcd")).string());
     EXPECT_EQ(cloud.width, 640u);
     EXPECT_EQ(cloud.height, 480u);
     std::set<int> labelled;

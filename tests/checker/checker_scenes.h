@@ -23,12 +23,12 @@ namespace cairn::checker::testing {
 inline constexpr double kSigma = 0.001;
 
 /// A stack: a flat box (2) with a smaller box (3) on top, and a can (4) beside them.
-inline ProbabilisticScene stackScene() {
+inline perception::ProbabilisticScene stackScene() {
   synthetic::SceneBuilder b;
   const int base = b.addBoxOnTable({0.16, 0.07, 0.05}, -0.30, 0.0);
   b.addBoxOn(base, {0.06, 0.06, 0.06}, 0.0, 0.0, 0.2);
   b.addUprightCylinderOnTable(0.035, 0.11, -0.15, 0.20);
-  ProbabilisticScene ps = cairn::testing::nearlyCertain(b.scene(), kSigma);
+  perception::ProbabilisticScene ps = cairn::testing::nearlyCertain(b.scene(), kSigma);
   ps.source = "stack";
   return ps;
 }
@@ -36,7 +36,7 @@ inline ProbabilisticScene stackScene() {
 /// The paper's Fig. 5 within the robot's reach: a support box (2), a board (3) whose centre of
 /// mass overhangs the support, a can (4) standing on the board's supported end.
 struct BraceScene {
-  ProbabilisticScene scene;
+  perception::ProbabilisticScene scene;
   int support = 2, board = 3, can = 4;
 };
 inline BraceScene braceScene() {
@@ -50,17 +50,19 @@ inline BraceScene braceScene() {
   return f;
 }
 
-inline RemovalStep removalStep(int remove, std::vector<int> brace = {}) {
-  RemovalStep s;
+inline reasoning::RemovalStep removalStep(int remove, std::vector<int> brace = {}) {
+  reasoning::RemovalStep s;
   s.remove = remove;
   s.brace = std::move(brace);
   return s;
 }
 
 /// A hand-written removal plan for `scene`.
-inline RemovalPlan plan(const ProbabilisticScene& scene, RemovalTask task,
-                        std::vector<RemovalStep> steps, std::vector<int> held_at_end = {}) {
-  RemovalPlan p;
+inline reasoning::RemovalPlan plan(const perception::ProbabilisticScene& scene,
+                                   reasoning::RemovalTask task,
+                                   std::vector<reasoning::RemovalStep> steps,
+                                   std::vector<int> held_at_end = {}) {
+  reasoning::RemovalPlan p;
   p.task = task;
   for (const auto& o : scene.objects) p.objects.push_back(o.id);
   p.steps = std::move(steps);
@@ -70,22 +72,23 @@ inline RemovalPlan plan(const ProbabilisticScene& scene, RemovalTask task,
 }
 
 /// The grasp planner's schedule of `plan` on `scene` (fixed seed).
-inline planner::GraspSchedule schedule(const ProbabilisticScene& scene, const RemovalPlan& plan) {
+inline planner::GraspSchedule schedule(const perception::ProbabilisticScene& scene,
+                                       const reasoning::RemovalPlan& plan) {
   planner::GraspSchedulerOptions o;
   o.seed = 7;
   return planner::scheduleGrasps(planner::planningSceneFrom(scene), plan, o);
 }
 
 /// The safe schedule of the stack: top (3), bottom (2), can (4).
-inline planner::GraspSchedule stackSchedule(const ProbabilisticScene& scene) {
-  return schedule(scene, plan(scene, RemovalTask::clear(),
+inline planner::GraspSchedule stackSchedule(const perception::ProbabilisticScene& scene) {
+  return schedule(scene, plan(scene, reasoning::RemovalTask::clear(),
                               {removalStep(3), removalStep(2), removalStep(4)}));
 }
 
 /// The safe schedule of the brace scene: retrieve the can while the other hand braces the board,
 /// which stays held at the end.
 inline planner::GraspSchedule braceSchedule(const BraceScene& f) {
-  return schedule(f.scene, plan(f.scene, RemovalTask::retrieve(f.can),
+  return schedule(f.scene, plan(f.scene, reasoning::RemovalTask::retrieve(f.can),
                                 {removalStep(f.can, {f.board})}, {f.board}));
 }
 

@@ -35,7 +35,7 @@ PlanCheckOptions physicsOptions(int samples) {
 }
 
 TEST(PlanChecker, SafeStackSchedulePasses) {
-  const ProbabilisticScene scene = testing::stackScene();
+  const perception::ProbabilisticScene scene = testing::stackScene();
   const GraspSchedule s = testing::stackSchedule(scene);
   ASSERT_TRUE(s.complete);
   const PlanCheckReport r = checkPlan(scene, s, fastOptions());
@@ -63,7 +63,7 @@ TEST(PlanChecker, SafeStackSchedulePasses) {
 }
 
 TEST(PlanChecker, BottomBeforeTopFailsAtThatStep) {
-  const ProbabilisticScene scene = testing::stackScene();
+  const perception::ProbabilisticScene scene = testing::stackScene();
   const GraspSchedule swapped = testing::swapSteps(testing::stackSchedule(scene), 0, 1);
   const PlanCheckReport r = checkPlan(scene, swapped, fastOptions());
   SCOPED_TRACE(r.text());
@@ -85,7 +85,7 @@ TEST(PlanChecker, BottomBeforeTopFailsAtThatStep) {
 TEST(PlanChecker, SwappedStackAlsoCollidesWhenTheBottomIsLiftedFirst) {
   // Dense re-check alone: lifting the bottom box drags it through the top one (or the hand,
   // planned without the top box, runs into it).
-  const ProbabilisticScene scene = testing::stackScene();
+  const perception::ProbabilisticScene scene = testing::stackScene();
   const GraspSchedule swapped = testing::swapSteps(testing::stackSchedule(scene), 0, 1);
   const PlanCheckReport r = checkPlan(scene, swapped, fastOptions(4));
   EXPECT_FALSE(r.steps[0].collision_free);
@@ -122,9 +122,9 @@ TEST(PlanChecker, BracedRetrievalPassesAndWithoutTheBraceFails) {
 TEST(PlanChecker, ReleasingTheBoardAtTheEndIsUnsafe) {
   // Held at the end in the plan; a schedule that lets go of it makes the board tip.
   const testing::BraceScene f = testing::braceScene();
-  const GraspSchedule released = testing::schedule(
-      f.scene, testing::plan(f.scene, RemovalTask::retrieve(f.can),
-                             {testing::removalStep(f.can, {f.board})}));
+  const GraspSchedule released =
+      testing::schedule(f.scene, testing::plan(f.scene, reasoning::RemovalTask::retrieve(f.can),
+                                               {testing::removalStep(f.can, {f.board})}));
   ASSERT_TRUE(released.complete);
   const PlanCheckReport r = checkPlan(f.scene, released, fastOptions());
   SCOPED_TRACE(r.text());
@@ -136,7 +136,7 @@ TEST(PlanChecker, ReleasingTheBoardAtTheEndIsUnsafe) {
 }
 
 TEST(PlanChecker, PhysicsAgreesWithTheRisk) {
-  const ProbabilisticScene scene = testing::stackScene();
+  const perception::ProbabilisticScene scene = testing::stackScene();
   const GraspSchedule safe = testing::stackSchedule(scene);
   PlanCheckOptions o = physicsOptions(6);
   const PlanCheckReport r = checkPlan(scene, safe, o);
@@ -174,9 +174,9 @@ TEST(PlanChecker, PhysicsAgreesWithTheRisk) {
 TEST(PlanChecker, LyingCanSettles) {
   synthetic::SceneBuilder b;
   const int can = b.addLyingCylinderOnTable(0.04, 0.16, -0.20, 0.10, 0.4);
-  const ProbabilisticScene scene = cairn::testing::nearlyCertain(b.scene(), 0.012);
+  const perception::ProbabilisticScene scene = cairn::testing::nearlyCertain(b.scene(), 0.012);
   const GraspSchedule s = testing::schedule(
-      scene, testing::plan(scene, RemovalTask::clear(), {testing::removalStep(can)}));
+      scene, testing::plan(scene, reasoning::RemovalTask::clear(), {testing::removalStep(can)}));
   ASSERT_TRUE(s.complete);
   PlanCheckOptions o = physicsOptions(8);
   const PlanCheckReport r = checkPlan(scene, s, o);
@@ -196,9 +196,10 @@ TEST(PlanChecker, SamplesThatCollapseBeforeAnyRemovalAreReportedNotCounted) {
   synthetic::SceneBuilder b;
   const int base = b.addBoxOnTable({0.10, 0.07, 0.05}, -0.30, 0.0);
   const int top = b.addBoxOn(base, {0.06, 0.06, 0.06}, 0.08, 0.0);  // centre 3 cm past the edge
-  const ProbabilisticScene scene = cairn::testing::nearlyCertain(b.scene(), testing::kSigma);
+  const perception::ProbabilisticScene scene =
+      cairn::testing::nearlyCertain(b.scene(), testing::kSigma);
   const GraspSchedule s = testing::schedule(
-      scene, testing::plan(scene, RemovalTask::clear(),
+      scene, testing::plan(scene, reasoning::RemovalTask::clear(),
                            {testing::removalStep(top), testing::removalStep(base)}));
   ASSERT_TRUE(s.complete);
   PlanCheckOptions o = physicsOptions(3);
@@ -227,7 +228,7 @@ TEST(PlanChecker, OptionsValidationNamesTheField) {
 }
 
 TEST(PlanChecker, SameSeedSameReport) {
-  const ProbabilisticScene scene = testing::stackScene();
+  const perception::ProbabilisticScene scene = testing::stackScene();
   const GraspSchedule s = testing::swapSteps(testing::stackSchedule(scene), 0, 1);
   PlanCheckOptions o = fastOptions(30);
   o.threads = 1;
@@ -240,7 +241,7 @@ TEST(PlanChecker, SameSeedSameReport) {
 }
 
 TEST(PlanChecker, ScheduleOfAnotherSceneIsBadInput) {
-  const ProbabilisticScene stack = testing::stackScene();
+  const perception::ProbabilisticScene stack = testing::stackScene();
   const testing::BraceScene f = testing::braceScene();
   // Same object ids (2, 3, 4), other geometry: the grasp poses are not at the objects.
   const GraspSchedule other = testing::braceSchedule(f);
@@ -265,7 +266,7 @@ TEST(PlanChecker, ScheduleOfAnotherSceneIsBadInput) {
 }
 
 TEST(PlanChecker, IncompleteScheduleIsUnsafe) {
-  const ProbabilisticScene scene = testing::stackScene();
+  const perception::ProbabilisticScene scene = testing::stackScene();
   GraspSchedule s = testing::stackSchedule(scene);
   // Cut after step 0 and mark the grasp of step 1 unplanned.
   const auto step1 = testing::actionsOfStep(s, 1);
@@ -287,9 +288,9 @@ TEST(ScheduleSteps, ReleasesBelongToTheNextStep) {
   const testing::BraceScene f = testing::braceScene();
   // Retrieve the board: the can with the board braced, then the board (by the bracing hand).
   const GraspSchedule s = testing::schedule(
-      f.scene, testing::plan(f.scene, RemovalTask::retrieve(f.board),
-                             {testing::removalStep(f.can, {f.board}),
-                              testing::removalStep(f.board)}));
+      f.scene,
+      testing::plan(f.scene, reasoning::RemovalTask::retrieve(f.board),
+                    {testing::removalStep(f.can, {f.board}), testing::removalStep(f.board)}));
   ASSERT_TRUE(s.complete) << (s.firstFailure() ? s.firstFailure()->reason : "");
   const ScheduleSteps steps = scheduleSteps(s);
   ASSERT_EQ(steps.steps.size(), 2u);

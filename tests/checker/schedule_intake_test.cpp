@@ -27,7 +27,7 @@ std::string errorOf(const std::function<void()>& f) {
 }
 
 struct Stack {
-  ProbabilisticScene scene = testing::stackScene();
+  perception::ProbabilisticScene scene = testing::stackScene();
   planner::GraspSchedule schedule = testing::stackSchedule(scene);
 };
 
@@ -97,7 +97,7 @@ TEST(ScheduleIntakeTest, FarWaypointIsRefusedBeforeAllocating) {
 TEST(ScheduleIntakeTest, RetrieveTargetMustBeASceneObject) {
   const Stack& in = stack();
   planner::GraspSchedule s = in.schedule;
-  s.task = RemovalTask::retrieve(99);
+  s.task = reasoning::RemovalTask::retrieve(99);
   EXPECT_NE(errorOf([&] { checkPlan(in.scene, s, fewSamples()); })
                 .find("the schedule retrieves object 99"),
             std::string::npos);
@@ -106,12 +106,12 @@ TEST(ScheduleIntakeTest, RetrieveTargetMustBeASceneObject) {
 TEST(ScheduleIntakeTest, ScheduleMustCarryOutItsPlan) {
   const Stack& in = stack();
   using testing::removalStep;
-  const RemovalPlan plan = testing::plan(in.scene, RemovalTask::clear(),
-                                         {removalStep(3), removalStep(2), removalStep(4)});
+  const reasoning::RemovalPlan plan = testing::plan(
+      in.scene, reasoning::RemovalTask::clear(), {removalStep(3), removalStep(2), removalStep(4)});
   EXPECT_EQ(errorOf([&] { requireScheduleOfPlan(in.schedule, plan); }), "");
   // Another order is not the recorded plan: refused, naming the action, its step and the ids.
-  const RemovalPlan other = testing::plan(in.scene, RemovalTask::clear(),
-                                          {removalStep(3), removalStep(4), removalStep(2)});
+  const reasoning::RemovalPlan other = testing::plan(
+      in.scene, reasoning::RemovalTask::clear(), {removalStep(3), removalStep(4), removalStep(2)});
   const std::size_t first_of_step1 = testing::actionsOfStep(in.schedule, 1).front();
   const std::string reordered = errorOf([&] { requireScheduleOfPlan(in.schedule, other); });
   EXPECT_NE(reordered.find("schedule action " + std::to_string(first_of_step1) +
@@ -131,13 +131,13 @@ TEST(ScheduleIntakeTest, ScheduleMustCarryOutItsPlan) {
   EXPECT_NE(errorOf([&] { requireScheduleOfPlan(backwards, plan); })
                 .find("comes after an action of step"),
             std::string::npos);
-  RemovalPlan shorter = plan;
+  reasoning::RemovalPlan shorter = plan;
   shorter.steps.pop_back();
   EXPECT_NE(errorOf([&] { requireScheduleOfPlan(in.schedule, shorter); })
                 .find("step 2 but the plan has 2 steps"),
             std::string::npos);
-  RemovalPlan retrieve = plan;
-  retrieve.task = RemovalTask::retrieve(4);
+  reasoning::RemovalPlan retrieve = plan;
+  retrieve.task = reasoning::RemovalTask::retrieve(4);
   EXPECT_NE(errorOf([&] { requireScheduleOfPlan(in.schedule, retrieve); })
                 .find("is not its plan's (retrieve object 4)"),
             std::string::npos);
@@ -153,8 +153,8 @@ TEST(ScheduleIntakeTest, BracesAndReleasesMustBeThePlans) {
   const testing::BraceScene f = testing::braceScene();
   // Retrieve the can with the board braced, then let go of the board: brace, grasp, lift and
   // release all belong to step 0.
-  const RemovalPlan plan = testing::plan(f.scene, RemovalTask::retrieve(f.can),
-                                         {testing::removalStep(f.can, {f.board})});
+  const reasoning::RemovalPlan plan = testing::plan(
+      f.scene, reasoning::RemovalTask::retrieve(f.can), {testing::removalStep(f.can, {f.board})});
   const planner::GraspSchedule s = testing::schedule(f.scene, plan);
   ASSERT_TRUE(s.complete);
   ASSERT_EQ(s.actions.back().kind, planner::GraspActionKind::kRelease);

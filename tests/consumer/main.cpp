@@ -20,25 +20,27 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const cairn::PointCloudScene cloud = cairn::loadScene(argv[1], cairn::SceneLoadOptions{});
-    cairn::FitterOptions fit;
+    const cairn::perception::PointCloudScene cloud =
+        cairn::perception::loadScene(argv[1], cairn::perception::SceneLoadOptions{});
+    cairn::perception::FitterOptions fit;
     fit.seed = 1;
-    const cairn::ProbabilisticScene scene = cairn::fitScene(cloud, fit);
+    const cairn::perception::ProbabilisticScene scene = cairn::perception::fitScene(cloud, fit);
     int fitted = 0;
-    for (const cairn::ObjectDistribution& o : scene.objects) fitted += o.fit ? 1 : 0;
+    for (const cairn::perception::ObjectDistribution& o : scene.objects) fitted += o.fit ? 1 : 0;
     std::cout << "perception: " << fitted << " of " << scene.objects.size()
               << " objects fitted\n";
 
-    cairn::SupportGraphOptions graph_options;
+    cairn::reasoning::SupportGraphOptions graph_options;
     graph_options.samples = 50;
-    const cairn::SupportGraph graph = cairn::estimateSupportGraph(scene, graph_options);
+    const cairn::reasoning::SupportGraph graph =
+        cairn::reasoning::estimateSupportGraph(scene, graph_options);
     std::cout << "reasoning: " << graph.edges.size() << " support edges over "
               << graph.objects.size() << " objects\n";
 
-    cairn::RemovalPlannerOptions removal;
+    cairn::reasoning::RemovalPlannerOptions removal;
     removal.hands = 2;
-    const cairn::RemovalPlan plan =
-        cairn::planRemoval(graph, cairn::RemovalTask::clear(), removal);
+    const cairn::reasoning::RemovalPlan plan =
+        cairn::reasoning::planRemoval(graph, cairn::reasoning::RemovalTask::clear(), removal);
     const cairn::planner::PlanningScene planning = cairn::planner::planningSceneFrom(scene);
     cairn::planner::GraspSchedulerOptions schedule_options;
     schedule_options.seed = 1;

@@ -139,10 +139,10 @@ TEST_F(ComponentsTest, EndToEndExampleSceneToPlan) {
   EXPECT_EQ(g.header.source, scene);
   const PlanMessage& p = plans[0];
   EXPECT_EQ(p.header.scene_seq, g.header.scene_seq);  // the plan is of that graph
-  EXPECT_EQ(p.plan.task.kind, RemovalTask::Kind::kClear);
+  EXPECT_EQ(p.plan.task.kind, reasoning::RemovalTask::Kind::kClear);
   // Clearing removes every object the graph is about, each once.
   std::multiset<int> removed;
-  for (const RemovalStep& s : p.plan.steps) removed.insert(s.remove);
+  for (const reasoning::RemovalStep& s : p.plan.steps) removed.insert(s.remove);
   EXPECT_EQ(std::vector<int>(removed.begin(), removed.end()), g.graph.objects);
   // Clean shutdown on SIGTERM / SIGINT, with the counters in the last line.
   perception.signal(SIGTERM);
@@ -236,24 +236,25 @@ TEST_F(ComponentsTest, PerceptionKilledAndRestarted) {
 }
 
 // A valid support graph of two boxes (2 under 3) made without perception.
-SupportGraph smallGraph() {
-  SupportGraph g;
-  ProbabilisticScene& s = g.scene;
+reasoning::SupportGraph smallGraph() {
+  reasoning::SupportGraph g;
+  perception::ProbabilisticScene& s = g.scene;
   s.table.normal = Eigen::Vector3d(0, -1, 0);
   s.table.offset = 0.7;
   s.gravity = Eigen::Vector3d(0, 9.81, 0);
   for (int id : {2, 3}) {
     Eigen::VectorXd mean(10);
     mean << 0.0, 0.65 - 0.1 * (id - 2), 1.0, 1, 0, 0, 0, 0.1, 0.1, 0.1;
-    TypeGaussian box;
+    perception::TypeGaussian box;
     box.type = PrimitiveType::kBox;
     box.mean = mean;
     box.covariance = Eigen::MatrixXd::Identity(10, 10) * 1e-6;
-    ObjectDistribution o;
+    perception::ObjectDistribution o;
     o.id = id;
     o.point_count = 500;
     o.fit = true;
-    o.distribution = PrimitiveDistribution({1.0, 0.0, 0.0}, {box, std::nullopt, std::nullopt});
+    o.distribution =
+        perception::PrimitiveDistribution({1.0, 0.0, 0.0}, {box, std::nullopt, std::nullopt});
     s.objects.push_back(o);
   }
   g.objects = {2, 3};

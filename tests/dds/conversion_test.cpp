@@ -75,8 +75,8 @@ TEST(HeaderConversion, RejectsBadNanosecondsAndLongStrings) {
 }
 
 // -------------------------------------------------------------------------------------- cloud
-PointCloud organizedCloud() {
-  PointCloud c;
+perception::PointCloud organizedCloud() {
+  perception::PointCloud c;
   c.width = 4;
   c.height = 3;
   for (std::uint32_t i = 0; i < c.width * c.height; ++i) {
@@ -88,7 +88,7 @@ PointCloud organizedCloud() {
   return c;
 }
 
-void expectSameCloud(const PointCloud& a, const PointCloud& b) {
+void expectSameCloud(const perception::PointCloud& a, const perception::PointCloud& b) {
   ASSERT_EQ(a.points.size(), b.points.size());
   EXPECT_EQ(a.width, b.width);
   EXPECT_EQ(a.height, b.height);
@@ -106,7 +106,7 @@ void expectSameCloud(const PointCloud& a, const PointCloud& b) {
 }
 
 TEST(CloudConversion, RoundTripOrganizedWithColoursAndLabels) {
-  const PointCloud cloud = organizedCloud();
+  const perception::PointCloud cloud = organizedCloud();
   const auto msg = throughCdr<sensor_msgs::msg::PointCloud2PubSubType>(toMsg(cloud, header(7)));
   EXPECT_EQ(msg.point_step(), 20u);
   EXPECT_EQ(msg.row_step(), 80u);
@@ -121,7 +121,7 @@ TEST(CloudConversion, RoundTripOrganizedWithColoursAndLabels) {
 }
 
 TEST(CloudConversion, RoundTripWithoutColoursOrLabels) {
-  PointCloud cloud = organizedCloud();
+  perception::PointCloud cloud = organizedCloud();
   cloud.colors.clear();
   cloud.labels.clear();
   const auto msg = toMsg(cloud, header(1));
@@ -164,7 +164,7 @@ TEST(CloudConversion, ReadsForeignLayouts) {
     putBE(40 * p + 32, 30 + p, 2);
     putBE(40 * p + 36, 0xFF00AA00u + p, 4);
   }
-  const PointCloud c = fromMsg(msg, MessageLimits{});
+  const perception::PointCloud c = fromMsg(msg, MessageLimits{});
   ASSERT_EQ(c.points.size(), 2u);
   EXPECT_EQ(c.points[1], Eigen::Vector3f(0.125f, 0.0f, 2.0f));
   EXPECT_EQ(c.points[0], Eigen::Vector3f(0.5f, -0.25f, 1.0f));
@@ -222,15 +222,16 @@ TEST(CloudConversion, RejectsMalformedSamples) {
     expectInputError([&] { fromMsg(good, small); }, "more than the limit");
   }
   {
-    PointCloud nan = organizedCloud();
+    perception::PointCloud nan = organizedCloud();
     for (auto& p : nan.points) p = Eigen::Vector3f::Constant(std::nanf(""));
     expectInputError([&] { fromMsg(toMsg(nan, header(1)), limits); }, "no point is finite");
   }
 }
 
 // -------------------------------------------------------------------------------------- graph
-TypeGaussian gaussian(PrimitiveType type, const Eigen::VectorXd& mean, double variance) {
-  TypeGaussian g;
+perception::TypeGaussian gaussian(PrimitiveType type, const Eigen::VectorXd& mean,
+                                  double variance) {
+  perception::TypeGaussian g;
   g.type = type;
   g.mean = mean;
   const int n = static_cast<int>(mean.size());
@@ -241,8 +242,8 @@ TypeGaussian gaussian(PrimitiveType type, const Eigen::VectorXd& mean, double va
   return g;
 }
 
-ProbabilisticScene exampleScene() {
-  ProbabilisticScene s;
+perception::ProbabilisticScene exampleScene() {
+  perception::ProbabilisticScene s;
   s.source = "test";
   s.table.normal = Eigen::Vector3d(0, -1, 0);
   s.table.offset = 0.7;
@@ -252,22 +253,22 @@ ProbabilisticScene exampleScene() {
   box << 0.0, 0.65, 1.0, 1, 0, 0, 0, 0.1, 0.1, 0.1;
   cyl << 0.0, 0.55, 1.0, 0, 1, 0, 0.04, 0.1;
   sphere << 0.2, 0.66, 1.0, 0.04;
-  ObjectDistribution a;
+  perception::ObjectDistribution a;
   a.id = 2;
   a.point_count = 900;
   a.fit = true;
-  a.distribution = PrimitiveDistribution(
-      {0.75, 0.25, 0.0},
-      {gaussian(PrimitiveType::kBox, box, 1e-5), gaussian(PrimitiveType::kCylinder, cyl, 2e-5),
-       std::nullopt});
+  a.distribution = perception::PrimitiveDistribution(
+      {0.75, 0.25, 0.0}, {gaussian(PrimitiveType::kBox, box, 1e-5),
+                          gaussian(PrimitiveType::kCylinder, cyl, 2e-5), std::nullopt});
   a.best = Primitive::fromState(PrimitiveType::kBox, box);
-  ObjectDistribution b;
+  perception::ObjectDistribution b;
   b.id = 3;
   b.point_count = 400;
   b.fit = true;
-  b.distribution = PrimitiveDistribution(
-      {0.0, 0.0, 1.0}, {std::nullopt, std::nullopt, gaussian(PrimitiveType::kSphere, sphere, 1e-6)});
-  ObjectDistribution c;
+  b.distribution = perception::PrimitiveDistribution(
+      {0.0, 0.0, 1.0},
+      {std::nullopt, std::nullopt, gaussian(PrimitiveType::kSphere, sphere, 1e-6)});
+  perception::ObjectDistribution c;
   c.id = 5;
   c.point_count = 12;
   c.fit = false;
@@ -276,11 +277,11 @@ ProbabilisticScene exampleScene() {
   return s;
 }
 
-SupportGraph exampleGraph() {
-  SupportGraph g;
+reasoning::SupportGraph exampleGraph() {
+  reasoning::SupportGraph g;
   g.scene = exampleScene();
   g.objects = {2, 3};
-  g.method = SupportMethod::kSupportPolygon;
+  g.method = reasoning::SupportMethod::kSupportPolygon;
   g.samples = 4;
   g.seed = 99;
   g.failed_samples = 1;
@@ -295,7 +296,7 @@ SupportGraph exampleGraph() {
 }
 
 TEST(GraphConversion, RoundTripThroughCdrKeepsEverything) {
-  const SupportGraph graph = exampleGraph();
+  const reasoning::SupportGraph graph = exampleGraph();
   const auto msg =
       throughCdr<cairn_msgs::msg::SupportGraphPubSubType>(toMsg(graph, header(1234)));
   EXPECT_EQ(msg.objects()[0].label(), "box");
@@ -305,7 +306,7 @@ TEST(GraphConversion, RoundTripThroughCdrKeepsEverything) {
   const GraphMessage back = fromMsg(msg, MessageLimits{});
   EXPECT_EQ(back.header.scene_seq, 1234u);
   EXPECT_EQ(back.graph.scene.source, "examples/scene.pcd");
-  SupportGraph expected = graph;
+  reasoning::SupportGraph expected = graph;
   expected.scene.source = "examples/scene.pcd";
   EXPECT_EQ(toJson(back.graph, true), toJson(expected, true));
   EXPECT_EQ(back.graph.sample_edges, graph.sample_edges);
@@ -353,7 +354,7 @@ std::size_t packedIndex(int n, int r, int c) {
 // The wire layout of a covariance: the upper triangle row by row, n (n + 1) / 2 values; read
 // back as a symmetric matrix.
 TEST(GraphConversion, CovarianceTravelsAsThePackedUpperTriangle) {
-  const SupportGraph graph = exampleGraph();
+  const reasoning::SupportGraph graph = exampleGraph();
   const auto msg = toMsg(graph, header(1));
   const auto& box = msg.objects()[0].gaussians()[0];
   const auto& cylinder = msg.objects()[0].gaussians()[1];
@@ -425,11 +426,11 @@ TEST(GraphConversion, RejectsBadCovariancesAcceptsSemiDefinite) {
 }
 
 // ---------------------------------------------------------------------------------------- plan
-RemovalPlan examplePlan() {
-  RemovalPlan p;
-  p.task = RemovalTask::retrieve(3);
+reasoning::RemovalPlan examplePlan() {
+  reasoning::RemovalPlan p;
+  p.task = reasoning::RemovalTask::retrieve(3);
   p.objects = {2, 3, 4};
-  RemovalStep s1;
+  reasoning::RemovalStep s1;
   s1.remove = 4;
   s1.brace = {2};
   s1.risk = 0.05;
@@ -439,7 +440,7 @@ RemovalPlan examplePlan() {
   s1.would_move_probability = {0.4};
   s1.at_risk = {3};
   s1.at_risk_probability = {0.05};
-  RemovalStep s2;
+  reasoning::RemovalStep s2;
   s2.remove = 3;
   s2.release = {2};
   s2.risk = 0.0;
@@ -455,7 +456,7 @@ RemovalPlan examplePlan() {
 }
 
 TEST(PlanConversion, RoundTripThroughCdrKeepsEverything) {
-  const RemovalPlan plan = examplePlan();
+  const reasoning::RemovalPlan plan = examplePlan();
   const auto msg =
       throughCdr<cairn_msgs::msg::RemovalPlanPubSubType>(toMsg(plan, header(77), 5));
   const PlanMessage back = fromMsg(msg, MessageLimits{});
@@ -485,13 +486,13 @@ TEST(TaskRequestConversion, RoundTripAndValidation) {
   TaskRequest r;
   r.header = header(0);
   r.request_id = 12;
-  r.task = RemovalTask::retrieve(4);
+  r.task = reasoning::RemovalTask::retrieve(4);
   const TaskRequest back = fromMsg(toMsg(r), MessageLimits{});
   EXPECT_EQ(back.request_id, 12u);
-  EXPECT_EQ(back.task.kind, RemovalTask::Kind::kRetrieve);
+  EXPECT_EQ(back.task.kind, reasoning::RemovalTask::Kind::kRetrieve);
   EXPECT_EQ(back.task.target, 4);
-  r.task = RemovalTask::clear();
-  EXPECT_EQ(fromMsg(toMsg(r), MessageLimits{}).task.kind, RemovalTask::Kind::kClear);
+  r.task = reasoning::RemovalTask::clear();
+  EXPECT_EQ(fromMsg(toMsg(r), MessageLimits{}).task.kind, reasoning::RemovalTask::Kind::kClear);
   auto m = toMsg(r);
   m.task(1);
   m.target_id(1);

@@ -46,7 +46,7 @@ std::vector<const Marker*> inNamespace(const MarkerArray& a, const std::string& 
 }
 
 // Checks the scene markers against the graph: X maps frame C into the markers' frame.
-void expectSceneMarkersMatch(const MarkerArray& a, const SupportGraph& g,
+void expectSceneMarkersMatch(const MarkerArray& a, const reasoning::SupportGraph& g,
                              const Eigen::Isometry3d& X = Eigen::Isometry3d::Identity()) {
   ASSERT_FALSE(a.markers().empty());
   EXPECT_EQ(a.markers()[0].action(), K::DELETEALL);
@@ -57,7 +57,7 @@ void expectSceneMarkersMatch(const MarkerArray& a, const SupportGraph& g,
     const Marker& m = *prims[k];
     EXPECT_EQ(m.id(), g.objects[k]);
     EXPECT_EQ(m.action(), K::ADD);
-    const ObjectDistribution* o = nullptr;
+    const perception::ObjectDistribution* o = nullptr;
     for (const auto& d : g.scene.objects) {
       if (d.id == m.id()) o = &d;
     }
@@ -97,15 +97,16 @@ void expectSceneMarkersMatch(const MarkerArray& a, const SupportGraph& g,
   }
 }
 
-SupportGraph fig5Graph() {
-  SupportGraphOptions options;
+reasoning::SupportGraph fig5Graph() {
+  reasoning::SupportGraphOptions options;
   options.samples = 30;
   options.seed = 3;
-  return estimateSupportGraph(cairn::testing::nearlyCertain(cairn::testing::fig5().scene, 1e-4), options);
+  return reasoning::estimateSupportGraph(
+      cairn::testing::nearlyCertain(cairn::testing::fig5().scene, 1e-4), options);
 }
 
 TEST(MarkerConversionTest, SceneMarkersAreTheGraphsPrimitivesAndEdges) {
-  const SupportGraph g = fig5Graph();
+  const reasoning::SupportGraph g = fig5Graph();
   ASSERT_EQ(g.objects.size(), 3u);
   ASSERT_FALSE(g.edges.empty());
   MessageHeader header;
@@ -130,8 +131,9 @@ TEST(MarkerConversionTest, SceneMarkersAreTheGraphsPrimitivesAndEdges) {
 
 TEST(MarkerConversionTest, PlanMarkersMarkTheOrderTheRemovalAndTheBraces) {
   const cairn::testing::Fig5 f = cairn::testing::fig5();
-  const SupportGraph g = fig5Graph();
-  const RemovalPlan plan = planRemoval(g, RemovalTask::retrieve(f.can), RemovalPlannerOptions{});
+  const reasoning::SupportGraph g = fig5Graph();
+  const reasoning::RemovalPlan plan = reasoning::planRemoval(
+      g, reasoning::RemovalTask::retrieve(f.can), reasoning::RemovalPlannerOptions{});
   ASSERT_EQ(plan.steps.size(), 1u);
   ASSERT_EQ(plan.steps[0].brace, std::vector<int>{f.board});
   const MarkerArray a = planMarkers(plan, g, MessageHeader{});
@@ -179,12 +181,12 @@ TEST(MarkersOnDdsTest, ASubscriberReceivesMarkersMatchingTheGraph) {
   perception_options.support.samples = 40;
 
   std::mutex mutex;
-  std::optional<SupportGraph> graph;
+  std::optional<reasoning::SupportGraph> graph;
   std::optional<MarkerArray> scene, plan;
   Reader<cairn_msgs::msg::SupportGraphPubSubType> graphs(
       observer, settings.topic(kGraphTopic), kResultReaderProfile,
       [&](cairn_msgs::msg::SupportGraph&& msg, const SampleMeta&) {
-        SupportGraph g = fromMsg(msg, settings.limits).graph;
+        reasoning::SupportGraph g = fromMsg(msg, settings.limits).graph;
         std::lock_guard<std::mutex> lock(mutex);
         graph = std::move(g);
       });

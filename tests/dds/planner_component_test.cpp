@@ -149,18 +149,18 @@ TEST_F(PlannerComponentTest, ExampleSceneYieldsAGraspSchedule) {
 // Three small objects side by side (all graspable, no braces): graph and clearing plan made
 // here, without perception or reasoning.
 struct SmallScene {
-  SupportGraph graph;
-  RemovalPlan plan;
+  reasoning::SupportGraph graph;
+  reasoning::RemovalPlan plan;
   SmallScene() {
     synthetic::SceneBuilder b;
     b.addBoxOnTable({0.06, 0.06, 0.10}, -0.30, 0.12, 0.3);
     b.addUprightCylinderOnTable(0.03, 0.12, -0.30, -0.10);
     b.addSphereOnTable(0.035, -0.15, 0.0);
-    SupportGraphOptions o;
+    reasoning::SupportGraphOptions o;
     o.samples = 20;
     o.threads = 1;
-    graph = estimateSupportGraph(cairn::testing::nearlyCertain(b.scene(), 0.001), o);
-    plan = planRemoval(graph, RemovalTask::clear());
+    graph = reasoning::estimateSupportGraph(cairn::testing::nearlyCertain(b.scene(), 0.001), o);
+    plan = reasoning::planRemoval(graph, reasoning::RemovalTask::clear());
   }
 };
 
@@ -199,11 +199,12 @@ TEST_F(PlannerComponentTest, BadPlansAreRejectedWithAReasonAndCounted) {
   };
   std::vector<Bad> bad;
   {
-    RemovalPlan unknown = small.plan;  // a consistent plan, but about an object 9 not in scene
+    reasoning::RemovalPlan unknown =
+        small.plan;  // a consistent plan, but about an object 9 not in scene
     unknown.objects.push_back(9);
     unknown.steps[0].remove = 9;
     bad.push_back({"plan_rejected", "unknown object 9", toMsg(unknown, headerOf(2000), 1)});
-    RemovalPlan empty = small.plan;
+    reasoning::RemovalPlan empty = small.plan;
     empty.steps.clear();
     bad.push_back({"plan_rejected", "empty plan", toMsg(empty, headerOf(2000), 2)});
     bad.push_back({"plan_other_scene", "scene 1999", toMsg(small.plan, headerOf(1999), 3)});

@@ -76,7 +76,7 @@ TEST(ClearingTrialTest, AStackIsClearedTopFirst) {
 TEST(ClearingTrialTest, Fig5RetrieveBracesWithTwoHandsAndRefusesWithOne) {
   const testing::Fig5 f = testing::fig5();
   TrialOptions options = smallOptions();
-  options.task = RemovalTask::Kind::kRetrieve;
+  options.task = reasoning::RemovalTask::Kind::kRetrieve;
   options.retrieve_target = f.can;
   const SceneTrial trial = runSceneTrial(
       fig5Scene(f), 0,
@@ -187,30 +187,33 @@ TEST(ReperceptionTest, KeptFitsGiveTheGraphAndPlanOfAFreshPerception) {
   pipeline::PipelineOptions stages;
   stages.graph.samples = 200;
   Rng r0(1), r1(2);
-  const PointCloudScene before_cloud = pipeline::sceneFromCloud(
-      synthetic::renderScene(world, X_WC, {}, {}, r0), "before", stages);
-  const PointCloudScene after_cloud = pipeline::sceneFromCloud(
-      synthetic::renderScene(after, X_WC, {}, {}, r1), "after", stages);
-  const ProbabilisticScene fitted_before = pipeline::fit(before_cloud, stages);
+  const perception::PointCloudScene before_cloud =
+      pipeline::sceneFromCloud(synthetic::renderScene(world, X_WC, {}, {}, r0), "before", stages);
+  const perception::PointCloudScene after_cloud =
+      pipeline::sceneFromCloud(synthetic::renderScene(after, X_WC, {}, {}, r1), "after", stages);
+  const perception::ProbabilisticScene fitted_before = pipeline::fit(before_cloud, stages);
   pipeline::ReperceptionReport report;
-  const ProbabilisticScene reused =
+  const perception::ProbabilisticScene reused =
       pipeline::refit(after_cloud, before_cloud, fitted_before, stages, {}, &report);
   EXPECT_EQ(report.kept, std::vector<int>{apart});
   EXPECT_EQ(report.refitted, std::vector<int>{bottom});
-  const SupportGraph g_reused = pipeline::graph(reused, stages);
-  const SupportGraph g_fresh = pipeline::graph(pipeline::fit(after_cloud, stages), stages);
+  const reasoning::SupportGraph g_reused = pipeline::graph(reused, stages);
+  const reasoning::SupportGraph g_fresh =
+      pipeline::graph(pipeline::fit(after_cloud, stages), stages);
   // 4 standard errors of a difference of two estimates at m = 200 and p = 1/2.
   const double bound = 4.0 * std::sqrt(2.0 * 0.25 / 200);
-  for (const SupportGraph* g : {&g_reused, &g_fresh}) {
-    for (const SupportGraphEdge& e : g->edges) {
+  for (const reasoning::SupportGraph* g : {&g_reused, &g_fresh}) {
+    for (const reasoning::SupportGraphEdge& e : g->edges) {
       EXPECT_LE(std::abs(g_reused.probability(e.supporter, e.supported) -
                          g_fresh.probability(e.supporter, e.supported)),
                 bound)
           << e.supporter << " -> " << e.supported;
     }
   }
-  const RemovalPlan p_reused = pipeline::plan(g_reused, RemovalTask::clear(), stages);
-  const RemovalPlan p_fresh = pipeline::plan(g_fresh, RemovalTask::clear(), stages);
+  const reasoning::RemovalPlan p_reused =
+      pipeline::plan(g_reused, reasoning::RemovalTask::clear(), stages);
+  const reasoning::RemovalPlan p_fresh =
+      pipeline::plan(g_fresh, reasoning::RemovalTask::clear(), stages);
   ASSERT_EQ(p_reused.steps.size(), p_fresh.steps.size());
   for (std::size_t k = 0; k < p_fresh.steps.size(); ++k) {
     EXPECT_EQ(p_reused.steps[k].remove, p_fresh.steps[k].remove);

@@ -7,7 +7,7 @@
 #include "cairn/core/error.h"
 #include "cairn/core/scene.h"
 
-namespace cairn {
+namespace cairn::eval {
 namespace {
 
 SceneSupportTruth stack() {
@@ -94,4 +94,4 @@ TEST(SupportGroundTruthTest, ReadsTheSharedDataset) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::eval

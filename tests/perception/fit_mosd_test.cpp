@@ -12,7 +12,7 @@
 #include "cairn/perception/probabilistic_scene.h"
 #include "cairn/perception/scene_loader.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 namespace fs = std::filesystem;
@@ -69,4 +69,4 @@ TEST(FitMosd, EverySceneFits) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -9,7 +9,7 @@
 #include "cairn/core/random.h"
 #include "cairn/perception/primitive_fitter.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 TEST(PrimitiveFitter, CoplanarAndDuplicatePointsAreHandled) {
@@ -49,4 +49,4 @@ TEST(PrimitiveFitter, CoplanarAndDuplicatePointsAreHandled) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <random>
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 namespace {
 
 // A tilted plane patch 1 m in front of the camera, 2 mm grid, 0.3 mm noise along its normal.
@@ -86,4 +86,4 @@ TEST(NormalEstimation, FarApartPointsStayBounded) {
 }
 
 }  // namespace
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

@@ -18,7 +18,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 namespace fs = std::filesystem;
@@ -557,4 +557,4 @@ TEST(PcdIoMosd, EverySceneParses) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

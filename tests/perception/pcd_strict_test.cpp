@@ -13,7 +13,7 @@
 #include "cairn/core/error.h"
 #include "cairn/perception/pcd_io.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 namespace fs = std::filesystem;
@@ -111,4 +111,4 @@ TEST_F(PcdStrictTest, WriterLeavesTheOldFileWhenItFails) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -9,7 +9,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 TypeGaussian boxGaussian() {
@@ -222,4 +222,4 @@ TEST(PrimitiveDistribution, SamplesMatchTheDynamicSizeCholeskyFactorBitForBit) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -13,7 +13,7 @@
 #include "cairn/synthetic/scene_builder.h"
 #include "state_alignment.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -96,7 +96,7 @@ TEST(PrimitiveFitter, ClearViewOfABox) {
   ASSERT_TRUE(o.fit) << o.problem;
   EXPECT_GE(o.distribution.probability(PrimitiveType::kBox), 0.9);
   const Box mean = *o.distribution.mean(PrimitiveType::kBox).box();
-  const Box truth = internal::alignBox(*r.truth_C.objects[0].primitive.box(), mean.R_CB);
+  const Box truth = detail::alignBox(*r.truth_C.objects[0].primitive.box(), mean.R_CB);
   EXPECT_LT((mean.center - truth.center).norm(), 0.005);
   EXPECT_LT(mean.R_CB.angularDistance(truth.R_CB), 5 * kDeg);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(mean.size[k], truth.size[k], 0.005) << "edge " << k;
@@ -352,4 +352,4 @@ TEST(PrimitiveFitter, ResultDoesNotDependOnTheThreadCount) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

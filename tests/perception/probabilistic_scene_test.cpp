@@ -5,7 +5,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 ProbabilisticScene testScene() {
@@ -133,4 +133,4 @@ TEST(ProbabilisticScene, ConcreteScenesLeaveOutUnfitObjects) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

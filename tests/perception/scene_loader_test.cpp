@@ -16,7 +16,7 @@
 #include "cairn/core/error.h"
 #include "cairn/perception/pcd_io.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 namespace fs = std::filesystem;
@@ -276,4 +276,4 @@ TEST(SceneLoaderMosd, AllScenesHaveAnUpwardTableAndTheAnnotatedObjects) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

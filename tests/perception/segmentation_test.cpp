@@ -16,7 +16,7 @@
 #include "cairn/synthetic/renderer.h"
 #include "cairn/synthetic/scene_builder.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 using synthetic::SceneBuilder;
@@ -49,13 +49,13 @@ void expectInputError(const std::function<void()>& f, const std::string& needle)
 // Each ground-truth object is matched by exactly one segment that covers it well.
 void expectOneSegmentPerObject(const PointCloudScene& segmented,
                                const std::vector<ObjectPoints>& gt) {
-  const SegmentOverlap overlap = computeSegmentOverlap(segmented.objects, gt);
-  const SceneSegmentationScore score = scoreSegmentation(overlap);
+  const eval::SegmentOverlap overlap = eval::computeSegmentOverlap(segmented.objects, gt);
+  const eval::SceneSegmentationScore score = eval::scoreSegmentation(overlap);
   EXPECT_EQ(segmented.objects.size(), gt.size());
   EXPECT_EQ(score.spurious_segments, 0);
   EXPECT_EQ(score.under_segmented, 0);
   ASSERT_EQ(score.objects.size(), gt.size());
-  for (const ObjectSegmentationScore& o : score.objects) {
+  for (const eval::ObjectSegmentationScore& o : score.objects) {
     EXPECT_EQ(o.segments, 1) << "object " << o.object_id;
     EXPECT_FALSE(o.overSegmented()) << "object " << o.object_id;
     EXPECT_GT(o.precision(), 0.9) << "object " << o.object_id;
@@ -141,7 +141,8 @@ TEST(Segmentation, LccpSplitsTouchingBoxes) {
   euclidean.method = SegmentationMethod::kEuclidean;
   const PointCloudScene merged = segmentScene(cloud, "touching", euclidean);
   EXPECT_EQ(merged.objects.size(), 1u);
-  EXPECT_EQ(scoreSegmentation(computeSegmentOverlap(merged.objects, gt)).under_segmented, 1);
+  EXPECT_EQ(
+      eval::scoreSegmentation(eval::computeSegmentOverlap(merged.objects, gt)).under_segmented, 1);
 }
 
 TEST(Segmentation, NoTableOrNothingAboveIsAnError) {
@@ -211,14 +212,14 @@ TEST(SegmentationMatching, PixelOverlapsAndScores) {
       object(2, {0, 1, 2, 3, 4}),
       object(3, {5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 100, 101}),
       object(4, {200, 201})};
-  const SegmentOverlap overlap = computeSegmentOverlap(seg, gt);
+  const eval::SegmentOverlap overlap = eval::computeSegmentOverlap(seg, gt);
   EXPECT_EQ(overlap.shared.at({2, 2}), 5u);
   EXPECT_EQ(overlap.shared.at({3, 2}), 5u);
   EXPECT_EQ(overlap.shared.at({3, 3}), 10u);
   EXPECT_EQ(overlap.shared.count({4, 2}), 0u);
-  const std::map<int, int> match = matchSegmentsToGroundTruth(overlap);
+  const std::map<int, int> match = eval::matchSegmentsToGroundTruth(overlap);
   EXPECT_EQ(match, (std::map<int, int>{{2, 2}, {3, 3}}));
-  const SceneSegmentationScore score = scoreSegmentation(overlap);
+  const eval::SceneSegmentationScore score = eval::scoreSegmentation(overlap);
   EXPECT_EQ(score.segments, 3);
   EXPECT_EQ(score.spurious_segments, 1);
   EXPECT_EQ(score.under_segmented, 1);  // segment 3 holds half of 2 and all of 3
@@ -239,11 +240,11 @@ TEST(SegmentationMatching, NearestPointsForUnorganizedClouds) {
   seg.id = 2;
   seg.points = {{0.0005f, 0, 1}, {1, 0, 1}, {10, 0.001f, 1}, {50, 0, 1}};
   seg.pixel.assign(4, -1);
-  const SegmentOverlap overlap = computeSegmentOverlap({seg}, gt, 0.002);
+  const eval::SegmentOverlap overlap = eval::computeSegmentOverlap({seg}, gt, 0.002);
   EXPECT_EQ(overlap.shared.at({2, 5}), 2u);
   EXPECT_EQ(overlap.shared.at({2, 6}), 1u);
-  EXPECT_EQ(matchSegmentsToGroundTruth({seg}, gt), (std::map<int, int>{{2, 5}}));
+  EXPECT_EQ(eval::matchSegmentsToGroundTruth({seg}, gt), (std::map<int, int>{{2, 5}}));
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -9,8 +9,8 @@
 
 namespace {
 
-using cairn::internal::kBucketSelectMin;
-using cairn::internal::kthSmallest;
+using cairn::perception::detail::kBucketSelectMin;
+using cairn::perception::detail::kthSmallest;
 
 // The value nth_element selects.
 double reference(std::vector<double> v, std::size_t k) {

@@ -10,7 +10,7 @@
 
 #include "cairn/core/random.h"
 
-namespace cairn::internal {
+namespace cairn::perception::detail {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -195,4 +195,4 @@ TEST(StateAlignment, WeightsSelectTheHeavyHypothesis) {
 }
 
 }  // namespace
-}  // namespace cairn::internal
+}  // namespace cairn::perception::detail

@@ -10,7 +10,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::perception {
 namespace {
 
 // A table 1 m below-in-front of the camera: plane through (0, 0.4, 1.2) with upward normal
@@ -204,4 +204,4 @@ TEST(TableFitter, ProjectedConvexHullOfAGrid) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -49,7 +49,7 @@ std::string sequence(const GraspSchedule& s) {
 
 TEST(GraspScheduler, SideBySideObjectsGiveCollisionFreeSchedule) {
   const PlanningScene scene = testing::sideBySide();
-  const RemovalPlan plan = clearInOrder(scene, {2, 3, 4});
+  const reasoning::RemovalPlan plan = clearInOrder(scene, {2, 3, 4});
   GraspSchedulerStats stats;
   const GraspSchedule s = scheduleGrasps(scene, plan, {}, &stats);
   expectCompleteAndFree(s, scene);
@@ -175,7 +175,7 @@ TEST(GraspScheduler, TinyIterationBudgetIsReportedAsTimeBudget) {
 TEST(GraspScheduler, BraceByTheOtherHandComesFirstAndIsReleasedAfterTheLift) {
   const PlanningScene scene = testing::bracing();
   // Retrieve the can (3) while the box (2) is braced; nothing held at the end.
-  const RemovalPlan plan = makePlan(scene, {step(3, {2}, 0.02)});
+  const reasoning::RemovalPlan plan = makePlan(scene, {step(3, {2}, 0.02)});
   const GraspSchedule s = scheduleGrasps(scene, plan);
   expectCompleteAndFree(s, scene);
   ASSERT_EQ(s.actions.size(), 4u) << sequence(s);
@@ -197,7 +197,7 @@ TEST(GraspScheduler, BraceByTheOtherHandComesFirstAndIsReleasedAfterTheLift) {
 
 TEST(GraspScheduler, BraceKeptUntilTheHandThatHeldItLiftsIt) {
   const PlanningScene scene = testing::bracing();
-  const RemovalPlan plan = makePlan(scene, {step(3, {2}, 0.05), step(2)});
+  const reasoning::RemovalPlan plan = makePlan(scene, {step(3, {2}, 0.05), step(2)});
   const GraspSchedule s = scheduleGrasps(scene, plan);
   expectCompleteAndFree(s, scene);
   ASSERT_EQ(s.actions.size(), 5u) << sequence(s);
@@ -231,7 +231,7 @@ TEST(GraspScheduler, SameSeedGivesSameSchedule) {
   o.motion.try_straight = false;  // every path from OMPL
   o.seed = 42;
   const PlanningScene scene = testing::walled();
-  const RemovalPlan plan = makePlan(scene, {step(2), step(3)});
+  const reasoning::RemovalPlan plan = makePlan(scene, {step(2), step(3)});
   const nlohmann::json a = withoutTimes(toJson(scheduleGrasps(scene, plan, o)));
   const nlohmann::json b = withoutTimes(toJson(scheduleGrasps(scene, plan, o)));
   EXPECT_EQ(a, b);
@@ -261,7 +261,7 @@ TEST(GraspScheduler, SameActionsInACameraFrame) {
   const HandModel hw(world.table, world.gravity, w.hands);
   c.hands.forward_C = X_CW.linear() * hw.forward_C();
   c.hands.torso_C = X_CW * hw.X_CR().translation();
-  const RemovalPlan plan = makePlan(world, {step(3, {2}), step(2)});
+  const reasoning::RemovalPlan plan = makePlan(world, {step(3, {2}), step(2)});
   const GraspSchedule sw = scheduleGrasps(world, plan, w);
   const GraspSchedule sc = scheduleGrasps(camera, plan, c);
   expectCompleteAndFree(sw, world, w);
@@ -272,7 +272,7 @@ TEST(GraspScheduler, SameActionsInACameraFrame) {
 
 TEST(GraspScheduler, BadInputIsRejectedWithAClearMessage) {
   const PlanningScene scene = testing::sideBySide();
-  auto message = [&](const RemovalPlan& plan) -> std::string {
+  auto message = [&](const reasoning::RemovalPlan& plan) -> std::string {
     try {
       scheduleGrasps(scene, plan);
     } catch (const InputError& e) {
@@ -280,26 +280,26 @@ TEST(GraspScheduler, BadInputIsRejectedWithAClearMessage) {
     }
     return "(no error)";
   };
-  RemovalPlan empty = makePlan(scene, {});
+  reasoning::RemovalPlan empty = makePlan(scene, {});
   EXPECT_NE(message(empty).find("no steps"), std::string::npos) << message(empty);
 
-  RemovalPlan unknown = makePlan(scene, {step(9)});
+  reasoning::RemovalPlan unknown = makePlan(scene, {step(9)});
   EXPECT_NE(message(unknown).find("object 9"), std::string::npos) << message(unknown);
 
-  RemovalPlan unknown_brace = makePlan(scene, {step(2, {11})});
+  reasoning::RemovalPlan unknown_brace = makePlan(scene, {step(2, {11})});
   EXPECT_NE(message(unknown_brace).find("11"), std::string::npos) << message(unknown_brace);
 
-  RemovalPlan other_scene = makePlan(scene, {step(2)});
+  reasoning::RemovalPlan other_scene = makePlan(scene, {step(2)});
   other_scene.objects = {2, 3, 4, 5};
   EXPECT_NE(message(other_scene).find("another scene"), std::string::npos) << message(other_scene);
 
-  RemovalPlan twice = makePlan(scene, {step(2), step(2)});
+  reasoning::RemovalPlan twice = makePlan(scene, {step(2), step(2)});
   EXPECT_NE(message(twice).find("twice"), std::string::npos) << message(twice);
 
-  RemovalPlan two_braces = makePlan(scene, {step(2, {3, 4})});
+  reasoning::RemovalPlan two_braces = makePlan(scene, {step(2, {3, 4})});
   EXPECT_NE(message(two_braces).find("brace"), std::string::npos) << message(two_braces);
 
-  RemovalPlan self_brace = makePlan(scene, {step(2, {2})});
+  reasoning::RemovalPlan self_brace = makePlan(scene, {step(2, {2})});
   EXPECT_NE(message(self_brace).find("braces the object it removes"), std::string::npos)
       << message(self_brace);
 

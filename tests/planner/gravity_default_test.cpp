@@ -16,8 +16,8 @@ TEST(GravityDefault, EveryStructAgreesWithItsDefaultTable) {
   EXPECT_EQ(g, Eigen::Vector3d(0.0, 0.0, -kStandardGravity));
   EXPECT_EQ(defaultGravity(), g);
   const Scene scene;
-  const PointCloudScene cloud;
-  const ProbabilisticScene probabilistic;
+  const perception::PointCloudScene cloud;
+  const perception::ProbabilisticScene probabilistic;
   const planner::PlanningScene planning;
   EXPECT_EQ(scene.gravity, g);
   EXPECT_EQ(cloud.gravity, g);

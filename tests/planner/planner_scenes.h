@@ -15,8 +15,8 @@
 
 namespace cairn::planner::testing {
 
-inline RemovalStep step(int remove, std::vector<int> brace = {}, double risk = 0.0) {
-  RemovalStep s;
+inline reasoning::RemovalStep step(int remove, std::vector<int> brace = {}, double risk = 0.0) {
+  reasoning::RemovalStep s;
   s.remove = remove;
   s.brace = std::move(brace);
   s.risk = risk;
@@ -24,9 +24,10 @@ inline RemovalStep step(int remove, std::vector<int> brace = {}, double risk = 0
   return s;
 }
 
-inline RemovalPlan makePlan(const PlanningScene& scene, std::vector<RemovalStep> steps,
-                            std::vector<int> held_at_end = {}) {
-  RemovalPlan p;
+inline reasoning::RemovalPlan makePlan(const PlanningScene& scene,
+                                       std::vector<reasoning::RemovalStep> steps,
+                                       std::vector<int> held_at_end = {}) {
+  reasoning::RemovalPlan p;
   p.objects = scene.objectIds();
   p.steps = std::move(steps);
   p.held_at_end = std::move(held_at_end);
@@ -35,8 +36,9 @@ inline RemovalPlan makePlan(const PlanningScene& scene, std::vector<RemovalStep>
 }
 
 // Clear the table in id order (top objects must have larger ids in the scenes that use it).
-inline RemovalPlan clearInOrder(const PlanningScene& scene, const std::vector<int>& order) {
-  std::vector<RemovalStep> steps;
+inline reasoning::RemovalPlan clearInOrder(const PlanningScene& scene,
+                                           const std::vector<int>& order) {
+  std::vector<reasoning::RemovalStep> steps;
   for (int id : order) steps.push_back(step(id));
   return makePlan(scene, steps);
 }

@@ -13,7 +13,7 @@
 #include "cairn/core/error.h"
 #include "scene_builders.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using Eigen::Vector3d;
@@ -475,4 +475,4 @@ TEST(ContactDetector, BadInputThrowsInputError) {
 TEST(ContactDetector, EmptySceneHasNoContacts) { EXPECT_TRUE(findContacts(tableScene()).empty()); }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -10,7 +10,7 @@
 #include "cairn/reasoning/contact_detector.h"
 #include "scene_builders.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using Eigen::Vector3d;
@@ -256,4 +256,4 @@ TEST(EquilibriumCheck, InvalidInput) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

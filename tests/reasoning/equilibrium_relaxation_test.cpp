@@ -8,7 +8,7 @@
 #include "cairn/reasoning/equilibrium_check.h"
 #include "scene_builders.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using Eigen::Vector3d;
@@ -74,4 +74,4 @@ TEST(EquilibriumRelaxation, VerdictsOnlyDecidesAsColdLps) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -19,7 +19,7 @@
 #include "reasoning/removal_scenes.h"
 #include "scene_builders.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using testing::addObject;
@@ -108,7 +108,9 @@ TEST(LpFailure, SupportAnalysisWarnsAndReportsNotMotionless) {
 }
 
 // The leaning scene as Gaussians of standard deviation 0.5 mm around its primitives.
-ProbabilisticScene probabilisticLeaning() { return testing::nearlyCertain(leaningBoard(), 5e-4); }
+perception::ProbabilisticScene probabilisticLeaning() {
+  return testing::nearlyCertain(leaningBoard(), 5e-4);
+}
 
 TEST(LpFailure, SupportGraphCountsFailedSamplesAndWarns) {
   SupportGraphOptions options;
@@ -178,4 +180,4 @@ TEST_F(LpFailureCommand, AnalyzeWarnsInsteadOfCrashing) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

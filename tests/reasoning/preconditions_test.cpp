@@ -7,7 +7,7 @@
 #include "cairn/reasoning/support_edge_model.h"
 #include "cairn/reasoning/support_graph.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 TEST(Preconditions, SampleEdgePairsChecksTheSampleIndexAndTheEdgeList) {
@@ -58,4 +58,4 @@ TEST(Preconditions, UnstableIgnoresBitsOutsideTheGroupAndFixedObjectsNotPresent)
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

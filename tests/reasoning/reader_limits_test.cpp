@@ -16,7 +16,7 @@
 #include "cairn/reasoning/support_graph_io.h"
 #include "checker/checker_scenes.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 std::string errorOf(const std::function<void()>& f) {
@@ -85,7 +85,7 @@ TEST(SupportGraphOptionsTest, SamplesAreBounded) {
 }
 
 RemovalPlan stackPlan() {
-  const ProbabilisticScene s = checker::testing::stackScene();
+  const perception::ProbabilisticScene s = checker::testing::stackScene();
   using checker::testing::removalStep;
   return checker::testing::plan(s, RemovalTask::clear(),
                                 {removalStep(3), removalStep(2), removalStep(4)});
@@ -160,4 +160,4 @@ TEST(GraspScheduleReaderTest, IdsAndStepsAreReadWithoutNarrowing) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

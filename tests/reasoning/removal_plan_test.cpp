@@ -6,7 +6,7 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 RemovalPlan examplePlan() {
@@ -125,4 +125,4 @@ TEST(RemovalPlanTest, MalformedDocumentsNameTheProblem) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -25,7 +25,7 @@
 #include "cairn/synthetic/scene_builder.h"
 #include "reasoning/removal_scenes.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using synthetic::SceneBuilder;
@@ -35,7 +35,7 @@ using testing::nearlyCertain;
 
 // m scenes sampled as the support graph samples them: sample i from Rng(splitSeed(seed, i)).
 std::vector<Scene> sampleScenes(const Scene& scene, int m, double sigma, std::uint64_t seed) {
-  const ProbabilisticScene ps = nearlyCertain(scene, sigma);
+  const perception::ProbabilisticScene ps = nearlyCertain(scene, sigma);
   std::vector<Scene> out;
   for (int i = 0; i < m; ++i) {
     Rng rng(splitSeed(seed, static_cast<std::uint64_t>(i)));
@@ -401,4 +401,4 @@ TEST(RemovalPlannerTest, BadInput) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -16,7 +16,7 @@
 #include "cairn/synthetic/renderer.h"
 #include "reasoning/removal_scenes.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 std::string describe(const RemovalPlan& plan) {
@@ -36,12 +36,13 @@ SupportGraph renderedFig5Graph(const testing::Fig5& f, int m) {
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(0.25, -0.7, 0.6), Eigen::Vector3d(0.05, 0.0, 0.1));
   Rng rng(11);
-  PointCloud cloud = synthetic::renderScene(f.scene, X_WC, synthetic::CameraIntrinsics{},
-                                            synthetic::RenderOptions{}, rng);
-  const PointCloudScene scene = makeScene(std::move(cloud), "fig5", SceneLoadOptions{});
-  FitterOptions fit;
+  perception::PointCloud cloud = synthetic::renderScene(
+      f.scene, X_WC, synthetic::CameraIntrinsics{}, synthetic::RenderOptions{}, rng);
+  const perception::PointCloudScene scene =
+      perception::makeScene(std::move(cloud), "fig5", perception::SceneLoadOptions{});
+  perception::FitterOptions fit;
   fit.seed = 3;
-  const ProbabilisticScene fitted = fitScene(scene, fit);
+  const perception::ProbabilisticScene fitted = perception::fitScene(scene, fit);
   for (const auto& o : fitted.objects) EXPECT_TRUE(o.fit) << "object " << o.id << ": " << o.problem;
   SupportGraphOptions options;
   options.samples = m;
@@ -76,4 +77,4 @@ TEST(RemovalRenderedTest, Fig5FromAKinectCloudBracesTheBoardAndOneHandCannot) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -13,17 +13,17 @@
 namespace cairn::testing {
 
 // A probabilistic scene whose every object is its primitive with covariance sigma^2 I.
-inline ProbabilisticScene nearlyCertain(const Scene& scene, double sigma) {
-  ProbabilisticScene ps;
+inline perception::ProbabilisticScene nearlyCertain(const Scene& scene, double sigma) {
+  perception::ProbabilisticScene ps;
   ps.source = "test";
   ps.table = scene.table;
   ps.gravity = scene.gravity;
   for (const SceneObject& o : scene.objects) {
-    ObjectDistribution d;
+    perception::ObjectDistribution d;
     d.id = o.id;
     d.point_count = 1000;
     d.fit = true;
-    TypeGaussian g;
+    perception::TypeGaussian g;
     g.type = o.primitive.type();
     g.mean = o.primitive.state();
     g.covariance = Eigen::MatrixXd::Identity(g.mean.size(), g.mean.size()) * sigma * sigma;
@@ -31,9 +31,9 @@ inline ProbabilisticScene nearlyCertain(const Scene& scene, double sigma) {
     g.effective_samples = 50;
     std::array<double, kPrimitiveTypeCount> p{0, 0, 0};
     p[static_cast<int>(g.type)] = 1.0;
-    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gs;
+    std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount> gs;
     gs[static_cast<int>(g.type)] = g;
-    d.distribution = PrimitiveDistribution(p, gs);
+    d.distribution = perception::PrimitiveDistribution(p, gs);
     d.best = o.primitive;
     ps.objects.push_back(d);
   }

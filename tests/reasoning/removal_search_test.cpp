@@ -15,7 +15,7 @@
 #include "cairn/reasoning/removal_planner.h"
 #include "cairn/reasoning/support_edge_model.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using IdSet = std::set<int>;
@@ -383,4 +383,4 @@ TEST(RemovalSearchTest, BadInputIsAnInputError) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

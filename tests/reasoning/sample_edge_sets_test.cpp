@@ -10,7 +10,7 @@
 #include "cairn/core/scene.h"
 #include "cairn/reasoning/support_graph.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using Indices = std::vector<std::uint32_t>;
@@ -96,4 +96,4 @@ TEST(SampleEdgeSets, SupportGraphMapsPairsOntoItsEdges) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

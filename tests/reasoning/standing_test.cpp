@@ -23,7 +23,7 @@
 #include "reasoning/scene_builders.h"
 #include "state_alignment.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using testing::addObject;
@@ -50,12 +50,13 @@ TEST(StandingPosterior, BoxHiddenBehindAnotherStandsOnTheTable) {
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.35), Eigen::Vector3d(0.0, 0.0, 0.08));
   Rng rng(7);
-  PointCloud cloud = synthetic::renderScene(b.scene(), X_WC, synthetic::CameraIntrinsics{},
-                                            synthetic::RenderOptions{}, rng);
-  const PointCloudScene scene = makeScene(std::move(cloud), "hidden-behind", SceneLoadOptions{});
-  FitterOptions fit;
+  perception::PointCloud cloud = synthetic::renderScene(
+      b.scene(), X_WC, synthetic::CameraIntrinsics{}, synthetic::RenderOptions{}, rng);
+  const perception::PointCloudScene scene =
+      perception::makeScene(std::move(cloud), "hidden-behind", perception::SceneLoadOptions{});
+  perception::FitterOptions fit;
   fit.seed = 3;
-  const ProbabilisticScene fitted = fitScene(scene, fit);
+  const perception::ProbabilisticScene fitted = perception::fitScene(scene, fit);
   ASSERT_EQ(fitted.objects.size(), 2u);
   for (const auto& o : fitted.objects) ASSERT_TRUE(o.fit) << o.id << ": " << o.problem;
   EXPECT_TRUE(fitted.objects[1].distribution.hasReach()) << "the hidden bottom ends at the table";
@@ -77,31 +78,32 @@ TEST(StandingPosterior, BoxHiddenBehindAnotherStandsOnTheTable) {
 // lies between them, so without the post it tips. The post's top is hidden: its distribution is
 // built by the fitter's moments from a hypothesis 5 cm short of the plank whose hidden top may
 // extend up to the plank (a surface beyond the snap distance).
-ProbabilisticScene postUnderPlank() {
+perception::ProbabilisticScene postUnderPlank() {
   Scene s = testing::tableScene();
   addObject(&s, 2, makeBox({-0.15, 0, 0.05}, {0.1, 0.1, 0.1}));
   addObject(&s, 4, makeBox({0, 0, 0.11}, {0.4, 0.1, 0.02}));
-  ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
-  Hypothesis short_post;
+  perception::ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
+  perception::Hypothesis short_post;
   short_post.primitive = makeCylinder({0.15, 0, 0.025}, Eigen::Vector3d::UnitZ(), 0.02, 0.05);
-  short_post.hidden = {HiddenExtent{Eigen::Vector3d::UnitZ(), 0.05, false, true}};
+  short_post.hidden = {perception::HiddenExtent{Eigen::Vector3d::UnitZ(), 0.05, false, true}};
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g, reach;
+  std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount> g, reach;
   const int cyl = static_cast<int>(PrimitiveType::kCylinder);
-  g[cyl] = internal::weightedGaussian(PrimitiveType::kCylinder, {short_post}, {1.0}, up);
-  reach[cyl] = internal::weightedGaussian(PrimitiveType::kCylinder, {short_post}, {1.0}, up, true);
-  ObjectDistribution post;
+  g[cyl] = perception::detail::weightedGaussian(PrimitiveType::kCylinder, {short_post}, {1.0}, up);
+  reach[cyl] =
+      perception::detail::weightedGaussian(PrimitiveType::kCylinder, {short_post}, {1.0}, up, true);
+  perception::ObjectDistribution post;
   post.id = 3;
   post.point_count = 300;
   post.fit = true;
-  post.distribution = PrimitiveDistribution({0.0, 1.0, 0.0}, g, reach);
+  post.distribution = perception::PrimitiveDistribution({0.0, 1.0, 0.0}, g, reach);
   post.best = short_post.primitive;
   p.objects.insert(p.objects.begin() + 1, post);
   return p;
 }
 
 TEST(StandingPosterior, PostUnderAPlankReachesThePlank) {
-  const ProbabilisticScene p = postUnderPlank();
+  const perception::ProbabilisticScene p = postUnderPlank();
   const SupportGraph paper = estimateSupportGraph(p, graphOptions(false, 100));
   const SupportGraph rest = estimateSupportGraph(p, graphOptions(true, 100));
   EXPECT_GE(rest.probability(3, 4), 0.9) << rest.stood << " of " << rest.drawn << " stood";
@@ -132,7 +134,7 @@ TEST(StandingPosterior, NoStandingSampleWarnsAndAnswersUnconditioned) {
   Scene s = testing::tableScene();
   addObject(&s, 2, makeBox({0, 0, 0.25}, {0.1, 0.1, 0.1}));
   addObject(&s, 3, makeBox({0.1, 0, 0.25}, {0.1, 0.1, 0.1}));
-  const ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
+  const perception::ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
   SupportGraphOptions o = graphOptions(true, 20);
   const SupportGraph g = estimateSupportGraph(p, o);
   EXPECT_FALSE(g.conditioned);
@@ -186,7 +188,7 @@ TEST(StandingPosterior, WeightsSumToOneAndGiveTheProbabilities) {
 }
 
 TEST(StandingPosterior, SameSeedSameGraphOnOneAndTwoThreadsAndJsonRoundTrip) {
-  const ProbabilisticScene p = postUnderPlank();
+  const perception::ProbabilisticScene p = postUnderPlank();
   SupportGraphOptions o = graphOptions(true, 50, 17);
   o.threads = 1;
   const SupportGraph one = estimateSupportGraph(p, o);
@@ -239,23 +241,23 @@ TEST(StandingPosterior, SameSeedSameGraphOnOneAndTwoThreadsAndJsonRoundTrip) {
 // alternative and floats (touching nothing) in nearly every other draw. Each box is at rest in
 // about half the draws, all eight in about 1 of 256: rejecting whole draws finds too few, the
 // per-object redraws condition every box.
-ProbabilisticScene eightHiddenBottoms() {
+perception::ProbabilisticScene eightHiddenBottoms() {
   Scene s = testing::tableScene();
-  ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
+  perception::ProbabilisticScene p = testing::nearlyCertain(s, 1e-3);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const int box = static_cast<int>(PrimitiveType::kBox);
   for (int k = 0; k < 8; ++k) {
-    Hypothesis top;
+    perception::Hypothesis top;
     top.primitive = makeBox({0.2 * (k % 4), 0.2 * (k / 4), 0.08}, {0.06, 0.06, 0.04});
-    top.hidden = {HiddenExtent{-up, 0.06, false, true}};
-    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> g, reach;
-    g[box] = internal::weightedGaussian(PrimitiveType::kBox, {top}, {1.0}, up);
-    reach[box] = internal::weightedGaussian(PrimitiveType::kBox, {top}, {1.0}, up, true);
-    ObjectDistribution o;
+    top.hidden = {perception::HiddenExtent{-up, 0.06, false, true}};
+    std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount> g, reach;
+    g[box] = perception::detail::weightedGaussian(PrimitiveType::kBox, {top}, {1.0}, up);
+    reach[box] = perception::detail::weightedGaussian(PrimitiveType::kBox, {top}, {1.0}, up, true);
+    perception::ObjectDistribution o;
     o.id = 2 + k;
     o.point_count = 300;
     o.fit = true;
-    o.distribution = PrimitiveDistribution({1.0, 0.0, 0.0}, g, reach);
+    o.distribution = perception::PrimitiveDistribution({1.0, 0.0, 0.0}, g, reach);
     o.best = top.primitive;
     p.objects.push_back(o);
   }
@@ -263,7 +265,7 @@ ProbabilisticScene eightHiddenBottoms() {
 }
 
 TEST(StandingPosterior, PerObjectRedrawsConditionWhereWholeDrawsRarelyStand) {
-  const ProbabilisticScene p = eightHiddenBottoms();
+  const perception::ProbabilisticScene p = eightHiddenBottoms();
   SupportGraphOptions o = graphOptions(true, 40);
   const SupportGraph rest = estimateSupportGraph(p, o);
   EXPECT_TRUE(rest.conditioned) << ::testing::PrintToString(rest.warnings);
@@ -283,7 +285,7 @@ TEST(StandingPosterior, PerObjectRedrawsConditionWhereWholeDrawsRarelyStand) {
 }
 
 TEST(StandingDraw, RedrawsReplaceOnlyTheirObjectAndBadRedrawsThrow) {
-  const ProbabilisticScene p = eightHiddenBottoms();
+  const perception::ProbabilisticScene p = eightHiddenBottoms();
   const Scene base = standingDraw(p, 3, 11, {});
   Rng rng(splitSeed(3, 11));
   EXPECT_EQ(base.objects[4].primitive.state(), p.sample(rng, true).objects[4].primitive.state());
@@ -303,4 +305,4 @@ TEST(StandingDraw, RedrawsReplaceOnlyTheirObjectAndBadRedrawsThrow) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

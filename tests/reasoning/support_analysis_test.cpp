@@ -12,7 +12,7 @@
 #include "cairn/core/error.h"
 #include "scene_builders.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using Eigen::Vector3d;
@@ -254,4 +254,4 @@ TEST(SupportAnalysis, BadInput) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

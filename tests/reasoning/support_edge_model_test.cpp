@@ -8,7 +8,7 @@
 #include "cairn/core/error.h"
 #include "cairn/reasoning/support_graph.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 // One object (id 4) in three samples: held by the table in the first only.
@@ -53,4 +53,4 @@ TEST(SupportEdgeModelOf, EveryObjectUnsupportedInEverySampleIsNotAnError) {
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

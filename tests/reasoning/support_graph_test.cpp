@@ -11,7 +11,7 @@
 #include "cairn/reasoning/support_graph_io.h"
 #include "scene_builders.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 namespace {
 
 using Eigen::Vector3d;
@@ -24,16 +24,16 @@ using testing::tableScene;
 // A probabilistic scene whose objects are Gaussians around the scene's primitives, with
 // standard deviation `sigma` on every state coordinate (plus `z_sigma` on the centre's z of
 // object `z_object`).
-ProbabilisticScene around(const Scene& scene, double sigma, int z_object = -1,
-                          double z_sigma = 0.0) {
-  ProbabilisticScene p;
+perception::ProbabilisticScene around(const Scene& scene, double sigma, int z_object = -1,
+                                      double z_sigma = 0.0) {
+  perception::ProbabilisticScene p;
   p.source = "test";
   p.table = scene.table;
   p.gravity = scene.gravity;
   for (const auto& o : scene.objects) {
     const PrimitiveType type = o.primitive.type();
     const int n = stateDimension(type);
-    TypeGaussian g;
+    perception::TypeGaussian g;
     g.type = type;
     g.mean = o.primitive.state();
     g.covariance = Eigen::MatrixXd::Identity(n, n) * sigma * sigma;
@@ -42,13 +42,13 @@ ProbabilisticScene around(const Scene& scene, double sigma, int z_object = -1,
     g.effective_samples = 10.0;
     std::array<double, kPrimitiveTypeCount> prob{0.0, 0.0, 0.0};
     prob[static_cast<int>(type)] = 1.0;
-    std::array<std::optional<TypeGaussian>, kPrimitiveTypeCount> gs;
+    std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount> gs;
     gs[static_cast<int>(type)] = g;
-    ObjectDistribution od;
+    perception::ObjectDistribution od;
     od.id = o.id;
     od.point_count = 1000;
     od.fit = true;
-    od.distribution = PrimitiveDistribution(prob, gs);
+    od.distribution = perception::PrimitiveDistribution(prob, gs);
     od.best = o.primitive;
     p.objects.push_back(od);
   }
@@ -85,7 +85,7 @@ std::vector<std::pair<std::string, Scene>> deterministicScenes() {
 TEST(SupportGraph, NearZeroCovarianceReproducesTheDeterministicAnswer) {
   for (const auto& [name, scene] : deterministicScenes()) {
     SCOPED_TRACE(name);
-    const ProbabilisticScene p = around(scene, 1e-7);
+    const perception::ProbabilisticScene p = around(scene, 1e-7);
     SupportGraphOptions options;
     options.samples = 40;
     const SupportGraph g = estimateSupportGraph(p, options);
@@ -112,7 +112,7 @@ Scene uncertainGapScene() {
 const double kTouchProbability = 0.5 * std::erfc(-0.5 / std::sqrt(2.0));
 
 TEST(SupportGraph, AmbiguousGeometryGivesIntermediateProbabilities) {
-  const ProbabilisticScene p = around(uncertainGapScene(), 1e-7, 3, 0.004);
+  const perception::ProbabilisticScene p = around(uncertainGapScene(), 1e-7, 3, 0.004);
   SupportGraphOptions options;
   options.samples = 200;
   options.standing = false;  // the paper's estimator
@@ -130,7 +130,7 @@ TEST(SupportGraph, AmbiguousGeometryGivesIntermediateProbabilities) {
 }
 
 TEST(SupportGraph, EstimatesConvergeWithinBinomialBounds) {
-  const ProbabilisticScene p = around(uncertainGapScene(), 1e-7, 3, 0.004);
+  const perception::ProbabilisticScene p = around(uncertainGapScene(), 1e-7, 3, 0.004);
   const double q = kTouchProbability;
   for (int m : {50, 200, 800, 3200}) {
     SupportGraphOptions options;
@@ -144,7 +144,7 @@ TEST(SupportGraph, EstimatesConvergeWithinBinomialBounds) {
 }
 
 TEST(SupportGraph, ResultDoesNotDependOnThreadCount) {
-  const ProbabilisticScene p = around(uncertainGapScene(), 2e-3, 3, 0.004);
+  const perception::ProbabilisticScene p = around(uncertainGapScene(), 2e-3, 3, 0.004);
   SupportGraphOptions options;
   options.samples = 120;
   options.seed = 99;
@@ -158,7 +158,7 @@ TEST(SupportGraph, ResultDoesNotDependOnThreadCount) {
 }
 
 TEST(SupportGraph, SampleScenesCanBeRegenerated) {
-  const ProbabilisticScene p = around(uncertainGapScene(), 2e-3, 3, 0.004);
+  const perception::ProbabilisticScene p = around(uncertainGapScene(), 2e-3, 3, 0.004);
   SupportGraphOptions options;
   options.samples = 30;
   const SupportGraph g = estimateSupportGraph(p, options);
@@ -173,7 +173,7 @@ TEST(SupportGraph, SampleScenesCanBeRegenerated) {
 }
 
 TEST(SupportGraphIo, JsonRoundTripAndDot) {
-  const ProbabilisticScene p = around(uncertainGapScene(), 1e-3, 3, 0.004);
+  const perception::ProbabilisticScene p = around(uncertainGapScene(), 1e-3, 3, 0.004);
   SupportGraphOptions options;
   options.samples = 25;
   options.seed = 12345678901234567890ull;
@@ -203,7 +203,7 @@ TEST(SupportGraphIo, JsonRoundTripAndDot) {
 }
 
 TEST(SupportGraphIo, MalformedJsonThrowsInputError) {
-  const ProbabilisticScene p = around(uncertainGapScene(), 1e-7);
+  const perception::ProbabilisticScene p = around(uncertainGapScene(), 1e-7);
   SupportGraphOptions options;
   options.samples = 5;
   const nlohmann::json good = toJson(estimateSupportGraph(p, options));
@@ -239,17 +239,17 @@ TEST(SupportGraphIo, MalformedJsonThrowsInputError) {
 }
 
 TEST(SupportGraph, BadOptions) {
-  const ProbabilisticScene p = around(uncertainGapScene(), 1e-7);
+  const perception::ProbabilisticScene p = around(uncertainGapScene(), 1e-7);
   SupportGraphOptions options;
   options.samples = 0;
   EXPECT_THROW(estimateSupportGraph(p, options), InputError);
   options.samples = 10;
   options.threads = -1;
   EXPECT_THROW(estimateSupportGraph(p, options), InputError);
-  ProbabilisticScene no_gravity = p;
+  perception::ProbabilisticScene no_gravity = p;
   no_gravity.gravity = Vector3d::Zero();
   EXPECT_THROW(estimateSupportGraph(no_gravity, SupportGraphOptions{}), InputError);
 }
 
 }  // namespace
-}  // namespace cairn
+}  // namespace cairn::reasoning

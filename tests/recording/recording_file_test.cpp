@@ -269,7 +269,7 @@ TEST_F(RecordingFileTest, LatestScheduleAndItsSceneAreChosen) {
   const Recording rec = readRecording(path("two.rec"));
   const RecordedCheckInputs latest = checkInputsFromRecording(rec);
   EXPECT_EQ(latest.scene_seq, 2u);
-  EXPECT_EQ(latest.schedule.task.kind, RemovalTask::Kind::kRetrieve);
+  EXPECT_EQ(latest.schedule.task.kind, reasoning::RemovalTask::Kind::kRetrieve);
   EXPECT_EQ(latest.graph.scene.source, "brace");
   const RecordedCheckInputs first = checkInputsFromRecording(rec, 1u);
   EXPECT_EQ(first.scene_seq, 1u);

@@ -36,20 +36,20 @@ std::vector<std::uint8_t> serialize(const typename PubSubType::type& msg) {
 /// One scene as the live system publishes it: its support graph (with per-sample edges), a
 /// removal plan and the grasp planner's schedule, all of scene sequence `seq`.
 struct LiveScene {
-  ProbabilisticScene scene;
-  SupportGraph graph;
-  RemovalPlan plan;
+  perception::ProbabilisticScene scene;
+  reasoning::SupportGraph graph;
+  reasoning::RemovalPlan plan;
   planner::GraspSchedule schedule;
   dds::MessageHeader header;
 };
 
-inline SupportGraph graphOf(const ProbabilisticScene& scene) {
-  SupportGraphOptions o;
+inline reasoning::SupportGraph graphOf(const perception::ProbabilisticScene& scene) {
+  reasoning::SupportGraphOptions o;
   o.samples = 20;
   o.seed = 3;
   o.threads = 1;
   o.standing = false;  // the paper's posterior, as the perception component publishes
-  return estimateSupportGraph(scene, o);
+  return reasoning::estimateSupportGraph(scene, o);
 }
 
 inline dds::MessageHeader headerOf(const std::string& source, std::uint64_t seq) {
@@ -65,10 +65,10 @@ inline LiveScene stackLive(std::uint64_t seq = 1) {
   LiveScene l;
   l.scene = checker::testing::stackScene();
   l.graph = graphOf(l.scene);
-  l.plan = checker::testing::plan(l.scene, RemovalTask::clear(),
-                                  {checker::testing::removalStep(3),
-                                   checker::testing::removalStep(2),
-                                   checker::testing::removalStep(4)});
+  l.plan =
+      checker::testing::plan(l.scene, reasoning::RemovalTask::clear(),
+                             {checker::testing::removalStep(3), checker::testing::removalStep(2),
+                              checker::testing::removalStep(4)});
   l.schedule = checker::testing::schedule(l.scene, l.plan);
   l.header = headerOf(l.scene.source, seq);
   return l;
@@ -80,7 +80,7 @@ inline LiveScene braceLive(std::uint64_t seq = 1) {
   LiveScene l;
   l.scene = f.scene;
   l.graph = graphOf(l.scene);
-  l.plan = checker::testing::plan(l.scene, RemovalTask::retrieve(f.can),
+  l.plan = checker::testing::plan(l.scene, reasoning::RemovalTask::retrieve(f.can),
                                   {checker::testing::removalStep(f.can, {f.board})}, {f.board});
   l.schedule = checker::testing::schedule(l.scene, l.plan);
   l.header = headerOf(l.scene.source, seq);

@@ -16,7 +16,7 @@
 namespace cairn::report {
 namespace {
 
-PointCloudScene renderedScene(const synthetic::CameraIntrinsics& intrinsics) {
+perception::PointCloudScene renderedScene(const synthetic::CameraIntrinsics& intrinsics) {
   synthetic::SceneBuilder builder;
   builder.addBoxOnTable(Eigen::Vector3d(0.1, 0.1, 0.1), 0.0, 0.0);
   builder.addSphereOnTable(0.04, 0.15, 0.05);
@@ -24,8 +24,8 @@ PointCloudScene renderedScene(const synthetic::CameraIntrinsics& intrinsics) {
       synthetic::lookAt(Eigen::Vector3d(-0.6, 0.1, 0.6), Eigen::Vector3d(0.0, 0.0, 0.05));
   synthetic::RenderOptions options;
   options.seed = 5;
-  PointCloud cloud = synthetic::renderScene(builder.scene(), X_WC, intrinsics, options);
-  return makeScene(std::move(cloud), "rendered", SceneLoadOptions{});
+  perception::PointCloud cloud = synthetic::renderScene(builder.scene(), X_WC, intrinsics, options);
+  return perception::makeScene(std::move(cloud), "rendered", perception::SceneLoadOptions{});
 }
 
 TEST(CameraImageTest, FitsTheRenderersIntrinsicsAndCodesObjects) {
@@ -34,7 +34,7 @@ TEST(CameraImageTest, FitsTheRenderersIntrinsicsAndCodesObjects) {
   intrinsics.fy = 510.0;
   intrinsics.cx = 300.0;
   intrinsics.cy = 250.0;
-  const PointCloudScene scene = renderedScene(intrinsics);
+  const perception::PointCloudScene scene = renderedScene(intrinsics);
   ASSERT_EQ(scene.objects.size(), 2u);
   const CameraImage image = cameraImageOf(scene);
   EXPECT_TRUE(image.intrinsics.fitted);
@@ -63,11 +63,11 @@ TEST(CameraImageTest, FitsTheRenderersIntrinsicsAndCodesObjects) {
 }
 
 TEST(CameraImageTest, UnorganizedCloudsAreProjectedWithTheDefaultCamera) {
-  PointCloudScene scene = renderedScene(synthetic::CameraIntrinsics{});
+  perception::PointCloudScene scene = renderedScene(synthetic::CameraIntrinsics{});
   // Drop the layout: the points are projected instead of placed.
   scene.cloud.width = static_cast<std::uint32_t>(scene.cloud.points.size());
   scene.cloud.height = 1;
-  for (ObjectPoints& o : scene.objects) std::fill(o.pixel.begin(), o.pixel.end(), -1);
+  for (perception::ObjectPoints& o : scene.objects) std::fill(o.pixel.begin(), o.pixel.end(), -1);
   const CameraImage image = cameraImageOf(scene);
   EXPECT_FALSE(image.intrinsics.fitted);
   const long box = std::count(image.object.begin(), image.object.end(), CameraImage::kFirstObject);

@@ -45,7 +45,8 @@ std::vector<double> planeDepthErrors(double h, const RenderOptions& options, std
   SceneBuilder builder(4.0, 4.0);
   const Eigen::Isometry3d X_WC = lookAt(Eigen::Vector3d(0, 0, h), Eigen::Vector3d::Zero());
   Rng rng(seed);
-  const PointCloud cloud = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng);
+  const perception::PointCloud cloud =
+      renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng);
   std::vector<double> errors;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (cloud.labels[i] != 1u) continue;
@@ -88,7 +89,8 @@ TEST(RendererTest, QuantizationStepsInverseDepth) {
   RenderOptions options = exactOptions();
   options.quantize = true;
   Rng rng(3);
-  const PointCloud cloud = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng);
+  const perception::PointCloud cloud =
+      renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng);
   const Scene scene_C = toCameraFrame(builder.scene(), X_WC);
   const CameraIntrinsics intrinsics;
   int checked = 0;
@@ -129,7 +131,8 @@ TEST(RendererTest, SphereDepthWithinNoiseModel) {
   // Noise free: every sphere pixel lies on the sphere, and the pixel count is the area of the
   // projected disc (the silhouette cone's half angle is asin(r / D)).
   Rng rng0(0);
-  const PointCloud exact = renderScene(builder.scene(), X_WC, intrinsics, exactOptions(), rng0);
+  const perception::PointCloud exact =
+      renderScene(builder.scene(), X_WC, intrinsics, exactOptions(), rng0);
   std::size_t sphere_pixels = 0;
   for (std::size_t i = 0; i < exact.points.size(); ++i) {
     if (exact.labels[i] != 10u * id) continue;
@@ -145,7 +148,7 @@ TEST(RendererTest, SphereDepthWithinNoiseModel) {
   options.quantize = false;
   options.incidence_noise = false;
   Rng rng(5);
-  const PointCloud noisy = renderScene(builder.scene(), X_WC, intrinsics, options, rng);
+  const perception::PointCloud noisy = renderScene(builder.scene(), X_WC, intrinsics, options, rng);
   std::vector<double> normalized;
   std::vector<double> radial;
   for (int v = 0; v < 480; ++v) {
@@ -231,7 +234,7 @@ TEST(RendererTest, LabelsAndDepthsMatchSphereTracing) {
   options.max_incidence_deg = 90.0;
   Rng rng(0);
   const CameraIntrinsics intrinsics;
-  const PointCloud cloud = renderScene(scene_W, X_WC, intrinsics, options, rng);
+  const perception::PointCloud cloud = renderScene(scene_W, X_WC, intrinsics, options, rng);
 
   int compared = 0, mismatched = 0, unconverged = 0, table = 0, objects = 0, empty = 0;
   for (int v = 0; v < 480; v += 3) {
@@ -286,8 +289,8 @@ TEST(RendererTest, NearBoxOccludesFarBox) {
   const CameraIntrinsics intrinsics;
   RenderOptions options = exactOptions();
   options.min_depth = 0.0;
-  const PointCloud both = renderScene(with_near.scene(), X_WC, intrinsics, options);
-  const PointCloud solo = renderScene(alone.scene(), X_WC, intrinsics, options);
+  const perception::PointCloud both = renderScene(with_near.scene(), X_WC, intrinsics, options);
+  const perception::PointCloud solo = renderScene(alone.scene(), X_WC, intrinsics, options);
 
   const Eigen::Vector2d uv = intrinsics.project(X_WC.inverse() * through);
   const std::size_t i = static_cast<std::size_t>(std::lround(uv.y())) * 640 + std::lround(uv.x());
@@ -308,7 +311,7 @@ TEST(RendererTest, NearBoxOccludesFarBox) {
   EXPECT_LT(far_both + 500, far_solo);  // a good part of the far box is hidden
 }
 
-bool sameCloud(const PointCloud& a, const PointCloud& b) {
+bool sameCloud(const perception::PointCloud& a, const perception::PointCloud& b) {
   return a.points.size() == b.points.size() && a.labels == b.labels && a.colors == b.colors &&
          std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(a.points[0])) == 0;
 }
@@ -320,13 +323,13 @@ TEST(RendererTest, DeterministicBySeed) {
   const Eigen::Isometry3d X_WC = lookAt(Eigen::Vector3d(-0.5, 0.3, 0.8), Eigen::Vector3d::Zero());
   RenderOptions options;
   options.seed = 42;
-  const PointCloud a = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
-  const PointCloud b = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
+  const perception::PointCloud a = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
+  const perception::PointCloud b = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
   EXPECT_TRUE(sameCloud(a, b));
   Rng rng(42);
   EXPECT_TRUE(sameCloud(a, renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng)));
   options.seed = 43;
-  const PointCloud c = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
+  const perception::PointCloud c = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
   EXPECT_EQ(a.labels, c.labels);  // the noise never moves a point off its pixel
   EXPECT_FALSE(sameCloud(a, c));
   EXPECT_EQ(a.width, 640u);

@@ -63,7 +63,7 @@ struct PlanCheckOptions {
   std::uint64_t seed = 1;
   /// The standing-scene posterior (prob-rest, cairn/reasoning/support_graph.h); false: the
   /// paper's (prob). The support graph's default.
-  bool standing = SupportGraphOptions{}.standing;
+  bool standing = reasoning::SupportGraphOptions{}.standing;
   /// Per-step risk bound in [0, 1]: a removal is safe when its estimated risk <= epsilon.
   double epsilon = 0.1;
   /// Worker threads for the contact search of the samples (0: all cores); results do not
@@ -76,8 +76,8 @@ struct PlanCheckOptions {
   CollisionCheckOptions collision;
 
   /// Static-equilibrium analysis of each sample (cairn/reasoning/equilibrium_model.h).
-  ContactOptions contact;
-  EquilibriumOptions equilibrium;
+  reasoning::ContactOptions contact;
+  reasoning::EquilibriumOptions equilibrium;
 
   /// Simulate the removals in Bullet on the samples (slow: seconds per schedule).
   bool physics = false;

@@ -41,7 +41,8 @@ namespace cairn::checker {
 /// Checks `schedule` against `scene` (see the file comment).
 /// @throws InputError when the options are invalid, the scene has no fitted object, or the
 ///         schedule does not belong to the scene (see the file comment).
-PlanCheckReport checkPlan(const ProbabilisticScene& scene, const planner::GraspSchedule& schedule,
+PlanCheckReport checkPlan(const perception::ProbabilisticScene& scene,
+                          const planner::GraspSchedule& schedule,
                           const PlanCheckOptions& options = {});
 
 }  // namespace cairn::checker

@@ -16,6 +16,7 @@ namespace cairn::checker {
 /// (reordered, edited, or paired with another plan) is not the plan the recording says was
 /// checked, so it is refused rather than judged on its own merits.
 /// @throws InputError naming the action (index, kind, object), its step and the plan's ids.
-void requireScheduleOfPlan(const planner::GraspSchedule& schedule, const RemovalPlan& plan);
+void requireScheduleOfPlan(const planner::GraspSchedule& schedule,
+                           const reasoning::RemovalPlan& plan);
 
 }  // namespace cairn::checker

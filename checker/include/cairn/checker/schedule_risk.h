@@ -44,6 +44,7 @@ struct ScheduleRisk {
 /// the model. The suggested brace is searched for the steps whose risk exceeds `epsilon`.
 /// @throws InputError when a step names an object the model does not know, or removes or braces
 ///         an object no longer on the table.
-ScheduleRisk scheduleRisk(const StabilityModel& model, const ScheduleSteps& steps, double epsilon);
+ScheduleRisk scheduleRisk(const reasoning::StabilityModel& model, const ScheduleSteps& steps,
+                          double epsilon);
 
 }  // namespace cairn::checker

@@ -52,13 +52,13 @@ struct PerceptionInput {
 struct PerceptionComponentOptions {
   DdsSettings dds;
   PerceptionInput input;
-  SceneLoadOptions scene;         ///< label scheme, table fit, gravity
-  FitterOptions fitter;           ///< the modified RANSAC
+  perception::SceneLoadOptions scene;  ///< label scheme, table fit, gravity
+  perception::FitterOptions fitter;    ///< the modified RANSAC
   /// m, seed, method. The paper's posterior (standing off): the wire format of the graph
   /// (cairn_msgs/SupportGraph) carries neither the reach Gaussians nor the kept draws of the
   /// standing-scene posterior, so a receiver could not regenerate its samples.
-  SupportGraphOptions support = [] {
-    SupportGraphOptions o;
+  reasoning::SupportGraphOptions support = [] {
+    reasoning::SupportGraphOptions o;
     o.standing = false;
     return o;
   }();

@@ -35,8 +35,8 @@ class Participant;  // cairn/dds/participant.h
 struct ReasoningComponentOptions {
   DdsSettings dds;
   /// The standing task before any request arrives; nullopt: wait for a request.
-  std::optional<RemovalTask> default_task = RemovalTask::clear();
-  RemovalPlannerOptions planner;
+  std::optional<reasoning::RemovalTask> default_task = reasoning::RemovalTask::clear();
+  reasoning::RemovalPlannerOptions planner;
   /// Stability model of the planner: "support-edges" (the graph's per-sample edges) or
   /// "equilibrium" (static equilibrium on the regenerated sampled scenes; slower, exact for
   /// redundant supports).

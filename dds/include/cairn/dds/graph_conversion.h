@@ -16,7 +16,7 @@ namespace cairn::dds {
 /// A received graph with its header; graph.scene.source is the header's source.
 struct GraphMessage {
   MessageHeader header;
-  SupportGraph graph;
+  reasoning::SupportGraph graph;
 };
 
 /// The message of `graph` for the scene of `header`. Per-sample edges are included when the
@@ -25,10 +25,11 @@ struct GraphMessage {
 /// list, the message's layout).
 /// @throws InputError when a sample's edge index is outside graph.edges or the sets are not
 ///         one per sample (an inconsistent graph), or as toMsg(MessageHeader).
-cairn_msgs::msg::SupportGraph toMsg(const SupportGraph& graph, const MessageHeader& header);
+cairn_msgs::msg::SupportGraph toMsg(const reasoning::SupportGraph& graph,
+                                    const MessageHeader& header);
 /// The same written into `*msg`, reusing its storage (a writer's message kept between writes:
 /// no allocation once its capacity fits). On InputError *msg is left unchanged.
-void toMsg(const SupportGraph& graph, const MessageHeader& header,
+void toMsg(const reasoning::SupportGraph& graph, const MessageHeader& header,
            cairn_msgs::msg::SupportGraph* msg);
 
 /// The graph of a received message.

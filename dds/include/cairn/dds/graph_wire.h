@@ -33,11 +33,11 @@ namespace cairn::dds {
 
 /// Bytes of the payload of `graph` for `header` (with the 4-byte encapsulation header).
 /// @throws InputError as toMsg(graph, header).
-std::size_t graphWireSize(const SupportGraph& graph, const MessageHeader& header);
+std::size_t graphWireSize(const reasoning::SupportGraph& graph, const MessageHeader& header);
 
 /// Writes the payload (encapsulation header + CDR) into `out`, which holds `capacity` bytes;
 /// returns the bytes written, or 0 when they do not fit. @throws InputError as toMsg.
-std::size_t writeGraphWire(const SupportGraph& graph, const MessageHeader& header,
+std::size_t writeGraphWire(const reasoning::SupportGraph& graph, const MessageHeader& header,
                            unsigned char* out, std::size_t capacity);
 
 /// Storage a reader keeps between payloads (the sample edge sets' arrays on their way in).
@@ -61,8 +61,8 @@ class GraphWireSample {
   /// The graph to write next. Checks it as toMsg does and computes its size and the stamp's
   /// seconds / nanoseconds (serialize() writes them).
   /// @throws InputError as toMsg(graph, header).
-  void set(const SupportGraph& graph, const MessageHeader& header);
-  const SupportGraph* graphToWrite() const { return to_write_; }
+  void set(const reasoning::SupportGraph& graph, const MessageHeader& header);
+  const reasoning::SupportGraph* graphToWrite() const { return to_write_; }
   const MessageHeader* headerToWrite() const { return header_to_write_; }
   std::size_t sizeToWrite() const { return size_to_write_; }
 
@@ -81,7 +81,7 @@ class GraphWireSample {
   void receive(const unsigned char* data, std::size_t length, const MessageLimits& limits);
 
  private:
-  const SupportGraph* to_write_ = nullptr;
+  const reasoning::SupportGraph* to_write_ = nullptr;
   const MessageHeader* header_to_write_ = nullptr;
   std::size_t size_to_write_ = 0;
   std::int32_t stamp_sec_to_write_ = 0;

@@ -42,14 +42,15 @@ Eigen::Isometry3d tableFrameOf(const Table& table);
 
 /// The scene markers of `graph` (see the file comment), stamped with header's stamp.
 /// @throws InputError for invalid options or an unusable table.
-visualization_msgs::msg::MarkerArray sceneMarkers(const SupportGraph& graph,
+visualization_msgs::msg::MarkerArray sceneMarkers(const reasoning::SupportGraph& graph,
                                                   const MessageHeader& header,
                                                   const MarkerOptions& options = {});
 
 /// The plan markers of `plan` on `graph` (see the file comment). Steps naming objects the graph
 /// has not fitted are skipped.
 /// @throws InputError for invalid options or an unusable table.
-visualization_msgs::msg::MarkerArray planMarkers(const RemovalPlan& plan, const SupportGraph& graph,
+visualization_msgs::msg::MarkerArray planMarkers(const reasoning::RemovalPlan& plan,
+                                                 const reasoning::SupportGraph& graph,
                                                  const MessageHeader& header,
                                                  const MarkerOptions& options = {});
 

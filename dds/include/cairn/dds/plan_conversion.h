@@ -17,19 +17,19 @@ namespace cairn::dds {
 struct TaskRequest {
   MessageHeader header;
   std::uint32_t request_id = 0;  ///< chosen by the requester; echoed in the plan
-  RemovalTask task;
+  reasoning::RemovalTask task;
 };
 
 /// A received plan with its header and the request it answers.
 struct PlanMessage {
   MessageHeader header;
   std::uint32_t request_id = 0;
-  RemovalPlan plan;
+  reasoning::RemovalPlan plan;
 };
 
 /// The message of `plan` for the scene of `header` answering request `request_id`.
 /// @throws InputError as toMsg(MessageHeader).
-cairn_msgs::msg::RemovalPlan toMsg(const RemovalPlan& plan, const MessageHeader& header,
+cairn_msgs::msg::RemovalPlan toMsg(const reasoning::RemovalPlan& plan, const MessageHeader& header,
                                    std::uint32_t request_id);
 
 /// The plan of a received message.

@@ -13,7 +13,8 @@ namespace cairn::dds {
 /// Sets msg->table(), gravity() and objects() from `scene` (frame C, m, m/s^2). Each object's
 /// label is its most likely type ("box", "cylinder", "sphere"), or "unfit".
 /// The message's existing storage is reused (no allocation once its capacity fits).
-void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGraph* msg);
+void setSceneFields(const perception::ProbabilisticScene& scene,
+                    cairn_msgs::msg::SupportGraph* msg);
 
 /// The probabilistic scene of a received graph message (source left empty: it is in the
 /// header).
@@ -25,11 +26,11 @@ void setSceneFields(const ProbabilisticScene& scene, cairn_msgs::msg::SupportGra
 ///         than declared (inconsistent dimensions), a NaN anywhere, P(type) not a distribution,
 ///         a type with P > 0 but no Gaussian, a covariance that is not symmetric PSD, an unfit
 ///         object with Gaussians, or a `best` primitive that is not usable.
-ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
-                                const MessageLimits& limits);
+perception::ProbabilisticScene sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg,
+                                            const MessageLimits& limits);
 /// The same written into `*scene`, reusing its storage (objects, hull, Gaussian scratch); every
 /// field is overwritten (`source` emptied). On InputError *scene is valid but unspecified.
 void sceneFromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limits,
-                  ProbabilisticScene* scene);
+                  perception::ProbabilisticScene* scene);
 
 }  // namespace cairn::dds

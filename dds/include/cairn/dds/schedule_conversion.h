@@ -40,7 +40,7 @@ struct ScheduleContext {
   planner::PlanningScene scene;                ///< the scene (graph of the same scene sequence)
   planner::HandModelOptions hands;             ///< the robot (planner defaults)
   planner::GraspCandidateOptions candidates;   ///< finger_clearance of the openings
-  std::optional<RemovalPlan> plan;             ///< the removal plan of the same sequence, if any
+  std::optional<reasoning::RemovalPlan> plan;  ///< the removal plan of the same sequence, if any
 };
 
 /// A received schedule with its header.

@@ -63,8 +63,9 @@ namespace cairn::eval {
 
 /// Options of the trials.
 struct TrialOptions {
-  RemovalTask::Kind task = RemovalTask::Kind::kClear;
-  LabelScheme labels = LabelScheme::kMosd;  ///< kMosd: renderer labels; kNone: segmenter
+  reasoning::RemovalTask::Kind task = reasoning::RemovalTask::Kind::kClear;
+  perception::LabelScheme labels =
+      perception::LabelScheme::kMosd;  ///< kMosd: renderer labels; kNone: segmenter
   /// Perception and planning: fitter, support graph, removal planner (its `hands` is replaced
   /// by each PolicyRun's). The load options' `labels` are replaced by `labels` above.
   pipeline::PipelineOptions pipeline;

@@ -10,7 +10,7 @@
 
 #include "cairn/perception/point_cloud_scene.h"
 
-namespace cairn {
+namespace cairn::eval {
 
 /// How many points each (segment, ground-truth object) pair shares.
 struct SegmentOverlap {
@@ -23,8 +23,8 @@ struct SegmentOverlap {
 /// when both hold the same cloud index (ObjectPoints::pixel >= 0 on both sides), or else, for
 /// points without an index, when the nearest ground-truth point is within `max_distance` m (then
 /// the point counts for that nearest point's object).
-SegmentOverlap computeSegmentOverlap(const std::vector<ObjectPoints>& segments,
-                                     const std::vector<ObjectPoints>& ground_truth,
+SegmentOverlap computeSegmentOverlap(const std::vector<perception::ObjectPoints>& segments,
+                                     const std::vector<perception::ObjectPoints>& ground_truth,
                                      double max_distance = 0.002);
 
 /// Segment id -> the ground-truth object id it shares most points with (ties: the lower id);
@@ -32,9 +32,9 @@ SegmentOverlap computeSegmentOverlap(const std::vector<ObjectPoints>& segments,
 std::map<int, int> matchSegmentsToGroundTruth(const SegmentOverlap& overlap);
 
 /// matchSegmentsToGroundTruth(computeSegmentOverlap(segments, ground_truth, max_distance)).
-std::map<int, int> matchSegmentsToGroundTruth(const std::vector<ObjectPoints>& segments,
-                                              const std::vector<ObjectPoints>& ground_truth,
-                                              double max_distance = 0.002);
+std::map<int, int> matchSegmentsToGroundTruth(
+    const std::vector<perception::ObjectPoints>& segments,
+    const std::vector<perception::ObjectPoints>& ground_truth, double max_distance = 0.002);
 
 /// The segmentation quality of one ground-truth object.
 struct ObjectSegmentationScore {
@@ -68,4 +68,4 @@ struct SceneSegmentationScore {
 /// of the points of each of >= 2 objects.
 SceneSegmentationScore scoreSegmentation(const SegmentOverlap& overlap, double min_fraction = 0.1);
 
-}  // namespace cairn
+}  // namespace cairn::eval

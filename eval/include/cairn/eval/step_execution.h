@@ -23,10 +23,12 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/primitive.h"
 #include "cairn/core/scene.h"
 #include "cairn/synthetic/physics.h"
 
 namespace cairn::eval {
+using cairn::toString;  // core's overloads stay visible beside this library's
 
 /// What one step did.
 struct StepOutcome {
@@ -63,11 +65,11 @@ struct StepCommand {
 };
 
 /// Executes `command` (see the file comment).
-/// @throws InputError when the options or the motion are invalid, the scene is unusable, or the command names
+/// @throws InputError when the options or the motion are invalid, the scene is unusable, or the
+/// command names
 ///         an object that is not in the scene, braces the removed object, or keeps an object it
 ///         does not brace.
 StepOutcome executeStep(const Scene& world, const StepCommand& command,
-                        const synthetic::PhysicsOptions& options,
-                        const RemovalMotion& motion = {});
+                        const synthetic::PhysicsOptions& options, const RemovalMotion& motion = {});
 
 }  // namespace cairn::eval

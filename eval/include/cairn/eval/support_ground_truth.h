@@ -5,13 +5,15 @@
 /// [A, B] ("A directly supports B"; A may be "table").
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "cairn/core/json.h"
 
-namespace cairn {
+namespace cairn::eval {
+using cairn::toJson;  // core's overloads stay visible beside this library's
 
 /// The ground truth of one scene. The table is kTableId (cairn/core/scene.h).
 struct SceneSupportTruth {
@@ -33,4 +35,4 @@ struct SupportGroundTruth {
 SupportGroundTruth supportGroundTruthFromJson(const nlohmann::json& j);
 nlohmann::json toJson(const SupportGroundTruth& truth);
 
-}  // namespace cairn
+}  // namespace cairn::eval

@@ -23,7 +23,7 @@
 #include "cairn/eval/support_metrics.h"
 #include "cairn/reasoning/support_graph.h"
 
-namespace cairn {
+namespace cairn::eval {
 
 /// What the mapping dropped or merged, counted over the graph's distinct edges.
 struct SupportMappingReport {
@@ -37,8 +37,8 @@ struct SupportMappingReport {
 /// `segment_to_object` (segment id -> ground-truth object id, kTableId never a key), as
 /// described in the file comment. `report`, when given, receives the counts.
 /// @throws InputError when `segment_to_object` maps a segment to kTableId.
-SupportProbabilities mapSupportToObjects(const SupportGraph& graph,
-                                         const std::map<int, int>& segment_to_object,
-                                         SupportMappingReport* report = nullptr);
+reasoning::SupportProbabilities mapSupportToObjects(const reasoning::SupportGraph& graph,
+                                                    const std::map<int, int>& segment_to_object,
+                                                    SupportMappingReport* report = nullptr);
 
-}  // namespace cairn
+}  // namespace cairn::eval

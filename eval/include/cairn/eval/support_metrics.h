@@ -20,7 +20,7 @@
 #include "cairn/eval/support_ground_truth.h"
 #include "cairn/reasoning/support_probabilities.h"
 
-namespace cairn {
+namespace cairn::eval {
 
 /// Accumulated counts of one set of pairs; add scenes, then read the scores.
 class SupportScore {
@@ -60,6 +60,7 @@ struct SceneScore {
 };
 
 /// Scores one scene's hypothesis against its truth over the candidate pairs defined above.
-SceneScore scoreScene(const SceneSupportTruth& truth, const SupportProbabilities& hypothesis);
+SceneScore scoreScene(const SceneSupportTruth& truth,
+                      const reasoning::SupportProbabilities& hypothesis);
 
-}  // namespace cairn
+}  // namespace cairn::eval

@@ -5,7 +5,10 @@
 
 #include <string>
 
+#include "cairn/core/primitive.h"
+
 namespace cairn::eval {
+using cairn::toString;  // core's overloads stay visible beside this library's
 
 enum class TrialPolicy {
   kProb,    ///< cairn: the Monte Carlo support graph and the removal planner (braces as planned)

@@ -20,9 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/json.h"
 #include "cairn/eval/clearing_trial.h"
 
 namespace cairn::eval {
+using cairn::toJson;  // core's overloads stay visible beside this library's
 
 /// Totals of one policy run over scenes.
 struct PolicySummary {

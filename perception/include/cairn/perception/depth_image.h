@@ -14,7 +14,7 @@
 #include "cairn/core/table.h"
 #include "cairn/perception/point_cloud_scene.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 /// Pinhole intrinsics of a depth camera (defaults: Kinect v1 at 640 x 480).
 struct PinholeIntrinsics {
@@ -93,4 +93,4 @@ class DepthImage {
   std::vector<float> depth_;
 };
 
-}  // namespace cairn
+}  // namespace cairn::perception

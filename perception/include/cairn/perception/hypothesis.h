@@ -11,7 +11,7 @@
 
 #include "cairn/core/primitive.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 /// A face of a hypothesis whose position the points do not determine: the face may move
 /// outwards along `direction_C` by any amount in [0, max_extension] without entering space the
@@ -49,4 +49,4 @@ struct Hypothesis {
   PrimitiveType type() const { return primitive.type(); }
 };
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -20,9 +20,11 @@
 #include <vector>
 
 #include "cairn/core/limits.h"
+#include "cairn/core/primitive.h"
 #include "cairn/perception/point_cloud_scene.h"
 
-namespace cairn {
+namespace cairn::perception {
+using cairn::toString;  // core's overloads stay visible beside this library's
 
 /// The largest number of points (WIDTH x HEIGHT) the reader accepts: limits::kMaxCloudPoints
 /// (50 million, about 1 GB of output), as for a DDS cloud. Files declaring more are rejected
@@ -66,4 +68,4 @@ std::vector<std::uint8_t> lzfCompress(const std::uint8_t* data, std::size_t size
 std::vector<std::uint8_t> lzfDecompress(const std::uint8_t* data, std::size_t size,
                                         std::size_t expected_size);
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -9,9 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/primitive.h"
 #include "cairn/core/table.h"
 
-namespace cairn {
+namespace cairn::perception {
+using cairn::toString;  // core's overloads stay visible beside this library's
 
 /// How per-point labels map to the table and objects.
 enum class LabelScheme {
@@ -26,9 +28,9 @@ LabelScheme labelSchemeFromString(const std::string& name);
 /// The raw cloud. `points`, `colors` and `labels` have the same length (colors may be empty).
 /// Organized clouds keep width x height layout with NaN points; unorganized have height 1.
 struct PointCloud {
-  std::vector<Eigen::Vector3f> points;   ///< m, frame C; NaN marks missing data
-  std::vector<std::uint32_t> colors;     ///< packed 0x00RRGGBB, or empty
-  std::vector<std::uint32_t> labels;     ///< raw labels as stored, or empty
+  std::vector<Eigen::Vector3f> points;  ///< m, frame C; NaN marks missing data
+  std::vector<std::uint32_t> colors;    ///< packed 0x00RRGGBB, or empty
+  std::vector<std::uint32_t> labels;    ///< raw labels as stored, or empty
   std::uint32_t width = 0;
   std::uint32_t height = 1;
   bool isOrganized() const { return height > 1; }
@@ -36,21 +38,21 @@ struct PointCloud {
 
 /// The points of one object (finite points only), with the raw label(s) merged into it.
 struct ObjectPoints {
-  int id = 0;                                  ///< object id (mOSD: label / 10)
-  std::vector<Eigen::Vector3f> points;         ///< m, frame C
-  std::vector<std::int64_t> pixel;             ///< index into the organized cloud, or -1
+  int id = 0;                           ///< object id (mOSD: label / 10)
+  std::vector<Eigen::Vector3f> points;  ///< m, frame C
+  std::vector<std::int64_t> pixel;      ///< index into the organized cloud, or -1
 };
 
 /// A scene split into the table's points and the objects' points, with the fitted table.
 struct PointCloudScene {
-  std::string source;                          ///< file name or topic, for messages
-  PointCloud cloud;                            ///< the full cloud as read
-  std::vector<Eigen::Vector3f> table_points;   ///< finite table points, frame C
-  std::vector<ObjectPoints> objects;           ///< sorted by id
-  Table table;                                 ///< fitted plane, normal towards the objects
+  std::string source;                         ///< file name or topic, for messages
+  PointCloud cloud;                           ///< the full cloud as read
+  std::vector<Eigen::Vector3f> table_points;  ///< finite table points, frame C
+  std::vector<ObjectPoints> objects;          ///< sorted by id
+  Table table;                                ///< fitted plane, normal towards the objects
   /// m/s^2, frame C (the camera: x right, y down, z forward). The loaders set it (their option or
   /// gravityFromTable(table)); the default, defaultGravity(), matches the default table.
   Eigen::Vector3d gravity = defaultGravity();
 };
 
-}  // namespace cairn
+}  // namespace cairn::perception

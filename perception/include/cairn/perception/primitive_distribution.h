@@ -10,7 +10,7 @@
 #include "cairn/core/primitive.h"
 #include "cairn/core/random.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 /// The Gaussian of one type. Mean and covariance are in the state parameterization; the mean's
 /// quaternion/axis is unit and aligned to the hypotheses' reference; the covariance is symmetric
@@ -106,4 +106,4 @@ class PrimitiveDistribution {
   int drawType(Rng& rng) const;
 };
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -49,7 +49,7 @@
 #include "cairn/perception/point_cloud_scene.h"
 #include "cairn/perception/probabilistic_scene.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 /// Options of the modified RANSAC. Defaults suit Kinect-class clouds of table-top objects 0.5 to
 /// 1.5 m from the camera.
@@ -140,4 +140,4 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
                             const std::function<void(const ObjectFitSummary&)>& progress = {},
                             const std::vector<Primitive>& other_obstacles = {});
 
-}  // namespace cairn
+}  // namespace cairn::perception

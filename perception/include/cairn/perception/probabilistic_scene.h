@@ -9,19 +9,21 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/json.h"
 #include "cairn/core/random.h"
 #include "cairn/core/scene.h"
 #include "cairn/core/table.h"
 #include "cairn/perception/primitive_distribution.h"
 
-namespace cairn {
+namespace cairn::perception {
+using cairn::toJson;  // core's overloads stay visible beside this library's
 
 /// One object of the probabilistic scene.
 struct ObjectDistribution {
-  int id = 0;                     ///< object id (mOSD: label / 10)
-  int point_count = 0;            ///< finite points of the object
-  bool fit = false;               ///< false: could not be fitted, see `problem`
-  std::string problem;            ///< why it is unfit (empty when fit)
+  int id = 0;                          ///< object id (mOSD: label / 10)
+  int point_count = 0;                 ///< finite points of the object
+  bool fit = false;                    ///< false: could not be fitted, see `problem`
+  std::string problem;                 ///< why it is unfit (empty when fit)
   PrimitiveDistribution distribution;  ///< valid when fit
   /// The classic RANSAC answer: the single hypothesis with the most inliers (baselines use it).
   std::optional<Primitive> best;
@@ -33,7 +35,7 @@ struct ProbabilisticScene {
   std::string source;
   Table table;
   Eigen::Vector3d gravity = defaultGravity();  ///< m/s^2, frame C; fit() copies the cloud's
-  std::vector<ObjectDistribution> objects;                  ///< sorted by id
+  std::vector<ObjectDistribution> objects;     ///< sorted by id
 
   /// A concrete scene with one sample per fitted object (unfit objects are left out).
   Scene sample(Rng& rng) const;
@@ -50,4 +52,4 @@ nlohmann::json toJson(const ProbabilisticScene& scene);
 /// @throws InputError naming the field when the document is malformed or of another format.
 ProbabilisticScene probabilisticSceneFromJson(const nlohmann::json& j);
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -11,7 +11,7 @@
 #include "cairn/perception/segmentation.h"
 #include "cairn/perception/table_fitter.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 /// Options of loadScene / makeScene.
 struct SceneLoadOptions {
@@ -63,4 +63,4 @@ PointCloudScene loadScene(const std::string& pcd_path, const SceneLoadOptions& o
 PointCloudScene makeScene(PointCloud cloud, std::string source, const SceneLoadOptions& options,
                           SceneLoadReport* report = nullptr);
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <string>
 
+#include "cairn/core/primitive.h"
 #include "cairn/perception/point_cloud_scene.h"
 #include "cairn/perception/table_fitter.h"
 
-namespace cairn {
+namespace cairn::perception {
+using cairn::toString;  // core's overloads stay visible beside this library's
 
 /// The segmentation algorithm.
 enum class SegmentationMethod {
@@ -74,4 +76,4 @@ PointCloudScene segmentScene(PointCloud cloud, std::string source,
                              const SegmentationOptions& options,
                              SegmentationReport* report = nullptr);
 
-}  // namespace cairn
+}  // namespace cairn::perception

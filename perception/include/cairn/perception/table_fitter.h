@@ -10,7 +10,7 @@
 
 #include "cairn/core/table.h"
 
-namespace cairn {
+namespace cairn::perception {
 
 /// Options of fitTable. The defaults suit a Kinect-class camera 0.5-1.5 m from the table
 /// (depth noise of a few millimetres, slightly warped table tops).
@@ -52,4 +52,4 @@ Table fitTable(const std::vector<Eigen::Vector3f>& points_C,
 std::vector<Eigen::Vector3d> projectedConvexHull(const Table& table,
                                                  const std::vector<Eigen::Vector3f>& points);
 
-}  // namespace cairn
+}  // namespace cairn::perception

@@ -43,61 +43,65 @@ struct StageTimings {
 
 /// load: a .pcd file split into table and objects (options.load).
 /// @throws InputError for invalid load options or an unusable file.
-PointCloudScene loadCloud(const std::string& pcd_path, const PipelineOptions& options,
-                          SceneLoadReport* report = nullptr);
+perception::PointCloudScene loadCloud(const std::string& pcd_path, const PipelineOptions& options,
+                                      perception::SceneLoadReport* report = nullptr);
 
 /// load: a cloud already in memory (a rendered or received one).
 /// @throws InputError as loadCloud.
-PointCloudScene sceneFromCloud(PointCloud cloud, std::string source, const PipelineOptions& options,
-                               SceneLoadReport* report = nullptr);
+perception::PointCloudScene sceneFromCloud(perception::PointCloud cloud, std::string source,
+                                           const PipelineOptions& options,
+                                           perception::SceneLoadReport* report = nullptr);
 
 /// fit: the probabilistic scene of a cloud scene (options.fit). `summary` and `on_object` as
 /// fitScene (cairn/perception/primitive_fitter.h).
 /// @throws InputError for invalid fitter options.
-ProbabilisticScene fit(const PointCloudScene& cloud, const PipelineOptions& options,
-                       FitSummary* summary = nullptr,
-                       const std::function<void(const ObjectFitSummary&)>& on_object = {});
+perception::ProbabilisticScene fit(
+    const perception::PointCloudScene& cloud, const PipelineOptions& options,
+    perception::FitSummary* summary = nullptr,
+    const std::function<void(const perception::ObjectFitSummary&)>& on_object = {});
 
 /// graph: the Monte Carlo support graph (options.graph).
 /// @throws InputError for invalid graph options or an unusable scene.
-SupportGraph graph(const ProbabilisticScene& scene, const PipelineOptions& options);
+reasoning::SupportGraph graph(const perception::ProbabilisticScene& scene,
+                              const PipelineOptions& options);
 
 /// plan: the removal plan of `task` on the graph's per-sample edges (options.plan).
 /// @throws InputError as planRemoval (cairn/reasoning/removal_planner.h).
-RemovalPlan plan(const SupportGraph& graph, const RemovalTask& task,
-                 const PipelineOptions& options);
+reasoning::RemovalPlan plan(const reasoning::SupportGraph& graph,
+                            const reasoning::RemovalTask& task, const PipelineOptions& options);
 
 /// schedule: the grasp schedule of `plan` in the graph's scene (its most likely primitives
 /// inflated by options.inflation; options.schedule).
 /// @throws InputError as planningSceneFrom and scheduleGrasps (cairn/planner/).
-planner::GraspSchedule schedule(const SupportGraph& graph, const RemovalPlan& plan,
-                                const PipelineOptions& options);
+planner::GraspSchedule schedule(const reasoning::SupportGraph& graph,
+                                const reasoning::RemovalPlan& plan, const PipelineOptions& options);
 
 /// The probabilistic scene of a file: a .pcd loaded and fitted, a probabilistic scene .json
 /// (cairn-probabilistic-scene/1) as it is, or a support graph .json (cairn-support-graph/1): its
 /// scene.
 /// @throws InputError naming the file for an unknown extension or format, unusable content, or
 ///         a .pcd of which no object could be fitted.
-ProbabilisticScene loadProbabilisticScene(const std::string& path, const PipelineOptions& options);
+perception::ProbabilisticScene loadProbabilisticScene(const std::string& path,
+                                                      const PipelineOptions& options);
 
 /// The support graph of a file: a support graph .json as it is; a probabilistic scene .json or a
 /// .pcd (loaded, fitted) estimated with options.graph. The graph options are checked first.
 /// @throws InputError naming the file as loadProbabilisticScene.
-SupportGraph loadSupportGraph(const std::string& path, const PipelineOptions& options);
+reasoning::SupportGraph loadSupportGraph(const std::string& path, const PipelineOptions& options);
 
 /// Everything the stages made (the ones after `last` stay default).
 struct PipelineResult {
-  PointCloudScene cloud;
-  ProbabilisticScene scene;
-  SupportGraph graph;
-  RemovalPlan plan;
+  perception::PointCloudScene cloud;
+  perception::ProbabilisticScene scene;
+  reasoning::SupportGraph graph;
+  reasoning::RemovalPlan plan;
   planner::GraspSchedule schedule;
   StageTimings seconds;
 };
 
 /// The stages from loading `pcd_path` up to `last`, timed.
 /// @throws InputError as the stages; with `last` = kSchedule also when the plan has no steps.
-PipelineResult run(const std::string& pcd_path, const RemovalTask& task,
+PipelineResult run(const std::string& pcd_path, const reasoning::RemovalTask& task,
                    const PipelineOptions& options, Stage last = Stage::kSchedule);
 
 }  // namespace cairn::pipeline

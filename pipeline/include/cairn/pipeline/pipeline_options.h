@@ -17,10 +17,10 @@ namespace cairn::pipeline {
 
 /// Every stage's options.
 struct PipelineOptions {
-  SceneLoadOptions load;                    ///< load: labels, table fit, segmentation
-  FitterOptions fit;                        ///< fit: RANSAC per object
-  SupportGraphOptions graph;                ///< graph: Monte Carlo support graph
-  RemovalPlannerOptions plan;               ///< plan: removal order and braces
+  perception::SceneLoadOptions load;        ///< load: labels, table fit, segmentation
+  perception::FitterOptions fit;            ///< fit: RANSAC per object
+  reasoning::SupportGraphOptions graph;     ///< graph: Monte Carlo support graph
+  reasoning::RemovalPlannerOptions plan;    ///< plan: removal order and braces
   planner::UncertaintyInflation inflation;  ///< schedule: objects grown by their uncertainty
   planner::GraspSchedulerOptions schedule;  ///< schedule: grasps and motions
 

@@ -52,9 +52,11 @@ struct ReperceptionReport {
 /// The probabilistic scene of `cloud` reusing `previous` (the fit of `previous_cloud`) where the
 /// points did not change (see the file comment); the table and gravity are the new cloud's.
 /// @throws InputError for invalid fitter or reperception options.
-ProbabilisticScene refit(const PointCloudScene& cloud, const PointCloudScene& previous_cloud,
-                         const ProbabilisticScene& previous, const PipelineOptions& options,
-                         const ReperceptionOptions& reuse = {},
-                         ReperceptionReport* report = nullptr);
+perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
+                                     const perception::PointCloudScene& previous_cloud,
+                                     const perception::ProbabilisticScene& previous,
+                                     const PipelineOptions& options,
+                                     const ReperceptionOptions& reuse = {},
+                                     ReperceptionReport* report = nullptr);
 
 }  // namespace cairn::pipeline

@@ -96,7 +96,7 @@ struct GraspSchedule {
   std::uint64_t seed = 0;                                  ///< planning seed
   std::string planner = "RRTConnect";
   std::vector<int> objects;          ///< the scene's object ids
-  RemovalTask task;                  ///< the removal plan's task
+  reasoning::RemovalTask task;       ///< the removal plan's task
   std::vector<GraspAction> actions;  ///< in execution order
   bool complete = false;             ///< every step of the plan was planned
   int steps_planned = 0;             ///< removal steps fully planned

@@ -70,7 +70,7 @@ struct GraspSchedulerStats {
 ///         names an object the scene does not have: a plan of another scene), a step removes an
 ///         object twice or braces the object it removes, or a step braces more than one object
 ///         (the robot has two hands).
-GraspSchedule scheduleGrasps(const PlanningScene& scene, const RemovalPlan& plan,
+GraspSchedule scheduleGrasps(const PlanningScene& scene, const reasoning::RemovalPlan& plan,
                              const GraspSchedulerOptions& options = {},
                              GraspSchedulerStats* stats = nullptr);
 

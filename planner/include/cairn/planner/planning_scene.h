@@ -62,14 +62,14 @@ struct UncertaintyInflation {
 
 /// The inflation of one distribution (see the file comment), m.
 /// @throws InputError when the distribution is empty or the options are invalid.
-double positionInflation(const PrimitiveDistribution& distribution,
+double positionInflation(const perception::PrimitiveDistribution& distribution,
                          const UncertaintyInflation& options = {});
 
 /// The planning scene of a probabilistic scene: each fitted object's mostLikely() primitive with
 /// its positionInflation; unfitted objects go to `unmodelled`.
 /// @throws InputError when the options are invalid or the result is unusable
 ///         (PlanningScene::problem).
-PlanningScene planningSceneFrom(const ProbabilisticScene& scene,
+PlanningScene planningSceneFrom(const perception::ProbabilisticScene& scene,
                                 const UncertaintyInflation& options = {});
 
 /// The planning scene of a concrete scene with the same inflation (m, >= 0) for every object.

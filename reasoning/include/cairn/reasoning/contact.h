@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// The contact region of two bodies that touch, nearly touch (closer than
 /// ContactOptions::delta) or penetrate.
@@ -28,4 +28,4 @@ struct Contact {
   int other(int id) const { return id == body_a ? body_b : body_a; }
 };
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -29,7 +29,7 @@
 #include "cairn/core/scene.h"
 #include "cairn/reasoning/contact.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// Options of findContacts. Lengths in metres, angles in radians.
 struct ContactOptions {
@@ -64,4 +64,4 @@ std::vector<Contact> findContacts(const Scene& scene, const ContactOptions& opti
 /// Throws InputError unless the scene is usable for contact detection (see findContacts).
 void validateScene(const Scene& scene);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -28,7 +28,7 @@
 #include "cairn/core/scene.h"
 #include "cairn/reasoning/contact.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// The optimal LP bases that EquilibriumOptions::reuse_bases keeps, by LP structure, for the
 /// checks that share it (from any thread: access is locked). Opaque; bounded in size.
@@ -164,4 +164,4 @@ EquilibriumResult checkEquilibrium(const Scene& scene, const std::vector<Contact
                                    const EquilibriumOptions& options = {},
                                    const EquilibriumQuery& query = {});
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

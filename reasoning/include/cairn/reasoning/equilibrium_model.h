@@ -27,7 +27,7 @@
 #include "cairn/reasoning/stability_model.h"
 #include "cairn/reasoning/support_graph.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// StabilityModel over the sampled scenes' static equilibrium (see the file comment).
 class EquilibriumModel final : public StabilityModel {
@@ -78,4 +78,4 @@ class EquilibriumModel final : public StabilityModel {
 EquilibriumModel equilibriumModelOf(const SupportGraph& graph,
                                     const EquilibriumOptions& equilibrium = {}, int threads = 0);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

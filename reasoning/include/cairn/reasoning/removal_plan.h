@@ -43,7 +43,12 @@
 #include <string>
 #include <vector>
 
-namespace cairn {
+#include "cairn/core/json.h"
+#include "cairn/core/primitive.h"
+
+namespace cairn::reasoning {
+using cairn::toJson;    // core's overloads stay visible beside this library's
+using cairn::toString;  // core's overloads stay visible beside this library's
 
 /// What the plan achieves.
 struct RemovalTask {
@@ -91,7 +96,7 @@ struct RemovalPlan {
   /// The task is achieved and every step is safe. When false the steps are the safe prefix
   /// followed by one unsafe step (the least risky way on), or empty when nothing can be done.
   bool complete = false;
-  std::vector<int> held_at_end;         ///< ids still braced after the last step
+  std::vector<int> held_at_end;  ///< ids still braced after the last step
   /// Probability that letting go of `held_at_end` after the last step makes an object on the
   /// table lose its motionless state (0 when nothing is held).
   double release_risk = 0.0;
@@ -120,4 +125,4 @@ nlohmann::json toJson(const RemovalPlan& plan);
 ///         objects or braces the object it removes, or a retrieval has no target.
 RemovalPlan removalPlanFromJson(const nlohmann::json& j);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -6,7 +6,7 @@
 
 #include "cairn/reasoning/removal_plan.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// Checks that `plan` is a plan for a scene with exactly the (fitted) objects `objects`: its
 /// "objects" (when given) are those objects, every id a step removes, braces or releases is one
@@ -16,4 +16,4 @@ namespace cairn {
 /// @throws InputError naming the step, the field and the id that does not fit.
 void checkPlanObjects(const RemovalPlan& plan, const std::vector<int>& objects);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -45,7 +45,7 @@
 #include "cairn/reasoning/stability_model.h"
 #include "cairn/reasoning/support_graph.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// Options of planRemoval.
 struct RemovalPlannerOptions {
@@ -110,4 +110,4 @@ struct RemovalVerification {
 ///         twice, braces an object that is not on the table or more than hands - 1 objects.
 RemovalVerification verifyRemovalPlan(const RemovalPlan& plan, const StabilityModel& model);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

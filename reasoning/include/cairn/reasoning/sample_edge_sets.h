@@ -16,7 +16,7 @@
 
 #include "cairn/core/precondition.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// See the file comment.
 class SampleEdgeSets {
@@ -90,4 +90,4 @@ class SampleEdgeSets {
   std::size_t edge_bound_ = 0;
 };
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

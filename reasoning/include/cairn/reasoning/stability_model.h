@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// A set of objects: bit i stands for object index i.
 using ObjectMask = std::uint64_t;
@@ -97,4 +97,4 @@ class StabilityModel {
   std::vector<ObjectMask> independentGroups() const;
 };
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -19,7 +19,7 @@
 
 #include "cairn/reasoning/support_analysis.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// Whether the analysed scene stands (every object at rest, see the file comment).
 /// @throws InputError when some object's state is unknown (an analysis without check_rest).
@@ -29,4 +29,4 @@ bool sceneStands(const SupportRelation& relation);
 /// @throws InputError as sceneStands.
 std::vector<int> objectsNotAtRest(const SupportRelation& relation);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

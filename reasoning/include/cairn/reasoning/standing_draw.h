@@ -16,7 +16,7 @@
 #include "cairn/core/scene.h"
 #include "cairn/perception/probabilistic_scene.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// One object of a sample that is not the draw's own: its attempt-th redraw.
 struct ObjectRedraw {
@@ -34,7 +34,7 @@ std::uint64_t objectRedrawSeed(std::uint64_t seed, int draw, int id, int attempt
 /// Draw `draw` of `scene`'s reach prior with the objects in `redraws` (ids of fitted objects,
 /// each at most once) replaced by their redraws.
 /// @throws InputError when a redraw names no fitted object, repeats one or has attempt < 1.
-Scene standingDraw(const ProbabilisticScene& scene, std::uint64_t seed, int draw,
+Scene standingDraw(const perception::ProbabilisticScene& scene, std::uint64_t seed, int draw,
                    const std::vector<ObjectRedraw>& redraws);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

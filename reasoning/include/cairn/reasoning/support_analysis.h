@@ -34,12 +34,14 @@
 #include <utility>
 #include <vector>
 
+#include "cairn/core/primitive.h"
 #include "cairn/core/scene.h"
 #include "cairn/reasoning/contact.h"
 #include "cairn/reasoning/contact_detector.h"
 #include "cairn/reasoning/equilibrium_check.h"
 
-namespace cairn {
+namespace cairn::reasoning {
+using cairn::toString;  // core's overloads stay visible beside this library's
 
 /// The deterministic methods (see the file comment).
 enum class SupportMethod {
@@ -142,4 +144,4 @@ struct SupportRelation {
 /// @throws InputError for invalid options or an unusable scene (findContacts, zero gravity).
 SupportRelation analyzeSupport(const Scene& scene, const SupportAnalysisOptions& options = {});
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

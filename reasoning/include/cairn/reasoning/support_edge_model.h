@@ -32,7 +32,7 @@
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_graph.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// The support structure of one sampled scene.
 struct SampleSupport {
@@ -97,4 +97,4 @@ class SupportEdgeModel final : public StabilityModel {
 ///         says, only failed samples, or edges naming unknown objects.
 SupportEdgeModel supportEdgeModelOf(const SupportGraph& graph);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -51,7 +51,7 @@
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_probabilities.h"
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// Options of estimateSupportGraph.
 struct SupportGraphOptions {
@@ -102,7 +102,7 @@ struct SupportGraph {
   static constexpr const char* kFormat = "cairn-support-graph/1";
 
   /// The probabilistic scene the samples were drawn from (a copy).
-  ProbabilisticScene scene;
+  perception::ProbabilisticScene scene;
   /// Ids of the objects the graph is about (the fitted objects), ascending.
   std::vector<int> objects;
   /// True for the Monte Carlo estimate; false for a deterministic analysis of one concrete
@@ -171,14 +171,14 @@ struct SupportGraph {
 
 /// The Monte Carlo estimate (see the file comment).
 /// @throws InputError for invalid options or an unusable table / gravity of the scene.
-SupportGraph estimateSupportGraph(const ProbabilisticScene& scene,
+SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
                                   const SupportGraphOptions& options = {});
 
 /// A deterministic baseline as a graph: `options.method` on scene.bestScene() (the classic
 /// RANSAC result), probabilities 0 or 1. `relation`, when given, receives the analysis.
 /// @throws InputError as analyzeSupport.
-SupportGraph deterministicSupportGraph(const ProbabilisticScene& scene,
+SupportGraph deterministicSupportGraph(const perception::ProbabilisticScene& scene,
                                        const SupportAnalysisOptions& options,
                                        SupportRelation* relation = nullptr);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -29,9 +29,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cairn/core/json.h"
 #include "cairn/reasoning/support_graph.h"
 
-namespace cairn {
+namespace cairn::reasoning {
+using cairn::toJson;  // core's overloads stay visible beside this library's
 
 /// The JSON document; `include_samples` adds "sample_edges".
 nlohmann::json toJson(const SupportGraph& graph, bool include_samples = false);
@@ -45,4 +47,4 @@ SupportGraph supportGraphFromJson(const nlohmann::json& j);
 /// The Graphviz DOT text.
 std::string toDot(const SupportGraph& graph);
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -6,10 +6,10 @@
 #include <map>
 #include <utility>
 
-namespace cairn {
+namespace cairn::reasoning {
 
 /// P(SUPP(A, B)) per ordered pair (supporter, supported), object ids (the table is kTableId);
 /// absent pairs have P = 0.
 using SupportProbabilities = std::map<std::pair<int, int>, double>;
 
-}  // namespace cairn
+}  // namespace cairn::reasoning

@@ -26,9 +26,9 @@ inline constexpr const char* kCloudType = "sensor_msgs::msg::dds_::PointCloud2_"
 /// The inputs of a check found in a recording.
 struct RecordedCheckInputs {
   std::uint64_t scene_seq = 0;
-  SupportGraph graph;               ///< with its probabilistic scene
+  reasoning::SupportGraph graph;    ///< with its probabilistic scene
   planner::GraspSchedule schedule;  ///< see schedule_conversion.h for the restored fields
-  std::optional<RemovalPlan> plan;  ///< of the same scene sequence, when recorded
+  std::optional<reasoning::RemovalPlan> plan;  ///< of the same scene sequence, when recorded
   std::int64_t schedule_receive_time_ns = 0;
   int graphs = 0, plans = 0, schedules = 0;  ///< samples of each kind in the recording
 };

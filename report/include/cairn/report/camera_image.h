@@ -53,6 +53,7 @@ struct CameraImageOptions {
 /// wins). Brightness is the points' colour (luminance) or, without colours, their depth.
 /// @throws InputError when the options are invalid or the organized cloud's fit is degenerate
 ///         (fewer than two distinct columns or rows with points).
-CameraImage cameraImageOf(const PointCloudScene& scene, const CameraImageOptions& options = {});
+CameraImage cameraImageOf(const perception::PointCloudScene& scene,
+                          const CameraImageOptions& options = {});
 
 }  // namespace cairn::report

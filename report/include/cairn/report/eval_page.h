@@ -33,11 +33,11 @@ class EvalPage {
 
   /// Starts the next scene. `cloud` (may be null: no thumbnail) is shown at 1/5 resolution.
   /// @throws InputError as cameraImageOf.
-  void addScene(const SceneSupportTruth& truth, const PointCloudScene* cloud);
+  void addScene(const eval::SceneSupportTruth& truth, const perception::PointCloudScene* cloud);
   /// The hypothesis of `method` for the scene added last.
   /// @throws std::logic_error before the first addScene or for a method not given to the
   ///         constructor.
-  void addResult(const std::string& method, const SupportProbabilities& hypothesis);
+  void addResult(const std::string& method, const reasoning::SupportProbabilities& hypothesis);
   /// Number of scenes added.
   int scenes() const;
   /// The page.

@@ -32,9 +32,9 @@ namespace cairn::report {
 
 /// What the report shows. Only `graph` is required.
 struct SceneReportInput {
-  SupportGraph graph;                              ///< with its probabilistic scene
-  std::optional<PointCloudScene> cloud;            ///< the cloud (camera and 3D points)
-  std::optional<RemovalPlan> plan;                 ///< steps
+  reasoning::SupportGraph graph;                     ///< with its probabilistic scene
+  std::optional<perception::PointCloudScene> cloud;  ///< the cloud (camera and 3D points)
+  std::optional<reasoning::RemovalPlan> plan;        ///< steps
   std::optional<planner::GraspSchedule> schedule;  ///< actions per step
   std::string version;                             ///< cairn's version, for the header
   std::string title;                               ///< header title ("" : the scene's source)

@@ -76,11 +76,13 @@ std::uint32_t objectColor(int id);
 /// cloud). See the file comment for the model and the output.
 /// @throws InputError if the intrinsics or options are invalid, a primitive or the table is
 ///         unusable, or two objects share an id.
-PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
-                       const CameraIntrinsics& intrinsics, const RenderOptions& options, Rng& rng);
+perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
+                                   const CameraIntrinsics& intrinsics, const RenderOptions& options,
+                                   Rng& rng);
 
 /// renderScene with a generator seeded from options.seed.
-PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
-                       const CameraIntrinsics& intrinsics, const RenderOptions& options);
+perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
+                                   const CameraIntrinsics& intrinsics,
+                                   const RenderOptions& options);
 
 }  // namespace cairn::synthetic
