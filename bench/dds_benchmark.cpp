@@ -514,7 +514,7 @@ void BM_ExampleSceneCloudToPlan(benchmark::State& state) {
     state.SkipWithError("examples/scene.pcd is missing");
     return;
   }
-  const perception::PointCloud cloud = perception::readPcd(path);
+  const PointCloud cloud = perception::readPcd(path);
   DdsSettings s = benchSettings(0);
   s.domain_id = 172;  // its own domain: the components make their own participants
   std::ostringstream sink;  // the components' log lines

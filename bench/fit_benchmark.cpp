@@ -79,7 +79,7 @@ const Rendered& rendered(Shape shape) {
     const Eigen::Isometry3d X_WC =
         syn::lookAt(Eigen::Vector3d(0.0, -0.45, 0.5), Eigen::Vector3d(0.0, 0.0, 0.1));
     cairn::Rng rng(3);
-    cairn::perception::PointCloud cloud =
+    cairn::PointCloud cloud =
         syn::renderScene(b.scene(), X_WC, syn::CameraIntrinsics{}, syn::RenderOptions{}, rng);
     auto* r = new Rendered;
     r->scene = cairn::perception::makeScene(std::move(cloud), "bench",

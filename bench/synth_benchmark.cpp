@@ -49,7 +49,7 @@ void BM_RenderScene(benchmark::State& state) {
   const syn::GeneratedScene g = syn::generateScene(options, rng);
   Rng noise(8);
   for (auto _ : state) {
-    const cairn::perception::PointCloud cloud =
+    const cairn::PointCloud cloud =
         syn::renderScene(g.scene_W, g.X_WC, syn::CameraIntrinsics{}, syn::RenderOptions{}, noise);
     benchmark::DoNotOptimize(cloud.points.data());
   }

@@ -54,8 +54,8 @@ std::vector<std::uint8_t> serialize(const typename PubSubType::type& msg) {
 
 std::string text(const std::vector<std::uint8_t>& b) { return std::string(b.begin(), b.end()); }
 
-cairn::perception::PointCloud smallCloud() {
-  cairn::perception::PointCloud c;
+cairn::PointCloud smallCloud() {
+  cairn::PointCloud c;
   c.width = 6;
   c.height = 4;
   for (int i = 0; i < 24; ++i) {
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   fs::create_directories(scratch);
 
   // PCD: the three encodings of one small organized cloud, and an old-style header.
-  const cairn::perception::PointCloud cloud = smallCloud();
+  const cairn::PointCloud cloud = smallCloud();
   for (cairn::perception::PcdEncoding e :
        {cairn::perception::PcdEncoding::kAscii, cairn::perception::PcdEncoding::kBinary,
         cairn::perception::PcdEncoding::kBinaryCompressed}) {

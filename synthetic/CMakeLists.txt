@@ -24,6 +24,6 @@ cairn_add_library(synthetic SOURCES
   src/physics.cpp
   src/physics_world.cpp
   src/scene_generator.cpp
-  PUBLIC cairn::core cairn::perception
+  PUBLIC cairn::core
   PRIVATE cairn_bullet_double
 )

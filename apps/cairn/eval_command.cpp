@@ -295,7 +295,7 @@ int runEval(const EvalArgs& args) {
     if (!args.segment) {
       cloud_scene = pipeline::loadCloud(path, stages);
     } else {
-      const perception::PointCloud cloud = perception::readPcd(path);
+      const PointCloud cloud = perception::readPcd(path);
       const perception::PointCloudScene truth_scene =
           perception::makeScene(cloud, path, truth_load);
       ++seg_tally.scenes;

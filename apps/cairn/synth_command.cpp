@@ -133,7 +133,7 @@ int runSynth(const SynthArgs& args) {
     Rng generator_rng(splitSeed(args.seed, 2 * static_cast<std::uint64_t>(i)));
     Rng render_rng(splitSeed(args.seed, 2 * static_cast<std::uint64_t>(i) + 1));
     const synthetic::GeneratedScene generated = synthetic::generateScene(options, generator_rng);
-    const perception::PointCloud cloud =
+    const PointCloud cloud =
         synthetic::renderScene(generated.scene_W, generated.X_WC, intrinsics, render, render_rng);
     const std::filesystem::path dir(args.out);
     perception::writePcd((dir / (name + ".pcd")).string(), cloud,

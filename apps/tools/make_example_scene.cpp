@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
       cairn::synthetic::lookAt(Eigen::Vector3d(0.0, -0.75, 0.55), Eigen::Vector3d(0.0, 0.0, 0.06));
   cairn::synthetic::RenderOptions options;
   options.seed = 5;
-  const cairn::perception::PointCloud cloud =
+  const cairn::PointCloud cloud =
       cairn::synthetic::renderScene(b.scene(), X_WC, cairn::synthetic::CameraIntrinsics{}, options);
   cairn::perception::writePcd(argv[1], cloud, cairn::perception::PcdEncoding::kBinaryCompressed);
   std::ofstream truth(argv[2]);

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   int failures = 0;
   for (int i = 1; i < argc; ++i) {
     try {
-      const cairn::perception::PointCloud c = cairn::perception::readPcd(argv[i]);
+      const cairn::PointCloud c = cairn::perception::readPcd(argv[i]);
       std::printf("%s %u %u %zu %016llx %016llx %016llx\n", argv[i], c.width, c.height,
                   c.points.size(),
                   static_cast<unsigned long long>(

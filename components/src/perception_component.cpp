@@ -77,7 +77,7 @@ namespace {
 
 // One cloud waiting to be processed.
 struct PendingCloud {
-  perception::PointCloud cloud;
+  PointCloud cloud;
   MessageHeader header;  // stamp and frame of the cloud
   std::string source;
 };

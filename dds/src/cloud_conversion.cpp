@@ -114,8 +114,7 @@ bool isIntegerType(std::uint8_t t) {
 
 }  // namespace
 
-sensor_msgs::msg::PointCloud2 toMsg(const perception::PointCloud& cloud,
-                                    const MessageHeader& header) {
+sensor_msgs::msg::PointCloud2 toMsg(const PointCloud& cloud, const MessageHeader& header) {
   const std::uint64_t n = cloud.points.size();
   throwInputErrorUnless(n == static_cast<std::uint64_t>(cloud.width) * cloud.height,
                         "cloud: " + std::to_string(n) + " points but width x height = " +
@@ -165,8 +164,8 @@ sensor_msgs::msg::PointCloud2 toMsg(const perception::PointCloud& cloud,
   return msg;
 }
 
-perception::PointCloud fromMsg(const sensor_msgs::msg::PointCloud2& msg,
-                               const MessageLimits& limits, MessageHeader* header) {
+PointCloud fromMsg(const sensor_msgs::msg::PointCloud2& msg, const MessageLimits& limits,
+                   MessageHeader* header) {
   const std::string what = "PointCloud2: ";
   const MessageHeader received = fromStdHeader(msg.header(), limits);
   const std::uint64_t width = msg.width();
@@ -240,7 +239,7 @@ perception::PointCloud fromMsg(const sensor_msgs::msg::PointCloud2& msg,
     label.emplace(*f, msg.is_bigendian());
   }
 
-  perception::PointCloud cloud;
+  PointCloud cloud;
   cloud.width = msg.width();
   cloud.height = msg.height();
   cloud.points.resize(n);

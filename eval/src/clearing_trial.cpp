@@ -128,7 +128,7 @@ class SceneContext {
     Perception& p = perception_[key];
     p.id = static_cast<int>(perception_.size());
     Rng rng(streamSeed(options_.seed, index_, kRender, step));
-    perception::PointCloud cloud =
+    PointCloud cloud =
         synthetic::renderScene(world, scene_.X_WC, scene_.intrinsics, options_.render, rng);
     const auto start = Clock::now();
     perception::PointCloudScene cs;

@@ -44,7 +44,7 @@ perception::PointCloudScene loadCloud(const std::string& pcd_path, const Pipelin
   return perception::loadScene(pcd_path, options.load, report);
 }
 
-perception::PointCloudScene sceneFromCloud(perception::PointCloud cloud, std::string source,
+perception::PointCloudScene sceneFromCloud(PointCloud cloud, std::string source,
                                            const PipelineOptions& options,
                                            perception::SceneLoadReport* report) {
   requireValid(options.load, "scene load");

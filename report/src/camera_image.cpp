@@ -48,7 +48,7 @@ CameraImage cameraImageOf(const perception::PointCloudScene& scene,
                           const CameraImageOptions& options) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("camera image options: " + why);
-  const perception::PointCloud& cloud = scene.cloud;
+  const PointCloud& cloud = scene.cloud;
   const bool colours = cloud.colors.size() == cloud.points.size();
   CameraImage image;
   // Pixel code of every object point, by the index into the cloud.

@@ -102,9 +102,8 @@ std::uint32_t objectColor(int id) {
   return kPalette[static_cast<std::size_t>(index)];
 }
 
-perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
-                                   const CameraIntrinsics& intrinsics, const RenderOptions& options,
-                                   Rng& rng) {
+PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
+                       const CameraIntrinsics& intrinsics, const RenderOptions& options, Rng& rng) {
   std::string why;
   if (!intrinsics.isValid(&why)) throw InputError("renderScene: " + why);
   if (!options.isValid(&why)) throw InputError("renderScene: " + why);
@@ -131,7 +130,7 @@ perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d
     rects.push_back(imageBounds(object.primitive, intrinsics));
   }
 
-  perception::PointCloud cloud;
+  PointCloud cloud;
   cloud.width = static_cast<std::uint32_t>(intrinsics.width);
   cloud.height = static_cast<std::uint32_t>(intrinsics.height);
   const std::size_t n = static_cast<std::size_t>(intrinsics.width) * intrinsics.height;
@@ -177,9 +176,8 @@ perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d
   return cloud;
 }
 
-perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
-                                   const CameraIntrinsics& intrinsics,
-                                   const RenderOptions& options) {
+PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
+                       const CameraIntrinsics& intrinsics, const RenderOptions& options) {
   Rng rng(options.seed);
   return renderScene(scene_W, X_WC, intrinsics, options, rng);
 }

@@ -571,8 +571,7 @@ GeneratedScene generateScene(const SceneGeneratorOptions& options, Rng& rng) {
     result.min_visible_pixels = -1;
     for (int k = 0; k < options.camera_tries; ++k) {
       const Eigen::Isometry3d X_WC = sampleCameraPose(settled, options, rng);
-      const perception::PointCloud cloud =
-          renderScene(settled, X_WC, CameraIntrinsics{}, exact, rng);
+      const PointCloud cloud = renderScene(settled, X_WC, CameraIntrinsics{}, exact, rng);
       std::map<std::uint32_t, int> pixels;
       for (const SceneObject& object : settled.objects) pixels[mosdLabel(object.id)] = 0;
       for (std::uint32_t label : cloud.labels) {

@@ -31,7 +31,7 @@ class EvalCommandTest : public testing::CliTest {
 
 
   // A one-scene dataset DIR/NAME.pcd with DIR/support.json naming `objects` (no edges).
-  void writeDataset(const std::string& dir, const perception::PointCloud& cloud,
+  void writeDataset(const std::string& dir, const PointCloud& cloud,
                     const std::vector<int>& objects) const {
     fs::create_directories(root_ / dir);
     perception::writePcd((root_ / dir / "scene.pcd").string(), cloud,
@@ -45,7 +45,7 @@ class EvalCommandTest : public testing::CliTest {
 };
 
 // A table seen from about 1 m, with the objects `builder` holds.
-perception::PointCloud render(const synthetic::SceneBuilder& builder) {
+PointCloud render(const synthetic::SceneBuilder& builder) {
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(-0.7, 0.1, 0.75), Eigen::Vector3d(0.0, 0.0, 0.05));
   synthetic::RenderOptions options;
@@ -137,7 +137,7 @@ TEST_F(EvalCommandTest, NoTableOrNothingAboveItExitsTwoWithAClearMessage) {
   EXPECT_NE(err().find("no object above the table"), std::string::npos) << err();
 
   // No table at all: a few scattered points, labelled as an object.
-  perception::PointCloud scatter;
+  PointCloud scatter;
   std::mt19937 rng(2);
   std::uniform_real_distribution<float> u(-0.5f, 0.5f);
   for (int i = 0; i < 300; ++i) {

@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 using testing::readFile;
 
 // A box, an upright cylinder and a sphere on a table, rendered as a Kinect would see them.
-perception::PointCloud renderedScene() {
+PointCloud renderedScene() {
   synthetic::SceneBuilder b;
   b.addBoxOnTable({0.1, 0.08, 0.12}, -0.15, 0.0, 0.3);
   b.addUprightCylinderOnTable(0.035, 0.12, 0.0, 0.05);
@@ -63,7 +63,7 @@ class FitAnalyzeCommandTest : public testing::CliTest {
     EXPECT_EQ(err().find("internal error"), std::string::npos) << err();
   }
 
-  perception::PointCloud cloud_;
+  PointCloud cloud_;
 };
 
 TEST_F(FitAnalyzeCommandTest, FitPrintsTheTableAndWritesTheProbabilisticScene) {
@@ -150,17 +150,17 @@ TEST_F(FitAnalyzeCommandTest, UnusablePcdFilesExitTwoNamingTheFileAndTheProblem)
   writeText("huge.pcd", header + "WIDTH 100000\nHEIGHT 100000\nPOINTS 10000000000\nDATA "
                                  "binary\nabcd");
   writeText("garbage.pcd", std::string(200, '\x07'));
-  perception::PointCloud no_labels = cloud_;
+  PointCloud no_labels = cloud_;
   no_labels.labels.clear();
   perception::writePcd(file("no_label.pcd"), no_labels, perception::PcdEncoding::kBinary);
   // No table: every table point (labels 1-9) relabelled as no data.
-  perception::PointCloud no_table = cloud_;
+  PointCloud no_table = cloud_;
   for (auto& l : no_table.labels) {
     if (l < 10) l = 0;
   }
   perception::writePcd(file("no_table.pcd"), no_table, perception::PcdEncoding::kBinary);
   // Only one object and it has 5 points: nothing can be fitted.
-  perception::PointCloud tiny = cloud_;
+  PointCloud tiny = cloud_;
   int kept = 0;
   for (std::size_t i = 0; i < tiny.labels.size(); ++i) {
     if (tiny.labels[i] >= 20 && (tiny.labels[i] != 20 || ++kept > 5)) {
@@ -186,7 +186,7 @@ TEST_F(FitAnalyzeCommandTest, UnusablePcdFilesExitTwoNamingTheFileAndTheProblem)
 }
 
 TEST_F(FitAnalyzeCommandTest, OneTinySegmentIsUnfitAndTheOthersGoOn) {
-  perception::PointCloud with_tiny = cloud_;
+  PointCloud with_tiny = cloud_;
   int added = 0;
   for (std::size_t i = 0; i < with_tiny.labels.size() && added < 5; ++i) {
     if (with_tiny.labels[i] == 0 && std::isfinite(with_tiny.points[i].x())) {

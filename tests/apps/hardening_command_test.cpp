@@ -29,8 +29,8 @@ class HardeningCommandTest : public testing::CliTest {
     const Eigen::Isometry3d X_WC =
         synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.5), Eigen::Vector3d(0.0, 0.0, 0.05));
     Rng rng(7);
-    const perception::PointCloud cloud = synthetic::renderScene(
-        b.scene(), X_WC, synthetic::CameraIntrinsics{}, synthetic::RenderOptions{}, rng);
+    const PointCloud cloud = synthetic::renderScene(b.scene(), X_WC, synthetic::CameraIntrinsics{},
+                                                    synthetic::RenderOptions{}, rng);
     perception::writePcd(file("scene.pcd"), cloud, perception::PcdEncoding::kBinaryCompressed);
   }
 

@@ -79,7 +79,7 @@ TEST_F(SynthCommandTest, WritesReadableFilesAndIsReproducible) {
     EXPECT_GE(scene.objects.size(), 2u);
     EXPECT_LE(scene.objects.size(), 4u);
     EXPECT_GE(closure.scenes.at(name).support.size(), scene.support.size());
-    const perception::PointCloud cloud = perception::readPcd((a / (name + ".pcd")).string());
+    const PointCloud cloud = perception::readPcd((a / (name + ".pcd")).string());
     EXPECT_EQ(cloud.width, 640u);
     EXPECT_EQ(cloud.height, 480u);
     std::set<int> labelled;

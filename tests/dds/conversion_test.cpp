@@ -75,8 +75,8 @@ TEST(HeaderConversion, RejectsBadNanosecondsAndLongStrings) {
 }
 
 // -------------------------------------------------------------------------------------- cloud
-perception::PointCloud organizedCloud() {
-  perception::PointCloud c;
+PointCloud organizedCloud() {
+  PointCloud c;
   c.width = 4;
   c.height = 3;
   for (std::uint32_t i = 0; i < c.width * c.height; ++i) {
@@ -88,7 +88,7 @@ perception::PointCloud organizedCloud() {
   return c;
 }
 
-void expectSameCloud(const perception::PointCloud& a, const perception::PointCloud& b) {
+void expectSameCloud(const PointCloud& a, const PointCloud& b) {
   ASSERT_EQ(a.points.size(), b.points.size());
   EXPECT_EQ(a.width, b.width);
   EXPECT_EQ(a.height, b.height);
@@ -106,7 +106,7 @@ void expectSameCloud(const perception::PointCloud& a, const perception::PointClo
 }
 
 TEST(CloudConversion, RoundTripOrganizedWithColoursAndLabels) {
-  const perception::PointCloud cloud = organizedCloud();
+  const PointCloud cloud = organizedCloud();
   const auto msg = throughCdr<sensor_msgs::msg::PointCloud2PubSubType>(toMsg(cloud, header(7)));
   EXPECT_EQ(msg.point_step(), 20u);
   EXPECT_EQ(msg.row_step(), 80u);
@@ -121,7 +121,7 @@ TEST(CloudConversion, RoundTripOrganizedWithColoursAndLabels) {
 }
 
 TEST(CloudConversion, RoundTripWithoutColoursOrLabels) {
-  perception::PointCloud cloud = organizedCloud();
+  PointCloud cloud = organizedCloud();
   cloud.colors.clear();
   cloud.labels.clear();
   const auto msg = toMsg(cloud, header(1));
@@ -164,7 +164,7 @@ TEST(CloudConversion, ReadsForeignLayouts) {
     putBE(40 * p + 32, 30 + p, 2);
     putBE(40 * p + 36, 0xFF00AA00u + p, 4);
   }
-  const perception::PointCloud c = fromMsg(msg, MessageLimits{});
+  const PointCloud c = fromMsg(msg, MessageLimits{});
   ASSERT_EQ(c.points.size(), 2u);
   EXPECT_EQ(c.points[1], Eigen::Vector3f(0.125f, 0.0f, 2.0f));
   EXPECT_EQ(c.points[0], Eigen::Vector3f(0.5f, -0.25f, 1.0f));
@@ -222,7 +222,7 @@ TEST(CloudConversion, RejectsMalformedSamples) {
     expectInputError([&] { fromMsg(good, small); }, "more than the limit");
   }
   {
-    perception::PointCloud nan = organizedCloud();
+    PointCloud nan = organizedCloud();
     for (auto& p : nan.points) p = Eigen::Vector3f::Constant(std::nanf(""));
     expectInputError([&] { fromMsg(toMsg(nan, header(1)), limits); }, "no point is finite");
   }

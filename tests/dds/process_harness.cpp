@@ -136,7 +136,7 @@ std::function<bool(const nlohmann::json&)> isEvent(const std::string& event) {
   return [event](const nlohmann::json& l) { return l.value("event", "") == event; };
 }
 
-perception::PointCloud testSceneCloud() {
+PointCloud testSceneCloud() {
   synthetic::SceneBuilder b(1.0, 0.7);
   const int bottom = b.addBoxOnTable({0.16, 0.12, 0.08}, -0.05, 0.0, 0.2);
   b.addBoxOn(bottom, {0.08, 0.08, 0.06}, 0.0, 0.0, 0.1);

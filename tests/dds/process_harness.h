@@ -64,7 +64,7 @@ std::function<bool(const nlohmann::json&)> isEvent(const std::string& event);
 
 /// A small labelled table-top scene (mOSD labels): a box with a smaller box on it and a ball,
 /// rendered by the synthetic Kinect (fixed seed). Frame C, metres.
-perception::PointCloud testSceneCloud();
+PointCloud testSceneCloud();
 
 /// Writes testSceneCloud() as a PCD file into `dir`; returns its path.
 std::string writeTestScene(const std::string& dir);

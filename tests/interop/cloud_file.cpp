@@ -7,7 +7,7 @@
 
 namespace cairn::interop {
 
-void writeCloudFile(const perception::PointCloud& cloud, const std::string& path) {
+void writeCloudFile(const PointCloud& cloud, const std::string& path) {
   dds::MessageHeader header;
   header.frame_id = "camera";
   const sensor_msgs::msg::PointCloud2 m = dds::toMsg(cloud, header);

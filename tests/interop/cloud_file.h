@@ -11,6 +11,6 @@
 namespace cairn::interop {
 
 /// Writes `cloud` (frame "camera") to `path`. @throws InputError when it cannot be written.
-void writeCloudFile(const perception::PointCloud& cloud, const std::string& path);
+void writeCloudFile(const PointCloud& cloud, const std::string& path);
 
 }  // namespace cairn::interop

@@ -147,7 +147,7 @@ class InteropTest : public ::testing::Test {
 TEST_F(InteropTest, CloudAndRequestFromCycloneAndLateJoinerDecodeEveryValue) {
   constexpr int kDomain = 160;
   const std::string cloud_file = dir_ + "/cloud.bin";
-  const perception::PointCloud cloud = testing::testSceneCloud();
+  const PointCloud cloud = testing::testSceneCloud();
   ASSERT_TRUE(cloud.isOrganized());
   interop::writeCloudFile(cloud, cloud_file);
   Observer observer(testing::loopbackSettings(kDomain));

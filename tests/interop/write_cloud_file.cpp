@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     return argc == 2 ? 0 : 2;
   }
   try {
-    const cairn::perception::PointCloud cloud =
+    const cairn::PointCloud cloud =
         argc == 3 ? cairn::perception::readPcd(argv[2]) : cairn::dds::testing::testSceneCloud();
     cairn::interop::writeCloudFile(cloud, argv[1]);
     std::cout << argv[1] << ": " << cloud.width << " x " << cloud.height << " points\n";

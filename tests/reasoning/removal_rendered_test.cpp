@@ -36,8 +36,8 @@ SupportGraph renderedFig5Graph(const testing::Fig5& f, int m) {
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(0.25, -0.7, 0.6), Eigen::Vector3d(0.05, 0.0, 0.1));
   Rng rng(11);
-  perception::PointCloud cloud = synthetic::renderScene(
-      f.scene, X_WC, synthetic::CameraIntrinsics{}, synthetic::RenderOptions{}, rng);
+  PointCloud cloud = synthetic::renderScene(f.scene, X_WC, synthetic::CameraIntrinsics{},
+                                            synthetic::RenderOptions{}, rng);
   const perception::PointCloudScene scene =
       perception::makeScene(std::move(cloud), "fig5", perception::SceneLoadOptions{});
   perception::FitterOptions fit;

@@ -50,8 +50,8 @@ TEST(StandingPosterior, BoxHiddenBehindAnotherStandsOnTheTable) {
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.35), Eigen::Vector3d(0.0, 0.0, 0.08));
   Rng rng(7);
-  perception::PointCloud cloud = synthetic::renderScene(
-      b.scene(), X_WC, synthetic::CameraIntrinsics{}, synthetic::RenderOptions{}, rng);
+  PointCloud cloud = synthetic::renderScene(b.scene(), X_WC, synthetic::CameraIntrinsics{},
+                                            synthetic::RenderOptions{}, rng);
   const perception::PointCloudScene scene =
       perception::makeScene(std::move(cloud), "hidden-behind", perception::SceneLoadOptions{});
   perception::FitterOptions fit;

@@ -24,7 +24,7 @@ perception::PointCloudScene renderedScene(const synthetic::CameraIntrinsics& int
       synthetic::lookAt(Eigen::Vector3d(-0.6, 0.1, 0.6), Eigen::Vector3d(0.0, 0.0, 0.05));
   synthetic::RenderOptions options;
   options.seed = 5;
-  perception::PointCloud cloud = synthetic::renderScene(builder.scene(), X_WC, intrinsics, options);
+  PointCloud cloud = synthetic::renderScene(builder.scene(), X_WC, intrinsics, options);
   return perception::makeScene(std::move(cloud), "rendered", perception::SceneLoadOptions{});
 }
 

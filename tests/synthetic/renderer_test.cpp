@@ -45,8 +45,7 @@ std::vector<double> planeDepthErrors(double h, const RenderOptions& options, std
   SceneBuilder builder(4.0, 4.0);
   const Eigen::Isometry3d X_WC = lookAt(Eigen::Vector3d(0, 0, h), Eigen::Vector3d::Zero());
   Rng rng(seed);
-  const perception::PointCloud cloud =
-      renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng);
+  const PointCloud cloud = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng);
   std::vector<double> errors;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (cloud.labels[i] != 1u) continue;
@@ -89,8 +88,7 @@ TEST(RendererTest, QuantizationStepsInverseDepth) {
   RenderOptions options = exactOptions();
   options.quantize = true;
   Rng rng(3);
-  const perception::PointCloud cloud =
-      renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng);
+  const PointCloud cloud = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng);
   const Scene scene_C = toCameraFrame(builder.scene(), X_WC);
   const CameraIntrinsics intrinsics;
   int checked = 0;
@@ -131,8 +129,7 @@ TEST(RendererTest, SphereDepthWithinNoiseModel) {
   // Noise free: every sphere pixel lies on the sphere, and the pixel count is the area of the
   // projected disc (the silhouette cone's half angle is asin(r / D)).
   Rng rng0(0);
-  const perception::PointCloud exact =
-      renderScene(builder.scene(), X_WC, intrinsics, exactOptions(), rng0);
+  const PointCloud exact = renderScene(builder.scene(), X_WC, intrinsics, exactOptions(), rng0);
   std::size_t sphere_pixels = 0;
   for (std::size_t i = 0; i < exact.points.size(); ++i) {
     if (exact.labels[i] != 10u * id) continue;
@@ -148,7 +145,7 @@ TEST(RendererTest, SphereDepthWithinNoiseModel) {
   options.quantize = false;
   options.incidence_noise = false;
   Rng rng(5);
-  const perception::PointCloud noisy = renderScene(builder.scene(), X_WC, intrinsics, options, rng);
+  const PointCloud noisy = renderScene(builder.scene(), X_WC, intrinsics, options, rng);
   std::vector<double> normalized;
   std::vector<double> radial;
   for (int v = 0; v < 480; ++v) {
@@ -234,7 +231,7 @@ TEST(RendererTest, LabelsAndDepthsMatchSphereTracing) {
   options.max_incidence_deg = 90.0;
   Rng rng(0);
   const CameraIntrinsics intrinsics;
-  const perception::PointCloud cloud = renderScene(scene_W, X_WC, intrinsics, options, rng);
+  const PointCloud cloud = renderScene(scene_W, X_WC, intrinsics, options, rng);
 
   int compared = 0, mismatched = 0, unconverged = 0, table = 0, objects = 0, empty = 0;
   for (int v = 0; v < 480; v += 3) {
@@ -289,8 +286,8 @@ TEST(RendererTest, NearBoxOccludesFarBox) {
   const CameraIntrinsics intrinsics;
   RenderOptions options = exactOptions();
   options.min_depth = 0.0;
-  const perception::PointCloud both = renderScene(with_near.scene(), X_WC, intrinsics, options);
-  const perception::PointCloud solo = renderScene(alone.scene(), X_WC, intrinsics, options);
+  const PointCloud both = renderScene(with_near.scene(), X_WC, intrinsics, options);
+  const PointCloud solo = renderScene(alone.scene(), X_WC, intrinsics, options);
 
   const Eigen::Vector2d uv = intrinsics.project(X_WC.inverse() * through);
   const std::size_t i = static_cast<std::size_t>(std::lround(uv.y())) * 640 + std::lround(uv.x());
@@ -311,7 +308,7 @@ TEST(RendererTest, NearBoxOccludesFarBox) {
   EXPECT_LT(far_both + 500, far_solo);  // a good part of the far box is hidden
 }
 
-bool sameCloud(const perception::PointCloud& a, const perception::PointCloud& b) {
+bool sameCloud(const PointCloud& a, const PointCloud& b) {
   return a.points.size() == b.points.size() && a.labels == b.labels && a.colors == b.colors &&
          std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(a.points[0])) == 0;
 }
@@ -323,13 +320,13 @@ TEST(RendererTest, DeterministicBySeed) {
   const Eigen::Isometry3d X_WC = lookAt(Eigen::Vector3d(-0.5, 0.3, 0.8), Eigen::Vector3d::Zero());
   RenderOptions options;
   options.seed = 42;
-  const perception::PointCloud a = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
-  const perception::PointCloud b = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
+  const PointCloud a = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
+  const PointCloud b = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
   EXPECT_TRUE(sameCloud(a, b));
   Rng rng(42);
   EXPECT_TRUE(sameCloud(a, renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options, rng)));
   options.seed = 43;
-  const perception::PointCloud c = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
+  const PointCloud c = renderScene(builder.scene(), X_WC, CameraIntrinsics{}, options);
   EXPECT_EQ(a.labels, c.labels);  // the noise never moves a point off its pixel
   EXPECT_FALSE(sameCloud(a, c));
   EXPECT_EQ(a.width, 640u);

@@ -11,9 +11,9 @@
 /// `rgb` / `rgba` (FLOAT32 bits or UINT32/INT32) and `label` (any integer type, non-negative)
 /// are optional; other fields are ignored. Big-endian data is accepted.
 
+#include "cairn/core/point_cloud.h"
 #include "cairn/dds/message_header.h"
 #include "cairn/dds/message_limits.h"
-#include "cairn/perception/point_cloud_scene.h"
 #include "sensor_msgs/msg/PointCloud2.h"
 
 namespace cairn::dds {
@@ -21,8 +21,7 @@ namespace cairn::dds {
 /// The ROS 2 message of `cloud` with the std_msgs/Header from `header` (stamp, frame).
 /// @throws InputError when the cloud is inconsistent (points != width x height, colours or
 ///         labels neither empty nor of the points' length) or too large for 32-bit sizes.
-sensor_msgs::msg::PointCloud2 toMsg(const perception::PointCloud& cloud,
-                                    const MessageHeader& header);
+sensor_msgs::msg::PointCloud2 toMsg(const PointCloud& cloud, const MessageHeader& header);
 
 /// The cloud of a received message; `header`, when given, receives its stamp and frame.
 /// @throws InputError naming the problem when the sample is unusable: no points, more than
@@ -30,7 +29,7 @@ sensor_msgs::msg::PointCloud2 toMsg(const perception::PointCloud& cloud,
 ///         height, row_step < width x point_step, a field outside point_step or duplicated, x/y/z
 ///         missing or of another type, an unsupported rgb/label type, a negative label, or no
 ///         finite point. Non-finite points are kept (organized clouds mark missing data so).
-perception::PointCloud fromMsg(const sensor_msgs::msg::PointCloud2& msg,
-                               const MessageLimits& limits, MessageHeader* header = nullptr);
+PointCloud fromMsg(const sensor_msgs::msg::PointCloud2& msg, const MessageLimits& limits,
+                   MessageHeader* header = nullptr);
 
 }  // namespace cairn::dds

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/point_cloud.h"
 #include "cairn/core/primitive.h"
 #include "cairn/core/table.h"
 
@@ -24,17 +25,6 @@ enum class LabelScheme {
 const char* toString(LabelScheme scheme);
 /// @throws InputError for an unknown name ("mosd", "plain", "none").
 LabelScheme labelSchemeFromString(const std::string& name);
-
-/// The raw cloud. `points`, `colors` and `labels` have the same length (colors may be empty).
-/// Organized clouds keep width x height layout with NaN points; unorganized have height 1.
-struct PointCloud {
-  std::vector<Eigen::Vector3f> points;  ///< m, frame C; NaN marks missing data
-  std::vector<std::uint32_t> colors;    ///< packed 0x00RRGGBB, or empty
-  std::vector<std::uint32_t> labels;    ///< raw labels as stored, or empty
-  std::uint32_t width = 0;
-  std::uint32_t height = 1;
-  bool isOrganized() const { return height > 1; }
-};
 
 /// The points of one object (finite points only), with the raw label(s) merged into it.
 struct ObjectPoints {

@@ -48,7 +48,7 @@ perception::PointCloudScene loadCloud(const std::string& pcd_path, const Pipelin
 
 /// load: a cloud already in memory (a rendered or received one).
 /// @throws InputError as loadCloud.
-perception::PointCloudScene sceneFromCloud(perception::PointCloud cloud, std::string source,
+perception::PointCloudScene sceneFromCloud(PointCloud cloud, std::string source,
                                            const PipelineOptions& options,
                                            perception::SceneLoadReport* report = nullptr);
 

@@ -32,9 +32,9 @@
 #include <cstdint>
 #include <string>
 
+#include "cairn/core/point_cloud.h"
 #include "cairn/core/random.h"
 #include "cairn/core/scene.h"
-#include "cairn/perception/point_cloud_scene.h"
 #include "cairn/synthetic/camera.h"
 
 namespace cairn::synthetic {
@@ -76,13 +76,11 @@ std::uint32_t objectColor(int id);
 /// cloud). See the file comment for the model and the output.
 /// @throws InputError if the intrinsics or options are invalid, a primitive or the table is
 ///         unusable, or two objects share an id.
-perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
-                                   const CameraIntrinsics& intrinsics, const RenderOptions& options,
-                                   Rng& rng);
+PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
+                       const CameraIntrinsics& intrinsics, const RenderOptions& options, Rng& rng);
 
 /// renderScene with a generator seeded from options.seed.
-perception::PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
-                                   const CameraIntrinsics& intrinsics,
-                                   const RenderOptions& options);
+PointCloud renderScene(const Scene& scene_W, const Eigen::Isometry3d& X_WC,
+                       const CameraIntrinsics& intrinsics, const RenderOptions& options);
 
 }  // namespace cairn::synthetic
