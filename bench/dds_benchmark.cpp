@@ -518,17 +518,17 @@ void BM_ExampleSceneCloudToPlan(benchmark::State& state) {
   DdsSettings s = benchSettings(0);
   s.domain_id = 172;  // its own domain: the components make their own participants
   std::ostringstream sink;  // the components' log lines
-  Logger log_p("perception", &sink), log_r("reasoning", &sink);
-  PerceptionComponentOptions po;
+  components::Logger log_p("perception", &sink), log_r("reasoning", &sink);
+  components::PerceptionComponentOptions po;
   po.dds = s;
-  po.input.kind = PerceptionInput::Kind::kTopic;
+  po.input.kind = components::PerceptionInput::Kind::kTopic;
   po.input.topic = s.topic(kCloudTopic);
   po.stats_period_s = 0;
-  ReasoningComponentOptions ro;
+  components::ReasoningComponentOptions ro;
   ro.dds = s;
   ro.stats_period_s = 0;
-  ReasoningComponent reasoning(ro, log_r);
-  PerceptionComponent perception(po, log_p);
+  components::ReasoningComponent reasoning(ro, log_r);
+  components::PerceptionComponent perception(po, log_p);
   reasoning.start();
   perception.start();
 

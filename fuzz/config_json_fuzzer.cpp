@@ -7,7 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto j = cairn::fuzz::jsonOf(data, size);
   if (!j) return 0;
   cairn::fuzz::expectValueOrInputError([&] {
-    const cairn::dds::ComponentConfig c = cairn::dds::componentConfigFromJson(*j, "/nonexistent");
+    const cairn::components::ComponentConfig c =
+        cairn::components::componentConfigFromJson(*j, "/nonexistent");
     std::string why;
     (void)c.dds.isValid(&why);
   });

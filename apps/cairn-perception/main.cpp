@@ -44,18 +44,18 @@ int main(int argc, char** argv) {
   apps::addDdsOptions(app, &overrides);
   CLI11_PARSE(app, argc, argv);
 
-  dds::Logger log("perception", &std::cerr);
+  components::Logger log("perception", &std::cerr);
   try {
-    dds::ComponentConfig c = apps::loadConfig(config, overrides);
-    dds::PerceptionComponentOptions& o = c.perception;
+    components::ComponentConfig c = apps::loadConfig(config, overrides);
+    components::PerceptionComponentOptions& o = c.perception;
     if (!pcd.empty()) {
-      o.input.kind = dds::PerceptionInput::Kind::kPcdFile;
+      o.input.kind = components::PerceptionInput::Kind::kPcdFile;
       o.input.path = pcd;
     } else if (!directory.empty()) {
-      o.input.kind = dds::PerceptionInput::Kind::kPcdDirectory;
+      o.input.kind = components::PerceptionInput::Kind::kPcdDirectory;
       o.input.path = directory;
     } else if (!topic.empty()) {
-      o.input.kind = dds::PerceptionInput::Kind::kTopic;
+      o.input.kind = components::PerceptionInput::Kind::kTopic;
       o.input.topic = topic;
     }
     if (rate) o.input.rate_hz = *rate;
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     if (first_sequence) o.first_sequence = *first_sequence;
     if (samples) o.support.samples = *samples;
     if (iterations) o.fitter.iterations = *iterations;
-    dds::PerceptionComponent component(o, log);
+    components::PerceptionComponent component(o, log);
     return apps::runUntilShutdown([&] { component.start(); }, [&] { component.stop(); },
                                   [&] { return exit_when_done && component.inputDone(); });
   } catch (const InputError& e) {

@@ -34,15 +34,15 @@ int main(int argc, char** argv) {
   apps::addDdsOptions(app, &overrides);
   CLI11_PARSE(app, argc, argv);
 
-  dds::Logger log("planner", &std::cerr);
+  components::Logger log("planner", &std::cerr);
   try {
-    dds::ComponentConfig c = apps::loadConfig(config, overrides);
-    dds::PlannerComponentOptions& o = c.planner;
+    components::ComponentConfig c = apps::loadConfig(config, overrides);
+    components::PlannerComponentOptions& o = c.planner;
     if (motion_planner) o.scheduler.motion.planner = *motion_planner;
     if (seed) o.scheduler.seed = *seed;
     if (iteration_budget) o.scheduler.motion.iteration_budget = *iteration_budget;
     if (time_budget) o.scheduler.motion.time_budget = *time_budget;
-    dds::PlannerComponent component(o, log);
+    components::PlannerComponent component(o, log);
     return apps::runUntilShutdown([&] { component.start(); }, [&] { component.stop(); });
   } catch (const InputError& e) {
     log.error("unusable_input", {{"reason", e.what()}});

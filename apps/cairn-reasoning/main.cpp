@@ -28,10 +28,10 @@ int main(int argc, char** argv) {
   apps::addDdsOptions(app, &overrides);
   CLI11_PARSE(app, argc, argv);
 
-  dds::Logger log("reasoning", &std::cerr);
+  components::Logger log("reasoning", &std::cerr);
   try {
-    dds::ComponentConfig c = apps::loadConfig(config, overrides);
-    dds::ReasoningComponentOptions& o = c.reasoning;
+    components::ComponentConfig c = apps::loadConfig(config, overrides);
+    components::ReasoningComponentOptions& o = c.reasoning;
     if (task == "clear") {
       o.default_task = cairn::reasoning::RemovalTask::clear();
     } else if (task == "none") {
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
       throw InputError("--task: '" + task + "' (clear, retrieve:ID, none)");
     }
     if (model) o.model = *model;
-    dds::ReasoningComponent component(o, log);
+    components::ReasoningComponent component(o, log);
     return apps::runUntilShutdown([&] { component.start(); }, [&] { component.stop(); });
   } catch (const InputError& e) {
     log.error("unusable_input", {{"reason", e.what()}});

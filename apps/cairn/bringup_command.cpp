@@ -133,17 +133,17 @@ std::string describeSchedule(const cairn_msgs::msg::GraspSchedule& s) {
 }
 
 int runBringup(const BringupArgs& args) {
-  dds::ComponentConfig c = apps::loadConfig(args.config, args.overrides);
+  components::ComponentConfig c = apps::loadConfig(args.config, args.overrides);
   if (args.config.empty() && !args.overrides.participant_profile) {
     c.dds.participant_profile = "cairn_loopback";  // one host: no multicast needed
     c.perception.dds = c.reasoning.dds = c.dds;
     c.planner.dds = c.dds;
   }
-  dds::PerceptionComponentOptions& po = c.perception;
+  components::PerceptionComponentOptions& po = c.perception;
   const bool no_input = (args.config.empty() || po.input.path.empty()) &&
-                        po.input.kind != dds::PerceptionInput::Kind::kTopic;
+                        po.input.kind != components::PerceptionInput::Kind::kTopic;
   if (!args.pcd.empty() || no_input) {
-    po.input.kind = dds::PerceptionInput::Kind::kPcdFile;
+    po.input.kind = components::PerceptionInput::Kind::kPcdFile;
     po.input.path = args.pcd.empty() ? CAIRN_EXAMPLE_SCENE : args.pcd;
     throwInputErrorUnless(std::filesystem::is_regular_file(po.input.path),
                           po.input.path + ": the scene file does not exist (pass --pcd FILE)");
@@ -156,16 +156,17 @@ int runBringup(const BringupArgs& args) {
     throwInputErrorUnless(log_file.good(), args.log_file + ": cannot open for writing");
     log_stream = &log_file;
   }
-  const dds::Logger perception_log("perception", log_stream);
-  const dds::Logger reasoning_log("reasoning", log_stream);
-  const dds::Logger planner_log("planner", log_stream);
+  const components::Logger perception_log("perception", log_stream);
+  const components::Logger reasoning_log("reasoning", log_stream);
+  const components::Logger planner_log("planner", log_stream);
 
   std::cout << "cairn bringup: domain " << c.dds.domain_id << ", participant profile "
             << c.dds.participant_profile << ", topics rt/" << c.dds.topic_prefix << "/..."
             << (c.dds.security.enabled ? ", DDS Security on" : "") << "\n"
             << "  scene: "
-            << (po.input.kind == dds::PerceptionInput::Kind::kTopic ? "topic " + po.input.topic
-                                                                    : po.input.path)
+            << (po.input.kind == components::PerceptionInput::Kind::kTopic
+                    ? "topic " + po.input.topic
+                    : po.input.path)
             << "\n"
             << std::flush;
 
@@ -176,7 +177,7 @@ int runBringup(const BringupArgs& args) {
   std::optional<std::uint64_t> planned;  // scene of the last printed plan
   std::optional<std::uint64_t> scheduled;  // scene of the last printed schedule
   dds::Participant participant(c.dds, "cairn-bringup");
-  dds::logSocketBufferCaps(perception_log, participant);  // once, for the shared sockets
+  components::logSocketBufferCaps(perception_log, participant);  // once, for the shared sockets
   const dds::MessageLimits limits = c.dds.limits;
   dds::Reader<dds::SupportGraphWireType> graphs(
       participant, c.dds.topic(dds::kGraphTopic), dds::kResultReaderProfile,
@@ -232,10 +233,10 @@ int runBringup(const BringupArgs& args) {
       },
       refused("grasp schedule"));
 
-  dds::PlannerComponent planner(c.planner, planner_log, participant);
-  dds::ReasoningComponent reasoning(c.reasoning, reasoning_log, participant);
-  dds::PerceptionComponent perception(po, perception_log, participant);
-  dds::installShutdownHandlers();
+  components::PlannerComponent planner(c.planner, planner_log, participant);
+  components::ReasoningComponent reasoning(c.reasoning, reasoning_log, participant);
+  components::PerceptionComponent perception(po, perception_log, participant);
+  components::installShutdownHandlers();
   planner.start();
   reasoning.start();
   perception.start();
@@ -243,7 +244,7 @@ int runBringup(const BringupArgs& args) {
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(args.timeout_s);
   int code = 0;
-  while (!dds::shutdownRequested()) {
+  while (!components::shutdownRequested()) {
     std::optional<std::uint64_t> graph_seen, plan_seen, schedule_seen;
     {
       // The components are asked for their counters without this lock: their writes run the
@@ -262,7 +263,7 @@ int runBringup(const BringupArgs& args) {
     if (perception.inputDone() && published != 0 && graph_seen && *graph_seen == published &&
         plan_seen && *plan_seen == published) {
       if (schedule_seen && *schedule_seen == published) break;
-      const dds::PlannerCounters k = planner.counters();
+      const components::PlannerCounters k = planner.counters();
       if (k.plans_rejected > 0 && k.schedules_published == 0) {
         std::lock_guard<std::mutex> lock(mutex);
         std::cout << "\ncairn bringup: the planner refused the removal plan (see the log)\n";
@@ -282,9 +283,9 @@ int runBringup(const BringupArgs& args) {
   perception.stop();
   reasoning.stop();
   planner.stop();
-  const dds::PerceptionCounters pc = perception.counters();
-  const dds::ReasoningCounters rc = reasoning.counters();
-  const dds::PlannerCounters sc = planner.counters();
+  const components::PerceptionCounters pc = perception.counters();
+  const components::ReasoningCounters rc = reasoning.counters();
+  const components::PlannerCounters sc = planner.counters();
   std::cout << "\ncairn bringup: " << pc.graphs_published << " graph(s) published, "
             << rc.plans_published << " plan(s) published, " << sc.schedules_published
             << " schedule(s) published; rejected: " << pc.clouds_rejected << " cloud(s), "

@@ -44,7 +44,7 @@ int runRecord(const RecordArgs& args) {
   throwInputErrorUnless(std::isfinite(args.duration_s) && args.duration_s >= 0.0,
                         "--duration must be >= 0 seconds");
   throwInputErrorUnless(args.count >= 0, "--count must be >= 0");
-  const dds::ComponentConfig config = apps::loadConfig(args.config, args.overrides);
+  const components::ComponentConfig config = apps::loadConfig(args.config, args.overrides);
   const std::vector<std::string> topics =
       args.topics.empty() ? recording::defaultRecordedTopics() : args.topics;
   for (const std::string& t : topics) recording::typeNameOfTopic(t);  // unknown: InputError
@@ -52,7 +52,7 @@ int runRecord(const RecordArgs& args) {
   std::mutex mutex;
   std::map<std::string, TopicStats> stats;
   const bool quiet = args.quiet;
-  dds::installShutdownHandlers();
+  components::installShutdownHandlers();
   const auto start = std::chrono::steady_clock::now();
   recording::Recorder recorder(
       config.dds, topics, args.out, [&](const recording::RecordedSample& s) {
@@ -74,7 +74,7 @@ int runRecord(const RecordArgs& args) {
   const auto deadline =
       start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                   std::chrono::duration<double>(args.duration_s));
-  while (!dds::waitForShutdown(std::chrono::milliseconds(50))) {
+  while (!components::waitForShutdown(std::chrono::milliseconds(50))) {
     if (args.count > 0 && recorder.count() >= static_cast<std::uint64_t>(args.count)) break;
     if (args.duration_s > 0.0 && std::chrono::steady_clock::now() >= deadline) break;
   }

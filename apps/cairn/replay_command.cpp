@@ -46,7 +46,7 @@ int runReplay(const ReplayArgs& args) {
                           "--wait, --hold and --ack-timeout must be seconds >= 0");
   }
   const recording::Recording rec = recording::readRecording(args.file);
-  const dds::ComponentConfig config = apps::loadConfig(args.config, args.overrides);
+  const components::ComponentConfig config = apps::loadConfig(args.config, args.overrides);
 
   std::map<std::string, int> per_topic;
   for (const recording::RecordedSample& s : rec.samples) ++per_topic[s.topic];
@@ -65,8 +65,8 @@ int runReplay(const ReplayArgs& args) {
   options.wait_for_readers = ms(args.wait_s);
   options.hold = ms(args.hold_s);
   options.ack_timeout = ms(args.ack_timeout_s);
-  dds::installShutdownHandlers();
-  options.stop = [] { return dds::shutdownRequested(); };
+  components::installShutdownHandlers();
+  options.stop = [] { return components::shutdownRequested(); };
   std::unique_ptr<Progress> bar;
   if (!args.quiet && !rec.samples.empty()) {
     bar = std::make_unique<Progress>("replay", static_cast<int>(rec.samples.size()));
@@ -76,7 +76,7 @@ int runReplay(const ReplayArgs& args) {
   }
   const recording::ReplayStats stats = recording::replay(rec, options);
   if (bar) bar->done();
-  const bool stopped = dds::shutdownRequested();
+  const bool stopped = components::shutdownRequested();
   std::cout << "published " << stats.published << ", skipped " << stats.skipped
             << " (unknown topic or type), not acknowledged in time " << stats.unacknowledged
             << (stopped ? " (stopped by a signal)" : "") << "\n";

@@ -19,9 +19,10 @@ void addDdsOptions(CLI::App& app, DdsOverrides* o) {
                  "config's dds.initial_peers)");
 }
 
-dds::ComponentConfig loadConfig(const std::string& config_path, const DdsOverrides& o) {
-  dds::ComponentConfig c = config_path.empty() ? dds::componentConfigFromJson(nlohmann::json::object())
-                                               : dds::readComponentConfig(config_path);
+components::ComponentConfig loadConfig(const std::string& config_path, const DdsOverrides& o) {
+  components::ComponentConfig c =
+      config_path.empty() ? components::componentConfigFromJson(nlohmann::json::object())
+                          : components::readComponentConfig(config_path);
   if (o.domain_id) c.dds.domain_id = *o.domain_id;
   if (o.topic_prefix) c.dds.topic_prefix = *o.topic_prefix;
   if (o.participant_profile) c.dds.participant_profile = *o.participant_profile;
@@ -38,9 +39,9 @@ dds::ComponentConfig loadConfig(const std::string& config_path, const DdsOverrid
 
 int runUntilShutdown(const std::function<void()>& start, const std::function<void()>& stop,
                      const std::function<bool()>& done) {
-  dds::installShutdownHandlers();
+  components::installShutdownHandlers();
   start();
-  while (!dds::waitForShutdown(std::chrono::milliseconds(100))) {
+  while (!components::waitForShutdown(std::chrono::milliseconds(100))) {
     if (done && done()) break;
   }
   stop();

@@ -25,7 +25,8 @@ void addDdsOptions(CLI::App& app, DdsOverrides* overrides);
 
 /// Reads `config_path` (or the defaults when empty) and applies `overrides` to its DDS settings
 /// (and to those of both components). @throws InputError.
-dds::ComponentConfig loadConfig(const std::string& config_path, const DdsOverrides& overrides);
+components::ComponentConfig loadConfig(const std::string& config_path,
+                                       const DdsOverrides& overrides);
 
 /// Runs a component process's main loop: installs the SIGINT/SIGTERM handlers, calls `start`,
 /// waits for a signal (or for `done()` when given and true), calls `stop`. Returns 0.

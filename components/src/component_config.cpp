@@ -9,7 +9,7 @@
 #include "cairn/core/json.h"
 #include "cairn/core/json_read.h"
 
-namespace cairn::dds {
+namespace cairn::components {
 namespace {
 
 namespace fs = std::filesystem;
@@ -137,13 +137,13 @@ void readPlanner(const nlohmann::json& p, PlannerComponentOptions* o) {
 }
 
 // The "markers" section, shared by perception and reasoning (marker_options.h).
-MarkerOptions readMarkers(const nlohmann::json& m) {
+dds::MarkerOptions readMarkers(const nlohmann::json& m) {
   const std::string w = "markers";
-  MarkerOptions o;
+  dds::MarkerOptions o;
   readJsonField(m, "enabled", w, &o.enabled);
   std::string frame = toString(o.frame);
   readJsonField(m, "frame", w, &frame);
-  o.frame = markerFrameFromString(frame);
+  o.frame = dds::markerFrameFromString(frame);
   readJsonField(m, "table_frame_id", w, &o.table_frame_id);
   std::string why;
   throwInputErrorUnless(o.isValid(&why), why);
@@ -155,7 +155,7 @@ MarkerOptions readMarkers(const nlohmann::json& m) {
 ComponentConfig componentConfigFromJson(const nlohmann::json& j, const std::string& base_dir) {
   throwInputErrorUnless(j.is_object(), "config: not a JSON object");
   ComponentConfig c;
-  c.dds = ddsSettingsFromJson(section(j, "dds", "config"), base_dir);
+  c.dds = dds::ddsSettingsFromJson(section(j, "dds", "config"), base_dir);
   c.perception.dds = c.dds;
   c.reasoning.dds = c.dds;
   c.planner.dds = c.dds;
@@ -175,4 +175,4 @@ ComponentConfig readComponentConfig(const std::string& path) {
   }
 }
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -2,10 +2,10 @@
 
 #include "cairn/core/error.h"
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 namespace {
 
-bool sameSecurity(const SecuritySettings& a, const SecuritySettings& b) {
+bool sameSecurity(const dds::SecuritySettings& a, const dds::SecuritySettings& b) {
   if (a.enabled != b.enabled) return false;
   if (!a.enabled) return true;
   return a.identity_ca == b.identity_ca && a.identity_certificate == b.identity_certificate &&
@@ -15,13 +15,14 @@ bool sameSecurity(const SecuritySettings& a, const SecuritySettings& b) {
 
 }  // namespace
 
-Participant& componentParticipant(const DdsSettings& settings, const std::string& name,
-                                  Participant* shared, std::unique_ptr<Participant>* own) {
+dds::Participant& componentParticipant(const dds::DdsSettings& settings, const std::string& name,
+                                       dds::Participant* shared,
+                                       std::unique_ptr<dds::Participant>* own) {
   if (!shared) {
-    *own = std::make_unique<Participant>(settings, name);
+    *own = std::make_unique<dds::Participant>(settings, name);
     return **own;
   }
-  const DdsSettings& s = shared->settings();
+  const dds::DdsSettings& s = shared->settings();
   const char* differs = nullptr;
   if (s.domain_id != settings.domain_id) {
     differs = "domain_id";
@@ -41,4 +42,4 @@ Participant& componentParticipant(const DdsSettings& settings, const std::string
   return *shared;
 }
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

@@ -1,6 +1,6 @@
 #include "component_worker.h"
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 
 ComponentWorker::~ComponentWorker() {
   {
@@ -32,4 +32,4 @@ void ComponentWorker::stop(const std::function<void()>& after_join,
   if (stopped) stopped();
 }
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

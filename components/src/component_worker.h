@@ -9,7 +9,7 @@
 #include <mutex>
 #include <thread>
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 
 class ComponentWorker {
  public:
@@ -42,4 +42,4 @@ class ComponentWorker {
   std::thread thread_;
 };
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

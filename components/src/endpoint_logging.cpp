@@ -1,10 +1,10 @@
 #include "endpoint_logging.h"
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 
-EndpointEvents loggedEndpointEvents(const Logger& log, const std::string& endpoint,
-                                    const std::string& matched_event) {
-  EndpointEvents events;
+dds::EndpointEvents loggedEndpointEvents(const Logger& log, const std::string& endpoint,
+                                         const std::string& matched_event) {
+  dds::EndpointEvents events;
   const Logger* l = &log;
   if (!matched_event.empty()) {
     events.matched = [l, matched_event](int n) { l->info(matched_event, {{"matched", n}}); };
@@ -15,4 +15,4 @@ EndpointEvents loggedEndpointEvents(const Logger& log, const std::string& endpoi
   return events;
 }
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

@@ -8,11 +8,11 @@
 #include "cairn/components/log.h"
 #include "cairn/dds/participant.h"
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 
 /// Events for one endpoint named `endpoint` ("graph", "plan", ...). `log` must outlive the
 /// endpoint made with them. An empty `matched_event` logs no matched changes.
-EndpointEvents loggedEndpointEvents(const Logger& log, const std::string& endpoint,
-                                    const std::string& matched_event);
+dds::EndpointEvents loggedEndpointEvents(const Logger& log, const std::string& endpoint,
+                                         const std::string& matched_event);
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

@@ -6,7 +6,7 @@
 #include <ostream>
 #include <sstream>
 
-namespace cairn::dds {
+namespace cairn::components {
 
 const char* toString(LogLevel level) {
   switch (level) {
@@ -66,4 +66,4 @@ void Logger::log(LogLevel level, const std::string& event, const nlohmann::json&
   if (sink_) sink_(line);
 }
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

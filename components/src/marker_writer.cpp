@@ -3,10 +3,11 @@
 #include "cairn/core/error.h"
 #include "endpoint_logging.h"
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 
-std::unique_ptr<MarkerWriter> MarkerWriter::make(Participant& participant, const DdsSettings& dds,
-                                                 const char* topic, const MarkerOptions& options,
+std::unique_ptr<MarkerWriter> MarkerWriter::make(dds::Participant& participant,
+                                                 const dds::DdsSettings& dds, const char* topic,
+                                                 const dds::MarkerOptions& options,
                                                  const Logger& log) {
   std::string why;
   if (!options.isValid(&why)) throw InputError(why);
@@ -14,9 +15,10 @@ std::unique_ptr<MarkerWriter> MarkerWriter::make(Participant& participant, const
   return std::make_unique<MarkerWriter>(participant, dds.topic(topic), log);
 }
 
-MarkerWriter::MarkerWriter(Participant& participant, const std::string& topic, const Logger& log)
+MarkerWriter::MarkerWriter(dds::Participant& participant, const std::string& topic,
+                           const Logger& log)
     : log_(log),
-      writer_(participant, topic, kMarkerWriterProfile,
+      writer_(participant, topic, dds::kMarkerWriterProfile,
               loggedEndpointEvents(log, "markers", "marker_subscribers")) {}
 
 void MarkerWriter::publish(const std::function<visualization_msgs::msg::MarkerArray()>& markers,
@@ -29,4 +31,4 @@ void MarkerWriter::publish(const std::function<visualization_msgs::msg::MarkerAr
   }
 }
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

@@ -24,7 +24,7 @@
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 #include "stats_period.h"
 
-namespace cairn::dds {
+namespace cairn::components {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -78,7 +78,7 @@ namespace {
 // One cloud waiting to be processed.
 struct PendingCloud {
   PointCloud cloud;
-  MessageHeader header;  // stamp and frame of the cloud
+  dds::MessageHeader header;  // stamp and frame of the cloud
   std::string source;
 };
 
@@ -103,7 +103,7 @@ nlohmann::json countersJson(const PerceptionCounters& c) {
 
 class PerceptionComponent::Impl {
  public:
-  Impl(PerceptionComponentOptions options, const Logger& logger, Participant* shared)
+  Impl(PerceptionComponentOptions options, const Logger& logger, dds::Participant* shared)
       : options_(std::move(options)), log_(logger) {
     std::string why;
     if (!options_.isValid(&why)) throw InputError(why);
@@ -115,32 +115,33 @@ class PerceptionComponent::Impl {
                                              .count());
     participant_ = &detail::componentParticipant(options_.dds, "cairn-perception", shared,
                                                  &own_participant_);
-    EndpointEvents writer_events = detail::loggedEndpointEvents(log_, "graph", "graph_subscribers");
-    graph_writer_ = std::make_unique<Writer<SupportGraphWireType>>(
-        *participant_, options_.dds.topic(kGraphTopic), kResultWriterProfile, writer_events);
-    scene_markers_ = detail::MarkerWriter::make(*participant_, options_.dds, kSceneMarkersTopic,
-                                                options_.markers, log_);
+    dds::EndpointEvents writer_events =
+        detail::loggedEndpointEvents(log_, "graph", "graph_subscribers");
+    graph_writer_ = std::make_unique<dds::Writer<dds::SupportGraphWireType>>(
+        *participant_, options_.dds.topic(dds::kGraphTopic), dds::kResultWriterProfile,
+        writer_events);
+    scene_markers_ = detail::MarkerWriter::make(*participant_, options_.dds,
+                                                dds::kSceneMarkersTopic, options_.markers, log_);
     if (options_.input.kind == PerceptionInput::Kind::kTopic) {
-      cloud_topic_ = options_.input.topic.empty() ? options_.dds.topic(kCloudTopic)
+      cloud_topic_ = options_.input.topic.empty() ? options_.dds.topic(dds::kCloudTopic)
                                                   : options_.input.topic;
-      EndpointEvents reader_events =
+      dds::EndpointEvents reader_events =
           detail::loggedEndpointEvents(log_, "cloud", "cloud_publishers");
       reader_events.sample_lost = [this](int total) { onCloudsLost(total); };
       reader_events.payload_refused = [this](const std::string& reason) { rejectCloud(reason); };
-      cloud_reader_ = std::make_unique<Reader<sensor_msgs::msg::PointCloud2PubSubType>>(
-          *participant_, cloud_topic_, kCloudReaderProfile,
-          [this](sensor_msgs::msg::PointCloud2&& msg, const SampleMeta&) { onCloud(msg); },
+      cloud_reader_ = std::make_unique<dds::Reader<sensor_msgs::msg::PointCloud2PubSubType>>(
+          *participant_, cloud_topic_, dds::kCloudReaderProfile,
+          [this](sensor_msgs::msg::PointCloud2&& msg, const dds::SampleMeta&) { onCloud(msg); },
           reader_events);
     }
     if (own_participant_) logSocketBufferCaps(log_, *participant_);
     drops_at_start_ = udpDropsOfThisProcess();
-    log_.info("started",
-              {{"domain_id", options_.dds.domain_id},
-               {"graph_topic", options_.dds.topic(kGraphTopic)},
-               {"input", inputDescription()},
-               {"first_sequence", next_sequence_},
-               {"security", options_.dds.security.enabled},
-               {"participant", participant_->name()}});
+    log_.info("started", {{"domain_id", options_.dds.domain_id},
+                          {"graph_topic", options_.dds.topic(dds::kGraphTopic)},
+                          {"input", inputDescription()},
+                          {"first_sequence", next_sequence_},
+                          {"security", options_.dds.security.enabled},
+                          {"participant", participant_->name()}});
   }
 
   ~Impl() { stop(); }
@@ -226,7 +227,7 @@ class PerceptionComponent::Impl {
   void onCloud(const sensor_msgs::msg::PointCloud2& msg) {
     PendingCloud pending;
     try {
-      pending.cloud = fromMsg(msg, options_.dds.limits, &pending.header);
+      pending.cloud = dds::fromMsg(msg, options_.dds.limits, &pending.header);
     } catch (const InputError& e) {
       rejectCloud(e.what());
       return;
@@ -337,8 +338,8 @@ class PerceptionComponent::Impl {
       std::lock_guard<std::mutex> lock(mutex_);
       ++counters_.clouds_received;
     }
-    MessageHeader header;
-    header.stamp_ns = nowNanoseconds();
+    dds::MessageHeader header;
+    header.stamp_ns = dds::nowNanoseconds();
     header.source = path;
     publishScene(std::move(scene), std::move(header), t0);
   }
@@ -360,7 +361,8 @@ class PerceptionComponent::Impl {
     publishScene(std::move(scene), std::move(pending.header), t0);
   }
 
-  void publishScene(perception::PointCloudScene scene, MessageHeader header, Clock::time_point t0) {
+  void publishScene(perception::PointCloudScene scene, dds::MessageHeader header,
+                    Clock::time_point t0) {
     header.scene_seq = next_sequence_++;
     try {
       const perception::ProbabilisticScene fitted = perception::fitScene(scene, options_.fitter);
@@ -370,7 +372,7 @@ class PerceptionComponent::Impl {
       const auto t2 = Clock::now();
       // Written straight from the graph into the payload (graph_wire.h: the generated
       // type's bytes); set() checks it as toMsg does.
-      GraphWireSample sample;
+      dds::GraphWireSample sample;
       sample.set(graph, header);
       if (!graph_writer_->write(sample)) {
         log_.error("graph_write_failed", {{"scene_seq", header.scene_seq}});
@@ -382,7 +384,7 @@ class PerceptionComponent::Impl {
         counters_.last_sequence = header.scene_seq;
       }
       if (scene_markers_) {
-        scene_markers_->publish([&] { return sceneMarkers(graph, header, options_.markers); },
+        scene_markers_->publish([&] { return dds::sceneMarkers(graph, header, options_.markers); },
                                 header.scene_seq);
       }
       log_.info("graph_published",
@@ -405,11 +407,11 @@ class PerceptionComponent::Impl {
 
   PerceptionComponentOptions options_;
   const Logger& log_;
-  std::unique_ptr<Participant> own_participant_;  // null on a shared participant
-  Participant* participant_ = nullptr;
-  std::unique_ptr<Writer<SupportGraphWireType>> graph_writer_;
+  std::unique_ptr<dds::Participant> own_participant_;  // null on a shared participant
+  dds::Participant* participant_ = nullptr;
+  std::unique_ptr<dds::Writer<dds::SupportGraphWireType>> graph_writer_;
   std::unique_ptr<detail::MarkerWriter> scene_markers_;  // null: markers disabled
-  std::unique_ptr<Reader<sensor_msgs::msg::PointCloud2PubSubType>> cloud_reader_;
+  std::unique_ptr<dds::Reader<sensor_msgs::msg::PointCloud2PubSubType>> cloud_reader_;
   std::string cloud_topic_;
 
   detail::ComponentWorker worker_;
@@ -429,7 +431,7 @@ class PerceptionComponent::Impl {
 PerceptionComponent::PerceptionComponent(PerceptionComponentOptions options, const Logger& logger)
     : impl_(std::make_unique<Impl>(std::move(options), logger, nullptr)) {}
 PerceptionComponent::PerceptionComponent(PerceptionComponentOptions options, const Logger& logger,
-                                         Participant& participant)
+                                         dds::Participant& participant)
     : impl_(std::make_unique<Impl>(std::move(options), logger, &participant)) {}
 PerceptionComponent::~PerceptionComponent() = default;
 void PerceptionComponent::start() { impl_->start(); }
@@ -437,4 +439,4 @@ void PerceptionComponent::stop() { impl_->stop(); }
 bool PerceptionComponent::inputDone() const { return impl_->inputDone(); }
 PerceptionCounters PerceptionComponent::counters() const { return impl_->counters(); }
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -25,7 +25,7 @@
 #include "stats_period.h"
 #include "upstream_liveliness.h"
 
-namespace cairn::dds {
+namespace cairn::components {
 
 using Clock = std::chrono::steady_clock;
 
@@ -75,7 +75,7 @@ std::string idList(const std::vector<int>& ids) {
 
 // A graph the planner can plan in: the message and its planning scene.
 struct SceneEntry {
-  MessageHeader header;
+  dds::MessageHeader header;
   planner::PlanningScene scene;
 };
 
@@ -106,48 +106,50 @@ std::string planProblem(const reasoning::RemovalPlan& plan, const planner::Plann
 // One schedule to make: this plan in this scene.
 struct Job {
   std::shared_ptr<const SceneEntry> scene;
-  PlanMessage plan;
+  dds::PlanMessage plan;
 };
 
 }  // namespace
 
 class PlannerComponent::Impl {
  public:
-  Impl(PlannerComponentOptions options, const Logger& logger, Participant* shared)
+  Impl(PlannerComponentOptions options, const Logger& logger, dds::Participant* shared)
       : options_(std::move(options)), log_(logger) {
     std::string why;
     if (!options_.isValid(&why)) throw InputError(why);
     participant_ = &detail::componentParticipant(options_.dds, "cairn-planner", shared,
                                                  &own_participant_);
-    EndpointEvents schedule_events =
+    dds::EndpointEvents schedule_events =
         detail::loggedEndpointEvents(log_, "schedule", "schedule_subscribers");
-    schedule_writer_ = std::make_unique<Writer<cairn_msgs::msg::GraspSchedulePubSubType>>(
-        *participant_, options_.dds.topic(kScheduleTopic), kResultWriterProfile, schedule_events);
+    schedule_writer_ = std::make_unique<dds::Writer<cairn_msgs::msg::GraspSchedulePubSubType>>(
+        *participant_, options_.dds.topic(dds::kScheduleTopic), dds::kResultWriterProfile,
+        schedule_events);
 
-    EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
+    dds::EndpointEvents graph_events =
+        detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
     graph_events.liveliness = [this](int alive, int not_alive) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (graph_upstream_.update(alive, not_alive)) ++counters_.upstream_lost;
     };
     // The wire type reads each graph straight from its payload, with fromMsg's checks.
-    graph_reader_ = std::make_unique<Reader<SupportGraphWireType>>(
-        *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
-        [this](GraphWireSample&& sample, const SampleMeta&) { onGraph(sample); }, graph_events,
-        std::make_unique<SupportGraphWireType>(options_.dds.limits));
-    EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_publishers");
+    graph_reader_ = std::make_unique<dds::Reader<dds::SupportGraphWireType>>(
+        *participant_, options_.dds.topic(dds::kGraphTopic), dds::kResultReaderProfile,
+        [this](dds::GraphWireSample&& sample, const dds::SampleMeta&) { onGraph(sample); },
+        graph_events, std::make_unique<dds::SupportGraphWireType>(options_.dds.limits));
+    dds::EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_publishers");
     plan_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
     plan_events.payload_refused = [this](const std::string& reason) {
       rejectPlan(reason, nlohmann::json::object());
     };
-    plan_reader_ = std::make_unique<Reader<cairn_msgs::msg::RemovalPlanPubSubType>>(
-        *participant_, options_.dds.topic(kPlanTopic), kResultReaderProfile,
-        [this](cairn_msgs::msg::RemovalPlan&& msg, const SampleMeta&) { onPlan(msg); },
+    plan_reader_ = std::make_unique<dds::Reader<cairn_msgs::msg::RemovalPlanPubSubType>>(
+        *participant_, options_.dds.topic(dds::kPlanTopic), dds::kResultReaderProfile,
+        [this](cairn_msgs::msg::RemovalPlan&& msg, const dds::SampleMeta&) { onPlan(msg); },
         plan_events);
     if (own_participant_) logSocketBufferCaps(log_, *participant_);
     log_.info("started", {{"domain_id", options_.dds.domain_id},
-                          {"graph_topic", options_.dds.topic(kGraphTopic)},
-                          {"plan_topic", options_.dds.topic(kPlanTopic)},
-                          {"schedule_topic", options_.dds.topic(kScheduleTopic)},
+                          {"graph_topic", options_.dds.topic(dds::kGraphTopic)},
+                          {"plan_topic", options_.dds.topic(dds::kPlanTopic)},
+                          {"schedule_topic", options_.dds.topic(dds::kScheduleTopic)},
                           {"motion_planner", options_.scheduler.motion.planner},
                           {"seed", options_.scheduler.seed},
                           {"security", options_.dds.security.enabled},
@@ -176,11 +178,11 @@ class PlannerComponent::Impl {
 
  private:
   // ---- listener threads
-  void onGraph(GraphWireSample& sample) {
+  void onGraph(dds::GraphWireSample& sample) {
     auto entry = std::make_shared<SceneEntry>();
     try {
       // Not kept: the sample reads a later graph into the same storage.
-      const GraphMessage* graph = sample.graph().get();
+      const dds::GraphMessage* graph = sample.graph().get();
       if (!graph) throw InputError(sample.error());
       entry->header = graph->header;
       entry->scene = planner::planningSceneFrom(graph->graph.scene, options_.inflation);
@@ -210,7 +212,7 @@ class PlannerComponent::Impl {
                                  {"unmodelled", entry->scene.unmodelled}});
     // Plans waiting for an older graph can no longer be scheduled: their scene is gone.
     for (auto it = pending_.begin(); it != pending_.end() && it->first < seq;) {
-      for (const PlanMessage& p : it->second) dropOtherScene(p, seq);
+      for (const dds::PlanMessage& p : it->second) dropOtherScene(p, seq);
       it = pending_.erase(it);
     }
     // Queued work for older scenes is superseded by the new scene.
@@ -222,7 +224,7 @@ class PlannerComponent::Impl {
     }
     jobs_.clear();
     if (auto it = pending_.find(seq); it != pending_.end()) {
-      for (PlanMessage& p : it->second) enqueue(latest_, std::move(p));
+      for (dds::PlanMessage& p : it->second) enqueue(latest_, std::move(p));
       pending_.erase(it);
     }
     cv_.notify_all();
@@ -241,9 +243,9 @@ class PlannerComponent::Impl {
   }
 
   void onPlan(const cairn_msgs::msg::RemovalPlan& msg) {
-    PlanMessage plan;
+    dds::PlanMessage plan;
     try {
-      plan = fromMsg(msg, options_.dds.limits);
+      plan = dds::fromMsg(msg, options_.dds.limits);
     } catch (const InputError& e) {
       rejectPlan(e.what(),
                  {{"scene_seq", msg.header().scene_seq()}, {"request_id", msg.request_id()}});
@@ -278,7 +280,7 @@ class PlannerComponent::Impl {
   }
 
   // With mutex_ held. A plan that passes the checks against its scene is queued.
-  void enqueue(const std::shared_ptr<const SceneEntry>& scene, PlanMessage plan) {
+  void enqueue(const std::shared_ptr<const SceneEntry>& scene, dds::PlanMessage plan) {
     const std::string problem = planProblem(plan.plan, scene->scene, scene->header.scene_seq);
     if (!problem.empty()) {
       ++counters_.plans_rejected;
@@ -291,7 +293,7 @@ class PlannerComponent::Impl {
   }
 
   // With mutex_ held.
-  void dropOtherScene(const PlanMessage& plan, std::uint64_t latest) {
+  void dropOtherScene(const dds::PlanMessage& plan, std::uint64_t latest) {
     ++counters_.plans_other_scene;
     log_.warn("plan_other_scene",
               {{"reason", "the plan is of scene " + std::to_string(plan.header.scene_seq) +
@@ -362,7 +364,7 @@ class PlannerComponent::Impl {
     // their readers' callbacks on this thread (intra-process delivery). Only this thread
     // writes schedules, so a newer scene's schedule still follows this one.
     // The plan's header is its graph's: stamp, frame, sequence and source of the scene.
-    if (!schedule_writer_->write(toMsg(schedule, job.plan.header, job.plan.request_id))) {
+    if (!schedule_writer_->write(dds::toMsg(schedule, job.plan.header, job.plan.request_id))) {
       log_.error("schedule_write_failed", {{"scene_seq", seq}});
       return;
     }
@@ -396,31 +398,31 @@ class PlannerComponent::Impl {
 
   PlannerComponentOptions options_;
   const Logger& log_;
-  std::unique_ptr<Participant> own_participant_;  // null on a shared participant
-  Participant* participant_ = nullptr;
-  std::unique_ptr<Writer<cairn_msgs::msg::GraspSchedulePubSubType>> schedule_writer_;
-  std::unique_ptr<Reader<SupportGraphWireType>> graph_reader_;
-  std::unique_ptr<Reader<cairn_msgs::msg::RemovalPlanPubSubType>> plan_reader_;
+  std::unique_ptr<dds::Participant> own_participant_;  // null on a shared participant
+  dds::Participant* participant_ = nullptr;
+  std::unique_ptr<dds::Writer<cairn_msgs::msg::GraspSchedulePubSubType>> schedule_writer_;
+  std::unique_ptr<dds::Reader<dds::SupportGraphWireType>> graph_reader_;
+  std::unique_ptr<dds::Reader<cairn_msgs::msg::RemovalPlanPubSubType>> plan_reader_;
 
   detail::ComponentWorker worker_;
   std::mutex& mutex_ = worker_.mutex();         // the component's state
   std::condition_variable& cv_ = worker_.cv();  // wakes the worker
   std::shared_ptr<const SceneEntry> latest_;
-  std::map<std::uint64_t, std::vector<PlanMessage>> pending_;  // plans of graphs not yet here
+  std::map<std::uint64_t, std::vector<dds::PlanMessage>> pending_;  // plans of graphs not yet here
   std::deque<Job> jobs_;
   PlannerCounters counters_;
-  detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kPlanTopic)};
-  detail::UpstreamLiveliness graph_upstream_{log_, options_.dds.topic(kGraphTopic)};
+  detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(dds::kPlanTopic)};
+  detail::UpstreamLiveliness graph_upstream_{log_, options_.dds.topic(dds::kGraphTopic)};
 };
 
 PlannerComponent::PlannerComponent(PlannerComponentOptions options, const Logger& logger)
     : impl_(std::make_unique<Impl>(std::move(options), logger, nullptr)) {}
 PlannerComponent::PlannerComponent(PlannerComponentOptions options, const Logger& logger,
-                                   Participant& participant)
+                                   dds::Participant& participant)
     : impl_(std::make_unique<Impl>(std::move(options), logger, &participant)) {}
 PlannerComponent::~PlannerComponent() = default;
 void PlannerComponent::start() { impl_->start(); }
 void PlannerComponent::stop() { impl_->stop(); }
 PlannerCounters PlannerComponent::counters() const { return impl_->counters(); }
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -24,7 +24,7 @@
 #include "stats_period.h"
 #include "upstream_liveliness.h"
 
-namespace cairn::dds {
+namespace cairn::components {
 
 using Clock = std::chrono::steady_clock;
 
@@ -69,52 +69,54 @@ nlohmann::json taskJson(const reasoning::RemovalTask& t) {
 
 // One plan to make: this request on this graph.
 struct Job {
-  std::shared_ptr<const GraphMessage> graph;
-  TaskRequest request;
+  std::shared_ptr<const dds::GraphMessage> graph;
+  dds::TaskRequest request;
 };
 
 }  // namespace
 
 class ReasoningComponent::Impl {
  public:
-  Impl(ReasoningComponentOptions options, const Logger& logger, Participant* shared)
+  Impl(ReasoningComponentOptions options, const Logger& logger, dds::Participant* shared)
       : options_(std::move(options)), log_(logger) {
     std::string why;
     if (!options_.isValid(&why)) throw InputError(why);
     if (options_.default_task) {
-      TaskRequest standing;
+      dds::TaskRequest standing;
       standing.task = *options_.default_task;
       standing_ = standing;
     }
     participant_ = &detail::componentParticipant(options_.dds, "cairn-reasoning", shared,
                                                  &own_participant_);
-    EndpointEvents plan_events = detail::loggedEndpointEvents(log_, "plan", "plan_subscribers");
-    plan_writer_ = std::make_unique<Writer<cairn_msgs::msg::RemovalPlanPubSubType>>(
-        *participant_, options_.dds.topic(kPlanTopic), kResultWriterProfile, plan_events);
-    plan_markers_ = detail::MarkerWriter::make(*participant_, options_.dds, kPlanMarkersTopic,
+    dds::EndpointEvents plan_events =
+        detail::loggedEndpointEvents(log_, "plan", "plan_subscribers");
+    plan_writer_ = std::make_unique<dds::Writer<cairn_msgs::msg::RemovalPlanPubSubType>>(
+        *participant_, options_.dds.topic(dds::kPlanTopic), dds::kResultWriterProfile, plan_events);
+    plan_markers_ = detail::MarkerWriter::make(*participant_, options_.dds, dds::kPlanMarkersTopic,
                                                options_.markers, log_);
 
-    EndpointEvents graph_events = detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
+    dds::EndpointEvents graph_events =
+        detail::loggedEndpointEvents(log_, "graph", "graph_publishers");
     graph_events.liveliness = [this](int alive, int not_alive) { onLiveliness(alive, not_alive); };
     graph_events.deadline_missed = [this](int total) { onDeadlineMissed(total); };
     // The wire type reads each graph straight from its payload, with fromMsg's checks.
-    graph_reader_ = std::make_unique<Reader<SupportGraphWireType>>(
-        *participant_, options_.dds.topic(kGraphTopic), kResultReaderProfile,
-        [this](GraphWireSample&& sample, const SampleMeta&) { onGraph(sample); }, graph_events,
-        std::make_unique<SupportGraphWireType>(options_.dds.limits));
-    EndpointEvents request_events = detail::loggedEndpointEvents(log_, "request", "");
+    graph_reader_ = std::make_unique<dds::Reader<dds::SupportGraphWireType>>(
+        *participant_, options_.dds.topic(dds::kGraphTopic), dds::kResultReaderProfile,
+        [this](dds::GraphWireSample&& sample, const dds::SampleMeta&) { onGraph(sample); },
+        graph_events, std::make_unique<dds::SupportGraphWireType>(options_.dds.limits));
+    dds::EndpointEvents request_events = detail::loggedEndpointEvents(log_, "request", "");
     request_events.payload_refused = [this](const std::string& reason) {
       rejectRequest(reason, nlohmann::json::object());
     };
-    request_reader_ = std::make_unique<Reader<cairn_msgs::msg::TaskRequestPubSubType>>(
-        *participant_, options_.dds.topic(kRequestTopic), kRequestReaderProfile,
-        [this](cairn_msgs::msg::TaskRequest&& msg, const SampleMeta&) { onRequest(msg); },
+    request_reader_ = std::make_unique<dds::Reader<cairn_msgs::msg::TaskRequestPubSubType>>(
+        *participant_, options_.dds.topic(dds::kRequestTopic), dds::kRequestReaderProfile,
+        [this](cairn_msgs::msg::TaskRequest&& msg, const dds::SampleMeta&) { onRequest(msg); },
         request_events);
     if (own_participant_) logSocketBufferCaps(log_, *participant_);
     log_.info("started", {{"domain_id", options_.dds.domain_id},
-                          {"graph_topic", options_.dds.topic(kGraphTopic)},
-                          {"plan_topic", options_.dds.topic(kPlanTopic)},
-                          {"request_topic", options_.dds.topic(kRequestTopic)},
+                          {"graph_topic", options_.dds.topic(dds::kGraphTopic)},
+                          {"plan_topic", options_.dds.topic(dds::kPlanTopic)},
+                          {"request_topic", options_.dds.topic(dds::kRequestTopic)},
                           {"model", options_.model},
                           {"default_task", options_.default_task ? taskJson(*options_.default_task)
                                                                  : nlohmann::json()},
@@ -144,10 +146,10 @@ class ReasoningComponent::Impl {
 
  private:
   // ---- listener threads
-  void onGraph(GraphWireSample& sample) {
+  void onGraph(dds::GraphWireSample& sample) {
     // The graph is taken (kept as latest_ and by jobs): the wire type reads a later sample into
     // it again only once none of them holds it.
-    const std::shared_ptr<GraphMessage> graph = std::move(sample.graph());
+    const std::shared_ptr<dds::GraphMessage> graph = std::move(sample.graph());
     if (!graph) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -178,7 +180,7 @@ class ReasoningComponent::Impl {
                                  {"edges", graph->graph.edges.size()}});
     // Requests for scenes that can no longer arrive are stale.
     for (auto it = pending_.begin(); it != pending_.end() && it->first < seq;) {
-      for (const TaskRequest& r : it->second) {
+      for (const dds::TaskRequest& r : it->second) {
         ++counters_.requests_stale;
         log_.warn("request_stale",
                   {{"request_id", r.request_id}, {"scene_seq", it->first}, {"latest_seq", seq}});
@@ -189,7 +191,7 @@ class ReasoningComponent::Impl {
     jobs_.clear();
     if (standing_) jobs_.push_back({graph, *standing_});
     if (auto it = pending_.find(seq); it != pending_.end()) {
-      for (const TaskRequest& r : it->second) jobs_.push_back({graph, r});
+      for (const dds::TaskRequest& r : it->second) jobs_.push_back({graph, r});
       pending_.erase(it);
     }
     cv_.notify_all();
@@ -208,9 +210,9 @@ class ReasoningComponent::Impl {
   }
 
   void onRequest(const cairn_msgs::msg::TaskRequest& msg) {
-    TaskRequest request;
+    dds::TaskRequest request;
     try {
-      request = fromMsg(msg, options_.dds.limits);
+      request = dds::fromMsg(msg, options_.dds.limits);
     } catch (const InputError& e) {
       rejectRequest(e.what(), {{"request_id", msg.request_id()}});
       return;
@@ -249,9 +251,9 @@ class ReasoningComponent::Impl {
     ++counters_.deadline_missed;
     if (!silent_ && latest_) {
       silent_ = true;
-      log_.warn("graph_deadline_missed",
-                {{"topic", options_.dds.topic(kGraphTopic)}, {"total", total},
-                 {"latest_seq", latest_->header.scene_seq}});
+      log_.warn("graph_deadline_missed", {{"topic", options_.dds.topic(dds::kGraphTopic)},
+                                          {"total", total},
+                                          {"latest_seq", latest_->header.scene_seq}});
     }
   }
 
@@ -329,8 +331,9 @@ class ReasoningComponent::Impl {
     // Written without the lock: on a participant shared with other components, write() runs
     // their readers' callbacks on this thread (intra-process delivery). Only this thread
     // writes plans, so a newer scene's plan still follows this one.
-    MessageHeader header = job.graph->header;  // stamp, frame, sequence and source of the scene
-    if (!plan_writer_->write(toMsg(plan, header, job.request.request_id))) {
+    dds::MessageHeader header =
+        job.graph->header;  // stamp, frame, sequence and source of the scene
+    if (!plan_writer_->write(dds::toMsg(plan, header, job.request.request_id))) {
       log_.error("plan_write_failed", {{"scene_seq", seq}});
       return;
     }
@@ -341,7 +344,7 @@ class ReasoningComponent::Impl {
     }
     if (plan_markers_) {
       plan_markers_->publish(
-          [&] { return planMarkers(plan, job.graph->graph, header, options_.markers); }, seq);
+          [&] { return dds::planMarkers(plan, job.graph->graph, header, options_.markers); }, seq);
     }
     nlohmann::json order = nlohmann::json::array();
     for (const reasoning::RemovalStep& s : plan.steps) order.push_back(s.remove);
@@ -357,33 +360,33 @@ class ReasoningComponent::Impl {
 
   ReasoningComponentOptions options_;
   const Logger& log_;
-  std::unique_ptr<Participant> own_participant_;  // null on a shared participant
-  Participant* participant_ = nullptr;
-  std::unique_ptr<Writer<cairn_msgs::msg::RemovalPlanPubSubType>> plan_writer_;
+  std::unique_ptr<dds::Participant> own_participant_;  // null on a shared participant
+  dds::Participant* participant_ = nullptr;
+  std::unique_ptr<dds::Writer<cairn_msgs::msg::RemovalPlanPubSubType>> plan_writer_;
   std::unique_ptr<detail::MarkerWriter> plan_markers_;  // null: markers disabled
-  std::unique_ptr<Reader<SupportGraphWireType>> graph_reader_;
-  std::unique_ptr<Reader<cairn_msgs::msg::TaskRequestPubSubType>> request_reader_;
+  std::unique_ptr<dds::Reader<dds::SupportGraphWireType>> graph_reader_;
+  std::unique_ptr<dds::Reader<cairn_msgs::msg::TaskRequestPubSubType>> request_reader_;
 
   detail::ComponentWorker worker_;
   std::mutex& mutex_ = worker_.mutex();         // the component's state
   std::condition_variable& cv_ = worker_.cv();  // wakes the worker
-  std::shared_ptr<const GraphMessage> latest_;
-  std::optional<TaskRequest> standing_;
-  std::map<std::uint64_t, std::vector<TaskRequest>> pending_;
+  std::shared_ptr<const dds::GraphMessage> latest_;
+  std::optional<dds::TaskRequest> standing_;
+  std::map<std::uint64_t, std::vector<dds::TaskRequest>> pending_;
   std::deque<Job> jobs_;
   ReasoningCounters counters_;
-  detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(kGraphTopic)};
+  detail::UpstreamLiveliness upstream_{log_, options_.dds.topic(dds::kGraphTopic)};
   bool silent_ = false;
 };
 
 ReasoningComponent::ReasoningComponent(ReasoningComponentOptions options, const Logger& logger)
     : impl_(std::make_unique<Impl>(std::move(options), logger, nullptr)) {}
 ReasoningComponent::ReasoningComponent(ReasoningComponentOptions options, const Logger& logger,
-                                       Participant& participant)
+                                       dds::Participant& participant)
     : impl_(std::make_unique<Impl>(std::move(options), logger, &participant)) {}
 ReasoningComponent::~ReasoningComponent() = default;
 void ReasoningComponent::start() { impl_->start(); }
 void ReasoningComponent::stop() { impl_->stop(); }
 ReasoningCounters ReasoningComponent::counters() const { return impl_->counters(); }
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -5,7 +5,7 @@
 #include <csignal>
 #include <thread>
 
-namespace cairn::dds {
+namespace cairn::components {
 namespace {
 
 std::atomic<int> g_signal{0};
@@ -44,4 +44,4 @@ bool waitForShutdown(std::chrono::milliseconds timeout) {
   return g_requested.load();
 }
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -15,7 +15,7 @@
 #include "cairn/components/log.h"
 #include "cairn/dds/participant.h"
 
-namespace cairn::dds {
+namespace cairn::components {
 
 std::uint64_t kernelSocketBufferMax(const std::string& sysctl) {
   std::string path = "/proc/sys/" + sysctl;
@@ -28,7 +28,7 @@ std::uint64_t kernelSocketBufferMax(const std::string& sysctl) {
   return value;
 }
 
-std::vector<SocketBufferCap> socketBufferCaps(const Participant& participant) {
+std::vector<SocketBufferCap> socketBufferCaps(const dds::Participant& participant) {
   std::vector<SocketBufferCap> caps;
   const std::uint64_t rmem = kernelSocketBufferMax("net.core.rmem_max");
   const std::uint64_t wmem = kernelSocketBufferMax("net.core.wmem_max");
@@ -51,7 +51,7 @@ std::vector<SocketBufferCap> socketBufferCaps(const Participant& participant) {
   return caps;
 }
 
-void logSocketBufferCaps(const Logger& log, const Participant& participant) {
+void logSocketBufferCaps(const Logger& log, const dds::Participant& participant) {
   for (const SocketBufferCap& c : socketBufferCaps(participant)) {
     log.warn("socket_buffer_capped",
              {{"buffer", c.buffer},
@@ -112,4 +112,4 @@ std::uint64_t udpDropsOfThisProcess() {
   return dropsIn("/proc/net/udp", inodes) + dropsIn("/proc/net/udp6", inodes);
 }
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -4,7 +4,7 @@
 
 #include <chrono>
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 
 inline std::chrono::steady_clock::duration statsPeriod(double seconds) {
   if (seconds <= 0) return std::chrono::hours(24 * 365);
@@ -32,4 +32,4 @@ class StatsTimer {
   Clock::time_point next_;
 };
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

@@ -1,6 +1,6 @@
 #include "upstream_liveliness.h"
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 
 bool UpstreamLiveliness::update(int alive, int not_alive) {
   const nlohmann::json fields = {
@@ -18,4 +18,4 @@ bool UpstreamLiveliness::update(int alive, int not_alive) {
   return lost;
 }
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

@@ -9,7 +9,7 @@
 
 #include "cairn/components/log.h"
 
-namespace cairn::dds::detail {
+namespace cairn::components::detail {
 
 class UpstreamLiveliness {
  public:
@@ -27,4 +27,4 @@ class UpstreamLiveliness {
   int not_alive_ = 0;
 };
 
-}  // namespace cairn::dds::detail
+}  // namespace cairn::components::detail

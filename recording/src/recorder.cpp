@@ -189,7 +189,7 @@ Recorder::Recorder(const dds::DdsSettings& settings, const std::vector<std::stri
     if (std::find(infos.begin(), infos.end(), info) == infos.end()) infos.push_back(info);
   }
   RecordingHeader header;
-  header.created = dds::utcTimestamp();
+  header.created = components::utcTimestamp();
   header.domain_id = settings.domain_id;
   header.topic_prefix = settings.topic_prefix;
   for (const TopicInfo* info : infos) header.topics.push_back(settings.topic(info->name));

@@ -152,16 +152,20 @@ TEST(MarkerConversionTest, PlanMarkersMarkTheOrderTheRemovalAndTheBraces) {
 }
 
 TEST(MarkerConversionTest, OneConfigSwitchTurnsMarkersOff) {
-  const ComponentConfig on = componentConfigFromJson(nlohmann::json::object());
+  const components::ComponentConfig on =
+      components::componentConfigFromJson(nlohmann::json::object());
   EXPECT_TRUE(on.perception.markers.enabled);
   EXPECT_TRUE(on.reasoning.markers.enabled);
-  const ComponentConfig off = componentConfigFromJson({{"markers", {{"enabled", false}}}});
+  const components::ComponentConfig off =
+      components::componentConfigFromJson({{"markers", {{"enabled", false}}}});
   EXPECT_FALSE(off.perception.markers.enabled);
   EXPECT_FALSE(off.reasoning.markers.enabled);
-  const ComponentConfig table = componentConfigFromJson({{"markers", {{"frame", "table"}}}});
+  const components::ComponentConfig table =
+      components::componentConfigFromJson({{"markers", {{"frame", "table"}}}});
   EXPECT_EQ(table.reasoning.markers.frame, MarkerFrame::kTable);
-  EXPECT_THROW(componentConfigFromJson({{"markers", {{"frame", "world"}}}}), InputError);
-  EXPECT_THROW(componentConfigFromJson({{"markers", {{"enabled", "no"}}}}), InputError);
+  EXPECT_THROW(components::componentConfigFromJson({{"markers", {{"frame", "world"}}}}),
+               InputError);
+  EXPECT_THROW(components::componentConfigFromJson({{"markers", {{"enabled", "no"}}}}), InputError);
 }
 
 TEST(MarkersOnDdsTest, ASubscriberReceivesMarkersMatchingTheGraph) {
@@ -171,10 +175,10 @@ TEST(MarkersOnDdsTest, ASubscriberReceivesMarkersMatchingTheGraph) {
   // The observer has a participant of its own: the components' registers the graph's wire type
   // under the generated type's name.
   Participant observer(settings, "test-markers-observer");
-  const Logger log("test");
-  ReasoningComponentOptions reasoning_options;
+  const components::Logger log("test");
+  components::ReasoningComponentOptions reasoning_options;
   reasoning_options.dds = settings;
-  PerceptionComponentOptions perception_options;
+  components::PerceptionComponentOptions perception_options;
   perception_options.dds = settings;
   perception_options.input.path = testing::writeTestScene(dir);
   perception_options.fitter.iterations = 100;
@@ -202,8 +206,8 @@ TEST(MarkersOnDdsTest, ASubscriberReceivesMarkersMatchingTheGraph) {
         std::lock_guard<std::mutex> lock(mutex);
         plan = std::move(msg);
       });
-  ReasoningComponent reasoning(reasoning_options, log, participant);
-  PerceptionComponent perception(perception_options, log, participant);
+  components::ReasoningComponent reasoning(reasoning_options, log, participant);
+  components::PerceptionComponent perception(perception_options, log, participant);
   reasoning.start();
   perception.start();
   ASSERT_TRUE(testing::waitUntil(

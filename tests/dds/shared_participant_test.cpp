@@ -28,20 +28,20 @@ TEST(SharedParticipantTest, ComponentsOnOneParticipantScheduleTheTestScene) {
   const std::string dir = testing::tempDir("shared_participant");
   const DdsSettings settings = testing::loopbackSettings(120);
   Participant participant(settings, "test-shared");
-  const Logger log("test");
+  const components::Logger log("test");
 
-  PlannerComponentOptions planner_options;
+  components::PlannerComponentOptions planner_options;
   planner_options.dds = settings;
-  ReasoningComponentOptions reasoning_options;
+  components::ReasoningComponentOptions reasoning_options;
   reasoning_options.dds = settings;
-  PerceptionComponentOptions perception_options;
+  components::PerceptionComponentOptions perception_options;
   perception_options.dds = settings;
   perception_options.input.path = testing::writeTestScene(dir);
   perception_options.fitter.iterations = 100;
   perception_options.support.samples = 40;
-  PlannerComponent planner(planner_options, log, participant);
-  ReasoningComponent reasoning(reasoning_options, log, participant);
-  PerceptionComponent perception(perception_options, log, participant);
+  components::PlannerComponent planner(planner_options, log, participant);
+  components::ReasoningComponent reasoning(reasoning_options, log, participant);
+  components::PerceptionComponent perception(perception_options, log, participant);
 
   std::mutex mutex;
   std::optional<std::uint64_t> planned, scheduled;
@@ -90,12 +90,12 @@ TEST(SharedParticipantTest, ComponentsOnOneParticipantScheduleTheTestScene) {
 
 TEST(SharedParticipantTest, AParticipantOfOtherSettingsIsRefusedNamingTheSetting) {
   Participant participant(testing::loopbackSettings(121), "test-shared-other");
-  const Logger log("test");
+  const components::Logger log("test");
   auto refusal = [&](const DdsSettings& dds) -> std::string {
-    ReasoningComponentOptions options;
+    components::ReasoningComponentOptions options;
     options.dds = dds;
     try {
-      ReasoningComponent reasoning(options, log, participant);
+      components::ReasoningComponent reasoning(options, log, participant);
     } catch (const InputError& e) {
       return e.what();
     }

@@ -42,11 +42,11 @@
 #include "cairn/components/planner_component.h"
 #include "cairn/components/reasoning_component.h"
 
-namespace cairn::dds {
+namespace cairn::components {
 
 /// The parsed config file.
 struct ComponentConfig {
-  DdsSettings dds;
+  dds::DdsSettings dds;
   PerceptionComponentOptions perception;  ///< its `dds` is the file's
   ReasoningComponentOptions reasoning;    ///< its `dds` is the file's
   PlannerComponentOptions planner;        ///< its `dds` is the file's
@@ -61,4 +61,4 @@ ComponentConfig componentConfigFromJson(const nlohmann::json& j, const std::stri
 /// Reads and parses the file `path` (JSON). @throws InputError naming the file on failure.
 ComponentConfig readComponentConfig(const std::string& path);
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

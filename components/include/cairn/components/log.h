@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace cairn::dds {
+namespace cairn::components {
 
 /// Severity of a line.
 enum class LogLevel { kDebug, kInfo, kWarn, kError };
@@ -57,4 +57,4 @@ class Logger {
 /// The current UTC time as ISO 8601 with milliseconds ("2024-05-01T12:00:00.123Z").
 std::string utcTimestamp();
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -24,8 +24,10 @@
 #include "cairn/reasoning/support_graph.h"
 
 namespace cairn::dds {
-
 class Participant;  // cairn/dds/participant.h
+}  // namespace cairn::dds
+
+namespace cairn::components {
 
 /// Where the clouds come from.
 struct PerceptionInput {
@@ -50,7 +52,7 @@ struct PerceptionInput {
 
 /// Everything the perception component needs.
 struct PerceptionComponentOptions {
-  DdsSettings dds;
+  dds::DdsSettings dds;
   PerceptionInput input;
   perception::SceneLoadOptions scene;  ///< label scheme, table fit, gravity
   perception::FitterOptions fitter;    ///< the modified RANSAC
@@ -68,7 +70,7 @@ struct PerceptionComponentOptions {
   double stats_period_s = 30.0;
   /// visualization_msgs/MarkerArray of each graph on rt/<prefix>/markers/scene
   /// (marker_conversion.h); markers.enabled false: none.
-  MarkerOptions markers;
+  dds::MarkerOptions markers;
 
   /// True when usable; otherwise false with the reason in `*why` (if not null).
   bool isValid(std::string* why) const;
@@ -81,14 +83,14 @@ struct PerceptionCounters {
   std::uint64_t clouds_superseded = 0;  ///< replaced in the slot by a newer cloud before use
   std::uint64_t scenes_failed = 0;      ///< accepted clouds that could not be processed
   std::uint64_t graphs_published = 0;
-  std::uint64_t input_silences = 0;     ///< times the cloud topic fell silent
+  std::uint64_t input_silences = 0;  ///< times the cloud topic fell silent
   /// Clouds lost on the way (a gap in a writer's sequence numbers: never arrived, or arrived
   /// incomplete and was dropped); logged as `clouds_lost`.
   std::uint64_t clouds_lost = 0;
   /// Datagrams the kernel dropped on this process's UDP sockets since the start (a receive
   /// buffer overflow: fragments of clouds); logged as `datagrams_dropped`.
   std::uint64_t datagrams_dropped = 0;
-  std::uint64_t last_sequence = 0;      ///< sequence number of the last published graph
+  std::uint64_t last_sequence = 0;  ///< sequence number of the last published graph
 };
 
 /// The running component (see the file comment). Thread-safe.
@@ -105,7 +107,7 @@ class PerceptionComponent {
   /// @throws InputError for invalid options or a participant made with other settings;
   ///         DdsError when DDS refuses.
   PerceptionComponent(PerceptionComponentOptions options, const Logger& logger,
-                      Participant& participant);
+                      dds::Participant& participant);
   ~PerceptionComponent();
   PerceptionComponent(const PerceptionComponent&) = delete;
   PerceptionComponent& operator=(const PerceptionComponent&) = delete;
@@ -123,4 +125,4 @@ class PerceptionComponent {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -32,12 +32,14 @@
 #include "cairn/planner/planning_scene.h"
 
 namespace cairn::dds {
-
 class Participant;  // cairn/dds/participant.h
+}  // namespace cairn::dds
+
+namespace cairn::components {
 
 /// Everything the planner component needs.
 struct PlannerComponentOptions {
-  DdsSettings dds;
+  dds::DdsSettings dds;
   planner::GraspSchedulerOptions scheduler;  ///< robot, candidates, motion planner, seed
   planner::UncertaintyInflation inflation;   ///< how position uncertainty inflates obstacles
   /// Counters are logged every this many seconds (0: only at shutdown).
@@ -74,7 +76,8 @@ class PlannerComponent {
   /// participant profile, initial peers, security).
   /// @throws InputError for invalid options or a participant made with other settings;
   ///         DdsError when DDS refuses.
-  PlannerComponent(PlannerComponentOptions options, const Logger& logger, Participant& participant);
+  PlannerComponent(PlannerComponentOptions options, const Logger& logger,
+                   dds::Participant& participant);
   ~PlannerComponent();
   PlannerComponent(const PlannerComponent&) = delete;
   PlannerComponent& operator=(const PlannerComponent&) = delete;
@@ -90,4 +93,4 @@ class PlannerComponent {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

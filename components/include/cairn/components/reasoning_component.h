@@ -28,12 +28,14 @@
 #include "cairn/reasoning/removal_planner.h"
 
 namespace cairn::dds {
-
 class Participant;  // cairn/dds/participant.h
+}  // namespace cairn::dds
+
+namespace cairn::components {
 
 /// Everything the reasoning component needs.
 struct ReasoningComponentOptions {
-  DdsSettings dds;
+  dds::DdsSettings dds;
   /// The standing task before any request arrives; nullopt: wait for a request.
   std::optional<reasoning::RemovalTask> default_task = reasoning::RemovalTask::clear();
   reasoning::RemovalPlannerOptions planner;
@@ -45,7 +47,7 @@ struct ReasoningComponentOptions {
   double stats_period_s = 30.0;
   /// visualization_msgs/MarkerArray of each plan on rt/<prefix>/markers/plan
   /// (marker_conversion.h); markers.enabled false: none.
-  MarkerOptions markers;
+  dds::MarkerOptions markers;
 
   /// True when usable; otherwise false with the reason in `*why` (if not null).
   bool isValid(std::string* why) const;
@@ -54,11 +56,11 @@ struct ReasoningComponentOptions {
 /// What the component did so far.
 struct ReasoningCounters {
   std::uint64_t graphs_received = 0;
-  std::uint64_t graphs_rejected = 0;   ///< failed validation
-  std::uint64_t graphs_stale = 0;      ///< sequence number not above the last accepted
+  std::uint64_t graphs_rejected = 0;  ///< failed validation
+  std::uint64_t graphs_stale = 0;     ///< sequence number not above the last accepted
   std::uint64_t requests_received = 0;
   std::uint64_t requests_rejected = 0;
-  std::uint64_t requests_stale = 0;    ///< for a scene older than the latest graph
+  std::uint64_t requests_stale = 0;  ///< for a scene older than the latest graph
   std::uint64_t plans_published = 0;
   std::uint64_t plans_failed = 0;      ///< the planner refused (e.g. unknown target)
   std::uint64_t plans_superseded = 0;  ///< a newer graph arrived while planning
@@ -80,7 +82,7 @@ class ReasoningComponent {
   /// @throws InputError for invalid options or a participant made with other settings;
   ///         DdsError when DDS refuses.
   ReasoningComponent(ReasoningComponentOptions options, const Logger& logger,
-                     Participant& participant);
+                     dds::Participant& participant);
   ~ReasoningComponent();
   ReasoningComponent(const ReasoningComponent&) = delete;
   ReasoningComponent& operator=(const ReasoningComponent&) = delete;
@@ -96,4 +98,4 @@ class ReasoningComponent {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace cairn::dds
+}  // namespace cairn::components

@@ -5,7 +5,7 @@
 
 #include <chrono>
 
-namespace cairn::dds {
+namespace cairn::components {
 
 /// Installs handlers for SIGINT and SIGTERM that request shutdown. Idempotent.
 void installShutdownHandlers();
@@ -22,4 +22,4 @@ int shutdownSignal();
 /// Sleeps until shutdown is requested or `timeout` has passed; returns shutdownRequested().
 bool waitForShutdown(std::chrono::milliseconds timeout);
 
-}  // namespace cairn::dds
+}  // namespace cairn::components
