@@ -7,6 +7,7 @@ cairn_add_library(reasoning SOURCES
   src/equilibrium_check.cpp
   src/equilibrium_lp.cpp
   src/lp_certificate.cpp
+  src/lp_start_guard.cpp
   src/support_analysis.cpp
   src/sample_edge_sets.cpp
   src/standing.cpp

@@ -10,7 +10,7 @@ set -eu
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD_DIR=${TSAN_BUILD_DIR:-"$ROOT/build-tsan"}
 JOBS=${JOBS:-2}
-TESTS=${1:-"^(perception_fit_test|support_graph_test|equilibrium_check_test|checker_test|dds_components_test|dds_planner_component_test)$"}
+TESTS=${1:-"^(perception_fit_test|support_graph_test|equilibrium_check_test|lp_guard_test|checker_test|dds_components_test|dds_planner_component_test|dds_shared_participant_test)$"}
 
 "$ROOT/scripts/setup.sh"
 LAUNCHER=""
@@ -21,7 +21,13 @@ cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread" "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread" \
   -DCAIRN_BUILD_BENCH=OFF $LAUNCHER >/dev/null
 # Set before the build: gtest_discover_tests runs each test executable when it is linked.
-export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp}
+# Every TSan process (the tests and the component processes they start, which inherit the
+# options) writes its reports to LOGS/report.<pid>: a report of a process whose exit code a
+# test does not check (a component it kills) still fails the run.
+LOGS="$BUILD_DIR/tsan-logs"
+rm -rf "$LOGS"
+mkdir -p "$LOGS"
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:log_path=$LOGS/report:suppressions=$ROOT/scripts/tsan.supp}
 # The test executables the list names.
 targets=$(echo "$TESTS" | sed 's/[\^$()]//g; s/|/ /g')
 # shellcheck disable=SC2086
@@ -29,11 +35,14 @@ cmake --build "$BUILD_DIR" -j"$JOBS" --target $targets
 
 # The executables themselves (their ctest names are the GoogleTest names, not the executables').
 failed=""
+rm -f "$LOGS"/report.*  # those of the discovery runs during the build
 for t in $targets; do
   start=$(date +%s)
-  if CAIRN_BIN_DIR="$BUILD_DIR/apps" "$BUILD_DIR/tests/$t" --gtest_brief=1; then
+  if CAIRN_BIN_DIR="$BUILD_DIR/apps" "$BUILD_DIR/tests/$t" --gtest_brief=1 &&
+     ! ls "$LOGS"/report.* >/dev/null 2>&1; then
     echo "tsan: $t passed, no report ($(( $(date +%s) - start )) s)"
   else
+    for r in "$LOGS"/report.*; do [ -f "$r" ] && cat "$r" >&2 && mv "$r" "$LOGS/$t.${r##*.}"; done
     echo "tsan: $t FAILED or reported ($(( $(date +%s) - start )) s)" >&2
     failed="$failed $t"
   fi

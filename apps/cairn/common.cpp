@@ -2,10 +2,9 @@
 
 #include <unistd.h>
 
-#include <cctype>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cairn/core/error.h"
@@ -113,21 +112,16 @@ std::string defaultPosterior() {
 
 reasoning::SupportGraph loadSupportGraph(const std::string& path, const std::string& labels,
                                          int iterations, int samples, std::uint64_t seed,
-                                         int threads, bool standing) {
+                                         int threads, bool standing, int max_objects) {
   pipeline::PipelineOptions options = pipelineOptions(labels, iterations, samples, seed, threads);
   options.graph.standing = standing;
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".pcd") {  // as pipeline::loadSupportGraph, with a progress line per 10 % of fits
-    std::string why;
-    if (!options.graph.isValid(&why)) throw InputError("support graph options: " + why);
-    const perception::ProbabilisticScene scene = fitPcd(path, labels, iterations, seed, threads);
-    try {
-      return estimateSupportGraphWithProgress(scene, options.graph);
-    } catch (const InputError& e) {
-      throw InputError(path + ": " + e.what());
-    }
-  }
+  options.max_objects = max_objects;
+  std::optional<Progress> fitting;  // made at the first object, when the count is known
+  options.fit_progress = [&](const perception::ObjectFitSummary& s, int done, int total) {
+    if (!fitting) fitting.emplace("fitting " + std::to_string(total) + " objects", total);
+    fitting->step("object " + std::to_string(s.id));
+    if (done == total) fitting->done();
+  };
   Progress progress("support graph: m = " + std::to_string(samples) + " samples", samples);
   options.graph.progress = [&](int, int) { progress.step(); };
   reasoning::SupportGraph graph = pipeline::loadSupportGraph(path, options);

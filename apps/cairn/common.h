@@ -58,12 +58,15 @@ perception::ProbabilisticScene fitPcd(const std::string& path, const std::string
 /// The support graph a command works on: a support graph .json (cairn-support-graph/1) as it
 /// is, or one estimated (SupportGraphOptions defaults with these samples, seed and threads) from
 /// a probabilistic scene .json (cairn-probabilistic-scene/1) or a .pcd cloud fitted as fitPcd.
-/// @throws InputError naming `path` for an unknown extension or format, an unusable file, or
-///         invalid options.
+/// `max_objects` > 0: a cloud, scene or graph with more objects is refused as soon as it is read
+/// (before fitting; pipeline::PipelineOptions::max_objects).
+/// @throws InputError naming `path` for an unknown extension or format, an unusable file, too
+///         many objects, or invalid options.
 reasoning::SupportGraph loadSupportGraph(const std::string& path, const std::string& labels,
                                          int iterations, int samples, std::uint64_t seed,
                                          int threads,
-                                         bool standing = reasoning::SupportGraphOptions{}.standing);
+                                         bool standing = reasoning::SupportGraphOptions{}.standing,
+                                         int max_objects = 0);
 
 /// The probabilistic posteriors by name: "prob" (the paper's) false, "prob-rest" (conditioned
 /// on the scene standing) true. @throws InputError naming `option` for another name.

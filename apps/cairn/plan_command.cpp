@@ -17,6 +17,7 @@
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/reasoning/equilibrium_model.h"
 #include "cairn/reasoning/removal_planner.h"
+#include "cairn/reasoning/stability_model.h"
 #include "cairn/reasoning/support_edge_model.h"
 #include "cairn/reasoning/support_graph.h"
 #include "command.h"
@@ -100,7 +101,8 @@ int runPlan(const PlanArgs& args) {
 
   const reasoning::SupportGraph graph =
       loadSupportGraph(args.input, args.labels, args.iterations, args.samples, args.seed,
-                       args.threads, standingPosterior(args.method));
+                       args.threads, standingPosterior(args.method),
+                       reasoning::kMaxStabilityObjects);  // the planner's limit
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
   const reasoning::RemovalTask task = args.target < 0
                                           ? reasoning::RemovalTask::clear()

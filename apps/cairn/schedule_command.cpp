@@ -18,6 +18,7 @@
 #include "cairn/planner/planning_scene.h"
 #include "cairn/reasoning/removal_plan_objects.h"
 #include "cairn/reasoning/removal_planner.h"
+#include "cairn/reasoning/stability_model.h"
 #include "cairn/reasoning/support_graph.h"
 #include "command.h"
 #include "common.h"
@@ -99,7 +100,8 @@ int runSchedule(const ScheduleArgs& args) {
 
   const reasoning::SupportGraph graph =
       loadSupportGraph(args.input, args.labels, args.iterations, args.samples, args.seed,
-                       args.threads, standingPosterior(args.method));
+                       args.threads, standingPosterior(args.method),
+                       reasoning::kMaxStabilityObjects);  // the planner's limit
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
   if (args.target >= 0) {

@@ -31,6 +31,14 @@ std::string extension(const std::string& path) {
   return ext;
 }
 
+/// Refuses `count` objects above options.max_objects (when set), naming `path`.
+void requireObjectCount(size_t count, const PipelineOptions& options, const std::string& path) {
+  throwInputErrorUnless(options.max_objects <= 0 ||
+                            count <= static_cast<size_t>(options.max_objects),
+                        path + ": " + std::to_string(count) + " objects, more than the " +
+                            std::to_string(options.max_objects) + " this command takes");
+}
+
 /// Seconds since `start`.
 double since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -86,24 +94,38 @@ perception::ProbabilisticScene loadProbabilisticScene(const std::string& path,
   if (ext == ".json") {
     const nlohmann::json j = readJson(path);
     const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
+    perception::ProbabilisticScene scene;
     try {
-      if (format == reasoning::SupportGraph::kFormat)
-        return reasoning::supportGraphFromJson(j).scene;
-      throwInputErrorUnless(
-          format == perception::ProbabilisticScene::kFormat,
-          "neither a support graph (" + std::string(reasoning::SupportGraph::kFormat) +
-              ") nor a probabilistic scene (" + perception::ProbabilisticScene::kFormat + ")");
-      return perception::probabilisticSceneFromJson(j);
+      if (format == reasoning::SupportGraph::kFormat) {
+        scene = reasoning::supportGraphFromJson(j).scene;
+      } else {
+        throwInputErrorUnless(
+            format == perception::ProbabilisticScene::kFormat,
+            "neither a support graph (" + std::string(reasoning::SupportGraph::kFormat) +
+                ") nor a probabilistic scene (" + perception::ProbabilisticScene::kFormat + ")");
+        scene = perception::probabilisticSceneFromJson(j);
+      }
     } catch (const InputError& e) {
       throw InputError(path + ": " + e.what());
     } catch (const nlohmann::json::exception& e) {
       throw InputError(path + ": " + e.what());
     }
+    requireObjectCount(scene.objects.size(), options, path);
+    return scene;
   }
   throwInputErrorUnless(ext == ".pcd", path +
                                            ": expected a .pcd cloud, a support graph .json or a "
                                            "probabilistic scene .json");
-  perception::ProbabilisticScene scene = fit(loadCloud(path, options), options);
+  const perception::PointCloudScene cloud = loadCloud(path, options);
+  requireObjectCount(cloud.objects.size(), options, path);
+  std::function<void(const perception::ObjectFitSummary&)> on_object;
+  int done = 0;  // fitScene calls on_object serialized
+  if (options.fit_progress) {
+    on_object = [&](const perception::ObjectFitSummary& s) {
+      options.fit_progress(s, ++done, static_cast<int>(cloud.objects.size()));
+    };
+  }
+  perception::ProbabilisticScene scene = fit(cloud, options, nullptr, on_object);
   std::string unfit;
   for (const perception::ObjectDistribution& o : scene.objects) {
     if (o.fit) return scene;
@@ -119,11 +141,14 @@ reasoning::SupportGraph loadSupportGraph(const std::string& path, const Pipeline
     const nlohmann::json j = readJson(path);
     const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
     if (format == reasoning::SupportGraph::kFormat) {
+      reasoning::SupportGraph graph;
       try {
-        return reasoning::supportGraphFromJson(j);
+        graph = reasoning::supportGraphFromJson(j);
       } catch (const InputError& e) {
         throw InputError(path + ": " + e.what());
       }
+      requireObjectCount(graph.objects.size(), options, path);
+      return graph;
     }
   }
   const perception::ProbabilisticScene scene = loadProbabilisticScene(path, options);

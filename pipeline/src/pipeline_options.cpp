@@ -14,6 +14,10 @@ bool PipelineOptions::isValid(std::string* why) const {
   if (!plan.isValid(&reason)) return fail("removal planner");
   if (!inflation.isValid(&reason)) return fail("uncertainty inflation");
   if (!schedule.isValid(&reason)) return fail("grasp planner");
+  if (max_objects < 0) {
+    if (why) *why = "pipeline options: max_objects must be >= 0";
+    return false;
+  }
   return true;
 }
 

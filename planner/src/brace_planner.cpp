@@ -12,35 +12,26 @@ Outcome planBrace(ScheduleContext& ctx, Hand h, int object, int step, double exp
   const PlanningObject& obj = scene.objects[scene.indexOf(object)];
   std::vector<GraspCandidate> cands = braceCandidates(obj, ctx.hands(), ctx.options().candidates);
   const Eigen::Isometry3d start = ctx.state(h).pose;
-  int reachable = 0, collision_free = 0, planned = 0;
-  std::string first_ws, last_path = "no candidate reached OMPL";
-  Rejections rejections;
+  CandidateSearch search;
   for (size_t i : ctx.order(cands, start)) {
     const GraspCandidate& c = cands[i];
-    ++stats.candidates_considered;
     const Eigen::Isometry3d pre = c.preGraspPose();
-    const std::string ws = ctx.workspaceProblem(h, {c.X_CH, pre});
-    if (!ws.empty()) {
-      ++stats.candidates_rejected_workspace;
-      if (first_ws.empty()) first_ws = ws;
-      continue;
-    }
-    ++reachable;
+    if (!ctx.reachable(h, {c.X_CH, pre}, &search)) continue;
     const HandQuery q = ctx.query(h, ctx.gripper().max_opening, object);
     std::string why;
     if (!motion.poseValid(q, c.X_CH, &why)) {
-      rejections.add("brace pose " + hitOf(why));
+      search.rejections.add("brace pose " + hitOf(why));
     } else if (!motion.poseValid(q, pre, &why)) {
-      rejections.add("pre-brace pose " + hitOf(why));
+      search.rejections.add("pre-brace pose " + hitOf(why));
     } else if (!motion.straightMotionValid(q, pre, c.X_CH, &why)) {
-      rejections.add("approach " + hitOf(why));
+      search.rejections.add("approach " + hitOf(why));
     } else {
-      ++collision_free;
-      if (planned >= ctx.options().max_planned_candidates) break;
-      ++planned;
+      ++search.collision_free;
+      if (search.planned >= ctx.options().max_planned_candidates) break;
+      ++search.planned;
       const PlannedPath path = ctx.planPath(q, start, pre);
       if (!path.found()) {
-        last_path = path.message;
+        search.last_path = path.message;
         continue;
       }
       Outcome out;
@@ -59,8 +50,7 @@ Outcome planBrace(ScheduleContext& ctx, Hand h, int object, int step, double exp
     }
     ++stats.candidates_rejected_collision;
   }
-  return ctx.searchFailure(h, object, GraspActionKind::kBrace, cands.size(), reachable,
-                           collision_free, first_ws, rejections, last_path);
+  return ctx.searchFailure(h, object, GraspActionKind::kBrace, cands.size(), search);
 }
 
 Outcome planRelease(ScheduleContext& ctx, Hand h, int step, double expected) {

@@ -36,22 +36,13 @@ Outcome planPick(ScheduleContext& ctx, Hand h, int object, int step, double expe
 
   const Eigen::Vector3d lift = o.lift_height * hands.up_C();
   const Eigen::Isometry3d home = hands.homePose(h);
-  int reachable = 0, collision_free = 0, planned = 0;
-  std::string first_ws, last_path = "no candidate reached OMPL";
-  Rejections rejections;
+  CandidateSearch search;
   for (size_t i : ctx.order(cands, start)) {
     const GraspCandidate& c = cands[i];
-    ++stats.candidates_considered;
     const Eigen::Isometry3d pre = c.preGraspPose();
     Eigen::Isometry3d lifted = c.X_CH;
     lifted.translation() += lift;
-    const std::string ws = ctx.workspaceProblem(h, {c.X_CH, pre, lifted});
-    if (!ws.empty()) {
-      ++stats.candidates_rejected_workspace;
-      if (first_ws.empty()) first_ws = ws;
-      continue;
-    }
-    ++reachable;
+    if (!ctx.reachable(h, {c.X_CH, pre, lifted}, &search)) continue;
     const HandQuery qa = ctx.query(h, c.opening, object);
     HandQuery ql = ctx.query(h, c.opening, -1);
     ql.carried =
@@ -59,27 +50,27 @@ Outcome planPick(ScheduleContext& ctx, Hand h, int object, int step, double expe
     std::string why;
     bool ok = false;
     if (!motion.poseValid(qa, c.X_CH, &why)) {
-      rejections.add("grasp pose " + hitOf(why));
+      search.rejections.add("grasp pose " + hitOf(why));
     } else if (!motion.poseValid(qa, pre, &why)) {
-      rejections.add("pre-grasp pose " + hitOf(why));
+      search.rejections.add("pre-grasp pose " + hitOf(why));
     } else if (!motion.straightMotionValid(qa, pre, c.X_CH, &why)) {
-      rejections.add("approach " + hitOf(why));
+      search.rejections.add("approach " + hitOf(why));
     } else {
       world.setObjectPresent(object, false);
       ok = motion.straightMotionValid(ql, c.X_CH, lifted, &why);
       world.setObjectPresent(object, true);
-      if (!ok) rejections.add("lift " + hitOf(why));
+      if (!ok) search.rejections.add("lift " + hitOf(why));
     }
     if (!ok) {
       ++stats.candidates_rejected_collision;
       continue;
     }
-    ++collision_free;
-    if (planned >= o.max_planned_candidates) break;
-    ++planned;
+    ++search.collision_free;
+    if (search.planned >= o.max_planned_candidates) break;
+    ++search.planned;
     const PlannedPath approach = ctx.planPath(qa, start, pre);
     if (!approach.found()) {
-      last_path = approach.message;
+      search.last_path = approach.message;
       continue;
     }
     const double grasp_time = secondsSince(t0);
@@ -88,7 +79,7 @@ Outcome planPick(ScheduleContext& ctx, Hand h, int object, int step, double expe
     const PlannedPath retreat = ctx.planPath(ql, lifted, home);
     world.setObjectPresent(object, true);
     if (!retreat.found()) {
-      last_path = "retreat: " + retreat.message;
+      search.last_path = "retreat: " + retreat.message;
       continue;
     }
     Outcome out;
@@ -111,8 +102,7 @@ Outcome planPick(ScheduleContext& ctx, Hand h, int object, int step, double expe
     out.actions.push_back(std::move(l));
     return out;
   }
-  return ctx.searchFailure(h, object, GraspActionKind::kGrasp, cands.size(), reachable,
-                           collision_free, first_ws, rejections, last_path);
+  return ctx.searchFailure(h, object, GraspActionKind::kGrasp, cands.size(), search);
 }
 
 }  // namespace cairn::planner::detail

@@ -92,13 +92,19 @@ std::vector<size_t> ScheduleContext::order(std::vector<GraspCandidate>& c,
   return idx;
 }
 
-std::string ScheduleContext::workspaceProblem(
-    Hand h, std::initializer_list<Eigen::Isometry3d> poses) const {
+bool ScheduleContext::reachable(Hand h, std::initializer_list<Eigen::Isometry3d> poses,
+                                CandidateSearch* search) {
+  ++stats_->candidates_considered;
   for (const Eigen::Isometry3d& X : poses) {
     const std::string p = hands_.workspaceProblem(h, X);
-    if (!p.empty()) return p;
+    if (!p.empty()) {
+      ++stats_->candidates_rejected_workspace;
+      if (search->first_ws.empty()) search->first_ws = p;
+      return false;
+    }
   }
-  return {};
+  ++search->reachable;
+  return true;
 }
 
 Outcome ScheduleContext::failed(Hand h, int object, GraspActionKind kind, PlanningFailure f,
@@ -113,9 +119,7 @@ Outcome ScheduleContext::failed(Hand h, int object, GraspActionKind kind, Planni
 }
 
 Outcome ScheduleContext::searchFailure(Hand h, int object, GraspActionKind kind,
-                                       size_t candidates, int reachable, int collision_free,
-                                       const std::string& first_ws, const Rejections& rejections,
-                                       const std::string& last_path) const {
+                                       size_t candidates, const CandidateSearch& search) const {
   const std::string who = std::string(toString(kind)) + " of object " + std::to_string(object) +
                           " by the " + toString(h) + " hand: ";
   if (candidates == 0 && kind == GraspActionKind::kBrace) {
@@ -144,20 +148,21 @@ Outcome ScheduleContext::searchFailure(Hand h, int object, GraspActionKind kind,
     }
     return failed(h, object, kind, PlanningFailure::kNoCollisionFreeGrasp, who + m.str());
   }
-  if (reachable == 0) {
+  if (search.reachable == 0) {
     return failed(h, object, kind, PlanningFailure::kUnreachable,
                   who + "none of the " + std::to_string(candidates) +
-                      " candidates lies in the hand's workspace (first: " + first_ws + ")");
+                      " candidates lies in the hand's workspace (first: " + search.first_ws +
+                      ")");
   }
-  if (collision_free == 0) {
+  if (search.collision_free == 0) {
     return failed(h, object, kind, PlanningFailure::kNoCollisionFreeGrasp,
-                  who + "all " + std::to_string(reachable) +
-                      " reachable candidates collide: " + rejections.summary());
+                  who + "all " + std::to_string(search.reachable) +
+                      " reachable candidates collide: " + search.rejections.summary());
   }
   return failed(h, object, kind, PlanningFailure::kTimeBudget,
-                who + std::to_string(collision_free) +
+                who + std::to_string(search.collision_free) +
                     " collision-free candidates, but no path within the planning budget (" +
-                    last_path + ")");
+                    search.last_path + ")");
 }
 
 GraspAction ScheduleContext::action(int step, Hand h, GraspActionKind kind,

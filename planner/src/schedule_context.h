@@ -57,6 +57,16 @@ class Rejections {
   std::map<std::string, int> counts_;
 };
 
+// The tallies of one candidate search (planPick, planBrace), for its failure reason.
+struct CandidateSearch {
+  int reachable = 0;       // candidates whose poses are all in the hand's workspace
+  int collision_free = 0;  // of those, the ones whose poses and straight motions are free
+  int planned = 0;         // of those, the ones handed to OMPL
+  std::string first_ws;    // the first workspace problem
+  std::string last_path = "no candidate reached OMPL";
+  Rejections rejections;   // why the reachable ones collided
+};
+
 // The "hits the object 3" part of a validity message, without positions.
 std::string hitOf(const std::string& why);
 
@@ -89,14 +99,14 @@ class ScheduleContext {
   // Turns each candidate to its roll nearest to `start`; returns the indices ordered by the
   // straight-line distance from `start` to the pre-grasp pose.
   std::vector<size_t> order(std::vector<GraspCandidate>& c, const Eigen::Isometry3d& start) const;
-  // First workspace problem of the poses, or empty.
-  std::string workspaceProblem(Hand h, std::initializer_list<Eigen::Isometry3d> poses) const;
+  // Counts a candidate as considered; whether all its poses are in hand h's workspace (counted
+  // as reachable in *search, else as a workspace rejection with the first problem kept).
+  bool reachable(Hand h, std::initializer_list<Eigen::Isometry3d> poses, CandidateSearch* search);
   Outcome failed(Hand h, int object, GraspActionKind kind, PlanningFailure f,
                  const std::string& reason) const;
   // Failure of a candidate search from its counters.
-  Outcome searchFailure(Hand h, int object, GraspActionKind kind, size_t candidates, int reachable,
-                        int collision_free, const std::string& first_ws,
-                        const Rejections& rejections, const std::string& last_path) const;
+  Outcome searchFailure(Hand h, int object, GraspActionKind kind, size_t candidates,
+                        const CandidateSearch& search) const;
   GraspAction action(int step, Hand h, GraspActionKind kind, const GraspCandidate& c,
                      double expected) const;
 

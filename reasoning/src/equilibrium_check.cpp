@@ -98,6 +98,9 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     if (!(std::isfinite(d.weight) && d.weight > 0.0)) {
       throw InputError("scene object " + std::to_string(o.id) + " has no positive mass");
     }
+    if (!d.center.allFinite()) {
+      throw InputError("scene object " + std::to_string(o.id) + " has a non-finite centre");
+    }
     m.index_of.add(o.id, static_cast<int>(i));
     m.objects.push_back(d);
   }
@@ -124,6 +127,12 @@ EquilibriumCheck::EquilibriumCheck(const Scene& scene, std::vector<Contact> cont
     if (pc.b < 0) throw InputError("contact body_b must be an object");
     const Eigen::Vector3d n = c.normal.normalized();
     if (!n.allFinite()) throw InputError("contact normal is not finite");
+    for (const auto& p : c.points) {
+      if (!p.allFinite()) {
+        throw InputError("contact " + std::to_string(c.body_a) + "-" + std::to_string(c.body_b) +
+                         " has a point that is not finite");
+      }
+    }
     // Cone edges start at the direction of gravity along the plane, so the cone does not
     // depend on the scene frame.
     Eigen::Vector3d t1, t2;

@@ -8,6 +8,8 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "lp_start_guard.h"
+
 namespace cairn::reasoning {
 namespace detail {
 namespace {
@@ -329,16 +331,16 @@ LpOutcome EquilibriumLp::solve(const EquilibriumData& m, const std::vector<int>&
       items->push_back(it);
     }
   };
+  detail::ComponentLp lp;
+  lp.rows = rows;
+  lp.cols = cols;
+  lp.force_columns = force_columns;
+  lp.start = start.data();
+  lp.index = index.data();
+  lp.value = value.data();
+  lp.rhs = rhs.data();
   bool warm = false;  // scratch.basis: CLP's start (see below)
   if (reuse_bases && certify) {
-    detail::ComponentLp lp;
-    lp.rows = rows;
-    lp.cols = cols;
-    lp.force_columns = force_columns;
-    lp.start = start.data();
-    lp.index = index.data();
-    lp.value = value.data();
-    lp.rhs = rhs.data();
     detail::LpCertificate& cert = scratch.certificate;
     cert.verdict = detail::LpVerdict::kUndecided;
     // The column sets tried on this LP, sorted, one after another (bases kept for other
@@ -396,11 +398,13 @@ LpOutcome EquilibriumLp::solve(const EquilibriumData& m, const std::vector<int>&
       scratch.residual.assign(cert.residual.begin(), cert.residual.begin() + k);
       return Outcome::kDecided;
     }
-    // CLP's start (one object): the first basis of these lists that maps onto this LP.
+    // CLP's start (one object): the first basis of these lists that maps onto this LP and is
+    // well conditioned there (a numerically singular start makes CLP abort: lp_start_guard.h).
     if (k == 1) {
       const BasisList* const lists[] = {mine, &theirs, object_mine, &object_theirs};
       for (const BasisList* list : lists) {
-        if (list && !list->empty() && mapBasis(*list->front())) {
+        if (list && !list->empty() && mapBasis(*list->front()) &&
+            wellConditionedStart(lp, scratch.basis)) {
           warm = true;
           break;
         }
@@ -408,6 +412,11 @@ LpOutcome EquilibriumLp::solve(const EquilibriumData& m, const std::vector<int>&
     }
   }
   if (!solve) return Outcome::kUndecided;
+  if (!finiteLp(lp, static_cast<CoinBigIndex>(nz))) {
+    *failures += "the LP of the component of object " + std::to_string(m.objects[mem[0]].id) +
+                 " has a coefficient that is not finite (not given to CLP); ";
+    return Outcome::kFailed;
+  }
   std::vector<double>& col_lb = scratch.col_lb;
   std::vector<double>& col_ub = scratch.col_ub;
   std::vector<double>& obj = scratch.obj;

@@ -137,8 +137,9 @@ struct EquilibriumResult {
 /// called concurrently.
 class EquilibriumCheck {
  public:
-  /// @throws InputError if the options are invalid or the scene's gravity is zero / not finite
-  ///         or a contact names an unknown body.
+  /// @throws InputError if the options are invalid or the scene's gravity is zero / not finite,
+  ///         an object's centre or a contact's normal or point is not finite, or a contact
+  ///         names an unknown body.
   EquilibriumCheck(const Scene& scene, std::vector<Contact> contacts,
                    const EquilibriumOptions& options = {});
   ~EquilibriumCheck();
