@@ -147,3 +147,6 @@ target_include_directories(standing_test PRIVATE ${PROJECT_SOURCE_DIR}/perceptio
 cairn_add_test(support_edge_model_test SOURCES reasoning/support_edge_model_test.cpp LIBS cairn::reasoning LABELS unit)
 cairn_add_test(lp_guard_test SOURCES reasoning/lp_guard_test.cpp LIBS cairn::reasoning LABELS unit)
 cairn_add_test(pipeline_load_test SOURCES pipeline/load_progress_test.cpp LIBS cairn::pipeline LABELS unit)
+cairn_add_test(contact_update_test SOURCES reasoning/contact_update_test.cpp LIBS cairn::reasoning)
+cairn_add_test(dds_standing_graph_test SOURCES dds/standing_graph_conversion_test.cpp LIBS cairn::dds)
+cairn_add_test(dds_standing_config_test SOURCES dds/standing_config_test.cpp LIBS cairn::components LABELS unit)

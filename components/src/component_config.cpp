@@ -84,6 +84,7 @@ void readPerception(const nlohmann::json& p, const std::string& base_dir,
   readJsonField(s, "samples", ws, &sup.samples);
   readJsonField(s, "seed", ws, &sup.seed);
   readJsonField(s, "threads", ws, &sup.threads);
+  readJsonField(s, "standing", ws, &sup.standing);  // prob-rest (true) or the paper's prob
   std::string method = toString(sup.method);
   readJsonField(s, "method", ws, &method);
   const auto m = reasoning::supportMethodFromString(method);

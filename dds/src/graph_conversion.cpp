@@ -44,6 +44,19 @@ void toMsg(const reasoning::SupportGraph& graph, const MessageHeader& header,
   msg.sample_edge_offsets() = graph.sample_edges.offsets();
   msg.sample_edge_indices() = graph.sample_edges.indices();
   msg.warnings() = graph.warnings;
+  msg.standing(graph.standing);
+  msg.conditioned(graph.conditioned);
+  msg.drawn(detail::nonNegative(graph.drawn));
+  msg.stood(detail::nonNegative(graph.stood));
+  msg.stood_as_drawn(detail::nonNegative(graph.stood_as_drawn));
+  msg.redraws(detail::nonNegative(graph.redraws));
+  msg.repair_analyses(detail::nonNegative(graph.repair_analyses));
+  msg.sample_draws().resize(graph.sample_draws.size());
+  for (std::size_t i = 0; i < graph.sample_draws.size(); ++i) {
+    msg.sample_draws()[i] = detail::nonNegative(graph.sample_draws[i]);
+  }
+  detail::flattenRedraws(graph, &msg.sample_redraw_offsets(), &msg.sample_redraw_objects(),
+                         &msg.sample_redraw_attempts());
 }
 
 GraphMessage fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limits) {
@@ -75,6 +88,19 @@ void fromMsg(const cairn_msgs::msg::SupportGraph& msg, const MessageLimits& limi
   detail::checkWarningCount(msg.warnings().size(), limits);
   for (const std::string& w : msg.warnings()) detail::checkWarning(w, limits);
   g.warnings = msg.warnings();
+  detail::StandingView st;
+  st.standing = msg.standing();
+  st.conditioned = msg.conditioned();
+  st.drawn = msg.drawn();
+  st.stood = msg.stood();
+  st.stood_as_drawn = msg.stood_as_drawn();
+  st.redraws = msg.redraws();
+  st.repair_analyses = msg.repair_analyses();
+  st.sample_draws = detail::PodSpan<std::uint32_t>(msg.sample_draws());
+  st.redraw_offsets = detail::PodSpan<std::uint32_t>(msg.sample_redraw_offsets());
+  st.redraw_objects = detail::PodSpan<std::int32_t>(msg.sample_redraw_objects());
+  st.redraw_attempts = detail::PodSpan<std::uint32_t>(msg.sample_redraw_attempts());
+  detail::readStanding(st, &g);
 }
 
 }  // namespace cairn::dds

@@ -83,10 +83,27 @@ bool covariancePassesQuickChecks(const Eigen::MatrixXd& c) {
 // PrimitiveDistribution repeats (finite mean and covariance) and the O(n^2) necessary
 // conditions for positive semi-definiteness (see covariancePassesQuickChecks): only for the
 // error message, after PrimitiveDistribution (the full test) has rejected the object.
+// The packed upper triangle of an n x n symmetric matrix into *c: row by row, it is the lower
+// triangle column by column (the column-major storage's order from each diagonal entry down);
+// each value also goes to its mirror. Symmetric by construction.
+void unpackCovariance(DoubleSpan packed_values, Eigen::Index n, Eigen::MatrixXd* out) {
+  out->resize(n, n);
+  double* c = out->data();
+  std::size_t packed = 0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = j; i < n; ++i) {
+      const double v = packed_values[packed++];
+      c[j * n + i] = v;  // (i, j)
+      c[i * n + j] = v;  // (j, i)
+    }
+  }
+}
+
 template <class FieldFn>
 void readGaussians(
     const ObjectView& m, const FieldFn& field, bool full_checks,
-    std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount>* gaussians) {
+    std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount>* gaussians,
+    std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount>* reach) {
   std::array<bool, kPrimitiveTypeCount> present{};
   const std::size_t viewed = std::min(m.gaussian_count, ObjectView::kMaxGaussianViews);
   for (std::size_t k = 0; k < viewed; ++k) {
@@ -126,20 +143,7 @@ void readGaussians(
     g.type = type;
     g.mean.resize(dim);
     gm.mean.copyTo(g.mean.data());
-    // The packed upper triangle, row by row, is the lower triangle column by column (the
-    // column-major storage's order from each diagonal entry down); each value also goes to its
-    // mirror. Symmetric by construction.
-    const Eigen::Index n = dim;
-    g.covariance.resize(n, n);
-    double* c = g.covariance.data();
-    std::size_t packed = 0;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      for (Eigen::Index i = j; i < n; ++i) {
-        const double v = gm.covariance[packed++];
-        c[j * n + i] = v;  // (i, j)
-        c[i * n + j] = v;  // (j, i)
-      }
-    }
+    unpackCovariance(gm.covariance, dim, &g.covariance);
     // O(n^2) necessary conditions for a positive semi-definite matrix: a non-negative
     // diagonal and |c_ij| <= sqrt(c_ii c_jj) (every 2x2 principal minor >= 0), within the same
     // relative tolerance as the full test (PrimitiveDistribution's), which rejects whatever
@@ -151,13 +155,46 @@ void readGaussians(
     });
     g.hypotheses = gm.hypotheses;
     g.effective_samples = gm.effective_samples;
+    // The reach Gaussian: none (both empty) or the type's dimension like the Gaussian; the
+    // rest (a sphere has none, positive semi-definite) is PrimitiveDistribution's check.
+    throwInputErrorUnless(gm.reach_mean.size == 0 ? gm.reach_covariance.size == 0
+                                                  : gm.reach_mean.size == dim &&
+                                                        gm.reach_covariance.size ==
+                                                            packedSize(dim),
+                          [&] {
+                            return gfield() + ".reach: " + std::to_string(gm.reach_mean.size) +
+                                   " mean and " + std::to_string(gm.reach_covariance.size) +
+                                   " covariance values (none, or " + std::to_string(dim) +
+                                   " and " + std::to_string(packedSize(dim)) + ")";
+                          });
+    if (gm.reach_mean.size == 0) {
+      (*reach)[gm.type].reset();
+      continue;
+    }
+    throwInputErrorUnless(!full_checks || (allFinite(gm.reach_mean) &&
+                                           allFinite(gm.reach_covariance)),
+                          [&] { return gfield() + ".reach: a value is not finite"; });
+    if (!(*reach)[gm.type]) (*reach)[gm.type].emplace();
+    perception::TypeGaussian& r = *(*reach)[gm.type];
+    r.type = type;
+    r.mean.resize(dim);
+    gm.reach_mean.copyTo(r.mean.data());
+    unpackCovariance(gm.reach_covariance, dim, &r.covariance);
+    throwInputErrorUnless(!full_checks || covariancePassesQuickChecks(r.covariance), [&] {
+      return gfield() + ".reach: the covariance is not positive semi-definite";
+    });
+    r.hypotheses = gm.hypotheses;
+    r.effective_samples = gm.effective_samples;
   }
   // Not reached with more than kMaxGaussianViews Gaussians: the last viewed one repeats a type
   // or has an unknown one.
   throwInputErrorUnless(m.gaussian_count <= ObjectView::kMaxGaussianViews,
                         [&] { return field() + ".gaussians: more than one per type"; });
   for (int k = 0; k < kPrimitiveTypeCount; ++k) {
-    if (!present[k]) (*gaussians)[k].reset();
+    if (!present[k]) {
+      (*gaussians)[k].reset();
+      (*reach)[k].reset();
+    }
   }
 }
 
@@ -230,10 +267,11 @@ void ObjectReader::read(const ObjectView& m, perception::ObjectDistribution* out
   }
   const bool any_probability = p[0] != 0.0 || p[1] != 0.0 || p[2] != 0.0;
   try {
-    readGaussians(m, field, false, &gaussians_);
+    readGaussians(m, field, false, &gaussians_, &reach_);
     if (o.fit) {
       try {
-        o.distribution = perception::PrimitiveDistribution(p, std::move(gaussians_));
+        o.distribution =
+            perception::PrimitiveDistribution(p, std::move(gaussians_), std::move(reach_));
       } catch (const InputError& e) {
         throw InputError(field() + ": " + e.what());
       }
@@ -246,7 +284,7 @@ void ObjectReader::read(const ObjectView& m, perception::ObjectDistribution* out
     // Rejected: the Gaussians' checks again, now all of them, in the sample's order, so that
     // the first failing check names the problem (as when each Gaussian was checked in full
     // before the next one); else the first error stands.
-    readGaussians(m, field, true, &gaussians_);
+    readGaussians(m, field, true, &gaussians_, &reach_);
     throw;
   }
   throwInputErrorUnless(m.best_count <= 1,
@@ -365,7 +403,136 @@ void checkWarning(std::string_view line, const MessageLimits& limits) {
                         [&] { return kWhat + "warnings: a line is too long"; });
 }
 
+void readStanding(const StandingView& v, reasoning::SupportGraph* g) {
+  const std::uint32_t samples = static_cast<std::uint32_t>(g->samples);
+  auto field = [](const char* name) { return kWhat + name + ": "; };
+  if (!v.standing) {
+    throwInputErrorUnless(!v.conditioned && v.stood == 0 && v.stood_as_drawn == 0 &&
+                              v.redraws == 0 && v.repair_analyses == 0 &&
+                              v.drawn <= samples && v.sample_draws.size == 0 &&
+                              v.redraw_offsets.size == 0 && v.redraw_objects.size == 0 &&
+                              v.redraw_attempts.size == 0,
+                          [&] {
+                            return field("standing") +
+                                   "false (the paper's posterior), but standing fields are set";
+                          });
+  } else {
+    throwInputErrorUnless(g->probabilistic, [&] {
+      return field("standing") + "true for a deterministic graph";
+    });
+    throwInputErrorUnless(v.drawn >= samples, [&] {
+      return field("drawn") + std::to_string(v.drawn) + ", fewer than the " +
+             std::to_string(samples) + " samples";
+    });
+    throwInputErrorUnless(v.stood <= v.drawn && v.stood_as_drawn <= v.stood, [&] {
+      return field("stood") + "stood " + std::to_string(v.stood) + " / stood_as_drawn " +
+             std::to_string(v.stood_as_drawn) + " exceed drawn " + std::to_string(v.drawn);
+    });
+    throwInputErrorUnless(!v.conditioned || v.stood >= samples, [&] {
+      return field("stood") + std::to_string(v.stood) +
+             " standing draws for a conditioned graph of " + std::to_string(samples) + " samples";
+    });
+  }
+  throwInputErrorUnless(v.sample_draws.size == 0 || v.sample_draws.size == samples, [&] {
+    return field("sample_draws") + std::to_string(v.sample_draws.size) + " entries for " +
+           std::to_string(samples) + " samples (none, or one per sample)";
+  });
+  g->sample_draws.resize(v.sample_draws.size);
+  for (std::size_t i = 0; i < v.sample_draws.size; ++i) {
+    const std::uint32_t d = v.sample_draws[i];
+    throwInputErrorUnless(d < v.drawn && (i == 0 || d > v.sample_draws[i - 1]), [&] {
+      return field("sample_draws") + "entry " + std::to_string(i) + " (" + std::to_string(d) +
+             ") is not ascending below drawn " + std::to_string(v.drawn);
+    });
+    g->sample_draws[i] = static_cast<int>(d);
+  }
+  g->sample_redraws.clear();
+  const std::size_t n = v.redraw_objects.size;
+  throwInputErrorUnless(v.redraw_attempts.size == n, [&] {
+    return field("sample_redraw_attempts") + std::to_string(v.redraw_attempts.size) +
+           " entries for " + std::to_string(n) + " sample_redraw_objects";
+  });
+  if (v.redraw_offsets.size == 0) {
+    throwInputErrorUnless(n == 0, [&] {
+      return field("sample_redraw_offsets") + "empty, but there are redrawn objects";
+    });
+  } else {
+    throwInputErrorUnless(v.conditioned, [&] {
+      return field("sample_redraw_offsets") + "redraws in a graph not conditioned on standing";
+    });
+    throwInputErrorUnless(v.redraw_offsets.size == std::size_t{samples} + 1 &&
+                              v.redraw_offsets[0] == 0 && v.redraw_offsets[samples] == n,
+                          [&] {
+                            return field("sample_redraw_offsets") +
+                                   std::to_string(v.redraw_offsets.size) +
+                                   " offsets (need samples + 1, from 0 to the " +
+                                   std::to_string(n) + " redrawn objects)";
+                          });
+    g->sample_redraws.resize(samples);
+    for (std::uint32_t i = 0; i < samples; ++i) {
+      const std::uint32_t from = v.redraw_offsets[i], to = v.redraw_offsets[i + 1];
+      throwInputErrorUnless(from <= to && to <= n, [&] {
+        return field("sample_redraw_offsets") + "not ascending at sample " + std::to_string(i);
+      });
+      throwInputErrorUnless(to - from <= g->objects.size(), [&] {
+        return field("sample_redraw_objects") + "sample " + std::to_string(i) +
+               " redraws more objects than the graph has";
+      });
+      std::vector<reasoning::ObjectRedraw>& one = g->sample_redraws[i];
+      one.resize(to - from);
+      for (std::uint32_t k = from; k < to; ++k) {
+        const std::int32_t id = v.redraw_objects[k];
+        const std::uint32_t attempt = v.redraw_attempts[k];
+        throwInputErrorUnless(sortedContains(g->objects, id) && (k == from || id > v.redraw_objects[k - 1]), [&] {
+          return field("sample_redraw_objects") + "sample " + std::to_string(i) + ": object " +
+                 std::to_string(id) + " is not a fitted object in ascending order";
+        });
+        throwInputErrorUnless(attempt >= 1 && attempt <= 2147483647u, [&] {
+          return field("sample_redraw_attempts") + "sample " + std::to_string(i) +
+                 ", object " + std::to_string(id) + ": attempt " + std::to_string(attempt) +
+                 " (must be >= 1)";
+        });
+        one[k - from] = reasoning::ObjectRedraw{id, static_cast<int>(attempt)};
+      }
+    }
+  }
+  g->standing = v.standing;
+  g->conditioned = v.conditioned;
+  g->drawn = static_cast<int>(std::min<std::uint32_t>(v.drawn, 2147483647u));
+  g->stood = static_cast<int>(std::min<std::uint32_t>(v.stood, 2147483647u));
+  g->stood_as_drawn = static_cast<int>(std::min<std::uint32_t>(v.stood_as_drawn, 2147483647u));
+  g->redraws = static_cast<int>(std::min<std::uint32_t>(v.redraws, 2147483647u));
+  g->repair_analyses = static_cast<int>(std::min<std::uint32_t>(v.repair_analyses, 2147483647u));
+}
+
+void flattenRedraws(const reasoning::SupportGraph& graph, std::vector<std::uint32_t>* offsets,
+                    std::vector<std::int32_t>* objects, std::vector<std::uint32_t>* attempts) {
+  offsets->clear();
+  objects->clear();
+  attempts->clear();
+  if (graph.sample_redraws.empty()) return;
+  offsets->reserve(graph.sample_redraws.size() + 1);
+  offsets->push_back(0);
+  for (const std::vector<reasoning::ObjectRedraw>& one : graph.sample_redraws) {
+    for (const reasoning::ObjectRedraw& r : one) {
+      objects->push_back(r.object);
+      attempts->push_back(nonNegative(r.attempt));
+    }
+    offsets->push_back(static_cast<std::uint32_t>(objects->size()));
+  }
+}
+
 void checkGraphToWrite(const reasoning::SupportGraph& graph) {
+  const std::size_t samples = static_cast<std::size_t>(std::max(graph.samples, 0));
+  throwInputErrorUnless(
+      (graph.sample_draws.empty() || graph.sample_draws.size() == samples) &&
+          (graph.sample_redraws.empty() || graph.sample_redraws.size() == samples),
+      [&] {
+        return "support graph: sample draws / redraws for " +
+               std::to_string(graph.sample_draws.size()) + " / " +
+               std::to_string(graph.sample_redraws.size()) + " samples, but " +
+               std::to_string(graph.samples) + " samples";
+      });
   throwInputErrorUnless(
       graph.sample_edges.empty() ||
           graph.sample_edges.size() == static_cast<std::size_t>(std::max(graph.samples, 0)),

@@ -52,6 +52,8 @@ struct GaussianView {
   DoubleSpan covariance;  // packed upper triangle
   std::int32_t hypotheses = 0;
   double effective_samples = 0.0;
+  DoubleSpan reach_mean;        // empty: no reach Gaussian
+  DoubleSpan reach_covariance;  // packed upper triangle
 };
 
 /// One cairn_msgs/Primitive.
@@ -100,7 +102,7 @@ class ObjectReader {
  private:
   const MessageLimits& limits_;
   int previous_id_ = kTableId;
-  std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount> gaussians_;
+  std::array<std::optional<perception::TypeGaussian>, kPrimitiveTypeCount> gaussians_, reach_;
 };
 
 /// The graph fields after the scene, in order (fromMsg): object_ids (against the scene's fitted
@@ -124,6 +126,27 @@ void readSampleEdges(const std::vector<std::uint32_t>& offsets,
 /// The warnings: the count, then each line.
 void checkWarningCount(std::size_t lines, const MessageLimits& limits);
 void checkWarning(std::string_view line, const MessageLimits& limits);
+
+/// The standing-scene fields (SupportGraph.idl, after the warnings; g->objects, g->samples and
+/// g->probabilistic already read) into *g: the counters (stood <= drawn, ...), sample_draws
+/// (empty or one ascending draw index below `drawn` per sample) and the per-sample redraws
+/// (empty, or m + 1 offsets over objects / attempts of equal length; per sample fitted object
+/// ids ascending, attempts >= 1; only in a conditioned graph). The paper's posterior
+/// (`standing` false) has none of them. @throws InputError naming the field.
+struct StandingView {
+  bool standing = false;
+  bool conditioned = false;
+  std::uint32_t drawn = 0, stood = 0, stood_as_drawn = 0, redraws = 0, repair_analyses = 0;
+  PodSpan<std::uint32_t> sample_draws;
+  PodSpan<std::uint32_t> redraw_offsets;
+  PodSpan<std::int32_t> redraw_objects;
+  PodSpan<std::uint32_t> redraw_attempts;
+};
+void readStanding(const StandingView& v, reasoning::SupportGraph* g);
+/// The per-sample redraws of `graph` flattened as SupportGraph.idl sends them (empty when no
+/// sample has one).
+void flattenRedraws(const reasoning::SupportGraph& graph, std::vector<std::uint32_t>* offsets,
+                    std::vector<std::int32_t>* objects, std::vector<std::uint32_t>* attempts);
 
 // ---- writing (toMsg and the wire type)
 

@@ -145,6 +145,14 @@ void emit(const reasoning::SupportGraph& graph, const MessageHeader& header, std
       for (std::size_t i = 0; i < c; ++i) s.raw(cov + i * c + i, (c - i) * sizeof(double));
       s.template put<std::int32_t>(g->hypotheses);
       s.template put<double>(g->effective_samples);
+      const auto& reach = o.distribution.reachGaussian(static_cast<PrimitiveType>(t));
+      s.length(reach ? n : 0, sizeof(double));
+      if (reach) s.raw(reach->mean.data(), n * sizeof(double));
+      s.length(reach ? c * (c + 1) / 2 : 0, sizeof(double));
+      if (reach) {  // symmetric like the covariance (PrimitiveDistribution checks it)
+        const double* rc = reach->covariance.data();
+        for (std::size_t i = 0; i < c; ++i) s.raw(rc + i * c + i, (c - i) * sizeof(double));
+      }
     }
     s.template put<std::uint32_t>(o.best ? 1u : 0u);
     if (o.best) {
@@ -179,6 +187,38 @@ void emit(const reasoning::SupportGraph& graph, const MessageHeader& header, std
   s.raw(indices.data(), indices.size() * sizeof(std::uint32_t));
   s.template put<std::uint32_t>(static_cast<std::uint32_t>(graph.warnings.size()));
   for (const std::string& w : graph.warnings) s.str(w);
+  // the standing-scene fields
+  s.boolean(graph.standing);
+  s.boolean(graph.conditioned);
+  s.template put<std::uint32_t>(detail::nonNegative(graph.drawn));
+  s.template put<std::uint32_t>(detail::nonNegative(graph.stood));
+  s.template put<std::uint32_t>(detail::nonNegative(graph.stood_as_drawn));
+  s.template put<std::uint32_t>(detail::nonNegative(graph.redraws));
+  s.template put<std::uint32_t>(detail::nonNegative(graph.repair_analyses));
+  s.length(graph.sample_draws.size(), sizeof(std::uint32_t));
+  for (int d : graph.sample_draws) s.template put<std::uint32_t>(detail::nonNegative(d));
+  // sample_redraws flattened (offsets, objects, attempts), without a copy
+  const auto& redraws = graph.sample_redraws;
+  std::size_t total = 0;
+  for (const auto& one : redraws) total += one.size();
+  s.length(redraws.empty() ? 0 : redraws.size() + 1, sizeof(std::uint32_t));
+  if (!redraws.empty()) {
+    std::uint32_t offset = 0;
+    s.template put<std::uint32_t>(offset);
+    for (const auto& one : redraws) {
+      offset += static_cast<std::uint32_t>(one.size());
+      s.template put<std::uint32_t>(offset);
+    }
+  }
+  s.length(total, sizeof(std::int32_t));
+  for (const auto& one : redraws) {
+    for (const reasoning::ObjectRedraw& r : one) s.template put<std::int32_t>(r.object);
+  }
+  s.length(total, sizeof(std::uint32_t));
+  for (const auto& one : redraws) {
+    for (const reasoning::ObjectRedraw& r : one)
+      s.template put<std::uint32_t>(detail::nonNegative(r.attempt));
+  }
 }
 
 struct Prepared {
@@ -310,6 +350,8 @@ bool readObject(Cursor& in, detail::ObjectView* v) {
     g.covariance = in.seq<double>("objects.gaussians.covariance");
     g.hypotheses = in.get<std::int32_t>("objects.gaussians.hypotheses");
     g.effective_samples = in.get<double>("objects.gaussians.effective_samples");
+    g.reach_mean = in.seq<double>("objects.gaussians.reach_mean");
+    g.reach_covariance = in.seq<double>("objects.gaussians.reach_covariance");
   }
   if (viewed < v->gaussian_count) {
     v->best_count = 0;
@@ -425,6 +467,19 @@ void readGraphWire(const unsigned char* data, std::size_t length, const MessageL
     detail::checkWarning(w, limits);
     g.warnings[k].assign(w.data(), w.size());
   }
+  detail::StandingView st;
+  st.standing = in.boolean("standing");
+  st.conditioned = in.boolean("conditioned");
+  st.drawn = in.get<std::uint32_t>("drawn");
+  st.stood = in.get<std::uint32_t>("stood");
+  st.stood_as_drawn = in.get<std::uint32_t>("stood_as_drawn");
+  st.redraws = in.get<std::uint32_t>("redraws");
+  st.repair_analyses = in.get<std::uint32_t>("repair_analyses");
+  st.sample_draws = in.seq<std::uint32_t>("sample_draws");
+  st.redraw_offsets = in.seq<std::uint32_t>("sample_redraw_offsets");
+  st.redraw_objects = in.seq<std::int32_t>("sample_redraw_objects");
+  st.redraw_attempts = in.seq<std::uint32_t>("sample_redraw_attempts");
+  detail::readStanding(st, &g);
 }
 
 // ---- the sample and the type

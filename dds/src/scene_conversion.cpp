@@ -51,6 +51,8 @@ detail::ObjectView view(const cairn_msgs::msg::ObjectDistribution& m) {
     gv.covariance = detail::DoubleSpan(g.covariance());
     gv.hypotheses = g.hypotheses();
     gv.effective_samples = g.effective_samples();
+    gv.reach_mean = detail::DoubleSpan(g.reach_mean());
+    gv.reach_covariance = detail::DoubleSpan(g.reach_covariance());
   }
   v.best_count = m.best().size();
   if (!m.best().empty()) {
@@ -104,15 +106,25 @@ void setSceneFields(const perception::ProbabilisticScene& scene,
       gm.dimension(static_cast<std::uint32_t>(g->mean.size()));
       gm.mean().assign(g->mean.data(), g->mean.data() + g->mean.size());
       // The upper triangle, row by row (see TypeGaussian.idl).
-      const Eigen::Index n = g->covariance.rows();
-      std::vector<double>& cov = gm.covariance();
-      cov.resize(packedSize(static_cast<std::size_t>(n)));
-      double* packed = cov.data();
-      for (Eigen::Index i = 0; i < n; ++i) {
-        for (Eigen::Index j = i; j < n; ++j) *packed++ = g->covariance(i, j);
-      }
+      auto pack = [](const Eigen::MatrixXd& c, std::vector<double>* cov) {
+        const Eigen::Index n = c.rows();
+        cov->resize(packedSize(static_cast<std::size_t>(n)));
+        double* packed = cov->data();
+        for (Eigen::Index i = 0; i < n; ++i) {
+          for (Eigen::Index j = i; j < n; ++j) *packed++ = c(i, j);
+        }
+      };
+      pack(g->covariance, &gm.covariance());
       gm.hypotheses(g->hypotheses);
       gm.effective_samples(g->effective_samples);
+      const auto& reach = o.distribution.reachGaussian(static_cast<PrimitiveType>(t));
+      if (reach) {
+        gm.reach_mean().assign(reach->mean.data(), reach->mean.data() + reach->mean.size());
+        pack(reach->covariance, &gm.reach_covariance());
+      } else {
+        gm.reach_mean().clear();
+        gm.reach_covariance().clear();
+      }
     }
     if (o.best) {
       m.best().resize(1);

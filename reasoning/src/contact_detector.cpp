@@ -69,6 +69,13 @@ std::vector<Eigen::Vector3d> lift(const Polygon2& region, const Eigen::Vector3d&
   return out;
 }
 
+// By (body_a, body_b), the order findContacts returns (one contact per pair).
+void sortContacts(std::vector<Contact>* contacts) {
+  std::sort(contacts->begin(), contacts->end(), [](const Contact& x, const Contact& y) {
+    return x.body_a < y.body_a || (x.body_a == y.body_a && x.body_b < y.body_b);
+  });
+}
+
 class Detector {
  public:
   Detector(const Scene& scene, const ContactOptions& options) : scene_(scene), options_(options) {
@@ -106,17 +113,22 @@ class Detector {
       bodies_.push_back(detail::makeObjectBody(o.id, o.primitive));
   }
 
-  std::vector<Contact> run() {
+  // All contacts; with `changed` (one flag per object), only those of the pairs (and table
+  // contacts) with a changed object, unsorted.
+  std::vector<Contact> run(const std::vector<char>* changed = nullptr) {
     std::vector<Contact> contacts;
-    for (const auto& b : bodies_) {
+    auto isChanged = [changed](size_t i) { return changed == nullptr || (*changed)[i] != 0; };
+    for (size_t i = 0; i < bodies_.size(); ++i) {
+      if (!isChanged(i)) continue;
       Contact c;
-      if (tableContact(b, &c)) contacts.push_back(std::move(c));
+      if (tableContact(bodies_[i], &c)) contacts.push_back(std::move(c));
     }
     const double d = options_.delta;
     for (size_t i = 0; i < bodies_.size(); ++i) {
       const Eigen::AlignedBox3d grown(bodies_[i].bounds.min().array() - d,
                                       bodies_[i].bounds.max().array() + d);
       for (size_t j = i + 1; j < bodies_.size(); ++j) {
+        if (!isChanged(i) && !isChanged(j)) continue;
         if (!grown.intersects(bodies_[j].bounds)) continue;
         const bool ordered = bodies_[i].id < bodies_[j].id;
         const ConvexBody& a = ordered ? bodies_[i] : bodies_[j];
@@ -125,9 +137,7 @@ class Detector {
         if (objectContact(a, b, &c)) contacts.push_back(std::move(c));
       }
     }
-    std::sort(contacts.begin(), contacts.end(), [](const Contact& x, const Contact& y) {
-      return x.body_a < y.body_a || (x.body_a == y.body_a && x.body_b < y.body_b);
-    });
+    if (changed == nullptr) sortContacts(&contacts);
     return contacts;
   }
 
@@ -282,6 +292,31 @@ std::vector<Contact> findContacts(const Scene& scene, const ContactOptions& opti
   if (!options.isValid(&why)) throw InputError("contact options: " + why);
   validateScene(scene);
   return Detector(scene, options).run();
+}
+
+std::vector<Contact> updateContacts(const Scene& scene, const std::vector<Contact>& previous,
+                                    const std::vector<int>& changed,
+                                    const ContactOptions& options) {
+  std::string why;
+  if (!options.isValid(&why)) throw InputError("contact options: " + why);
+  validateScene(scene);
+  std::vector<char> flags(scene.objects.size(), 0);
+  for (int id : changed) {
+    const int k = scene.indexOf(id);
+    if (k >= 0) flags[static_cast<size_t>(k)] = 1;
+  }
+  std::vector<Contact> contacts = Detector(scene, options).run(&flags);
+  for (const Contact& c : previous) {
+    // Kept: the contacts of two unchanged bodies of the scene.
+    auto unchanged = [&](int id) {
+      if (id == kTableId) return true;
+      const int k = scene.indexOf(id);
+      return k >= 0 && !flags[static_cast<size_t>(k)];
+    };
+    if (unchanged(c.body_a) && unchanged(c.body_b)) contacts.push_back(c);
+  }
+  sortContacts(&contacts);
+  return contacts;
 }
 
 }  // namespace cairn::reasoning

@@ -18,10 +18,11 @@ namespace {
 
 class Analysis {
  public:
-  Analysis(const Scene& scene, const SupportAnalysisOptions& options)
+  Analysis(const Scene& scene, std::vector<Contact> contacts,
+           const SupportAnalysisOptions& options)
       : scene_(scene),
         options_(options),
-        eq_(scene, findContacts(scene, options.contact), options.equilibrium),
+        eq_(scene, std::move(contacts), options.equilibrium),
         contacts_(eq_.contacts()) {
     rel_.method = options.method;
     rel_.objects.reserve(scene.objects.size());
@@ -429,12 +430,27 @@ const ObjectSupport* SupportRelation::find(int id) const {
   return nullptr;
 }
 
-SupportRelation analyzeSupport(const Scene& scene, const SupportAnalysisOptions& options) {
+namespace {
+
+// analyzeSupport's checks of its input. @throws InputError.
+void checkAnalysisInput(const Scene& scene, const SupportAnalysisOptions& options) {
   std::string why;
   if (!options.isValid(&why)) throw InputError("support analysis options: " + why);
   validateScene(scene);
   if (!(scene.gravity.norm() > 1e-9)) throw InputError("scene gravity must be non-zero");
-  return Analysis(scene, options).run();
+}
+
+}  // namespace
+
+SupportRelation analyzeSupport(const Scene& scene, const SupportAnalysisOptions& options) {
+  checkAnalysisInput(scene, options);
+  return Analysis(scene, findContacts(scene, options.contact), options).run();
+}
+
+SupportRelation analyzeSupport(const Scene& scene, std::vector<Contact> contacts,
+                               const SupportAnalysisOptions& options) {
+  checkAnalysisInput(scene, options);
+  return Analysis(scene, std::move(contacts), options).run();
 }
 
 }  // namespace cairn::reasoning

@@ -6,12 +6,14 @@
 #include <exception>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
 #include "cairn/core/error.h"
 #include "cairn/core/limits.h"
 #include "cairn/core/precondition.h"
+#include "cairn/reasoning/contact_detector.h"
 #include "cairn/reasoning/standing.h"
 
 namespace cairn::reasoning {
@@ -31,6 +33,13 @@ struct SampleOutcome {
   std::vector<ObjectRedraw> redraws;  // standing posterior: the objects redrawn, ascending ids
   int rounds = 0;                     // standing posterior: redraw rounds analysed
   std::string problem;
+  // Standing posterior, a draw not at rest as drawn, until its repair: the drawn scene and its
+  // contacts (the repair re-detects only the redrawn objects' pairs).
+  struct Drawn {
+    Scene scene;
+    std::vector<Contact> contacts;
+  };
+  std::unique_ptr<Drawn> drawn;
 };
 
 std::vector<std::pair<int, int>> edgePairs(const SupportRelation& r) {
@@ -220,17 +229,27 @@ void parallelDraws(int threads, int from, int to, Fn&& fn) {
   if (error) std::rethrow_exception(error);
 }
 
-// Analyses one sampled scene into *out (an InputError marks it failed).
-void analyseInto(const Scene& sample, const SupportAnalysisOptions& analysis, SampleOutcome* out) {
+// Analyses one sampled scene into *out (an InputError marks it failed). With `contacts`: on
+// return, the scene's contacts (empty when it failed); with `changed` too, on entry the
+// contacts of the scene before the objects `changed` were redrawn (updateContacts).
+void analyseInto(const Scene& sample, const SupportAnalysisOptions& analysis, SampleOutcome* out,
+                 std::vector<Contact>* contacts = nullptr,
+                 const std::vector<int>* changed = nullptr) {
   try {
-    const SupportRelation r = analyzeSupport(sample, analysis);
+    SupportRelation r =
+        changed ? analyzeSupport(sample, updateContacts(sample, *contacts, *changed,
+                                                        analysis.contact),
+                                 analysis)
+                : analyzeSupport(sample, analysis);
     out->edges = edgePairs(r);
     out->lp_failed = r.lp_status != EquilibriumStatus::kOk;
     out->not_at_rest.clear();
     if (analysis.check_rest) out->not_at_rest = objectsNotAtRest(r);
+    if (contacts) *contacts = std::move(r.contacts);
   } catch (const InputError& e) {
     out->failed = true;
     out->problem = e.what();
+    if (contacts) contacts->clear();
   }
 }
 
@@ -275,20 +294,30 @@ std::vector<int> redrawBlock(const Scene& s, const std::vector<int>& failing,
 
 // The standing posterior's repair of draw d (support_graph.h): rounds of redrawing the objects
 // the condition covers that are not at rest and redrawBlock's, each round analysed, until
-// all are at rest or `rounds` are spent.
-void repairDraw(const perception::ProbabilisticScene& scene, std::uint64_t seed,
-                const SupportAnalysisOptions& analysis, const std::vector<int>& left_out,
-                int rounds, int d, SampleOutcome* out) {
+// all are at rest or `rounds` are spent. The draw's scene and contacts are out->drawn
+// (released here). Each round changes the redrawn objects only: the scene is
+// standingDraw(scene, seed, d, out->redraws) (`fitted`: the distribution of each sampled
+// object, in scene order), and only the redrawn objects' contacts are detected again.
+void repairDraw(const std::vector<const perception::PrimitiveDistribution*>& fitted,
+                std::uint64_t seed, const SupportAnalysisOptions& analysis,
+                const std::vector<int>& left_out, int rounds, int d, SampleOutcome* out) {
+  const std::unique_ptr<SampleOutcome::Drawn> drawn = std::move(out->drawn);
   std::vector<int> failing = conditionedNotAtRest(out->not_at_rest, left_out);
-  if (out->failed || failing.empty() || rounds <= 0) return;
+  if (!drawn || out->failed || failing.empty() || rounds <= 0) return;
+  Scene& current = drawn->scene;
+  std::vector<Contact>& contacts = drawn->contacts;
   std::map<int, int> attempts;  // id -> redraws so far
-  Scene current = standingDraw(scene, seed, d, {});
   while (!out->failed && !failing.empty() && out->rounds < rounds) {
-    for (int id : redrawBlock(current, failing, left_out)) ++attempts[id];
+    const std::vector<int> block = redrawBlock(current, failing, left_out);
+    for (int id : block) {
+      const int a = ++attempts[id];
+      const auto k = static_cast<std::size_t>(current.indexOf(id));
+      Rng own(objectRedrawSeed(seed, d, id, a));  // as standingDraw
+      current.objects[k].primitive = fitted[k]->sample(own, true);
+    }
     out->redraws.clear();
     for (const auto& [id, a] : attempts) out->redraws.push_back(ObjectRedraw{id, a});
-    current = standingDraw(scene, seed, d, out->redraws);
-    analyseInto(current, analysis, out);
+    analyseInto(current, analysis, out, &contacts, &block);
     ++out->rounds;
     failing = conditionedNotAtRest(out->not_at_rest, left_out);
   }
@@ -323,6 +352,11 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
   if (!analysis.equilibrium.basis_cache) analysis.equilibrium.basis_cache = makeLpBasisCache();
 
   const int m = options.samples;
+  std::vector<const perception::PrimitiveDistribution*>
+      fitted;  // of each sampled object, in scene order
+  for (const auto& o : scene.objects) {
+    if (o.fit) fitted.push_back(&o.distribution);
+  }
   std::vector<SampleOutcome> outcomes;
   std::mutex progress_mutex;
   int progress_done = 0;  // draws reported to options.progress (the first m)
@@ -332,7 +366,16 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
       SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
       out = SampleOutcome{};
       Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(i)));
-      analyseInto(scene.sample(rng, reach), analysis, &out);
+      Scene s = scene.sample(rng, reach);
+      if (!options.standing || !reach) {
+        analyseInto(s, analysis, &out);
+      } else {  // a draw not at rest keeps its scene and contacts for its repair
+        std::vector<Contact> contacts;
+        analyseInto(s, analysis, &out, &contacts);
+        if (!out.failed && !out.not_at_rest.empty() && options.max_redraw_rounds > 0) {
+          out.drawn.reset(new SampleOutcome::Drawn{std::move(s), std::move(contacts)});
+        }
+      }
       if (options.progress && i < m) {
         // At most m reports: the fallback analyses draws 0 .. m-1 again.
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -386,7 +429,7 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
       }
       if (options.max_redraw_rounds > 0) {
         parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
-          repairDraw(scene, options.seed, analysis, never_at_rest,
+          repairDraw(fitted, options.seed, analysis, never_at_rest,
                      options.max_redraw_rounds, i, &outcomes[static_cast<std::size_t>(i)]);
         });
       }

@@ -44,7 +44,9 @@ json toJson(const cairn_msgs::msg::SupportGraph& g) {
                                                  {"mean", x.mean()},
                                                  {"covariance", x.covariance()},
                                                  {"hypotheses", x.hypotheses()},
-                                                 {"effective_samples", x.effective_samples()}};
+                                                 {"effective_samples", x.effective_samples()},
+                                                 {"reach_mean", x.reach_mean()},
+                                                 {"reach_covariance", x.reach_covariance()}};
                                    })},
                 {"best", each(d.best(), [](const cairn_msgs::msg::Primitive& x) {
                    return json{{"type", x.type()}, {"state", x.state()}};
@@ -75,7 +77,18 @@ json toJson(const cairn_msgs::msg::SupportGraph& g) {
                          })},
           {"sample_edge_offsets", g.sample_edge_offsets()},
           {"sample_edge_indices", g.sample_edge_indices()},
-          {"warnings", g.warnings()}};
+          {"warnings", g.warnings()},
+          {"standing", g.standing()},
+          {"conditioned", g.conditioned()},
+          {"drawn", g.drawn()},
+          {"stood", g.stood()},
+          {"stood_as_drawn", g.stood_as_drawn()},
+          {"redraws", g.redraws()},
+          {"repair_analyses", g.repair_analyses()},
+          {"sample_draws", g.sample_draws()},
+          {"sample_redraw_offsets", g.sample_redraw_offsets()},
+          {"sample_redraw_objects", g.sample_redraw_objects()},
+          {"sample_redraw_attempts", g.sample_redraw_attempts()}};
 }
 
 json toJson(const cairn_msgs::msg::RemovalPlan& p) {

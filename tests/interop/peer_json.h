@@ -107,6 +107,8 @@ static void jsonGaussian(JsonOut *o, const char *key, cairn_msgs_msg_TypeGaussia
   JSON_SEQ(o, "covariance", g.covariance, jsonDouble);
   jsonInt(o, "hypotheses", g.hypotheses);
   jsonDouble(o, "effective_samples", g.effective_samples);
+  JSON_SEQ(o, "reach_mean", g.reach_mean, jsonDouble);
+  JSON_SEQ(o, "reach_covariance", g.reach_covariance, jsonDouble);
   jsonEnd(o, '}');
 }
 
@@ -164,6 +166,17 @@ static void jsonGraph(JsonOut *o, const char *key, const void *sample) {
   JSON_SEQ(o, "sample_edge_offsets", g->sample_edge_offsets, jsonUint32);
   JSON_SEQ(o, "sample_edge_indices", g->sample_edge_indices, jsonUint32);
   JSON_SEQ(o, "warnings", g->warnings, jsonString);
+  jsonBool(o, "standing", g->standing);
+  jsonBool(o, "conditioned", g->conditioned);
+  jsonUint(o, "drawn", g->drawn);
+  jsonUint(o, "stood", g->stood);
+  jsonUint(o, "stood_as_drawn", g->stood_as_drawn);
+  jsonUint(o, "redraws", g->redraws);
+  jsonUint(o, "repair_analyses", g->repair_analyses);
+  JSON_SEQ(o, "sample_draws", g->sample_draws, jsonUint32);
+  JSON_SEQ(o, "sample_redraw_offsets", g->sample_redraw_offsets, jsonUint32);
+  JSON_SEQ(o, "sample_redraw_objects", g->sample_redraw_objects, jsonInt32);
+  JSON_SEQ(o, "sample_redraw_attempts", g->sample_redraw_attempts, jsonUint32);
   jsonEnd(o, '}');
 }
 

@@ -9,3 +9,7 @@ float64[] mean              # dimension values
 float64[] covariance        # upper triangle row by row: dimension * (dimension + 1) / 2
 int32 hypotheses            # RANSAC hypotheses of this type that were averaged
 float64 effective_samples   # Kish effective sample size of their weights
+# The reach Gaussian (docs/probabilistic-scene.md, the standing-scene model): both empty (none),
+# or dimension values and the upper triangle like mean and covariance.
+float64[] reach_mean
+float64[] reach_covariance

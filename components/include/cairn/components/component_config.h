@@ -15,7 +15,8 @@
 ///     "first_sequence": 0,          // 0: start time in microseconds since the epoch
 ///     "fitter": {"iterations": 300, "beta": 0.05, "inlier_threshold": 0.008,
 ///                "scoring_points": 500, "min_points": 30, "seed": 1, "threads": 0},
-///     "support": {"samples": 200, "seed": 1, "method": "steq-sp", "threads": 0},
+///     "support": {"samples": 200, "seed": 1, "method": "steq-sp", "threads": 0,
+///                 "standing": true},
 ///     "stats_period_s": 30
 ///   },
 ///   "reasoning": {

@@ -56,14 +56,10 @@ struct PerceptionComponentOptions {
   PerceptionInput input;
   perception::SceneLoadOptions scene;  ///< label scheme, table fit, gravity
   perception::FitterOptions fitter;    ///< the modified RANSAC
-  /// m, seed, method. The paper's posterior (standing off): the wire format of the graph
-  /// (cairn_msgs/SupportGraph) carries neither the reach Gaussians nor the kept draws of the
-  /// standing-scene posterior, so a receiver could not regenerate its samples.
-  reasoning::SupportGraphOptions support = [] {
-    reasoning::SupportGraphOptions o;
-    o.standing = false;
-    return o;
-  }();
+  /// m, seed, method. The default posterior is the library's (prob-rest, the standing
+  /// scene): the wire format (cairn_msgs/SupportGraph) carries the reach Gaussians and the kept
+  /// draws with their redraws, so a receiver regenerates every sample (SupportGraph::sampleScene).
+  reasoning::SupportGraphOptions support;
   /// First scene sequence number; 0: the start time in microseconds since the Unix epoch.
   std::uint64_t first_sequence = 0;
   /// Counters are logged every this many seconds (0: only at shutdown).

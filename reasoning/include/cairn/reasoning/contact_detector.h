@@ -61,6 +61,17 @@ struct ContactOptions {
 ///         unusable (Primitive::problem, Table::problem), or object ids are < 2 or repeated.
 std::vector<Contact> findContacts(const Scene& scene, const ContactOptions& options = {});
 
+/// findContacts(scene, options), given `previous` = findContacts(before, options) of a scene
+/// `before` that differs from `scene` only in the primitives of the objects `changed` (ids;
+/// the same objects, table and gravity otherwise): detection is pairwise, so the contacts
+/// between unchanged objects (and with the table) are taken from `previous` and only the pairs
+/// with a changed object are detected again. The result is the same as findContacts'. Ids in
+/// `changed` that name no object are ignored. Used by the standing-scene graph's redraws.
+/// @throws InputError as findContacts.
+std::vector<Contact> updateContacts(const Scene& scene, const std::vector<Contact>& previous,
+                                    const std::vector<int>& changed,
+                                    const ContactOptions& options = {});
+
 /// Throws InputError unless the scene is usable for contact detection (see findContacts).
 void validateScene(const Scene& scene);
 

@@ -144,4 +144,11 @@ struct SupportRelation {
 /// @throws InputError for invalid options or an unusable scene (findContacts, zero gravity).
 SupportRelation analyzeSupport(const Scene& scene, const SupportAnalysisOptions& options = {});
 
+/// The same analysis of `scene` with its contacts given: `contacts` must be
+/// findContacts(scene, options.contact) (e.g. from updateContacts, contact_detector.h); the
+/// detection is skipped. The standing-scene graph's redraws use it.
+/// @throws InputError as analyzeSupport, and for a contact naming a body not in the scene.
+SupportRelation analyzeSupport(const Scene& scene, std::vector<Contact> contacts,
+                               const SupportAnalysisOptions& options);
+
 }  // namespace cairn::reasoning
