@@ -3,5 +3,6 @@ cairn_add_library(pipeline SOURCES
   src/pipeline_options.cpp
   src/pipeline.cpp
   src/reperception.cpp
+  src/table_reuse.cpp
   PUBLIC cairn::core cairn::perception cairn::reasoning cairn::planner
 )

@@ -138,7 +138,7 @@ cairn_add_test(hardening_command_test SOURCES apps/hardening_command_test.cpp LI
   LABELS process)
 add_dependencies(hardening_command_test cairn)
 # Issue 18: clearing trials on small rendered scenes.
-cairn_add_test(clearing_trial_test SOURCES eval/clearing_trial_test.cpp LIBS cairn::eval cairn_test_support)
+cairn_add_test(clearing_trial_test SOURCES eval/clearing_trial_test.cpp eval/reperception_table_test.cpp LIBS cairn::eval cairn_test_support)
 cairn_add_test(trial_command_test SOURCES apps/trial_command_test.cpp LIBS cairn::core cairn_test_support
   LABELS process)
 add_dependencies(trial_command_test cairn)

@@ -21,9 +21,10 @@ struct TrialArgs {
   int hands = 0;  // 0: prob with 2 and with 1 hand, the other planners with 2
   std::string task = "clear";
   std::string labels = "mosd";
-  // The posterior of prob's graph: the paper's, which clears more scenes than prob-rest on the
-  // hard sets (hard: 100 % against 95.8 %, docs/trials.md).
-  std::string method = "prob";
+  // The posterior of prob's graph: conditioned on the scene standing (the pipeline's default),
+  // which with 2 hands clears 70 of the 72 hard, hard 2, clutter and clutter 2 scenes against
+  // 67 with the paper's (docs/trials.md, "Collapses of the third round").
+  std::string method = "prob-rest";
   int samples = reasoning::SupportGraphOptions{}.samples;
   int iterations = perception::FitterOptions{}.iterations;
   double epsilon = reasoning::RemovalPlannerOptions{}.epsilon;

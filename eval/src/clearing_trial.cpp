@@ -140,6 +140,11 @@ class SceneContext {
             perception::makeScene(cloud, scene_.name, truth_load);
         cs = pipeline::sceneFromCloud(std::move(cloud), scene_.name, stages_);
         p.to_true = matchSegmentsToGroundTruth(cs.objects, truth.objects);
+      } else if (previous) {  // the previous table, when its points still lie on it
+        cs = pipeline::sceneFromCloudKeepingTable(std::move(cloud), scene_.name,
+                                                  previous->objects.table, stages_,
+                                                  options_.reperception);
+        for (const perception::ObjectPoints& o : cs.objects) p.to_true[o.id] = o.id;
       } else {
         cs = pipeline::sceneFromCloud(std::move(cloud), scene_.name, stages_);
         for (const perception::ObjectPoints& o : cs.objects) p.to_true[o.id] = o.id;

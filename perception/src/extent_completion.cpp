@@ -298,7 +298,12 @@ struct FreeSpaceTest {
 // at most their number to the known and free counts).
 class SlabTester {
  public:
-  SlabTester(const Face& f, const Observed& observed) : f_(f) {
+  // `inset`: the strips continuing the adjacent faces are tested that far inside them (at most
+  // half the box's half-size), so that a face fitted within `inset` of the true one does not see
+  // past the object: a side seen at a grazing angle (a box below a camera looking nearly
+  // straight down) would otherwise see the surface far below it through a test point a
+  // millimetre outside it, and keep the hidden bottom from reaching down.
+  SlabTester(const Face& f, const Observed& observed, double inset) : f_(f) {
     if (!f.disc) {
       struct Strip {
         Eigen::Vector3d m;  // outward normal of the strip
@@ -316,8 +321,9 @@ class SlabTester {
       int filled[4] = {-1, -1, -1, -1};  // strip whose offsets strip s shares
       for (int k = 0; k < 4; ++k) {
         const Strip& s = strips[k];
-        const Eigen::Vector3d base = f.center + s.m * s.hm;
-        if (s.m.dot(-base) <= 0.0) continue;  // faces away from the camera
+        if (s.m.dot(-(f.center + s.m * s.hm)) <= 0.0) continue;  // faces away from the camera
+        // The strip lies `inset` inside the face it continues (see the constructor's comment).
+        const Eigen::Vector3d base = f.center + s.m * (s.hm - std::min(inset, 0.5 * s.hm));
         Row& r = strips_[n_strips_++];
         r.base = base;
         r.continues_observed = observed[static_cast<std::size_t>(s.face)];
@@ -507,7 +513,7 @@ double freeExtension(const Face& f, const Observed& observed, double limit, cons
   Scratch& buffers = scratch();
   std::vector<Eigen::Vector3d>& interior = buffers.interior;
   std::vector<std::size_t>& meets = buffers.meets;
-  const SlabTester tester(f, observed);
+  const SlabTester tester(f, observed, o.margin);
   double d = 0.0;
   Stop why = Stop::kLimit;
   while (d < limit - 1e-9) {
@@ -684,10 +690,20 @@ std::vector<HiddenExtent> hiddenExtents(const Primitive& p,
   std::vector<HiddenExtent> hidden;
   const Faces faces = facesOf(p);
   if (faces.empty()) return hidden;
+  // A face pointing down is bounded by the table below it, not by the cap: the hidden bottom of
+  // a box taller than the cap, seen from above, must be able to reach the table it stands on
+  // (the cap bounds the extents that nothing else bounds).
+  const auto limitOf = [&](const Face& f, double to_table) {
+    const bool down = -f.n.dot(table.normal) >= 0.5;
+    return down && std::isfinite(to_table) ? to_table : std::min(o.max_extension, to_table);
+  };
+  double longest = o.max_extension;
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    longest = std::max(longest, limitOf(faces[i], tableLimit(faces[i], table, o.margin)));
   // Only obstacles within reach of an extension matter.
   Eigen::AlignedBox3d reach = p.bounds();
-  reach.min().array() -= o.max_extension;
-  reach.max().array() += o.max_extension;
+  reach.min().array() -= longest;
+  reach.max().array() += longest;
   Scratch& buffers = scratch();
   std::vector<Primitive>& near = buffers.near;
   std::vector<Eigen::AlignedBox3d>& bounds = buffers.bounds;
@@ -705,7 +721,7 @@ std::vector<HiddenExtent> hiddenExtents(const Primitive& p,
   for (std::size_t i = 0; i < faces.size(); ++i) {
     if (observed[i]) continue;
     const double to_table = tableLimit(faces[i], table, o.margin);
-    const double limit = std::min(o.max_extension, to_table);
+    const double limit = limitOf(faces[i], to_table);
     if (limit <= 1e-4) continue;
     Stop stop = Stop::kLimit;
     const double d = freeExtension(faces[i], observed, limit, depth, o, near, bounds, &stop);
@@ -714,7 +730,7 @@ std::vector<HiddenExtent> hiddenExtents(const Primitive& p,
     // volume within the snap distance; surface: the same beyond it (see HiddenExtent).
     const bool vertical = std::abs(faces[i].n.dot(table.normal)) >= 0.5;
     const bool at_surface =
-        stop == Stop::kObstacle || (stop == Stop::kLimit && to_table <= o.max_extension);
+        stop == Stop::kObstacle || (stop == Stop::kLimit && limit >= to_table);
     const bool ends_at_surface = vertical && at_surface;
     hidden.push_back(HiddenExtent{faces[i].n, d, ends_at_surface && d <= o.snap_distance,
                                   ends_at_surface && d > o.snap_distance});

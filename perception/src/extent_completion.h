@@ -5,7 +5,9 @@
 // through X's pixel is larger than X's depth by more than margin + 3σ(z) (σ: Kinect axial
 // noise). A primitive may not occupy such space. Moving a face outwards by δ adds a slab; the
 // slab violates free space when at least a quarter (and at least two) of the test points on its
-// camera-facing surfaces with known depth are in free space. Where a test point continues a face
+// camera-facing surfaces with known depth are in free space (the points continuing an adjacent
+// face lie `margin` inside it, so that a face fitted within the margin of the true one, seen at
+// a grazing angle, does not see past the object). Where a test point continues a face
 // that has points on it (the side of a cylinder, an observed face of a box), missing data counts
 // as free: that face would have been measured there like its neighbouring pixels.
 //
@@ -46,8 +48,8 @@ Primitive touchTable(const Primitive& primitive, const Table& table, const Depth
 /// The faces of a box (6) or the caps of a cylinder (2) that are not observed and can move
 /// outwards: how far each can go before violating free space, going below the table (by more than
 /// `margin` for a face moving nearly parallel to it: the lean of a hypothesis resting on the table
-/// is noise), entering one of `obstacles` or exceeding `max_extension` (searched in steps of
-/// `step`). Spheres have none. `obstacles` are the observed volumes of the other objects of the scene (solid bodies do
+/// is noise), entering one of `obstacles` or exceeding `max_extension` (not for a face pointing
+/// down: the table bounds it) (searched in steps of `step`). Spheres have none. `obstacles` are the observed volumes of the other objects of the scene (solid bodies do
 /// not interpenetrate): a slab enters one when at least two of its interior test points lie
 /// deeper than 1 mm inside it. Hidden space behind another object stays open; only the
 /// other object's own volume is closed.

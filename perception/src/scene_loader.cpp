@@ -29,6 +29,20 @@ bool SceneLoadOptions::isValid(std::string* why) const {
     if (why) *why = "min_object_points must be >= 0";
     return false;
   }
+  if (given_table) {
+    if (labels != LabelScheme::kMosd) {
+      if (why) {
+        *why = "given_table needs the mosd label scheme (the others fit the table to choose its "
+               "points)";
+      }
+      return false;
+    }
+    const std::string table_problem = given_table->problem();
+    if (!table_problem.empty()) {
+      if (why) *why = "given_table: " + table_problem;
+      return false;
+    }
+  }
   return true;
 }
 
@@ -163,7 +177,9 @@ PointCloudScene makeScene(PointCloud cloud, std::string source, const SceneLoadO
   const std::vector<Eigen::Vector3f> object_points = allObjectPoints(objects);
   if (options.labels == LabelScheme::kMosd) {
     try {
-      scene.table = fitTable(scene.table_points, object_points, options.table);
+      scene.table = options.given_table
+                        ? *options.given_table
+                        : fitTable(scene.table_points, object_points, options.table);
     } catch (const InputError& e) {
       fail(source, std::string(e.what()) + " (mOSD table labels 1..9)");
     }

@@ -74,6 +74,14 @@ bool ReperceptionOptions::isValid(std::string* why) const {
     if (why) *why = "quantization_k must be >= 0 and finite";
     return false;
   }
+  if (!(min_table_inliers > 0.0 && min_table_inliers <= 1.0)) {
+    if (why) *why = "min_table_inliers must be in (0, 1]";
+    return false;
+  }
+  if (!(table_tolerance >= 0.0) || !std::isfinite(table_tolerance)) {
+    if (why) *why = "table_tolerance must be >= 0 and finite";
+    return false;
+  }
   return true;
 }
 
@@ -97,15 +105,16 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
     const auto b = before.find(o.id);
     same[o.id] = b != before.end() && fitted.count(o.id) > 0 && unchanged(o, *b->second, width, reuse);
   }
-  // Changed pixels: those of objects that changed, now or before, and of objects gone.
-  std::vector<std::uint32_t> changed;  // integral image of the changed-pixel mask, (W+1) x (H+1)
+  // Changed pixels: those of objects that changed, now or before, and of objects gone; counted
+  // by an integral image over their bounding box [bu0, bu1) x [bv0, bv1) (every changed pixel
+  // lies in it, so a rectangle's count is that of its part in the box).
+  std::vector<std::int64_t> changed_pixels;
+  const auto mark = [&](const perception::ObjectPoints& o) {
+    for (std::int64_t px : o.pixel) {
+      if (px >= 0 && px < width * height) changed_pixels.push_back(px);
+    }
+  };
   if (width > 0 && height > 0) {
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(width * height), 0);
-    const auto mark = [&](const perception::ObjectPoints& o) {
-      for (std::int64_t px : o.pixel) {
-        if (px >= 0 && px < width * height) mask[static_cast<std::size_t>(px)] = 1;
-      }
-    };
     for (const perception::ObjectPoints& o : cloud.objects) {
       if (!same[o.id]) mark(o);
     }
@@ -113,13 +122,27 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
       const auto it = same.find(o.id);
       if (it == same.end() || !it->second) mark(o);
     }
-    changed.assign(static_cast<std::size_t>((width + 1) * (height + 1)), 0);
-    for (std::int64_t v = 0; v < height; ++v) {
+  }
+  std::int64_t bu0 = width, bv0 = height, bu1 = 0, bv1 = 0;
+  for (std::int64_t px : changed_pixels) {
+    bu0 = std::min(bu0, px % width), bu1 = std::max(bu1, px % width + 1);
+    bv0 = std::min(bv0, px / width), bv1 = std::max(bv1, px / width + 1);
+  }
+  const std::int64_t bw = std::max<std::int64_t>(0, bu1 - bu0);
+  const std::int64_t bh = std::max<std::int64_t>(0, bv1 - bv0);
+  std::vector<std::uint32_t> changed;  // integral image of the box's mask, (bw+1) x (bh+1)
+  if (!changed_pixels.empty()) {
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(bw * bh), 0);
+    for (std::int64_t px : changed_pixels) {
+      mask[static_cast<std::size_t>((px / width - bv0) * bw + px % width - bu0)] = 1;
+    }
+    changed.assign(static_cast<std::size_t>((bw + 1) * (bh + 1)), 0);
+    for (std::int64_t v = 0; v < bh; ++v) {
       std::uint32_t row = 0;
-      for (std::int64_t u = 0; u < width; ++u) {
-        row += mask[static_cast<std::size_t>(v * width + u)];
-        changed[static_cast<std::size_t>((v + 1) * (width + 1) + u + 1)] =
-            changed[static_cast<std::size_t>(v * (width + 1) + u + 1)] + row;
+      for (std::int64_t u = 0; u < bw; ++u) {
+        row += mask[static_cast<std::size_t>(v * bw + u)];
+        changed[static_cast<std::size_t>((v + 1) * (bw + 1) + u + 1)] =
+            changed[static_cast<std::size_t>(v * (bw + 1) + u + 1)] + row;
       }
     }
   }
@@ -135,16 +158,17 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
     const std::int64_t radius = std::clamp<std::int64_t>(
         static_cast<std::int64_t>(std::ceil(fx * reuse.neighbour_distance / std::max(z, 0.1))), 0,
         std::max(width, height));
-    const auto at = [&](std::int64_t u, std::int64_t v) {
-      return changed[static_cast<std::size_t>(v * (width + 1) + u)];
+    const auto at = [&](std::int64_t u, std::int64_t v) {  // box coordinates
+      return changed[static_cast<std::size_t>(v * (bw + 1) + u)];
     };
     for (std::int64_t px : o.pixel) {
       if (px < 0) continue;
       const std::int64_t u = px % width, v = px / width;
-      const std::int64_t u0 = std::max<std::int64_t>(0, u - radius);
-      const std::int64_t v0 = std::max<std::int64_t>(0, v - radius);
-      const std::int64_t u1 = std::min(width, u + radius + 1);
-      const std::int64_t v1 = std::min(height, v + radius + 1);
+      const std::int64_t u0 = std::max(bu0, u - radius) - bu0;
+      const std::int64_t v0 = std::max(bv0, v - radius) - bv0;
+      const std::int64_t u1 = std::min(bu1, u + radius + 1) - bu0;
+      const std::int64_t v1 = std::min(bv1, v + radius + 1) - bv0;
+      if (u0 >= u1 || v0 >= v1) continue;
       if (at(u1, v1) + at(u0, v0) - at(u0, v1) - at(u1, v0) > 0) return true;
     }
     return false;

@@ -280,6 +280,32 @@ TEST(PrimitiveFitter, BoardLeaningInThePlaneOfItsOnlyVisibleFaceKeepsItsLean) {
   }
 }
 
+// A camera nearly straight above a tall box sees its top face and its sides at a grazing angle
+// (clutter synth009 of the trials: a box on a board, seen from above, perceived as a 1.5 cm slab
+// floating 10 cm above the board, so the board's counterweight was missed). A side fitted a
+// millimetre outside the true one must not see the table far below through its continuation:
+// the hidden bottom may reach down (the points cannot tell how far; the table bounds it).
+TEST(PrimitiveFitter, BoxSeenFromStraightAboveKeepsItsHiddenBottomOpen) {
+  const Eigen::Vector3d size(0.076, 0.048, 0.114);
+  synthetic::SceneBuilder builder;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(0.0, 0.0, 0.5 * size.z());
+  const int id = builder.addBox(size, X_WB);
+  const Eigen::Vector3d eye_W(0.02, 0.06, 1.05), target_W(0.0, 0.0, 0.0);
+  const Rendered r = render(builder, eye_W, target_W);
+  const ProbabilisticScene fit = fitScene(r.scene, FitterOptions{});
+  const ObjectDistribution& o = objectWithId(fit, id);
+  ASSERT_TRUE(o.fit) << o.problem;
+  ASSERT_GE(o.distribution.probability(PrimitiveType::kBox), 0.9);
+  const Box mean = *o.distribution.mean(PrimitiveType::kBox).box();
+  int axis;
+  (mean.R_CB.toRotationMatrix().transpose() * r.scene.table.normal).cwiseAbs().maxCoeff(&axis);
+  // Uniform between the seen top (a few mm) and the table: a mean near half the height (it was
+  // 0.8 cm when the grazing sides saw the table through a test point just outside them).
+  EXPECT_GT(mean.size[axis], 0.35 * size.z());
+  EXPECT_LT(mean.size[axis], size.z() + 0.01);
+}
+
 TEST(PrimitiveFitter, ObjectsWithTooFewPointsAreUnfitWithTheReason) {
   ObjectPoints few;
   few.id = 5;

@@ -24,8 +24,9 @@
 ///
 /// Partial views: extents the points do not determine are bounded by free space (a primitive may
 /// not occupy space through which the camera saw a farther surface), by the table (nothing below
-/// its plane) and by `max_hidden_extension`; each weighted hypothesis spreads uniformly over that
-/// range, which the mixture moments account for exactly. A box seen from one side thus has a
+/// its plane) and by `max_hidden_extension` (except a face pointing down, which the table
+/// bounds: a tall box seen from above may reach the table it stands on); each weighted
+/// hypothesis spreads uniformly over that range, which the mixture moments account for exactly. A box seen from one side thus has a
 /// larger variance in its hidden extent than in its visible ones. Table contact: when a
 /// hypothesis's lowest part is within `table_snap_distance` above the table (or below it) and the
 /// space in between is not seen to be empty, its bottom face / cap is moved to the table plane.
@@ -71,7 +72,7 @@ struct FitterOptions {
   double max_radius = 0.5;          ///< largest cylinder / sphere radius accepted, m
   double min_size = 0.003;          ///< smallest box edge / cylinder height kept, m
   double table_snap_distance = 0.03;   ///< gap to the table closed by table contact, m (>= 0)
-  double max_hidden_extension = 0.15;  ///< cap on a hidden extent beyond the points, m (>= 0)
+  double max_hidden_extension = 0.15;  ///< cap on a hidden extent (not downwards), m (>= 0)
   double extension_step = 0.005;       ///< step of the free-space search, m (> 0)
   double free_space_margin = 0.005;    ///< free if seen beyond depth + margin + 3σ(z), m (>= 0)
   std::uint64_t seed = 1;              ///< object o uses splitSeed(seed, o's id)

@@ -20,6 +20,11 @@ struct SceneLoadOptions {
   /// table's upward normal.
   std::optional<Eigen::Vector3d> gravity;
   TableFitOptions table;  ///< the table plane fit (all schemes)
+  /// kMosd only: the table is not fitted, this one (frame C, usable: Table::problem() empty) is
+  /// the scene's table; the table points are still the labelled ones. Re-perception keeps the
+  /// previous step's table this way when its points still lie on it
+  /// (cairn/pipeline/reperception.h). Unset: the table is fitted.
+  std::optional<Table> given_table;
   /// kNone: how the cloud is segmented; its `table` member is replaced by `table` above.
   SegmentationOptions segmentation;
   /// Objects with fewer finite points are still returned (perception marks them unfit later);

@@ -14,13 +14,16 @@
 /// fitter's per-object seeds (splitSeed(seed, id)), and the kept objects' best hypotheses passed
 /// as obstacles of the hidden extents, make a refitted object's result the one a fresh fit of the
 /// whole cloud would give (up to the kept objects' own noise). Kept fits were made against the
-/// previous cloud's table and free space.
+/// previous cloud's table and free space; the table itself is kept too when the new table
+/// points still lie on it (sceneFromCloudKeepingTable), so that the scene is fitted against the
+/// one table.
 ///
 /// Frames: camera frame C, metres.
 
 #include <string>
 #include <vector>
 
+#include "cairn/core/table.h"
 #include "cairn/perception/point_cloud_scene.h"
 #include "cairn/perception/probabilistic_scene.h"
 #include "cairn/pipeline/pipeline_options.h"
@@ -37,6 +40,15 @@ struct ReperceptionOptions {
   /// that changed or is gone) lies within this distance of its pixels (at its depth): its
   /// hidden extents may have been bounded by what changed there. The fitter's snap distance.
   double neighbour_distance = 0.03;
+  /// The table (sceneFromCloudKeepingTable, mOSD labels): the previous table is kept when at
+  /// least this share of the new table points lies within the table fit's distance threshold
+  /// of its plane, in (0, 1] ...
+  double min_table_inliers = 0.99;
+  /// ... the least-squares plane of those points departs from the previous plane by at most
+  /// this over the previous table's hull (m, >= 0; the fitted table of a new noise draw
+  /// departs by ~0.2 mm), and the new table points' hull lies within the previous hull grown
+  /// by the distance threshold.
+  double table_tolerance = 0.002;
 
   /// True when usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
@@ -48,6 +60,19 @@ struct ReperceptionReport {
   std::vector<int> refitted;  ///< ids fitted again (ascending)
   double fit_seconds = 0.0;   ///< wall time of fitting the refitted objects
 };
+
+/// The scene of a new cloud of the same camera, as sceneFromCloud, keeping `previous_table`
+/// (the previous step's) when the new table points still lie on it (see ReperceptionOptions:
+/// the table's plane did not move and it shows no new extent): the table's RANSAC fit is the
+/// largest single cost of perceiving a cloud, and the kept fits were made against that table.
+/// Otherwise, and for label schemes other than mOSD (whose table fit also picks the table
+/// points), the table is fitted as by sceneFromCloud. `table_kept`, when given, says which.
+/// @throws InputError as sceneFromCloud, or for invalid reperception options.
+perception::PointCloudScene sceneFromCloudKeepingTable(PointCloud cloud, std::string source,
+                                                       const Table& previous_table,
+                                                       const PipelineOptions& options,
+                                                       const ReperceptionOptions& reuse = {},
+                                                       bool* table_kept = nullptr);
 
 /// The probabilistic scene of `cloud` reusing `previous` (the fit of `previous_cloud`) where the
 /// points did not change (see the file comment); the table and gravity are the new cloud's.
