@@ -306,13 +306,13 @@ std::vector<Contact> updateContacts(const Scene& scene, const std::vector<Contac
     if (k >= 0) flags[static_cast<size_t>(k)] = 1;
   }
   std::vector<Contact> contacts = Detector(scene, options).run(&flags);
+  const auto unchanged = [&](int id) {
+    if (id == kTableId) return true;
+    const int k = scene.indexOf(id);
+    return k >= 0 && !flags[static_cast<size_t>(k)];
+  };
+  // Kept: the contacts of two unchanged bodies of the scene.
   for (const Contact& c : previous) {
-    // Kept: the contacts of two unchanged bodies of the scene.
-    auto unchanged = [&](int id) {
-      if (id == kTableId) return true;
-      const int k = scene.indexOf(id);
-      return k >= 0 && !flags[static_cast<size_t>(k)];
-    };
     if (unchanged(c.body_a) && unchanged(c.body_b)) contacts.push_back(c);
   }
   sortContacts(&contacts);

@@ -14,6 +14,12 @@ std::uint64_t objectRedrawSeed(std::uint64_t seed, int draw, int id, int attempt
                    static_cast<std::uint64_t>(attempt));
 }
 
+Primitive redrawObject(const perception::PrimitiveDistribution& distribution, std::uint64_t seed,
+                       int draw, int id, int attempt) {
+  Rng own(objectRedrawSeed(seed, draw, id, attempt));
+  return distribution.sample(own, true);
+}
+
 Scene standingDraw(const perception::ProbabilisticScene& scene, std::uint64_t seed, int draw,
                    const std::vector<ObjectRedraw>& redraws) {
   Rng rng(splitSeed(seed, static_cast<std::uint64_t>(draw)));
@@ -33,8 +39,7 @@ Scene standingDraw(const perception::ProbabilisticScene& scene, std::uint64_t se
     throwInputErrorUnless(!done[k], "standing draw: object " + std::to_string(r.object) +
                                         " is redrawn twice");
     done[k] = true;
-    Rng own(objectRedrawSeed(seed, draw, r.object, r.attempt));
-    s.objects[k].primitive = dist->distribution.sample(own, true);
+    s.objects[k].primitive = redrawObject(dist->distribution, seed, draw, r.object, r.attempt);
   }
   return s;
 }

@@ -312,8 +312,7 @@ void repairDraw(const std::vector<const perception::PrimitiveDistribution*>& fit
     for (int id : block) {
       const int a = ++attempts[id];
       const auto k = static_cast<std::size_t>(current.indexOf(id));
-      Rng own(objectRedrawSeed(seed, d, id, a));  // as standingDraw
-      current.objects[k].primitive = fitted[k]->sample(own, true);
+      current.objects[k].primitive = redrawObject(*fitted[k], seed, d, id, a);
     }
     out->redraws.clear();
     for (const auto& [id, a] : attempts) out->redraws.push_back(ObjectRedraw{id, a});

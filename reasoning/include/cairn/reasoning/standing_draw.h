@@ -31,6 +31,11 @@ struct ObjectRedraw {
 /// Seed of object `id`'s attempt-th redraw in draw `draw` (see the file comment).
 std::uint64_t objectRedrawSeed(std::uint64_t seed, int draw, int id, int attempt);
 
+/// Object `id`'s attempt-th redraw in draw `draw`: `distribution` sampled with the reach
+/// alternatives from the stream objectRedrawSeed(seed, draw, id, attempt).
+Primitive redrawObject(const perception::PrimitiveDistribution& distribution, std::uint64_t seed,
+                       int draw, int id, int attempt);
+
 /// Draw `draw` of `scene`'s reach prior with the objects in `redraws` (ids of fitted objects,
 /// each at most once) replaced by their redraws.
 /// @throws InputError when a redraw names no fitted object, repeats one or has attempt < 1.
