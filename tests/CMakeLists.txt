@@ -5,7 +5,7 @@
 # suite named *Mosd (TEST(SceneLoaderMosd, ...)) reads the whole dataset: it is labelled data
 # whatever its program's label, so that `ctest -L unit` stays short.
 set(CAIRN_PROCESS_TESTS lp_failure_test plan_command_test synth_command_test eval_command_test
-    check_plan_command_test fit_analyze_command_test)
+    check_plan_command_test fit_analyze_command_test object_limit_command_test)
 set(CAIRN_NETWORK_TESTS dds_guarded_type_test dds_components_test dds_shared_participant_test
     dds_planner_component_test dds_two_hosts_test dds_security_test dds_bringup_security_test
     record_replay_test)
@@ -102,6 +102,8 @@ cairn_add_test(removal_rendered_test SOURCES reasoning/removal_rendered_test.cpp
 cairn_add_test(perception_degenerate_test SOURCES perception/fitter_degenerate_test.cpp LIBS cairn::perception)
 cairn_add_test(fit_analyze_command_test SOURCES apps/fit_analyze_command_test.cpp LIBS cairn::perception cairn::synthetic cairn_test_support)
 add_dependencies(fit_analyze_command_test cairn)
+cairn_add_test(object_limit_command_test SOURCES apps/object_limit_command_test.cpp LIBS cairn::perception cairn::synthetic cairn_test_support)
+add_dependencies(object_limit_command_test cairn)
 # Issue 7, tests 5 and 7: two hosts (network namespaces) and DDS Security, real processes.
 cairn_add_test(dds_two_hosts_test SOURCES dds/two_hosts_test.cpp LIBS cairn::dds cairn::synthetic cairn_test_support)
 add_dependencies(dds_two_hosts_test cairn-perception cairn-reasoning)

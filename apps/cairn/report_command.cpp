@@ -92,29 +92,18 @@ int runReport(const ReportArgs& args) {
   report::SceneReportInput input;
   input.version = CAIRN_VERSION;
   const std::string ext = std::filesystem::path(args.input).extension().string();
+  const bool planning = args.plan.empty() && !args.no_plan;
   if (ext == ".pcd") {
     throwInputErrorUnless(args.cloud.empty(), "--cloud: the input is a cloud already");
-    std::cerr << "report: loading and fitting " << args.input << "\n";
-    input.cloud = loadCloud(args.input, args.labels);
-    perception::FitterOptions fit;
-    fit.iterations = args.iterations;
-    fit.seed = args.seed;
-    fit.threads = args.threads;
-    if (!fit.isValid(&why)) throw InputError("fitter options: " + why);
-    const perception::ProbabilisticScene scene = perception::fitScene(*input.cloud, fit);
-    requireFitted(scene, args.input);
-    reasoning::SupportGraphOptions graph;
-    graph.samples = args.samples;
-    graph.seed = args.seed;
-    graph.threads = args.threads;
-    if (!graph.isValid(&why)) throw InputError("support graph options: " + why);
-    std::cerr << "report: support graph (m = " << args.samples << ")\n";
-    input.graph = reasoning::estimateSupportGraph(scene, graph);
-  } else {
-    input.graph = loadSupportGraph(args.input, args.labels, args.iterations, args.samples,
-                                   args.seed, args.threads);
-    if (!args.cloud.empty()) input.cloud = loadCloud(args.cloud, args.labels);
+    input.cloud = loadCloud(args.input, args.labels);  // the points the page shows
+  } else if (!args.cloud.empty()) {
+    input.cloud = loadCloud(args.cloud, args.labels);
   }
+  // As `cairn plan` does: the default posterior, and a cloud with more objects than the
+  // planner takes is refused before it is fitted.
+  input.graph = loadSupportGraph(args.input, args.labels, args.iterations, args.samples,
+                                 args.seed, args.threads, reasoning::SupportGraphOptions{}.standing,
+                                 planning ? reasoning::kMaxStabilityObjects : 0);
   const reasoning::SupportGraph& graph = input.graph;
   for (const auto& w : graph.warnings) std::cerr << "cairn: warning: " << w << "\n";
   throwInputErrorUnless(!graph.objects.empty(), args.input + ": the scene has no (fitted) objects");
