@@ -20,7 +20,8 @@
 //    into kept objects, CDR serialize, CDR deserialize, the wire type each way) without DDS.
 // 2. Cloud in -> plan out for the example scene (examples/scene.pcd): a PointCloud2 sample
 //    written on the cloud topic, cairn-perception and cairn-reasoning running in this process
-//    (each its own participant, default fitter and m = 200), until the plan arrives.
+//    (each its own participant, default fitter and m = 200), until the plan arrives; with the
+//    paper's posterior (Arg 0) and the standing one (Arg 1, the default), side by side.
 //
 // All latencies are wall-clock (steady_clock) per iteration (UseManualTime): one sample in
 // flight at a time; the writer waits for the reader's callback before the next write. The
@@ -524,6 +525,7 @@ void BM_ExampleSceneCloudToPlan(benchmark::State& state) {
   po.input.kind = components::PerceptionInput::Kind::kTopic;
   po.input.topic = s.topic(kCloudTopic);
   po.stats_period_s = 0;
+  po.support.standing = state.range(0) != 0;  // 0: the paper's posterior (prob), 1: prob-rest
   components::ReasoningComponentOptions ro;
   ro.dds = s;
   ro.stats_period_s = 0;
@@ -563,10 +565,11 @@ void BM_ExampleSceneCloudToPlan(benchmark::State& state) {
   perception.stop();
   reasoning.stop();
   state.counters["points"] = static_cast<double>(cloud.points.size());
-  state.SetLabel("examples/scene.pcd, shm, default fitter, m = 200");
-  if (n) results()[{"e2e", 0, 0}] = summarize(times, 0);
+  state.SetLabel(std::string("examples/scene.pcd, shm, default fitter, m = 200, ") +
+                 (po.support.standing ? "prob-rest" : "prob"));
+  if (n) results()[{"e2e", static_cast<int>(state.range(0)), 0}] = summarize(times, 0);
 }
-BENCHMARK(BM_ExampleSceneCloudToPlan)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_ExampleSceneCloudToPlan)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);
 
 void printSummary() {
   auto& r = results();
@@ -599,10 +602,18 @@ void printSummary() {
       std::cout << "\n";
     }
   }
-  auto e = r.find({"e2e", 0, 0});
-  if (e != r.end()) {
-    std::cout << "  example scene cloud in -> plan out: " << std::setprecision(3) << e->second.mean
-              << " s (mean), " << e->second.median << " s (median)\n";
+  // The "transport" of an e2e key is the posterior: 0 prob, 1 prob-rest.
+  const auto prob = r.find({"e2e", 0, 0});
+  const auto rest = r.find({"e2e", 1, 0});
+  for (auto e : {prob, rest}) {
+    if (e == r.end()) continue;
+    std::cout << "  example scene cloud in -> plan out, "
+              << (e == prob ? "prob:     " : "prob-rest:") << std::fixed << std::setprecision(3)
+              << " " << e->second.mean << " s (mean), " << e->second.median << " s (median)\n";
+  }
+  if (prob != r.end() && rest != r.end()) {
+    std::cout << "  prob-rest / prob (medians): " << std::setprecision(2)
+              << rest->second.median / prob->second.median << "\n";
   }
 }
 
