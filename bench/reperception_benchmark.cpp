@@ -49,6 +49,7 @@ struct Fixture {
   cairn::PointCloud before, after, after_other_noise;  // rendered clouds (Kinect noise)
   cairn::perception::PointCloudScene before_scene;
   cairn::perception::ProbabilisticScene fitted_before;  // per posterior: the same fit
+  cairn::perception::FitMemory memory_before;            // the fitter's memory of it
 };
 
 cairn::pipeline::PipelineOptions stages(bool standing) {
@@ -71,7 +72,7 @@ Fixture render(const cairn::Scene& world, int removed, const Eigen::Isometry3d& 
   x.after_other_noise = cairn::synthetic::renderScene(step.after, X_WC, intrinsics, {}, r2);
   const auto s = stages(false);
   x.before_scene = cairn::pipeline::sceneFromCloud(x.before, "before", s);
-  x.fitted_before = cairn::pipeline::fit(x.before_scene, s);
+  x.fitted_before = cairn::pipeline::fitWithMemory(x.before_scene, s, &x.memory_before);
   return x;
 }
 
@@ -121,7 +122,7 @@ double largestDifference(const cairn::reasoning::SupportGraph& a,
 void measure(benchmark::State& state, const Fixture& f, bool standing) {
   const cairn::pipeline::PipelineOptions s = stages(standing);
   std::vector<double> f_load, f_fit, f_rest, r_load, r_fit, r_rest;
-  double diff = 0, kept = 0, table_kept = 0, objects = 0, f_repairs = 0, r_repairs = 0;
+  double diff = 0, kept = 0, recompleted = 0, memory_kb = 0, table_kept = 0, objects = 0, f_repairs = 0, r_repairs = 0;
   for (auto _ : state) {
     cairn::PointCloud cloud = f.after;
     auto t0 = Clock::now();
@@ -145,8 +146,9 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
     r_load.push_back(ms(t0));
     t0 = Clock::now();
     cairn::pipeline::ReperceptionReport report;
-    const cairn::perception::ProbabilisticScene reused =
-        cairn::pipeline::refit(scene, f.before_scene, f.fitted_before, s, {}, &report);
+    cairn::perception::FitMemory memory;  // kept for the next step, as the trials keep it
+    const cairn::perception::ProbabilisticScene reused = cairn::pipeline::refit(
+        scene, f.before_scene, f.fitted_before, s, {}, &report, &f.memory_before, &memory);
     r_fit.push_back(ms(t0));
     t0 = Clock::now();
     const cairn::reasoning::SupportGraph g_reuse = cairn::pipeline::graph(reused, s);
@@ -155,6 +157,8 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
     r_rest.push_back(ms(t0));
 
     kept = static_cast<double>(report.kept.size());
+    recompleted = static_cast<double>(report.recompleted.size());
+    memory_kb = static_cast<double>(memory.bytes()) / 1024.0;
     table_kept = kept_table ? 1.0 : 0.0;
     objects = static_cast<double>(scene.objects.size());
     diff = largestDifference(g_fresh, g_reuse);
@@ -167,6 +171,8 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
   const double reuse_no_load = median(r_fit) + median(r_rest);
   state.counters["objects"] = objects;
   state.counters["kept"] = kept;
+  state.counters["recompleted"] = recompleted;
+  state.counters["memory_kB"] = memory_kb;
   state.counters["table_kept"] = table_kept;
   state.counters["fresh_load_ms"] = median(f_load);
   state.counters["fresh_fit_ms"] = median(f_fit);
@@ -185,20 +191,26 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
   }
   state.counters["max_edge_dp"] = diff;
   // The floor of the refit: the share of a fresh fit's work (CPU time summed over the objects)
-  // that went to the objects re-perception fits again.
+  // that went to the objects re-perception fits again, and to those of them it fits from
+  // scratch (not completed from the memory).
   cairn::perception::FitSummary summary;
   const cairn::perception::PointCloudScene fresh_scene =
       cairn::pipeline::sceneFromCloud(f.after, "after", s);
   const cairn::perception::ProbabilisticScene fresh =
       cairn::pipeline::fit(fresh_scene, s, &summary);
   cairn::pipeline::ReperceptionReport report;
-  cairn::pipeline::refit(fresh_scene, f.before_scene, f.fitted_before, s, {}, &report);
-  double all_s = 0.0, refit_s = 0.0;
+  cairn::pipeline::refit(fresh_scene, f.before_scene, f.fitted_before, s, {}, &report,
+                         &f.memory_before);
+  double all_s = 0.0, refit_s = 0.0, scratch_s = 0.0;
   for (const cairn::perception::ObjectFitSummary& o : summary.objects) {
     all_s += o.seconds;
-    if (std::binary_search(report.refitted.begin(), report.refitted.end(), o.id))
+    if (std::binary_search(report.refitted.begin(), report.refitted.end(), o.id)) {
       refit_s += o.seconds;
+      if (!std::binary_search(report.recompleted.begin(), report.recompleted.end(), o.id))
+        scratch_s += o.seconds;
+    }
   }
+  state.counters["scratch_share_of_fit_work"] = all_s > 0 ? scratch_s / all_s : 0.0;
   state.counters["refitted_share_of_fit_work"] = all_s > 0 ? refit_s / all_s : 0.0;
   // For scale: the same world seen with other sensor noise, perceived fresh.
   const cairn::reasoning::SupportGraph g_fresh = cairn::pipeline::graph(fresh, s);

@@ -12,6 +12,7 @@ cairn_add_library(perception SOURCES
   src/extent_completion.cpp
   src/state_alignment.cpp
   src/primitive_fitter.cpp
+  src/fit_memory.cpp
   src/label_scheme.cpp
   src/pcd_io.cpp
   src/pcd_header.cpp

@@ -150,3 +150,5 @@ cairn_add_test(pipeline_load_test SOURCES pipeline/load_progress_test.cpp LIBS c
 cairn_add_test(contact_update_test SOURCES reasoning/contact_update_test.cpp LIBS cairn::reasoning)
 cairn_add_test(dds_standing_graph_test SOURCES dds/standing_graph_conversion_test.cpp LIBS cairn::dds)
 cairn_add_test(dds_standing_config_test SOURCES dds/standing_config_test.cpp LIBS cairn::components LABELS unit)
+# Issue 18: the fitter's memory and re-perception completing an object from it.
+cairn_add_test(fit_memory_test SOURCES pipeline/fit_memory_test.cpp LIBS cairn::eval cairn_test_support)

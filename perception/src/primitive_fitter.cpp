@@ -7,6 +7,8 @@
 #include <functional>
 #include <iomanip>
 #include <limits>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -15,7 +17,9 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/parallel_for.h"
+#include "cairn/perception/fit_memory.h"
 #include "extent_completion.h"
+#include "fit_memory.h"
 #include "minimal_fits.h"
 #include "normal_estimation.h"
 #include "primitive_scoring.h"
@@ -90,6 +94,10 @@ struct ObjectRun {
   int iterations = 0;
   int redraws = 0;
   std::array<int, 4> degenerate{};  // samples per internal::Degeneracy
+  // With `record`, every iteration's fits before table contact (detail::ObjectMemory).
+  bool record = false;
+  std::vector<Primitive> raw;
+  std::vector<std::array<std::uint8_t, 3>> raw_counts;
 };
 
 void prepare(const ObjectPoints& object, const Table& table, const Eigen::Vector3d& gravity,
@@ -186,6 +194,31 @@ void prepare(const ObjectPoints& object, const Table& table, const Eigen::Vector
   }
 }
 
+// One iteration's second part: table contact of its fits against the depth image, their
+// scores, the best reading per type (a hypothesis) and the iteration's winner.
+template <typename Fits>
+void scoreIteration(const Fits& fits, const Table& table, const FitterOptions& options,
+                    const ExtentOptions& eo, const ScoringPoints& points, ObjectRun* run) {
+  int winner = -1;
+  double best = 0.0;
+  for (int t = 0; t < kPrimitiveTypeCount; ++t) {
+    std::optional<Hypothesis> chosen;
+    for (const Primitive& fit : fits[t]) {
+      Hypothesis h;
+      h.primitive = detail::touchTable(fit, table, *run->depth, eo);
+      const detail::Score s = detail::scorePrimitive(h.primitive, points, options.inlier_threshold);
+      h.inliers = s.inliers;
+      h.sse = s.sse;
+      if (!chosen || h.sse < chosen->sse) chosen = std::move(h);
+    }
+    if (!chosen) continue;
+    if (winner < 0 || chosen->sse < best) winner = t, best = chosen->sse;
+    run->hypotheses[t].push_back(std::move(*chosen));
+  }
+  ++run->wins[winner];
+  ++run->iterations;
+}
+
 void iterate(const Table& table, const FitterOptions& options, Rng& rng, ObjectRun* run) {
   const ScoringPoints points(run->scoring);
   const ExtentOptions eo = extentOptions(options);
@@ -222,25 +255,15 @@ void iterate(const Table& table, const FitterOptions& options, Rng& rng, ObjectR
       ++run->redraws;
     }
     if (!any) continue;
-    int winner = -1;
-    double best = 0.0;
-    for (int t = 0; t < kPrimitiveTypeCount; ++t) {
-      std::optional<Hypothesis> chosen;
-      for (const Primitive& fit : fits[t]) {
-        Hypothesis h;
-        h.primitive = detail::touchTable(fit, table, *run->depth, eo);
-        const detail::Score s =
-            detail::scorePrimitive(h.primitive, points, options.inlier_threshold);
-        h.inliers = s.inliers;
-        h.sse = s.sse;
-        if (!chosen || h.sse < chosen->sse) chosen = std::move(h);
+    if (run->record) {
+      std::array<std::uint8_t, 3> counts{};
+      for (int t = 0; t < kPrimitiveTypeCount; ++t) {
+        counts[t] = static_cast<std::uint8_t>(fits[t].size());
+        run->raw.insert(run->raw.end(), fits[t].begin(), fits[t].end());
       }
-      if (!chosen) continue;
-      if (winner < 0 || chosen->sse < best) winner = t, best = chosen->sse;
-      run->hypotheses[t].push_back(std::move(*chosen));
+      run->raw_counts.push_back(counts);
     }
-    ++run->wins[winner];
-    ++run->iterations;
+    scoreIteration(fits, table, options, eo, points, run);
   }
 }
 
@@ -267,8 +290,10 @@ const Hypothesis* mostInliers(const ObjectRun& run) {
 }
 
 ObjectRun runObject(const ObjectPoints& object, const Table& table, const Eigen::Vector3d& gravity,
-                    const FitterOptions& options, Rng& rng, const DepthImage* depth) {
+                    const FitterOptions& options, Rng& rng, const DepthImage* depth,
+                    bool record = false) {
   ObjectRun run;
+  run.record = record;
   prepare(object, table, gravity, options, rng, depth, &run);
   if (run.problem.empty()) iterate(table, options, rng, &run);
   if (run.problem.empty() && run.iterations == 0) {
@@ -288,6 +313,54 @@ ObjectRun runObject(const ObjectPoints& object, const Table& table, const Eigen:
       m << ")";
     }
     run.problem = m.str();
+  }
+  return run;
+}
+
+// The memory of a recorded run (its raw fits move into it).
+std::shared_ptr<const detail::ObjectMemory> memoryOf(ObjectRun& run) {
+  auto m = std::make_shared<detail::ObjectMemory>();
+  m->point_count = run.point_count;
+  m->problem = run.problem;
+  m->scoring = run.scoring;
+  m->completion = run.completion;
+  m->up = run.up;
+  m->redraws = run.redraws;
+  m->fits = std::move(run.raw);
+  m->counts = std::move(run.raw_counts);
+  m->fits.shrink_to_fit();
+  return m;
+}
+
+// The run of an object completed from its memory against `depth` and `table`: every kept
+// iteration's fits scored again (scoreIteration), as iterate() scored them when they were made.
+ObjectRun replayObject(const detail::ObjectMemory& m, const Table& table,
+                       const FitterOptions& options, const DepthImage* depth) {
+  struct Range {
+    const Primitive* first;
+    const Primitive* last;
+    const Primitive* begin() const { return first; }
+    const Primitive* end() const { return last; }
+  };
+  ObjectRun run;
+  run.point_count = m.point_count;
+  run.problem = m.problem;
+  run.scoring = m.scoring;
+  run.completion = m.completion;
+  run.up = m.up;
+  run.redraws = m.redraws;
+  run.depth = depth;
+  if (!run.problem.empty()) return run;
+  const ScoringPoints points(run.scoring);
+  const ExtentOptions eo = extentOptions(options);
+  const Primitive* next = m.fits.data();
+  for (const std::array<std::uint8_t, 3>& counts : m.counts) {
+    std::array<Range, kPrimitiveTypeCount> fits;
+    for (int t = 0; t < kPrimitiveTypeCount; ++t) {
+      fits[t] = {next, next + counts[t]};
+      next += counts[t];
+    }
+    scoreIteration(fits, table, options, eo, points, &run);
   }
   return run;
 }
@@ -461,10 +534,15 @@ ObjectDistribution fitObject(const ObjectPoints& object, const Table& table,
                       std::chrono::duration<double>(Clock::now() - start).count(), summary);
 }
 
-ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& options,
-                            FitSummary* summary,
-                            const std::function<void(const ObjectFitSummary&)>& progress,
-                            const std::vector<Primitive>& other_obstacles) {
+namespace {
+
+// fitScene and fitSceneWithMemory: objects with an entry in `replay` are completed from it;
+// with `memory`, every object's memory is kept there.
+ProbabilisticScene fitSceneImpl(
+    const PointCloudScene& scene, const FitterOptions& options, FitSummary* summary,
+    const std::function<void(const ObjectFitSummary&)>& progress,
+    const std::vector<Primitive>& other_obstacles,
+    const std::map<int, std::shared_ptr<const detail::ObjectMemory>>& replay, FitMemory* memory) {
   validateInputs(scene.table, scene.gravity, options);
   const Clock::time_point start = Clock::now();
   DepthImage depth;
@@ -491,6 +569,7 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
   // volumes of the other objects (each one's hypothesis with the most inliers), then the
   // distributions.
   std::vector<ObjectRun> runs(n);
+  std::vector<std::shared_ptr<const detail::ObjectMemory>> memories(n);
   std::vector<double> stage1_s(n, 0.0);
   std::mutex progress_mutex;
   // The work of an object's first stage grows with its points (the normals' neighbourhoods);
@@ -502,8 +581,16 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
       n, threads,
       [&](std::size_t i) {
         const Clock::time_point t0 = Clock::now();
-        Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(scene.objects[i].id)));
-        runs[i] = runObject(scene.objects[i], scene.table, scene.gravity, options, rng, &depth);
+        const auto kept = replay.find(scene.objects[i].id);
+        if (kept != replay.end()) {
+          runs[i] = replayObject(*kept->second, scene.table, options, &depth);
+          memories[i] = kept->second;
+        } else {
+          Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(scene.objects[i].id)));
+          runs[i] = runObject(scene.objects[i], scene.table, scene.gravity, options, rng, &depth,
+                              memory != nullptr);
+          if (memory) memories[i] = memoryOf(runs[i]);
+        }
         cost[i] = weightedCount(runs[i], options.beta);
         stage1_s[i] = std::chrono::duration<double>(Clock::now() - t0).count();
       },
@@ -526,6 +613,9 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
   }, costlyFirst(cost));
   std::sort(result.objects.begin(), result.objects.end(),
             [](const ObjectDistribution& a, const ObjectDistribution& b) { return a.id < b.id; });
+  if (memory) {
+    for (std::size_t i = 0; i < n; ++i) memory->objects[scene.objects[i].id] = memories[i];
+  }
   if (summary) {
     summary->objects = sums;
     std::sort(summary->objects.begin(), summary->objects.end(),
@@ -534,6 +624,38 @@ ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& o
     summary->seconds = std::chrono::duration<double>(Clock::now() - start).count();
   }
   return result;
+}
+
+}  // namespace
+
+ProbabilisticScene fitScene(const PointCloudScene& scene, const FitterOptions& options,
+                            FitSummary* summary,
+                            const std::function<void(const ObjectFitSummary&)>& progress,
+                            const std::vector<Primitive>& other_obstacles) {
+  return fitSceneImpl(scene, options, summary, progress, other_obstacles, {}, nullptr);
+}
+
+ProbabilisticScene fitSceneWithMemory(const PointCloudScene& scene, const FitterOptions& options,
+                                      FitMemory* memory, const FitMemory* previous,
+                                      const std::vector<int>& recomplete,
+                                      const std::vector<Primitive>& other_obstacles,
+                                      FitSummary* summary) {
+  std::map<int, std::shared_ptr<const detail::ObjectMemory>> replay;
+  for (int id : recomplete) {
+    const bool present = std::any_of(scene.objects.begin(), scene.objects.end(),
+                                     [&](const ObjectPoints& o) { return o.id == id; });
+    throwInputErrorUnless(present, "recomplete: object " + std::to_string(id) +
+                                       " is not an object of the scene");
+    std::shared_ptr<const detail::ObjectMemory> kept;
+    if (previous) {
+      const auto it = previous->objects.find(id);
+      if (it != previous->objects.end()) kept = it->second;
+    }
+    throwInputErrorUnless(kept != nullptr,
+                          "recomplete: object " + std::to_string(id) + " has no fit memory");
+    replay[id] = std::move(kept);
+  }
+  return fitSceneImpl(scene, options, summary, {}, other_obstacles, replay, memory);
 }
 
 }  // namespace cairn::perception

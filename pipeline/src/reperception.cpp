@@ -89,7 +89,9 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
                                      const perception::PointCloudScene& previous_cloud,
                                      const perception::ProbabilisticScene& previous,
                                      const PipelineOptions& options,
-                                     const ReperceptionOptions& reuse, ReperceptionReport* report) {
+                                     const ReperceptionOptions& reuse, ReperceptionReport* report,
+                                     const perception::FitMemory* previous_memory,
+                                     perception::FitMemory* memory) {
   std::string why;
   if (!reuse.isValid(&why)) throw InputError("reperception options: " + why);
   std::map<int, const perception::ObjectPoints*> before;
@@ -178,11 +180,16 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
       cloud;  // the whole cloud (free space); only changed objects to fit
   todo.objects.clear();
   std::map<int, perception::ObjectDistribution> result;
+  perception::FitMemory next;
   for (const perception::ObjectPoints& o : cloud.objects) {
+    const bool remembered = previous_memory && previous_memory->contains(o.id);
     if (same[o.id] && !nearChange(o)) {
       result[o.id] = *fitted.at(o.id);
       r.kept.push_back(o.id);
+      if (remembered) next.objects[o.id] = previous_memory->objects.at(o.id);
     } else {
+      // Its own points unchanged, a change next to it: completed again from its memory.
+      if (same[o.id] && remembered) r.recompleted.push_back(o.id);
       todo.objects.push_back(o);
       r.refitted.push_back(o.id);
     }
@@ -202,13 +209,29 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
     }
     std::string why_fit;
     if (!options.fit.isValid(&why_fit)) throw InputError("fitter options: " + why_fit);
-    out = perception::fitScene(todo, options.fit, nullptr, {}, kept_volumes);
+    out = perception::fitSceneWithMemory(todo, options.fit, memory ? &next : nullptr,
+                                         previous_memory, r.recompleted,
+                                         kept_volumes);
   }
   r.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (perception::ObjectDistribution& o : out.objects) result[o.id] = std::move(o);
   out.objects.clear();
   for (auto& [id, o] : result) out.objects.push_back(std::move(o));
   if (report) *report = std::move(r);
+  if (memory) *memory = std::move(next);
+  return out;
+}
+
+perception::ProbabilisticScene fitWithMemory(const perception::PointCloudScene& cloud,
+                                             const PipelineOptions& options,
+                                             perception::FitMemory* memory,
+                                             perception::FitSummary* summary) {
+  std::string why;
+  if (!options.fit.isValid(&why)) throw InputError("fitter options: " + why);
+  perception::FitMemory m;
+  perception::ProbabilisticScene out =
+      perception::fitSceneWithMemory(cloud, options.fit, &m, nullptr, {}, {}, summary);
+  if (memory) *memory = std::move(m);
   return out;
 }
 

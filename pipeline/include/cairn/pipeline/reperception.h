@@ -18,12 +18,20 @@
 /// points still lie on it (sceneFromCloudKeepingTable), so that the scene is fitted against the
 /// one table.
 ///
+/// With the fitter's memory of the previous step (cairn/perception/fit_memory.h), an object
+/// whose own points did not change but that is fitted again because a change lies next to it is
+/// completed from its memory instead of a new RANSAC: its fits, made from its points (the same
+/// within the noise), are kept; table contact, scores, weights and hidden extents are computed
+/// again against the new depth image, table and obstacles (ReperceptionReport::recompleted).
+/// Objects whose points changed, or that were not seen before, are fitted again from scratch.
+///
 /// Frames: camera frame C, metres.
 
 #include <string>
 #include <vector>
 
 #include "cairn/core/table.h"
+#include "cairn/perception/fit_memory.h"
 #include "cairn/perception/point_cloud_scene.h"
 #include "cairn/perception/probabilistic_scene.h"
 #include "cairn/pipeline/pipeline_options.h"
@@ -58,6 +66,9 @@ struct ReperceptionOptions {
 struct ReperceptionReport {
   std::vector<int> kept;      ///< ids whose previous fit was kept (ascending)
   std::vector<int> refitted;  ///< ids fitted again (ascending)
+  /// The refitted ids completed from the previous memory (unchanged points next to a change;
+  /// ascending, a subset of `refitted`).
+  std::vector<int> recompleted;
   double fit_seconds = 0.0;   ///< wall time of fitting the refitted objects
 };
 
@@ -76,12 +87,24 @@ perception::PointCloudScene sceneFromCloudKeepingTable(PointCloud cloud, std::st
 
 /// The probabilistic scene of `cloud` reusing `previous` (the fit of `previous_cloud`) where the
 /// points did not change (see the file comment); the table and gravity are the new cloud's.
+/// `previous_memory`, when given, is the fitter's memory of `previous` (objects without one
+/// are fitted again from scratch); `memory`, when given, receives the memory of the result
+/// (kept objects carry theirs over), for the next step.
 /// @throws InputError for invalid fitter or reperception options.
 perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
                                      const perception::PointCloudScene& previous_cloud,
                                      const perception::ProbabilisticScene& previous,
                                      const PipelineOptions& options,
                                      const ReperceptionOptions& reuse = {},
-                                     ReperceptionReport* report = nullptr);
+                                     ReperceptionReport* report = nullptr,
+                                     const perception::FitMemory* previous_memory = nullptr,
+                                     perception::FitMemory* memory = nullptr);
+
+/// pipeline::fit (options.fit), keeping the fitter's memory in `*memory` (not null) for refit.
+/// @throws InputError for invalid fitter options.
+perception::ProbabilisticScene fitWithMemory(const perception::PointCloudScene& cloud,
+                                             const PipelineOptions& options,
+                                             perception::FitMemory* memory,
+                                             perception::FitSummary* summary = nullptr);
 
 }  // namespace cairn::pipeline
