@@ -48,6 +48,9 @@ struct Perception {
   /// The objects' points (no raw cloud, no table points): what re-perception compares with.
   perception::PointCloudScene objects;
   int kept = 0, fitted = 0;  ///< fits kept from the previous perception, fits made
+  /// The fitter's memory (with reuse_fits): the next perception completes from it an object
+  /// whose points did not change but that lies next to a change.
+  perception::FitMemory memory;
   int id = 0;                ///< unique within the scene (a key of the next perception)
 
   int perceivedId(int true_id) const {
@@ -152,9 +155,12 @@ class SceneContext {
       if (previous) {
         pipeline::ReperceptionReport report;
         p.scene = pipeline::refit(cs, previous->objects, previous->scene, stages_,
-                                  options_.reperception, &report);
+                                  options_.reperception, &report, &previous->memory, &p.memory);
         p.kept = static_cast<int>(report.kept.size());
         p.fitted = static_cast<int>(report.refitted.size());
+      } else if (options_.reuse_fits) {
+        p.scene = pipeline::fitWithMemory(cs, stages_, &p.memory);
+        p.fitted = static_cast<int>(cs.objects.size());
       } else {
         p.scene = pipeline::fit(cs, stages_);
         p.fitted = static_cast<int>(cs.objects.size());

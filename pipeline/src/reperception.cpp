@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <unordered_map>
 
 #include "cairn/core/error.h"
 #include "cairn/perception/depth_image.h"
@@ -13,16 +12,26 @@
 namespace cairn::pipeline {
 namespace {
 
+/// An object's points by pixel: (pixel, point index) in ascending pixel order.
+using PixelIndex = std::vector<std::pair<std::int64_t, std::size_t>>;
+
+/// The point of `pixel` in `o` (indexed by `at`), or null.
+const Eigen::Vector3f* pointAt(const perception::ObjectPoints& o, const PixelIndex& at,
+                               std::int64_t pixel) {
+  const auto it = std::lower_bound(at.begin(), at.end(), std::make_pair(pixel, std::size_t{0}));
+  return it != at.end() && it->first == pixel ? &o.points[it->second] : nullptr;
+}
+
 /// The incidence angle (rad) of the surface at point `p` of pixel `pixel`, from the points of
-/// its right and lower neighbour pixels in `at` (organized clouds `width` wide); 0 when a
+/// its right and lower neighbour pixels in `o` (organized clouds `width` wide); 0 when a
 /// neighbour is missing.
 double incidence(const Eigen::Vector3f& p, std::int64_t pixel, std::int64_t width,
-                 const std::unordered_map<std::int64_t, Eigen::Vector3f>& at) {
+                 const perception::ObjectPoints& o, const PixelIndex& at) {
   if (width <= 0) return 0.0;
-  const auto right = at.find(pixel + 1), down = at.find(pixel + width);
-  if (right == at.end() || down == at.end()) return 0.0;
-  const Eigen::Vector3d n =
-      (right->second - p).cast<double>().cross((down->second - p).cast<double>());
+  const Eigen::Vector3f* right = pointAt(o, at, pixel + 1);
+  const Eigen::Vector3f* down = pointAt(o, at, pixel + width);
+  if (!right || !down) return 0.0;
+  const Eigen::Vector3d n = (*right - p).cast<double>().cross((*down - p).cast<double>());
   const double norm = n.norm() * static_cast<double>(p.norm());
   if (!(norm > 0.0)) return 0.0;
   return std::acos(std::min(1.0, std::abs(n.dot(p.cast<double>())) / norm));
@@ -32,19 +41,20 @@ double incidence(const Eigen::Vector3f& p, std::int64_t pixel, std::int64_t widt
 /// Kinect's axial noise at the surface's incidence, from the previous points' neighbours).
 bool unchanged(const perception::ObjectPoints& now, const perception::ObjectPoints& before,
                std::int64_t width, const ReperceptionOptions& o) {
-  std::unordered_map<std::int64_t, Eigen::Vector3f> point_before;
-  point_before.reserve(before.points.size());
+  PixelIndex at;  // sorted; loaders list pixels in ascending order already
+  at.reserve(before.points.size());
   for (std::size_t i = 0; i < before.points.size(); ++i) {
     if (before.pixel[i] < 0) return false;  // unorganized: no pixel to compare by
-    point_before[before.pixel[i]] = before.points[i];
+    at.emplace_back(before.pixel[i], i);
   }
+  if (!std::is_sorted(at.begin(), at.end())) std::sort(at.begin(), at.end());
   std::size_t common = 0, agree = 0;
   for (std::size_t i = 0; i < now.points.size(); ++i) {
-    const auto it = point_before.find(now.pixel[i]);
-    if (it == point_before.end()) continue;
+    const Eigen::Vector3f* p0 = pointAt(before, at, now.pixel[i]);
+    if (!p0) continue;
     ++common;
-    const double z0 = it->second.z(), z1 = now.points[i].z();
-    const double theta = incidence(it->second, it->first, width, point_before);
+    const double z0 = p0->z(), z1 = now.points[i].z();
+    const double theta = incidence(*p0, now.pixel[i], width, before, at);
     const double bound = o.noise_sigmas * std::sqrt(2.0) * perception::kinectAxialNoise(z0, theta) +
                          2.0 * o.quantization_k * z0 * z0;
     agree += std::abs(z1 - z0) <= bound ? 1 : 0;
@@ -176,9 +186,12 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
     return false;
   };
   ReperceptionReport r;
-  perception::PointCloudScene todo =
-      cloud;  // the whole cloud (free space); only changed objects to fit
-  todo.objects.clear();
+  perception::PointCloudScene todo;  // the whole cloud (free space); only the objects to fit
+  todo.source = cloud.source;
+  todo.table = cloud.table;
+  todo.gravity = cloud.gravity;
+  todo.cloud = cloud.cloud;
+  if (todo.cloud.points.empty()) todo.table_points = cloud.table_points;  // fitScene's free space
   std::map<int, perception::ObjectDistribution> result;
   perception::FitMemory next;
   for (const perception::ObjectPoints& o : cloud.objects) {
