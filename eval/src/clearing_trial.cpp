@@ -48,6 +48,7 @@ struct Perception {
   /// The objects' points (no raw cloud, no table points): what re-perception compares with.
   perception::PointCloudScene objects;
   int kept = 0, fitted = 0;  ///< fits kept from the previous perception, fits made
+  int recompleted = 0;       ///< of the fits made, those completed from the previous memory
   /// The fitter's memory (with reuse_fits): the next perception completes from it an object
   /// whose points did not change but that lies next to a change.
   perception::FitMemory memory;
@@ -158,6 +159,7 @@ class SceneContext {
                                   options_.reperception, &report, &previous->memory, &p.memory);
         p.kept = static_cast<int>(report.kept.size());
         p.fitted = static_cast<int>(report.refitted.size());
+        p.recompleted = static_cast<int>(report.recompleted.size());
       } else if (options_.reuse_fits) {
         p.scene = pipeline::fitWithMemory(cs, stages_, &p.memory);
         p.fitted = static_cast<int>(cs.objects.size());
@@ -411,6 +413,7 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
       step.perception_seconds = p.seconds;
       step.kept_fits = p.kept;
       step.fitted = p.fitted;
+      step.recompleted_fits = p.recompleted;
       if (!p.ok) {
         out.end = "nothing perceived (" + p.problem + ")";
         return out;

@@ -38,6 +38,7 @@ std::vector<PolicySummary> summarize(const std::vector<SceneTrial>& scenes,
         s.planning_seconds += step.planning_seconds;
         s.kept_fits += step.kept_fits;
         s.fitted += step.fitted;
+        s.recompleted_fits += step.recompleted_fits;
       }
     }
     out.push_back(s);
@@ -131,7 +132,8 @@ nlohmann::json toJson(const std::vector<PolicySummary>& summaries,
                        {"perception_ms_per_step", 1e3 * s.perception_seconds / steps},
                        {"planning_ms_per_step", 1e3 * s.planning_seconds / steps},
                        {"kept_fits", s.kept_fits},
-                       {"fitted", s.fitted}});
+                       {"fitted", s.fitted},
+                       {"recompleted_fits", s.recompleted_fits}});
   }
   j["results"] = results;
   nlohmann::json per_scene = nlohmann::json::object();
@@ -151,7 +153,8 @@ nlohmann::json toJson(const std::vector<PolicySummary>& summaries,
                          {"causes", s.causes},
                          {"reason", s.reason},
                          {"kept_fits", s.kept_fits},
-                         {"fitted", s.fitted}});
+                         {"fitted", s.fitted},
+                         {"recompleted_fits", s.recompleted_fits}});
       }
       runs[run.run.key()] = {{"done", run.task_done},
                              {"completed_no_collapse", run.completedNoCollapse()},

@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "cairn/core/primitive.h"
+#include "cairn/perception/primitive_fitter.h"
 
 namespace cairn::perception::detail {
 
 struct ObjectMemory {
+  FitterOptions options;                    // the options the fits were made with
   int point_count = 0;                      // finite points of the object
   std::string problem;                      // non-empty: the object could not be fitted
   std::vector<Eigen::Vector3d> scoring;     // the scoring points (frame C, m)
@@ -24,6 +26,9 @@ struct ObjectMemory {
   // order within an iteration.
   std::vector<Primitive> fits;
   std::vector<std::array<std::uint8_t, 3>> counts;
+
+  /// Whether the fits are those of `o` (every option but the thread count).
+  bool madeWith(const FitterOptions& o) const;
 
   std::size_t bytes() const {
     return sizeof(*this) + (scoring.capacity() + completion.capacity()) * sizeof(Eigen::Vector3d) +

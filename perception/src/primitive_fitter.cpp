@@ -318,8 +318,9 @@ ObjectRun runObject(const ObjectPoints& object, const Table& table, const Eigen:
 }
 
 // The memory of a recorded run (its raw fits move into it).
-std::shared_ptr<const detail::ObjectMemory> memoryOf(ObjectRun& run) {
+std::shared_ptr<const detail::ObjectMemory> memoryOf(ObjectRun& run, const FitterOptions& options) {
   auto m = std::make_shared<detail::ObjectMemory>();
+  m->options = options;
   m->point_count = run.point_count;
   m->problem = run.problem;
   m->scoring = run.scoring;
@@ -589,7 +590,7 @@ ProbabilisticScene fitSceneImpl(
           Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(scene.objects[i].id)));
           runs[i] = runObject(scene.objects[i], scene.table, scene.gravity, options, rng, &depth,
                               memory != nullptr);
-          if (memory) memories[i] = memoryOf(runs[i]);
+          if (memory) memories[i] = memoryOf(runs[i], options);
         }
         cost[i] = weightedCount(runs[i], options.beta);
         stage1_s[i] = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -646,14 +647,10 @@ ProbabilisticScene fitSceneWithMemory(const PointCloudScene& scene, const Fitter
                                      [&](const ObjectPoints& o) { return o.id == id; });
     throwInputErrorUnless(present, "recomplete: object " + std::to_string(id) +
                                        " is not an object of the scene");
-    std::shared_ptr<const detail::ObjectMemory> kept;
-    if (previous) {
-      const auto it = previous->objects.find(id);
-      if (it != previous->objects.end()) kept = it->second;
-    }
-    throwInputErrorUnless(kept != nullptr,
-                          "recomplete: object " + std::to_string(id) + " has no fit memory");
-    replay[id] = std::move(kept);
+    throwInputErrorUnless(previous && previous->holds(id, options),
+                          "recomplete: object " + std::to_string(id) +
+                              " has no fit memory made with these fitter options");
+    replay[id] = previous->objects.at(id);
   }
   return fitSceneImpl(scene, options, summary, {}, other_obstacles, replay, memory);
 }

@@ -195,7 +195,7 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
   std::map<int, perception::ObjectDistribution> result;
   perception::FitMemory next;
   for (const perception::ObjectPoints& o : cloud.objects) {
-    const bool remembered = previous_memory && previous_memory->contains(o.id);
+    const bool remembered = previous_memory && previous_memory->holds(o.id, options.fit);
     if (same[o.id] && !nearChange(o)) {
       result[o.id] = *fitted.at(o.id);
       r.kept.push_back(o.id);

@@ -75,6 +75,14 @@ TEST(FitMemoryTest, CompletingFromTheMemoryOfTheSameSceneGivesTheSameFit) {
                InputError);  // not an object of the scene
   EXPECT_THROW(perception::fitSceneWithMemory(cloud, stages.fit, nullptr, nullptr, {w.top}),
                InputError);  // no memory
+  // A memory holds for the options it was made with, the thread count aside.
+  perception::FitterOptions threads = stages.fit, fewer = stages.fit;
+  threads.threads = 1;
+  fewer.iterations = 200;
+  EXPECT_TRUE(memory.holds(w.near, threads));
+  EXPECT_FALSE(memory.holds(w.near, fewer));
+  EXPECT_THROW(perception::fitSceneWithMemory(cloud, fewer, nullptr, &memory, {w.near}),
+               InputError);
   perception::FitMemory partial = memory;
   partial.objects.erase(w.near);
   EXPECT_THROW(perception::fitSceneWithMemory(cloud, stages.fit, nullptr, &partial, {w.near}),

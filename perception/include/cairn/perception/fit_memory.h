@@ -20,8 +20,10 @@
 /// whose points are the same within the sensor's noise while its surroundings changed (an
 /// object next to a removal). An object whose points changed must be fitted again.
 ///
-/// The memory is not part of the probabilistic scene and is never serialized; it costs about
-/// 100-150 kB per object (ObjectMemory shares it: a kept object's memory is carried over).
+/// A memory holds for the fitter options it was made with (all but `threads`); the fits of other
+/// options are not those of the memory. The memory is not part of the probabilistic scene and
+/// is never serialized; it costs about 80-100 kB per object (copies share it: a kept object's
+/// memory is carried over).
 ///
 /// Frame: the camera frame C, metres.
 
@@ -46,8 +48,8 @@ struct ObjectMemory;  // defined by the fitter (perception/src/fit_memory.h)
 struct FitMemory {
   std::map<int, std::shared_ptr<const detail::ObjectMemory>> objects;
 
-  /// Whether `id` has a memory.
-  bool contains(int id) const { return objects.count(id) > 0; }
+  /// Whether `id` has a memory made with `options` (threads aside).
+  bool holds(int id, const FitterOptions& options) const;
   /// Bytes held by the objects' memory (approximate: the containers' payload).
   std::size_t bytes() const;
 };
@@ -55,11 +57,12 @@ struct FitMemory {
 /// fitScene (primitive_fitter.h), keeping every fitted object's memory in `*memory` (when not
 /// null), and completing each object of `recomplete` (ids of `scene`'s objects, each with a
 /// memory in `previous`) from its previous memory instead of a new RANSAC (see the file
-/// comment; its points in `scene` are not used, its memory is carried over into `*memory`).
+/// comment; its points in `scene` are not used, its memory is carried over into `*memory`);
+/// each must hold for `options` (FitMemory::holds).
 /// Objects not in `recomplete` are fitted as fitScene fits them; the results do not depend on
 /// the thread count.
 /// @throws InputError as fitScene, or when an id of `recomplete` is not an object of `scene`
-///         or has no memory in `previous` (or `previous` is null).
+///         or has no memory in `previous` made with `options` (or `previous` is null).
 ProbabilisticScene fitSceneWithMemory(const PointCloudScene& scene, const FitterOptions& options,
                                       FitMemory* memory, const FitMemory* previous = nullptr,
                                       const std::vector<int>& recomplete = {},

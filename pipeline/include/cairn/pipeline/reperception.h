@@ -88,7 +88,7 @@ perception::PointCloudScene sceneFromCloudKeepingTable(PointCloud cloud, std::st
 /// The probabilistic scene of `cloud` reusing `previous` (the fit of `previous_cloud`) where the
 /// points did not change (see the file comment); the table and gravity are the new cloud's.
 /// `previous_memory`, when given, is the fitter's memory of `previous` (objects without one
-/// are fitted again from scratch); `memory`, when given, receives the memory of the result
+/// made with options.fit are fitted again from scratch); `memory`, when given, receives the memory of the result
 /// (kept objects carry theirs over), for the next step.
 /// @throws InputError for invalid fitter or reperception options.
 perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
