@@ -152,3 +152,4 @@ cairn_add_test(dds_standing_graph_test SOURCES dds/standing_graph_conversion_tes
 cairn_add_test(dds_standing_config_test SOURCES dds/standing_config_test.cpp LIBS cairn::components LABELS unit)
 # Issue 18: the fitter's memory and re-perception completing an object from it.
 cairn_add_test(fit_memory_test SOURCES pipeline/fit_memory_test.cpp LIBS cairn::eval cairn_test_support)
+cairn_add_test(reperception_silhouette_test SOURCES pipeline/reperception_silhouette_test.cpp LIBS cairn::pipeline LABELS unit)

@@ -23,22 +23,38 @@ const Eigen::Vector3f* pointAt(const perception::ObjectPoints& o, const PixelInd
 }
 
 /// The incidence angle (rad) of the surface at point `p` of pixel `pixel`, from the points of
-/// its right and lower neighbour pixels in `o` (organized clouds `width` wide); 0 when a
-/// neighbour is missing.
+/// its right (or else left) and lower (or else upper) neighbour pixels in `o` (organized clouds
+/// `width` wide; at the object's silhouette one side is missing); 0 when both of a pair are.
 double incidence(const Eigen::Vector3f& p, std::int64_t pixel, std::int64_t width,
                  const perception::ObjectPoints& o, const PixelIndex& at) {
   if (width <= 0) return 0.0;
-  const Eigen::Vector3f* right = pointAt(o, at, pixel + 1);
+  const Eigen::Vector3f* across = pointAt(o, at, pixel + 1);
+  if (!across && pixel % width > 0) across = pointAt(o, at, pixel - 1);
   const Eigen::Vector3f* down = pointAt(o, at, pixel + width);
-  if (!right || !down) return 0.0;
-  const Eigen::Vector3d n = (*right - p).cast<double>().cross((*down - p).cast<double>());
+  if (!down) down = pointAt(o, at, pixel - width);
+  if (!across || !down) return 0.0;
+  const Eigen::Vector3d n = (*across - p).cast<double>().cross((*down - p).cast<double>());
   const double norm = n.norm() * static_cast<double>(p.norm());
   if (!(norm > 0.0)) return 0.0;
   return std::acos(std::min(1.0, std::abs(n.dot(p.cast<double>())) / norm));
 }
 
+/// Whether a pixel within `r` pixels (in both directions) of `pixel` is in `set` (ascending).
+bool within(const std::vector<std::int64_t>& set, std::int64_t pixel, std::int64_t width,
+            std::int64_t r) {
+  const std::int64_t u = pixel % width;
+  for (std::int64_t dv = -r; dv <= r; ++dv) {
+    const std::int64_t row = pixel + dv * width;
+    const auto lo = std::lower_bound(set.begin(), set.end(), row - std::min(r, u));
+    if (lo != set.end() && *lo <= row + std::min(r, width - 1 - u)) return true;
+  }
+  return false;
+}
+
 /// Nearly the same pixels, and nearly all common pixels' depths within the noise bound (the
-/// Kinect's axial noise at the surface's incidence, from the previous points' neighbours).
+/// Kinect's axial noise at the surface's incidence, from the previous points' neighbours). A
+/// pixel of one set only that lies within silhouette_pixels of the other set is the silhouette's
+/// noise, not a change.
 bool unchanged(const perception::ObjectPoints& now, const perception::ObjectPoints& before,
                std::int64_t width, const ReperceptionOptions& o) {
   PixelIndex at;  // sorted; loaders list pixels in ascending order already
@@ -60,7 +76,25 @@ bool unchanged(const perception::ObjectPoints& now, const perception::ObjectPoin
     agree += std::abs(z1 - z0) <= bound ? 1 : 0;
   }
   const std::size_t all = now.points.size() + before.points.size() - common;
-  return all > 0 && static_cast<double>(common) >= o.min_pixel_overlap * static_cast<double>(all) &&
+  std::size_t same = common;  // common pixels and the silhouette's noise
+  if (o.silhouette_pixels > 0 && width > 0 && common < all) {
+    std::vector<std::int64_t> now_px = now.pixel, before_px;
+    std::sort(now_px.begin(), now_px.end());
+    before_px.reserve(at.size());
+    for (const auto& [px, i] : at) before_px.push_back(px);
+    const auto noise = [&](const std::vector<std::int64_t>& mine,
+                           const std::vector<std::int64_t>& other) {
+      for (std::int64_t px : mine) {
+        if (px < 0) continue;
+        if (!std::binary_search(other.begin(), other.end(), px) &&
+            within(other, px, width, o.silhouette_pixels))
+          ++same;
+      }
+    };
+    noise(now_px, before_px);
+    noise(before_px, now_px);
+  }
+  return all > 0 && static_cast<double>(same) >= o.min_pixel_overlap * static_cast<double>(all) &&
          static_cast<double>(agree) >= o.min_depth_agreement * static_cast<double>(common);
 }
 
@@ -78,6 +112,10 @@ bool ReperceptionOptions::isValid(std::string* why) const {
   }
   if (!(neighbour_distance >= 0.0) || !std::isfinite(neighbour_distance)) {
     if (why) *why = "neighbour_distance must be >= 0 and finite";
+    return false;
+  }
+  if (silhouette_pixels < 0 || silhouette_pixels > 16) {
+    if (why) *why = "silhouette_pixels must be in [0, 16]";
     return false;
   }
   if (!(quantization_k >= 0.0) || !std::isfinite(quantization_k)) {

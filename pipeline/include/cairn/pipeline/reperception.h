@@ -42,7 +42,11 @@ namespace cairn::pipeline {
 struct ReperceptionOptions {
   double noise_sigmas = 4.0;          ///< > 0
   double quantization_k = 2.85e-3;    ///< 1/m, >= 0 (the Kinect's inverse-depth step)
-  double min_pixel_overlap = 0.98;    ///< in (0, 1]: |common pixels| / |union|
+  double min_pixel_overlap = 0.98;    ///< in (0, 1]: |common pixels| / |union| (see below)
+  /// px, in [0, 16]: a pixel of one step only that lies within this many pixels (in both image
+  /// directions) of the other step's pixels of the object counts as common: the sensor's noise
+  /// at the silhouette (mixed and flipped edge pixels), not a change. 0: only common pixels.
+  int silhouette_pixels = 1;
   double min_depth_agreement = 0.99;  ///< in (0, 1]: common pixels within the bound
   /// m, >= 0: an object is also fitted again when, in the image, a changed pixel (of an object
   /// that changed or is gone) lies within this distance of its pixels (at its depth): its
