@@ -2,16 +2,20 @@
 // scene is rendered (Kinect noise), its top object removed in Bullet, and the new cloud
 // perceived and planned (a) fresh: split the cloud and fit the table, fit every object, graph,
 // plan; (b) re-perceived: split the cloud keeping the previous table (sceneFromCloudKeepingTable),
-// keep the fits of the objects whose points did not change (refit), graph, plan. Per posterior
-// (argument 0: prob, the paper's and the trials' default; 1: prob-rest), printed: the medians
-// of both steps' stage times over the iterations, the ratio of the steps (goal: (b) <= 40 % of
-// (a)) and of the steps without the load, the objects kept, the standing posterior's repair
-// analyses, and the largest difference of an edge probability between the two graphs, next to
-// the one between two fresh perceptions of the same world under different sensor noise (Monte
-// Carlo error at m = 200: ~0.035 per edge), and the share of a fresh fit's work spent on the
-// objects that re-perception fits again (the floor of its fit). BM_SameResults: the same
-// comparison on a small scene that is stable under noise (the test ReperceptionTest's stack),
-// where the two must agree.
+// keep the fits of the objects whose points did not change and complete those next to a change
+// from the fitter's memory of the previous step (refit with the FitMemory of the first fit),
+// graph, plan. Per posterior (argument 0: prob, the paper's; 1: prob-rest, the trials'
+// default), printed: the medians of both steps' stage times over the iterations, the ratio of
+// the steps (goal: (b) <= 40 % of (a)) and of the steps without the load, the objects kept and
+// completed from memory, the memory's size, the standing posterior's repair analyses, the share
+// of a fresh fit's work spent on the objects that re-perception fits again and on those of them
+// it fits from scratch (the floor of its fit); and, for the same results, the largest
+// difference of an edge probability between the two graphs next to the largest between the
+// fresh perception and 8 of the same world under other sensor noise (Monte Carlo error at
+// m = 200: ~0.035 per edge), and the edges of the re-perceived graph whose probability lies
+// outside the range of those 8 by more than 0.05 (about 1.5 standard errors at p = 0.2).
+// BM_SameResults: the same on a small scene that is stable under noise (the test
+// ReperceptionTest's stack), where the two must agree.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -46,7 +50,8 @@ double median(std::vector<double> v) {
 
 // A world before and after a removal, seen by one camera.
 struct Fixture {
-  cairn::PointCloud before, after, after_other_noise;  // rendered clouds (Kinect noise)
+  cairn::PointCloud before, after;  // rendered clouds (Kinect noise)
+  std::vector<cairn::PointCloud> other_noise;  // `after` under 8 other noise draws
   cairn::perception::PointCloudScene before_scene;
   cairn::perception::ProbabilisticScene fitted_before;  // per posterior: the same fit
   cairn::perception::FitMemory memory_before;            // the fitter's memory of it
@@ -66,10 +71,13 @@ Fixture render(const cairn::Scene& world, int removed, const Eigen::Isometry3d& 
   const cairn::eval::StepOutcome step = cairn::eval::executeStep(world, {{}, removed, {}, {}},
                                                                  physics);
   const cairn::synthetic::CameraIntrinsics intrinsics;
-  cairn::Rng r0(1), r1(2), r2(3);
+  cairn::Rng r0(1), r1(2);
   x.before = cairn::synthetic::renderScene(world, X_WC, intrinsics, {}, r0);
   x.after = cairn::synthetic::renderScene(step.after, X_WC, intrinsics, {}, r1);
-  x.after_other_noise = cairn::synthetic::renderScene(step.after, X_WC, intrinsics, {}, r2);
+  for (std::uint64_t k = 0; k < 8; ++k) {
+    cairn::Rng r(100 + k);
+    x.other_noise.push_back(cairn::synthetic::renderScene(step.after, X_WC, intrinsics, {}, r));
+  }
   const auto s = stages(false);
   x.before_scene = cairn::pipeline::sceneFromCloud(x.before, "before", s);
   x.fitted_before = cairn::pipeline::fitWithMemory(x.before_scene, s, &x.memory_before);
@@ -108,6 +116,28 @@ const Fixture& stack() {
   return f;
 }
 
+// The edges of `g` whose probability lies outside [min, max] of `others` by more than `margin`.
+double outsideRange(const cairn::reasoning::SupportGraph& g,
+                    const std::vector<cairn::reasoning::SupportGraph>& others, double margin) {
+  std::vector<std::pair<int, int>> edges;
+  for (const auto& e : g.edges) edges.emplace_back(e.supporter, e.supported);
+  for (const auto& o : others)
+    for (const auto& e : o.edges) edges.emplace_back(e.supporter, e.supported);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  int outside = 0;
+  for (const auto& [a, b] : edges) {
+    double lo = 1.0, hi = 0.0;
+    for (const auto& o : others) {
+      lo = std::min(lo, o.probability(a, b));
+      hi = std::max(hi, o.probability(a, b));
+    }
+    const double p = g.probability(a, b);
+    outside += p < lo - margin || p > hi + margin ? 1 : 0;
+  }
+  return outside;
+}
+
 double largestDifference(const cairn::reasoning::SupportGraph& a,
                          const cairn::reasoning::SupportGraph& b) {
   double d = 0.0;
@@ -122,6 +152,7 @@ double largestDifference(const cairn::reasoning::SupportGraph& a,
 void measure(benchmark::State& state, const Fixture& f, bool standing) {
   const cairn::pipeline::PipelineOptions s = stages(standing);
   std::vector<double> f_load, f_fit, f_rest, r_load, r_fit, r_rest;
+  cairn::reasoning::SupportGraph g_reuse_last;
   double diff = 0, kept = 0, recompleted = 0, memory_kb = 0, table_kept = 0, objects = 0, f_repairs = 0, r_repairs = 0;
   for (auto _ : state) {
     cairn::PointCloud cloud = f.after;
@@ -162,6 +193,7 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
     table_kept = kept_table ? 1.0 : 0.0;
     objects = static_cast<double>(scene.objects.size());
     diff = largestDifference(g_fresh, g_reuse);
+    g_reuse_last = g_reuse;
     f_repairs = g_fresh.repair_analyses;
     r_repairs = g_reuse.repair_analyses;
   }
@@ -214,10 +246,17 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
   state.counters["refitted_share_of_fit_work"] = all_s > 0 ? refit_s / all_s : 0.0;
   // For scale: the same world seen with other sensor noise, perceived fresh.
   const cairn::reasoning::SupportGraph g_fresh = cairn::pipeline::graph(fresh, s);
-  const cairn::reasoning::SupportGraph g_noise = cairn::pipeline::graph(
-      cairn::pipeline::fit(cairn::pipeline::sceneFromCloud(f.after_other_noise, "after", s), s), s);
-  state.counters["noise_max_edge_dp"] = largestDifference(g_fresh, g_noise);
-  if (standing) state.counters["noise_repairs"] = g_noise.repair_analyses;
+  std::vector<cairn::reasoning::SupportGraph> g_noise;
+  for (const cairn::PointCloud& c : f.other_noise) {
+    g_noise.push_back(cairn::pipeline::graph(
+        cairn::pipeline::fit(cairn::pipeline::sceneFromCloud(c, "after", s), s), s));
+  }
+  double noise_dp = 0.0;  // the fresh perception against the 8 under other noise
+  for (const cairn::reasoning::SupportGraph& g : g_noise)
+    noise_dp = std::max(noise_dp, largestDifference(g_fresh, g));
+  state.counters["noise_max_edge_dp"] = noise_dp;
+  state.counters["edges_outside_noise_range"] = outsideRange(g_reuse_last, g_noise, 0.05);
+  if (standing) state.counters["noise_repairs"] = g_noise.front().repair_analyses;
 }
 
 void BM_StepPerception(benchmark::State& state) {
