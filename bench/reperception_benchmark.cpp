@@ -50,11 +50,11 @@ double median(std::vector<double> v) {
 
 // A world before and after a removal, seen by one camera.
 struct Fixture {
-  cairn::PointCloud before, after;  // rendered clouds (Kinect noise)
+  cairn::PointCloud before, after;             // rendered clouds (Kinect noise)
   std::vector<cairn::PointCloud> other_noise;  // `after` under 8 other noise draws
   cairn::perception::PointCloudScene before_scene;
   cairn::perception::ProbabilisticScene fitted_before;  // per posterior: the same fit
-  cairn::perception::FitMemory memory_before;            // the fitter's memory of it
+  cairn::perception::FitMemory memory_before;           // the fitter's memory of it
 };
 
 cairn::pipeline::PipelineOptions stages(bool standing) {
@@ -68,8 +68,8 @@ cairn::pipeline::PipelineOptions stages(bool standing) {
 Fixture render(const cairn::Scene& world, int removed, const Eigen::Isometry3d& X_WC,
                const cairn::synthetic::PhysicsOptions& physics) {
   Fixture x;
-  const cairn::eval::StepOutcome step = cairn::eval::executeStep(world, {{}, removed, {}, {}},
-                                                                 physics);
+  const cairn::eval::StepOutcome step =
+      cairn::eval::executeStep(world, {{}, removed, {}, {}}, physics);
   const cairn::synthetic::CameraIntrinsics intrinsics;
   cairn::Rng r0(1), r1(2);
   x.before = cairn::synthetic::renderScene(world, X_WC, intrinsics, {}, r0);
@@ -108,10 +108,10 @@ const Fixture& stack() {
     const int top = b.addBoxOn(bottom, {0.08, 0.08, 0.05});
     b.addBoxOnTable({0.08, 0.10, 0.12}, 0.14, 0.02);
     const cairn::Scene world = cairn::synthetic::settle(b.scene(), {});
-    return render(world, top,
-                  cairn::synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.6),
-                                           Eigen::Vector3d(0.0, 0.0, 0.05)),
-                  {});
+    return render(
+        world, top,
+        cairn::synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.6), Eigen::Vector3d(0.0, 0.0, 0.05)),
+        {});
   }();
   return f;
 }
@@ -153,7 +153,8 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
   const cairn::pipeline::PipelineOptions s = stages(standing);
   std::vector<double> f_load, f_fit, f_rest, r_load, r_fit, r_rest;
   cairn::reasoning::SupportGraph g_reuse_last;
-  double diff = 0, kept = 0, recompleted = 0, memory_kb = 0, table_kept = 0, objects = 0, f_repairs = 0, r_repairs = 0;
+  double diff = 0, kept = 0, recompleted = 0, memory_kb = 0, table_kept = 0, objects = 0,
+         f_repairs = 0, r_repairs = 0;
   for (auto _ : state) {
     cairn::PointCloud cloud = f.after;
     auto t0 = Clock::now();
@@ -259,9 +260,7 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
   if (standing) state.counters["noise_repairs"] = g_noise.front().repair_analyses;
 }
 
-void BM_StepPerception(benchmark::State& state) {
-  measure(state, clutter(), state.range(0) != 0);
-}
+void BM_StepPerception(benchmark::State& state) { measure(state, clutter(), state.range(0) != 0); }
 BENCHMARK(BM_StepPerception)
     ->ArgName("prob_rest")
     ->Arg(0)

@@ -49,10 +49,10 @@ struct Perception {
   perception::PointCloudScene objects;
   int kept = 0, fitted = 0;  ///< fits kept from the previous perception, fits made
   int recompleted = 0;       ///< of the fits made, those completed from the previous memory
+  int id = 0;                ///< unique within the scene (a key of the next perception)
   /// The fitter's memory (with reuse_fits): the next perception completes from it an object
   /// whose points did not change but that lies next to a change.
   perception::FitMemory memory;
-  int id = 0;                ///< unique within the scene (a key of the next perception)
 
   int perceivedId(int true_id) const {
     for (const auto& [p, t] : to_true) {

@@ -13,11 +13,10 @@ bool ObjectMemory::madeWith(const FitterOptions& o) const {
          m.completion_points == o.completion_points && m.sample_pool == o.sample_pool &&
          m.normal_radius == o.normal_radius && m.normal_neighbors == o.normal_neighbors &&
          m.min_points == o.min_points && m.max_redraws == o.max_redraws &&
-         m.min_radius == o.min_radius && m.max_radius == o.max_radius &&
-         m.min_size == o.min_size && m.table_snap_distance == o.table_snap_distance &&
-         m.max_hidden_extension == o.max_hidden_extension &&
-         m.extension_step == o.extension_step && m.free_space_margin == o.free_space_margin &&
-         m.seed == o.seed;
+         m.min_radius == o.min_radius && m.max_radius == o.max_radius && m.min_size == o.min_size &&
+         m.table_snap_distance == o.table_snap_distance &&
+         m.max_hidden_extension == o.max_hidden_extension && m.extension_step == o.extension_step &&
+         m.free_space_margin == o.free_space_margin && m.seed == o.seed;
 }
 
 }  // namespace detail

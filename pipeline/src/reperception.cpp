@@ -261,8 +261,7 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
     std::string why_fit;
     if (!options.fit.isValid(&why_fit)) throw InputError("fitter options: " + why_fit);
     out = perception::fitSceneWithMemory(todo, options.fit, memory ? &next : nullptr,
-                                         previous_memory, r.recompleted,
-                                         kept_volumes);
+                                         previous_memory, r.recompleted, kept_volumes);
   }
   r.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (perception::ObjectDistribution& o : out.objects) result[o.id] = std::move(o);
@@ -279,11 +278,7 @@ perception::ProbabilisticScene fitWithMemory(const perception::PointCloudScene& 
                                              perception::FitSummary* summary) {
   std::string why;
   if (!options.fit.isValid(&why)) throw InputError("fitter options: " + why);
-  perception::FitMemory m;
-  perception::ProbabilisticScene out =
-      perception::fitSceneWithMemory(cloud, options.fit, &m, nullptr, {}, {}, summary);
-  if (memory) *memory = std::move(m);
-  return out;
+  return perception::fitSceneWithMemory(cloud, options.fit, memory, nullptr, {}, {}, summary);
 }
 
 }  // namespace cairn::pipeline

@@ -68,9 +68,10 @@ TEST(FitMemoryTest, CompletingFromTheMemoryOfTheSameSceneGivesTheSameFit) {
   for (int id : all) EXPECT_EQ(again.objects.at(id), memory.objects.at(id));  // carried over
   // Bad input: an id that is not an object of the scene, an object without memory.
   perception::PointCloudScene other = cloud;
-  other.objects.erase(std::remove_if(other.objects.begin(), other.objects.end(),
-                                     [&](const perception::ObjectPoints& o) { return o.id == w.top; }),
-                      other.objects.end());
+  other.objects.erase(
+      std::remove_if(other.objects.begin(), other.objects.end(),
+                     [&](const perception::ObjectPoints& o) { return o.id == w.top; }),
+      other.objects.end());
   EXPECT_THROW(perception::fitSceneWithMemory(other, stages.fit, nullptr, &memory, {w.top}),
                InputError);  // not an object of the scene
   EXPECT_THROW(perception::fitSceneWithMemory(cloud, stages.fit, nullptr, nullptr, {w.top}),
@@ -100,8 +101,7 @@ TEST(FitMemoryTest, ReperceptionCompletesTheNeighbourAndGivesTheGraphOfAFreshPer
   const perception::PointCloudScene before_cloud = cloudOf(w.scene, 1, stages);
   const perception::PointCloudScene after_cloud = cloudOf(after, 2, stages);
   perception::FitMemory memory;
-  const perception::ProbabilisticScene fitted_before =
-      fitWithMemory(before_cloud, stages, &memory);
+  const perception::ProbabilisticScene fitted_before = fitWithMemory(before_cloud, stages, &memory);
   ReperceptionReport report;
   perception::FitMemory next;
   const perception::ProbabilisticScene reused =
@@ -110,8 +110,8 @@ TEST(FitMemoryTest, ReperceptionCompletesTheNeighbourAndGivesTheGraphOfAFreshPer
   EXPECT_EQ(report.refitted, (std::vector<int>{w.bottom, w.near}));
   EXPECT_EQ(report.recompleted, std::vector<int>{w.near});
   EXPECT_EQ(next.objects.size(), 3u);
-  EXPECT_EQ(next.objects.at(w.apart), memory.objects.at(w.apart));  // kept, carried over
-  EXPECT_EQ(next.objects.at(w.near), memory.objects.at(w.near));    // completed from it
+  EXPECT_EQ(next.objects.at(w.apart), memory.objects.at(w.apart));    // kept, carried over
+  EXPECT_EQ(next.objects.at(w.near), memory.objects.at(w.near));      // completed from it
   EXPECT_NE(next.objects.at(w.bottom), memory.objects.at(w.bottom));  // fitted from scratch
   // Without the memory the neighbour is fitted from scratch: the same objects, another result.
   ReperceptionReport scratch;

@@ -69,8 +69,8 @@ TEST(ReperceptionSilhouetteTest, BorderNoiseIsNotAChangeButAnUncoveredStripIs) {
   // 24 border pixels of the square lost and 24 gained just outside it (5 % of the union).
   std::set<std::pair<int, int>> noisy = before;
   for (int k = 0; k < 24; ++k) {
-    noisy.erase({300 + k, 200});    // top row
-    noisy.insert({300 + k, 230});   // a pixel below the bottom row
+    noisy.erase({300 + k, 200});   // top row
+    noisy.insert({300 + k, 230});  // a pixel below the bottom row
   }
   EXPECT_TRUE(kept(before, before, 1));
   EXPECT_TRUE(kept(before, noisy, 1));

@@ -102,7 +102,8 @@ struct TrialStep {
   double perception_seconds = 0.0;  ///< load + fit (or re-perception) of this step's cloud
   int kept_fits = 0;                ///< objects whose previous fit was kept (re-perception)
   int fitted = 0;                   ///< objects fitted in this step
-  int recompleted_fits = 0;  ///< of them, completed from the fitter's memory (re-perception)
+  /// Of the objects fitted, those completed from the fitter's memory (re-perception).
+  int recompleted_fits = 0;
   double planning_seconds = 0.0;    ///< graph + plan (oracle: true graph by removal + plan)
   bool collapse() const { return !disturbed.empty(); }
 };

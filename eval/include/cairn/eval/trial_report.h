@@ -43,7 +43,8 @@ struct PolicySummary {
   double planning_seconds = 0.0;
   int kept_fits = 0;  ///< summed over steps: fits kept by re-perception
   int fitted = 0;     ///< summed over steps: objects fitted
-  int recompleted_fits = 0;  ///< summed over steps: of them, completed from the fitter's memory
+  /// Summed over steps: of the objects fitted, those completed from the fitter's memory.
+  int recompleted_fits = 0;
   double completedPercent() const;
   double collapsesPer100Removals() const;
 };

@@ -16,7 +16,8 @@
 /// part against the new scene: table contact against the new depth image and table, the scores
 /// on the kept scoring points, the winners, P(type), the Boltzmann weights and the hidden extents
 /// against the new depth image and obstacles. Its result is exactly a fresh fit (the same seed)
-/// of the points the memory was made from, fitted into the new scene; it is valid for an object
+/// of the points the memory was made from, fitted into the new scene (with the gravity the
+/// memory was made with, which orients its boxes); it is valid for an object
 /// whose points are the same within the sensor's noise while its surroundings changed (an
 /// object next to a removal). An object whose points changed must be fitted again.
 ///
