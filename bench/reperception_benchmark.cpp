@@ -2,16 +2,20 @@
 // scene is rendered (Kinect noise), its top object removed in Bullet, and the new cloud
 // perceived and planned (a) fresh: split the cloud and fit the table, fit every object, graph,
 // plan; (b) re-perceived: split the cloud keeping the previous table (sceneFromCloudKeepingTable),
-// keep the fits of the objects whose points did not change (refit), graph, plan. Per posterior
-// (argument 0: prob, the paper's and the trials' default; 1: prob-rest), printed: the medians
-// of both steps' stage times over the iterations, the ratio of the steps (goal: (b) <= 40 % of
-// (a)) and of the steps without the load, the objects kept, the standing posterior's repair
-// analyses, and the largest difference of an edge probability between the two graphs, next to
-// the one between two fresh perceptions of the same world under different sensor noise (Monte
-// Carlo error at m = 200: ~0.035 per edge), and the share of a fresh fit's work spent on the
-// objects that re-perception fits again (the floor of its fit). BM_SameResults: the same
-// comparison on a small scene that is stable under noise (the test ReperceptionTest's stack),
-// where the two must agree.
+// keep the fits of the objects whose points did not change and complete those next to a change
+// from the fitter's memory of the previous step (refit with the FitMemory of the first fit),
+// graph, plan. Per posterior (argument 0: prob, the paper's; 1: prob-rest, the trials'
+// default), printed: the medians of both steps' stage times over the iterations, the ratio of
+// the steps (goal: (b) <= 40 % of (a)) and of the steps without the load, the objects kept and
+// completed from memory, the memory's size, the standing posterior's repair analyses, the share
+// of a fresh fit's work spent on the objects that re-perception fits again and on those of them
+// it fits from scratch (the floor of its fit); and, for the same results, the largest
+// difference of an edge probability between the two graphs next to the largest between the
+// fresh perception and 8 of the same world under other sensor noise (Monte Carlo error at
+// m = 200: ~0.035 per edge), and the edges of the re-perceived graph whose probability lies
+// outside the range of those 8 by more than 0.05 (about 1.5 standard errors at p = 0.2).
+// BM_SameResults: the same on a small scene that is stable under noise (the test
+// ReperceptionTest's stack), where the two must agree.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -46,9 +50,11 @@ double median(std::vector<double> v) {
 
 // A world before and after a removal, seen by one camera.
 struct Fixture {
-  cairn::PointCloud before, after, after_other_noise;  // rendered clouds (Kinect noise)
+  cairn::PointCloud before, after;             // rendered clouds (Kinect noise)
+  std::vector<cairn::PointCloud> other_noise;  // `after` under 8 other noise draws
   cairn::perception::PointCloudScene before_scene;
   cairn::perception::ProbabilisticScene fitted_before;  // per posterior: the same fit
+  cairn::perception::FitMemory memory_before;           // the fitter's memory of it
 };
 
 cairn::pipeline::PipelineOptions stages(bool standing) {
@@ -62,16 +68,19 @@ cairn::pipeline::PipelineOptions stages(bool standing) {
 Fixture render(const cairn::Scene& world, int removed, const Eigen::Isometry3d& X_WC,
                const cairn::synthetic::PhysicsOptions& physics) {
   Fixture x;
-  const cairn::eval::StepOutcome step = cairn::eval::executeStep(world, {{}, removed, {}, {}},
-                                                                 physics);
+  const cairn::eval::StepOutcome step =
+      cairn::eval::executeStep(world, {{}, removed, {}, {}}, physics);
   const cairn::synthetic::CameraIntrinsics intrinsics;
-  cairn::Rng r0(1), r1(2), r2(3);
+  cairn::Rng r0(1), r1(2);
   x.before = cairn::synthetic::renderScene(world, X_WC, intrinsics, {}, r0);
   x.after = cairn::synthetic::renderScene(step.after, X_WC, intrinsics, {}, r1);
-  x.after_other_noise = cairn::synthetic::renderScene(step.after, X_WC, intrinsics, {}, r2);
+  for (std::uint64_t k = 0; k < 8; ++k) {
+    cairn::Rng r(100 + k);
+    x.other_noise.push_back(cairn::synthetic::renderScene(step.after, X_WC, intrinsics, {}, r));
+  }
   const auto s = stages(false);
   x.before_scene = cairn::pipeline::sceneFromCloud(x.before, "before", s);
-  x.fitted_before = cairn::pipeline::fit(x.before_scene, s);
+  x.fitted_before = cairn::pipeline::fitWithMemory(x.before_scene, s, &x.memory_before);
   return x;
 }
 
@@ -99,12 +108,34 @@ const Fixture& stack() {
     const int top = b.addBoxOn(bottom, {0.08, 0.08, 0.05});
     b.addBoxOnTable({0.08, 0.10, 0.12}, 0.14, 0.02);
     const cairn::Scene world = cairn::synthetic::settle(b.scene(), {});
-    return render(world, top,
-                  cairn::synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.6),
-                                           Eigen::Vector3d(0.0, 0.0, 0.05)),
-                  {});
+    return render(
+        world, top,
+        cairn::synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.6), Eigen::Vector3d(0.0, 0.0, 0.05)),
+        {});
   }();
   return f;
+}
+
+// The edges of `g` whose probability lies outside [min, max] of `others` by more than `margin`.
+double outsideRange(const cairn::reasoning::SupportGraph& g,
+                    const std::vector<cairn::reasoning::SupportGraph>& others, double margin) {
+  std::vector<std::pair<int, int>> edges;
+  for (const auto& e : g.edges) edges.emplace_back(e.supporter, e.supported);
+  for (const auto& o : others)
+    for (const auto& e : o.edges) edges.emplace_back(e.supporter, e.supported);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  int outside = 0;
+  for (const auto& [a, b] : edges) {
+    double lo = 1.0, hi = 0.0;
+    for (const auto& o : others) {
+      lo = std::min(lo, o.probability(a, b));
+      hi = std::max(hi, o.probability(a, b));
+    }
+    const double p = g.probability(a, b);
+    outside += p < lo - margin || p > hi + margin ? 1 : 0;
+  }
+  return outside;
 }
 
 double largestDifference(const cairn::reasoning::SupportGraph& a,
@@ -121,7 +152,9 @@ double largestDifference(const cairn::reasoning::SupportGraph& a,
 void measure(benchmark::State& state, const Fixture& f, bool standing) {
   const cairn::pipeline::PipelineOptions s = stages(standing);
   std::vector<double> f_load, f_fit, f_rest, r_load, r_fit, r_rest;
-  double diff = 0, kept = 0, table_kept = 0, objects = 0, f_repairs = 0, r_repairs = 0;
+  cairn::reasoning::SupportGraph g_reuse_last;
+  double diff = 0, kept = 0, recompleted = 0, memory_kb = 0, table_kept = 0, objects = 0,
+         f_repairs = 0, r_repairs = 0;
   for (auto _ : state) {
     cairn::PointCloud cloud = f.after;
     auto t0 = Clock::now();
@@ -145,8 +178,9 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
     r_load.push_back(ms(t0));
     t0 = Clock::now();
     cairn::pipeline::ReperceptionReport report;
-    const cairn::perception::ProbabilisticScene reused =
-        cairn::pipeline::refit(scene, f.before_scene, f.fitted_before, s, {}, &report);
+    cairn::perception::FitMemory memory;  // kept for the next step, as the trials keep it
+    const cairn::perception::ProbabilisticScene reused = cairn::pipeline::refit(
+        scene, f.before_scene, f.fitted_before, s, {}, &report, &f.memory_before, &memory);
     r_fit.push_back(ms(t0));
     t0 = Clock::now();
     const cairn::reasoning::SupportGraph g_reuse = cairn::pipeline::graph(reused, s);
@@ -155,9 +189,12 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
     r_rest.push_back(ms(t0));
 
     kept = static_cast<double>(report.kept.size());
+    recompleted = static_cast<double>(report.recompleted.size());
+    memory_kb = static_cast<double>(memory.bytes()) / 1024.0;
     table_kept = kept_table ? 1.0 : 0.0;
     objects = static_cast<double>(scene.objects.size());
     diff = largestDifference(g_fresh, g_reuse);
+    g_reuse_last = g_reuse;
     f_repairs = g_fresh.repair_analyses;
     r_repairs = g_reuse.repair_analyses;
   }
@@ -167,6 +204,8 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
   const double reuse_no_load = median(r_fit) + median(r_rest);
   state.counters["objects"] = objects;
   state.counters["kept"] = kept;
+  state.counters["recompleted"] = recompleted;
+  state.counters["memory_kB"] = memory_kb;
   state.counters["table_kept"] = table_kept;
   state.counters["fresh_load_ms"] = median(f_load);
   state.counters["fresh_fit_ms"] = median(f_fit);
@@ -185,32 +224,43 @@ void measure(benchmark::State& state, const Fixture& f, bool standing) {
   }
   state.counters["max_edge_dp"] = diff;
   // The floor of the refit: the share of a fresh fit's work (CPU time summed over the objects)
-  // that went to the objects re-perception fits again.
+  // that went to the objects re-perception fits again, and to those of them it fits from
+  // scratch (not completed from the memory).
   cairn::perception::FitSummary summary;
   const cairn::perception::PointCloudScene fresh_scene =
       cairn::pipeline::sceneFromCloud(f.after, "after", s);
   const cairn::perception::ProbabilisticScene fresh =
       cairn::pipeline::fit(fresh_scene, s, &summary);
   cairn::pipeline::ReperceptionReport report;
-  cairn::pipeline::refit(fresh_scene, f.before_scene, f.fitted_before, s, {}, &report);
-  double all_s = 0.0, refit_s = 0.0;
+  cairn::pipeline::refit(fresh_scene, f.before_scene, f.fitted_before, s, {}, &report,
+                         &f.memory_before);
+  double all_s = 0.0, refit_s = 0.0, scratch_s = 0.0;
   for (const cairn::perception::ObjectFitSummary& o : summary.objects) {
     all_s += o.seconds;
-    if (std::binary_search(report.refitted.begin(), report.refitted.end(), o.id))
+    if (std::binary_search(report.refitted.begin(), report.refitted.end(), o.id)) {
       refit_s += o.seconds;
+      if (!std::binary_search(report.recompleted.begin(), report.recompleted.end(), o.id))
+        scratch_s += o.seconds;
+    }
   }
+  state.counters["scratch_share_of_fit_work"] = all_s > 0 ? scratch_s / all_s : 0.0;
   state.counters["refitted_share_of_fit_work"] = all_s > 0 ? refit_s / all_s : 0.0;
   // For scale: the same world seen with other sensor noise, perceived fresh.
   const cairn::reasoning::SupportGraph g_fresh = cairn::pipeline::graph(fresh, s);
-  const cairn::reasoning::SupportGraph g_noise = cairn::pipeline::graph(
-      cairn::pipeline::fit(cairn::pipeline::sceneFromCloud(f.after_other_noise, "after", s), s), s);
-  state.counters["noise_max_edge_dp"] = largestDifference(g_fresh, g_noise);
-  if (standing) state.counters["noise_repairs"] = g_noise.repair_analyses;
+  std::vector<cairn::reasoning::SupportGraph> g_noise;
+  for (const cairn::PointCloud& c : f.other_noise) {
+    g_noise.push_back(cairn::pipeline::graph(
+        cairn::pipeline::fit(cairn::pipeline::sceneFromCloud(c, "after", s), s), s));
+  }
+  double noise_dp = 0.0;  // the fresh perception against the 8 under other noise
+  for (const cairn::reasoning::SupportGraph& g : g_noise)
+    noise_dp = std::max(noise_dp, largestDifference(g_fresh, g));
+  state.counters["noise_max_edge_dp"] = noise_dp;
+  state.counters["edges_outside_noise_range"] = outsideRange(g_reuse_last, g_noise, 0.05);
+  if (standing) state.counters["noise_repairs"] = g_noise.front().repair_analyses;
 }
 
-void BM_StepPerception(benchmark::State& state) {
-  measure(state, clutter(), state.range(0) != 0);
-}
+void BM_StepPerception(benchmark::State& state) { measure(state, clutter(), state.range(0) != 0); }
 BENCHMARK(BM_StepPerception)
     ->ArgName("prob_rest")
     ->Arg(0)

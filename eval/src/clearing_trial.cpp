@@ -48,7 +48,11 @@ struct Perception {
   /// The objects' points (no raw cloud, no table points): what re-perception compares with.
   perception::PointCloudScene objects;
   int kept = 0, fitted = 0;  ///< fits kept from the previous perception, fits made
+  int recompleted = 0;       ///< of the fits made, those completed from the previous memory
   int id = 0;                ///< unique within the scene (a key of the next perception)
+  /// The fitter's memory (with reuse_fits): the next perception completes from it an object
+  /// whose points did not change but that lies next to a change.
+  perception::FitMemory memory;
 
   int perceivedId(int true_id) const {
     for (const auto& [p, t] : to_true) {
@@ -152,9 +156,13 @@ class SceneContext {
       if (previous) {
         pipeline::ReperceptionReport report;
         p.scene = pipeline::refit(cs, previous->objects, previous->scene, stages_,
-                                  options_.reperception, &report);
+                                  options_.reperception, &report, &previous->memory, &p.memory);
         p.kept = static_cast<int>(report.kept.size());
         p.fitted = static_cast<int>(report.refitted.size());
+        p.recompleted = static_cast<int>(report.recompleted.size());
+      } else if (options_.reuse_fits) {
+        p.scene = pipeline::fitWithMemory(cs, stages_, &p.memory);
+        p.fitted = static_cast<int>(cs.objects.size());
       } else {
         p.scene = pipeline::fit(cs, stages_);
         p.fitted = static_cast<int>(cs.objects.size());
@@ -405,6 +413,7 @@ SceneRun runPolicy(SceneContext& ctx, const TrialScene& scene, const PolicyRun& 
       step.perception_seconds = p.seconds;
       step.kept_fits = p.kept;
       step.fitted = p.fitted;
+      step.recompleted_fits = p.recompleted;
       if (!p.ok) {
         out.end = "nothing perceived (" + p.problem + ")";
         return out;

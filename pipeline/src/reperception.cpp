@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <unordered_map>
 
 #include "cairn/core/error.h"
 #include "cairn/perception/depth_image.h"
@@ -13,44 +12,89 @@
 namespace cairn::pipeline {
 namespace {
 
+/// An object's points by pixel: (pixel, point index) in ascending pixel order.
+using PixelIndex = std::vector<std::pair<std::int64_t, std::size_t>>;
+
+/// The point of `pixel` in `o` (indexed by `at`), or null.
+const Eigen::Vector3f* pointAt(const perception::ObjectPoints& o, const PixelIndex& at,
+                               std::int64_t pixel) {
+  const auto it = std::lower_bound(at.begin(), at.end(), std::make_pair(pixel, std::size_t{0}));
+  return it != at.end() && it->first == pixel ? &o.points[it->second] : nullptr;
+}
+
 /// The incidence angle (rad) of the surface at point `p` of pixel `pixel`, from the points of
-/// its right and lower neighbour pixels in `at` (organized clouds `width` wide); 0 when a
-/// neighbour is missing.
+/// its right (or else left) and lower (or else upper) neighbour pixels in `o` (organized clouds
+/// `width` wide; at the object's silhouette one side is missing); 0 when both of a pair are.
 double incidence(const Eigen::Vector3f& p, std::int64_t pixel, std::int64_t width,
-                 const std::unordered_map<std::int64_t, Eigen::Vector3f>& at) {
+                 const perception::ObjectPoints& o, const PixelIndex& at) {
   if (width <= 0) return 0.0;
-  const auto right = at.find(pixel + 1), down = at.find(pixel + width);
-  if (right == at.end() || down == at.end()) return 0.0;
-  const Eigen::Vector3d n =
-      (right->second - p).cast<double>().cross((down->second - p).cast<double>());
+  const Eigen::Vector3f* across = pointAt(o, at, pixel + 1);
+  if (!across && pixel % width > 0) across = pointAt(o, at, pixel - 1);
+  const Eigen::Vector3f* down = pointAt(o, at, pixel + width);
+  if (!down) down = pointAt(o, at, pixel - width);
+  if (!across || !down) return 0.0;
+  const Eigen::Vector3d n = (*across - p).cast<double>().cross((*down - p).cast<double>());
   const double norm = n.norm() * static_cast<double>(p.norm());
   if (!(norm > 0.0)) return 0.0;
   return std::acos(std::min(1.0, std::abs(n.dot(p.cast<double>())) / norm));
 }
 
+/// Whether a pixel within `r` pixels (in both directions) of `pixel` is in `set` (ascending).
+bool within(const std::vector<std::int64_t>& set, std::int64_t pixel, std::int64_t width,
+            std::int64_t r) {
+  const std::int64_t u = pixel % width;
+  for (std::int64_t dv = -r; dv <= r; ++dv) {
+    const std::int64_t row = pixel + dv * width;
+    const auto lo = std::lower_bound(set.begin(), set.end(), row - std::min(r, u));
+    if (lo != set.end() && *lo <= row + std::min(r, width - 1 - u)) return true;
+  }
+  return false;
+}
+
 /// Nearly the same pixels, and nearly all common pixels' depths within the noise bound (the
-/// Kinect's axial noise at the surface's incidence, from the previous points' neighbours).
+/// Kinect's axial noise at the surface's incidence, from the previous points' neighbours). A
+/// pixel of one set only that lies within silhouette_pixels of the other set is the silhouette's
+/// noise, not a change.
 bool unchanged(const perception::ObjectPoints& now, const perception::ObjectPoints& before,
                std::int64_t width, const ReperceptionOptions& o) {
-  std::unordered_map<std::int64_t, Eigen::Vector3f> point_before;
-  point_before.reserve(before.points.size());
+  PixelIndex at;  // sorted; loaders list pixels in ascending order already
+  at.reserve(before.points.size());
   for (std::size_t i = 0; i < before.points.size(); ++i) {
     if (before.pixel[i] < 0) return false;  // unorganized: no pixel to compare by
-    point_before[before.pixel[i]] = before.points[i];
+    at.emplace_back(before.pixel[i], i);
   }
+  if (!std::is_sorted(at.begin(), at.end())) std::sort(at.begin(), at.end());
   std::size_t common = 0, agree = 0;
   for (std::size_t i = 0; i < now.points.size(); ++i) {
-    const auto it = point_before.find(now.pixel[i]);
-    if (it == point_before.end()) continue;
+    const Eigen::Vector3f* p0 = pointAt(before, at, now.pixel[i]);
+    if (!p0) continue;
     ++common;
-    const double z0 = it->second.z(), z1 = now.points[i].z();
-    const double theta = incidence(it->second, it->first, width, point_before);
+    const double z0 = p0->z(), z1 = now.points[i].z();
+    const double theta = incidence(*p0, now.pixel[i], width, before, at);
     const double bound = o.noise_sigmas * std::sqrt(2.0) * perception::kinectAxialNoise(z0, theta) +
                          2.0 * o.quantization_k * z0 * z0;
     agree += std::abs(z1 - z0) <= bound ? 1 : 0;
   }
   const std::size_t all = now.points.size() + before.points.size() - common;
-  return all > 0 && static_cast<double>(common) >= o.min_pixel_overlap * static_cast<double>(all) &&
+  std::size_t same = common;  // common pixels and the silhouette's noise
+  if (o.silhouette_pixels > 0 && width > 0 && common < all) {
+    std::vector<std::int64_t> now_px = now.pixel, before_px;
+    std::sort(now_px.begin(), now_px.end());
+    before_px.reserve(at.size());
+    for (const auto& [px, i] : at) before_px.push_back(px);
+    const auto noise = [&](const std::vector<std::int64_t>& mine,
+                           const std::vector<std::int64_t>& other) {
+      for (std::int64_t px : mine) {
+        if (px < 0) continue;
+        if (!std::binary_search(other.begin(), other.end(), px) &&
+            within(other, px, width, o.silhouette_pixels))
+          ++same;
+      }
+    };
+    noise(now_px, before_px);
+    noise(before_px, now_px);
+  }
+  return all > 0 && static_cast<double>(same) >= o.min_pixel_overlap * static_cast<double>(all) &&
          static_cast<double>(agree) >= o.min_depth_agreement * static_cast<double>(common);
 }
 
@@ -68,6 +112,10 @@ bool ReperceptionOptions::isValid(std::string* why) const {
   }
   if (!(neighbour_distance >= 0.0) || !std::isfinite(neighbour_distance)) {
     if (why) *why = "neighbour_distance must be >= 0 and finite";
+    return false;
+  }
+  if (silhouette_pixels < 0 || silhouette_pixels > 16) {
+    if (why) *why = "silhouette_pixels must be in [0, 16]";
     return false;
   }
   if (!(quantization_k >= 0.0) || !std::isfinite(quantization_k)) {
@@ -89,7 +137,9 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
                                      const perception::PointCloudScene& previous_cloud,
                                      const perception::ProbabilisticScene& previous,
                                      const PipelineOptions& options,
-                                     const ReperceptionOptions& reuse, ReperceptionReport* report) {
+                                     const ReperceptionOptions& reuse, ReperceptionReport* report,
+                                     const perception::FitMemory* previous_memory,
+                                     perception::FitMemory* memory) {
   std::string why;
   if (!reuse.isValid(&why)) throw InputError("reperception options: " + why);
   std::map<int, const perception::ObjectPoints*> before;
@@ -174,15 +224,23 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
     return false;
   };
   ReperceptionReport r;
-  perception::PointCloudScene todo =
-      cloud;  // the whole cloud (free space); only changed objects to fit
-  todo.objects.clear();
+  perception::PointCloudScene todo;  // the whole cloud (free space); only the objects to fit
+  todo.source = cloud.source;
+  todo.table = cloud.table;
+  todo.gravity = cloud.gravity;
+  todo.cloud = cloud.cloud;
+  if (todo.cloud.points.empty()) todo.table_points = cloud.table_points;  // fitScene's free space
   std::map<int, perception::ObjectDistribution> result;
+  perception::FitMemory next;
   for (const perception::ObjectPoints& o : cloud.objects) {
+    const bool remembered = previous_memory && previous_memory->holds(o.id, options.fit);
     if (same[o.id] && !nearChange(o)) {
       result[o.id] = *fitted.at(o.id);
       r.kept.push_back(o.id);
+      if (remembered) next.objects[o.id] = previous_memory->objects.at(o.id);
     } else {
+      // Its own points unchanged, a change next to it: completed again from its memory.
+      if (same[o.id] && remembered) r.recompleted.push_back(o.id);
       todo.objects.push_back(o);
       r.refitted.push_back(o.id);
     }
@@ -202,14 +260,25 @@ perception::ProbabilisticScene refit(const perception::PointCloudScene& cloud,
     }
     std::string why_fit;
     if (!options.fit.isValid(&why_fit)) throw InputError("fitter options: " + why_fit);
-    out = perception::fitScene(todo, options.fit, nullptr, {}, kept_volumes);
+    out = perception::fitSceneWithMemory(todo, options.fit, memory ? &next : nullptr,
+                                         previous_memory, r.recompleted, kept_volumes);
   }
   r.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (perception::ObjectDistribution& o : out.objects) result[o.id] = std::move(o);
   out.objects.clear();
   for (auto& [id, o] : result) out.objects.push_back(std::move(o));
   if (report) *report = std::move(r);
+  if (memory) *memory = std::move(next);
   return out;
+}
+
+perception::ProbabilisticScene fitWithMemory(const perception::PointCloudScene& cloud,
+                                             const PipelineOptions& options,
+                                             perception::FitMemory* memory,
+                                             perception::FitSummary* summary) {
+  std::string why;
+  if (!options.fit.isValid(&why)) throw InputError("fitter options: " + why);
+  return perception::fitSceneWithMemory(cloud, options.fit, memory, nullptr, {}, {}, summary);
 }
 
 }  // namespace cairn::pipeline
