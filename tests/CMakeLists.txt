@@ -150,3 +150,4 @@ cairn_add_test(pipeline_load_test SOURCES pipeline/load_progress_test.cpp LIBS c
 cairn_add_test(contact_update_test SOURCES reasoning/contact_update_test.cpp LIBS cairn::reasoning)
 cairn_add_test(dds_standing_graph_test SOURCES dds/standing_graph_conversion_test.cpp LIBS cairn::dds)
 cairn_add_test(dds_standing_config_test SOURCES dds/standing_config_test.cpp LIBS cairn::components LABELS unit)
+cairn_add_test(perception_occluded_fit_test SOURCES perception/occluded_fit_test.cpp LIBS cairn::perception cairn::synthetic)

@@ -571,7 +571,8 @@ bool frontFacing(const Face& f) { return f.n.dot(-f.center) > 0.0; }
 // Which faces have points on them: a point belongs to the face nearest to it (box: the axis
 // along which it lies farthest out; cylinder: a cap when nearer to it than to the side), only
 // camera-facing faces can hold points, and a face is observed with at least max(4, 1.5 %) of
-// the points within the inlier threshold.
+// the points within the inlier threshold (box: and not within it of another camera-facing face's
+// plane as well, see boxFaceCounts).
 Observed observedFaces(const Primitive& p, const Faces& faces,
                        const std::vector<Eigen::Vector3d>& points, double tau) {
   int counts[6] = {0, 0, 0, 0, 0, 0};

@@ -12,8 +12,9 @@
 // as free: that face would have been measured there like its neighbouring pixels.
 //
 // Observed faces: a point belongs to the face nearest to it; only camera-facing faces can hold
-// points; a face with at least max(4, 1.5 %) of the points within the inlier threshold is
-// observed and never extended.
+// points; a face with at least max(4, 1.5 %) of the points within the inlier threshold (and not
+// within it of another camera-facing face's plane too: a point along an edge is evidence of
+// neither face) is observed and never extended.
 // Frame C, metres; the table plane bounds everything from below.
 
 #include <vector>

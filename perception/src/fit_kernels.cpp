@@ -601,9 +601,14 @@ CAIRN_CLONES_AVX2 void boxFaceCounts(const double* xyz, std::size_t n, const dou
     const double best = g1 ? a1 : a0;
     const bool g2 = a2 > best;
     const bool k0 = !g1 && !g2, k1 = g1 && !g2;
-    n0 += k0 && f0 != 0 && __builtin_fabs(q0 - l0) < tau ? 1 : 0;
-    n1 += k1 && f1 != 0 && __builtin_fabs(q1 - l1) < tau ? 1 : 0;
-    n2 += g2 && f2 != 0 && __builtin_fabs(q2 - l2) < tau ? 1 : 0;
+    // Within the inlier band of each camera-facing face's plane; a point within the bands of
+    // two of them (along their common edge) is evidence of neither.
+    const bool b0 = f0 != 0 && __builtin_fabs(q0 - l0) < tau;
+    const bool b1 = f1 != 0 && __builtin_fabs(q1 - l1) < tau;
+    const bool b2 = f2 != 0 && __builtin_fabs(q2 - l2) < tau;
+    n0 += k0 && b0 && !b1 && !b2 ? 1 : 0;
+    n1 += k1 && b1 && !b0 && !b2 ? 1 : 0;
+    n2 += g2 && b2 && !b0 && !b1 ? 1 : 0;
   }
   counts[0] = n0;
   counts[1] = n1;

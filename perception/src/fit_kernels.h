@@ -44,7 +44,10 @@ void boxFaceValues(const double* p0, const double* p1, const double* p2, std::si
 
 /// Points (xyz: n consecutive x, y, z triples) on the faces of a box towards the camera: with
 /// q = Rt (x - c) (Rt row-major, q_k = (Rt_k0 w0 + Rt_k1 w1) + Rt_k2 w2) and k the first axis of
-/// the largest |q_k| - h[k], a point counts for axis k when front[k] and |q_k - plane[k]| < tau.
+/// the largest |q_k| - h[k], a point counts for axis k when front[k] and |q_k - plane[k]| < tau,
+/// and not when it also lies within tau of another front face's plane (a point along the edge of
+/// two faces is evidence of neither: the narrow sides of a thin strip of one seen face hold all
+/// of its points within tau of their planes).
 void boxFaceCounts(const double* xyz, std::size_t n, const double Rt[9], const double c[3],
                    const double h[3], const double plane[3], const bool front[3], double tau,
                    long long counts[3]);

@@ -1,0 +1,118 @@
+// Objects the camera sees only in part, under or beside an occluder (issues 18 / 19, the clearing
+// trials' missed edges): the hidden extents of their fits must be able to reach what they touch.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cairn/perception/primitive_fitter.h"
+#include "cairn/perception/scene_loader.h"
+#include "cairn/synthetic/camera.h"
+#include "cairn/synthetic/renderer.h"
+#include "cairn/synthetic/scene_builder.h"
+
+namespace cairn::perception {
+namespace {
+
+struct Rendered {
+  PointCloudScene scene;  // as perception sees it
+  Eigen::Isometry3d X_WC;
+};
+
+Rendered render(const synthetic::SceneBuilder& builder, const Eigen::Vector3d& eye_W,
+                const Eigen::Vector3d& target_W) {
+  Rendered r;
+  r.X_WC = synthetic::lookAt(eye_W, target_W);
+  Rng rng(7);
+  PointCloud cloud = synthetic::renderScene(builder.scene(), r.X_WC, synthetic::CameraIntrinsics{},
+                                            synthetic::RenderOptions{}, rng);
+  r.scene = makeScene(std::move(cloud), "synthetic", SceneLoadOptions{});
+  return r;
+}
+
+const ObjectDistribution& objectWithId(const ProbabilisticScene& s, int id) {
+  for (const ObjectDistribution& o : s.objects)
+    if (o.id == id) return o;
+  throw std::logic_error("no object " + std::to_string(id));
+}
+
+// The corners of a box in frame W.
+std::vector<Eigen::Vector3d> cornersW(const Box& b, const Eigen::Isometry3d& X_WC) {
+  std::vector<Eigen::Vector3d> out;
+  const Eigen::Matrix3d R = b.R_CB.toRotationMatrix();
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d s((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5);
+    out.push_back(X_WC * (b.center + R * s.cwiseProduct(b.size)));
+  }
+  return out;
+}
+
+// A box taller than the 15 cm cap of hidden extents, seen from above: only its top face has
+// points (hard synth005 of the trials: its fit floated 8 cm over the table in every draw, so the
+// board leaning on it was not seen to depend on it). A face pointing down is bounded by the
+// table, not by the cap: the reach alternative of its hidden bottom stands on the table.
+TEST(OccludedFit, TallBoxSeenFromAboveReachesTheTableBeyondTheCap) {
+  const Eigen::Vector3d size(0.20, 0.24, 0.237);
+  synthetic::SceneBuilder builder;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(0.0, 0.0, 0.5 * size.z());
+  const int id = builder.addBox(size, X_WB);
+  const Rendered r = render(builder, Eigen::Vector3d(0.01, 0.02, 1.2), Eigen::Vector3d::Zero());
+  FitterOptions options;
+  ASSERT_GT(size.z(), options.max_hidden_extension);
+  const ProbabilisticScene fit = fitScene(r.scene, options);
+  const ObjectDistribution& o = objectWithId(fit, id);
+  ASSERT_TRUE(o.fit) << o.problem;
+  ASSERT_GE(o.distribution.probability(PrimitiveType::kBox), 0.9);
+  const std::optional<TypeGaussian>& reach = o.distribution.reachGaussian(PrimitiveType::kBox);
+  ASSERT_TRUE(reach.has_value()) << "no reach alternative of the hidden bottom";
+  const Box mean = *Primitive::fromState(PrimitiveType::kBox, reach->mean).box();
+  double lowest = 1e9;
+  for (const Eigen::Vector3d& c : cornersW(mean, r.X_WC)) lowest = std::min(lowest, c.z());
+  // Capped at 15 cm below the seen top, the bottom would float ~9 cm over the table.
+  EXPECT_LT(lowest, 0.01);
+  EXPECT_GT(lowest, -0.01);
+}
+
+// A block under the end of a plank (clutter 2 synth010 of the trials): the camera sees only the
+// strip of its top face that sticks out beyond the plank's end, 1-1.5 cm wide. The strip's
+// points lie within the inlier band of the top face's plane and of the strip's narrow sides
+// alike; counted as points on the side toward the plank, they made that side "observed", so the
+// fit could not extend under the plank and the plank's support was missed. Points within the
+// bands of two faces are evidence of neither: the side toward the plank stays hidden and the fit
+// may reach under the plank.
+TEST(OccludedFit, BlockUnderAPlankSeenAsAStripReachesUnderThePlank) {
+  synthetic::SceneBuilder builder;
+  const Eigen::Vector3d block(0.072, 0.052, 0.066), plank(0.115, 0.246, 0.021);
+  const double stick_out = 0.015;  // of the block beyond the plank's end, along -y
+  const double block_y = -0.5 * plank.y() + 0.5 * block.y() - stick_out;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.0, block_y, 0.5 * block.z());
+  const int far_block = builder.addBox(block, X);
+  X.translation() = Eigen::Vector3d(0.0, -block_y, 0.5 * block.z());
+  builder.addBox(block, X);
+  X.translation() = Eigen::Vector3d(0.0, 0.0, block.z() + 0.5 * plank.z());
+  builder.addBox(plank, X);
+  // Camera above the near end, looking down over the plank toward its far end.
+  const Rendered r =
+      render(builder, Eigen::Vector3d(0.03, 0.15, 1.19), Eigen::Vector3d(-0.10, -0.20, 0.0));
+  const ProbabilisticScene fit = fitScene(r.scene, FitterOptions{});
+  const ObjectDistribution& o = objectWithId(fit, far_block);
+  ASSERT_TRUE(o.fit) << o.problem;
+  ASSERT_GE(o.distribution.probability(PrimitiveType::kBox), 0.9);
+  const double plank_end = -0.5 * plank.y();
+  // The seen strip ends at the plank's end (less its shadow); the block goes on under the plank
+  // for block.y() - stick_out = 3.7 cm.
+  const Box best = *o.best->box();
+  double reach_best = -1e9;
+  for (const Eigen::Vector3d& c : cornersW(best, r.X_WC)) reach_best = std::max(reach_best, c.y());
+  ASSERT_LT(reach_best, plank_end + 0.005) << "the strip is not hidden by the plank";
+  const Box mean = *o.distribution.mean(PrimitiveType::kBox).box();
+  double reach = -1e9;
+  for (const Eigen::Vector3d& c : cornersW(mean, r.X_WC)) reach = std::max(reach, c.y());
+  EXPECT_GT(reach - plank_end, 0.01) << "the fit does not reach under the plank";
+  EXPECT_LT(reach - plank_end, block.y() + 0.15);
+}
+
+}  // namespace
+}  // namespace cairn::perception
