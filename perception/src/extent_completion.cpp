@@ -119,7 +119,8 @@ struct TestPoint {
   bool continues_observed;
 };
 
-// Which faces of a primitive have points on them (indexed like facesOf).
+// Which faces of a primitive have points on them (indexed like facesOf; a cylinder's side at
+// index 2).
 using Observed = std::array<bool, 6>;
 
 // DepthImage::project with the intrinsics at hand (inlined: it runs for every test point). The
@@ -341,12 +342,17 @@ class SlabTester {
       n1_ = gridCount(2 * f.e1, 0.008, 2, 16);
       n2_ = gridCount(2 * f.e2, 0.008, 2, 16);
     } else {
+      // The side's test points lie `inset` inside it, as the strips of a box face do: a cap
+      // seen in part (beside an occluder) gives a centre and radius within millimetres, and a
+      // side a millimetre outside the true one would see past the object.
       const UnitCircle<24>& c24 = circle24();
+      const double rho = f.radius - std::min(inset, 0.5 * f.radius);
       for (int k = 0; k < 24; ++k) {
         side_dir_[k] = c24.c[k] * f.t1 + c24.s[k] * f.t2;
-        side_offset_[k] = side_dir_[k] * f.radius;
+        side_offset_[k] = side_dir_[k] * rho;
       }
       side_points_ = 48;
+      side_observed_ = observed[2];
       const UnitCircle<12>& c12 = circle12();
       const double rhos[2] = {0.5 * f.radius, 0.95 * f.radius};
       for (int r = 0; r < 2; ++r)
@@ -389,7 +395,7 @@ class SlabTester {
         const Eigen::Vector3d row = f_.center + f_.n * t;
         for (int k = 0; k < 24; ++k) {
           const Eigen::Vector3d x = row + side_offset_[k];
-          if (side_dir_[k].dot(-x) > 0.0) test(TestPoint{x, true});  // the side is always observed
+          if (side_dir_[k].dot(-x) > 0.0) test(TestPoint{x, side_observed_});
         }
         remaining -= 24;
         if (const int d = decided(); d >= 0) return d == 1;
@@ -426,6 +432,7 @@ class SlabTester {
   mutable Eigen::Vector3d grid1_[16], grid2_[16];
   // Cylinder cap.
   Eigen::Vector3d side_dir_[24], side_offset_[24], ring_[2][12];
+  bool side_observed_ = false;  // the side has points (Observed's index 2)
 };
 
 // Interior test points of the slab between offsets d0 < d1 beyond face f: a grid over the face
@@ -604,13 +611,19 @@ Observed observedFaces(const Primitive& p, const Faces& faces,
       if (front[k] >= 0) counts[static_cast<std::size_t>(front[k])] += static_cast<int>(axis_counts[k]);
   } else if (const Cylinder* c = p.cylinder()) {
     const double h = 0.5 * c->height;
+    const bool front_cap[2] = {frontFacing(faces[0]), frontFacing(faces[1])};
     for (const Eigen::Vector3d& x : points) {
       const Eigen::Vector3d w = x - c->center;
       const double t = w.dot(c->axis);
       const double rho = std::sqrt(std::max(w.squaredNorm() - t * t, 0.0));
       const double to_cap = std::abs(std::abs(t) - h);
-      if (to_cap < tau && rho < c->radius + tau && to_cap < std::abs(rho - c->radius))
-        ++counts[t > 0 ? 1 : 0];
+      const double to_side = std::abs(rho - c->radius);
+      if (to_cap < tau && rho < c->radius + tau && to_cap < to_side) ++counts[t > 0 ? 1 : 0];
+      // The side (index 2): a point on it, not within the band of a camera-facing cap's plane
+      // (the rim of a cap seen alone is evidence of the cap only).
+      const bool near_front_cap = (front_cap[1] && std::abs(t - h) < tau) ||
+                                  (front_cap[0] && std::abs(t + h) < tau);
+      if (to_side < tau && std::abs(t) < h + tau && !near_front_cap) ++counts[2];
     }
     for (std::size_t i = 0; i < faces.size(); ++i)
       if (!frontFacing(faces[i])) counts[i] = 0;
@@ -618,6 +631,7 @@ Observed observedFaces(const Primitive& p, const Faces& faces,
   const int need = std::max(4, static_cast<int>(std::ceil(0.015 * points.size())));
   Observed observed{};
   for (std::size_t i = 0; i < faces.size(); ++i) observed[i] = counts[i] >= need;
+  if (p.cylinder()) observed[2] = counts[2] >= need;
   return observed;
 }
 

@@ -6,10 +6,11 @@
 // noise). A primitive may not occupy such space. Moving a face outwards by δ adds a slab; the
 // slab violates free space when at least a quarter (and at least two) of the test points on its
 // camera-facing surfaces with known depth are in free space (the points continuing an adjacent
-// face lie `margin` inside it, so that a face fitted within the margin of the true one, seen at
-// a grazing angle, does not see past the object). Where a test point continues a face
-// that has points on it (the side of a cylinder, an observed face of a box), missing data counts
-// as free: that face would have been measured there like its neighbouring pixels.
+// face, and those on a cylinder's side, lie `margin` inside it, so that a face fitted within the
+// margin of the true one, seen at a grazing angle, does not see past the object). Where a test
+// point continues a face that has points on it (an observed face of a box, the side of a
+// cylinder when points lie on it away from its caps' rims), missing data counts as free: that
+// face would have been measured there like its neighbouring pixels.
 //
 // Observed faces: a point belongs to the face nearest to it; only camera-facing faces can hold
 // points; a face with at least max(4, 1.5 %) of the points within the inlier threshold (and not

@@ -114,5 +114,56 @@ TEST(OccludedFit, BlockUnderAPlankSeenAsAStripReachesUnderThePlank) {
   EXPECT_LT(reach - plank_end, block.y() + 0.15);
 }
 
+// A post under a plank (clutter synth003 of the trials: the cylinder 8 under the plank 9, whose
+// fit's bottom did not reach down, so the plank's support was missed): the plank, narrower than
+// the cylinder, hides the middle of its top cap, and the camera, nearly above it, sees its side
+// at a grazing angle, with no points on it; it sees two parts of the cap beside the plank. Two
+// causes stopped the hidden bottom halfway: the side counted as observed whatever its points (so
+// the missing pixels of the grazing side counted as seen through), and its test points lay on
+// the fitted side, whose centre and radius such points give a few millimetres off. Now the side
+// is observed only with points away from a seen cap's rim, and is tested `margin` inside (as a
+// box face's strips are): the best upright cylinder hypotheses' hidden bottoms reach the table.
+TEST(OccludedFit, PostUnderAPlankSeenAsTwoPartsOfItsCapReachesTheTable) {
+  synthetic::SceneBuilder builder;
+  const double radius = 0.030, height = 0.118;
+  const Eigen::Vector2d a(0.044, 0.161), b(-0.085, 0.227);
+  const int post = builder.addUprightCylinderOnTable(radius, height, b.x(), b.y());
+  builder.addUprightCylinderOnTable(radius, height, a.x(), a.y());
+  const Eigen::Vector2d along = (b - a).normalized();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(std::atan2(along.y(), along.x()), Eigen::Vector3d::UnitZ())
+                   .toRotationMatrix();
+  const Eigen::Vector2d mid = 0.5 * (a + b);
+  X.translation() = Eigen::Vector3d(mid.x(), mid.y(), height + 0.0115);
+  builder.addBox(Eigen::Vector3d(0.177, 0.046, 0.023), X);
+  const Rendered r = render(builder, Eigen::Vector3d(-0.065, 0.31, 1.186),
+                            Eigen::Vector3d(0.10, -0.08, 0.0));
+  const ObjectPoints* points = nullptr;
+  for (const ObjectPoints& o : r.scene.objects)
+    if (o.id == post) points = &o;
+  ASSERT_NE(points, nullptr);
+  double top = 1e9;  // lowest point seen, m above the table
+  for (const Eigen::Vector3f& p : points->points) top = std::min(top, r.scene.table.height(p.cast<double>()));
+  ASSERT_GT(top, height - 0.02) << "more than the cap is seen";
+  const DepthImage depth = DepthImage::fromCloud(r.scene.cloud);
+  FitterOptions options;
+  Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(post)));
+  const auto hypotheses = generateHypotheses(*points, r.scene.table, r.scene.gravity, options, rng,
+                                             &depth);
+  std::vector<const Hypothesis*> cylinders;
+  // The upright readings (a cap seen from above also fits the side of a lying cylinder).
+  for (const Hypothesis& h : hypotheses[static_cast<int>(PrimitiveType::kCylinder)])
+    if (std::abs(h.primitive.cylinder()->axis.dot(r.scene.table.normal)) > std::cos(0.1))
+      cylinders.push_back(&h);
+  ASSERT_GE(cylinders.size(), 5u);
+  std::sort(cylinders.begin(), cylinders.end(),
+            [](const Hypothesis* x, const Hypothesis* y) { return x->sse < y->sse; });
+  int reaching = 0;
+  for (std::size_t i = 0; i < 5; ++i)
+    for (const HiddenExtent& e : cylinders[i]->hidden)
+      if (e.direction_C.dot(r.scene.table.normal) < -0.9 && e.surface) ++reaching;
+  EXPECT_EQ(reaching, 5) << "of the 5 best cylinder hypotheses, the hidden bottoms reaching the table";
+}
+
 }  // namespace
 }  // namespace cairn::perception
