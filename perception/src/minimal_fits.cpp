@@ -520,6 +520,45 @@ Eigen::Vector3d faceInPlaneAxis(const Eigen::Vector3d& a1, const Eigen::Vector3d
   return (best.x() * w + best.y() * u).normalized();
 }
 
+// The normal of a box face seen alone (the sample's mean normal n): the upright normal nearest
+// to it (up or down for a face within 30 degrees of horizontal, horizontal for one within 30
+// degrees of vertical), unless the points' spread along n is tighter than along the upright
+// normal by more than half the inlier threshold. The three sampled normals, each estimated from
+// a small neighbourhood of noisy points, tilt a narrow face (a strip of a box seen beside an
+// occluder) by 10-20 degrees, which its points cannot tell from upright; a face that truly
+// tilts, over its width, spreads its points along the upright normal by more than that band.
+// Spreads are trimmed ranges (ctx.trim), on every ⌊n / 256⌋-th point.
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+Eigen::Vector3d uprightFaceNormal(const Eigen::Vector3d& n, const FitContext& ctx) {
+  const double c = n.dot(ctx.up);
+  Eigen::Vector3d u;
+  if (std::abs(c) >= std::cos(kPi / 6.0)) {
+    u = c > 0.0 ? ctx.up : Eigen::Vector3d(-ctx.up);
+  } else if (std::abs(c) <= std::sin(kPi / 6.0)) {
+    u = n - c * ctx.up;
+    if (u.norm() < 1e-6) return n;
+    u.normalize();
+  } else {
+    return n;
+  }
+  if ((u - n).norm() < 1e-12) return n;
+  const std::vector<Eigen::Vector3d>& pts = *ctx.points;
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 256);
+  std::vector<double> along_n, along_u;
+  along_n.reserve(pts.size() / stride + 1);
+  along_u.reserve(pts.size() / stride + 1);
+  for (std::size_t i = 0; i < pts.size(); i += stride) {
+    along_n.push_back(pts[i].dot(n));
+    along_u.push_back(pts[i].dot(u));
+  }
+  double lo_n, hi_n, lo_u, hi_u;
+  trimmedRange({along_n.data(), along_n.size()}, ctx.trim, &lo_n, &hi_n);
+  trimmedRange({along_u.data(), along_u.size()}, ctx.trim, &lo_u, &hi_u);
+  return (hi_u - lo_u) - (hi_n - lo_n) <= 0.5 * ctx.inlier_threshold ? u : n;
+}
+}  // namespace
+
 std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
   const std::vector<Eigen::Vector3d>& pts = *ctx.points;
   if (pts.size() < 3) return std::nullopt;
@@ -538,7 +577,7 @@ std::optional<Box> fitBox(const MinimalSample& s, const FitContext& ctx) {
   } else {  // one face: its mean normal; the second axis from up or the points
     Eigen::Vector3d m = s[0].n;
     for (int i = 1; i < 3; ++i) m += (s[i].n.dot(s[0].n) >= 0 ? 1.0 : -1.0) * s[i].n;
-    a1 = m.normalized();
+    a1 = uprightFaceNormal(m.normalized(), ctx);
     const Eigen::Vector3d ref = std::abs(a1.dot(ctx.up)) < 0.9 ? ctx.up : ctx.major_horizontal;
     a2 = ref - ref.dot(a1) * a1;
     if (a2.norm() < 0.1) {

@@ -165,5 +165,40 @@ TEST(OccludedFit, PostUnderAPlankSeenAsTwoPartsOfItsCapReachesTheTable) {
   EXPECT_EQ(reaching, 5) << "of the 5 best cylinder hypotheses, the hidden bottoms reaching the table";
 }
 
+// A block under a plank of which the camera sees only the bottom strip of one side, under the
+// plank's edge (hard 2 synth006 of the trials, 61 points, 0.9 cm tall). The box hypotheses of
+// such a strip took its normal from the three sampled points' normals, each from a few noisy
+// neighbours: tilted 13-17 degrees back, the extended box leant on the plank in the samples,
+// and the graph had the plank supporting the block (P 0.88, a wrong edge the planner refused
+// on). A face seen alone keeps the upright normal unless its points say it tilts by more than
+// the noise band: the fit stands upright.
+TEST(OccludedFit, BlockUnderAPlankSeenAsTheStripOfASideStandsUpright) {
+  synthetic::SceneBuilder builder;
+  const double yaw = 107.2 * 3.14159265358979323846 / 180.0;
+  auto pose = [&](double x, double y, double z) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X.translation() = Eigen::Vector3d(x, y, z);
+    return X;
+  };
+  builder.addBox(Eigen::Vector3d(0.0336, 0.0493, 0.0408), pose(-0.0126, -0.0077, 0.0204));
+  const int block = builder.addBox(Eigen::Vector3d(0.0336, 0.0715, 0.0408), pose(-0.0855, 0.2294, 0.0204));
+  builder.addBox(Eigen::Vector3d(0.2673, 0.1103, 0.0222), pose(-0.049, 0.1109, 0.0519));
+  const Rendered r =
+      render(builder, Eigen::Vector3d(0.321, 0.057, 0.554), Eigen::Vector3d(0.0, 0.113, 0.0));
+  const ProbabilisticScene fit = fitScene(r.scene, FitterOptions{});
+  const ObjectDistribution& o = objectWithId(fit, block);
+  ASSERT_TRUE(o.fit) << o.problem;
+  ASSERT_LT(o.point_count, 200) << "more than a strip of the block is seen";
+  ASSERT_GE(o.distribution.probability(PrimitiveType::kBox), 0.9);
+  auto tilt = [&](const Box& b) {
+    const Eigen::Matrix3d R = b.R_CB.toRotationMatrix();
+    return std::acos(std::min(1.0, (R.transpose() * r.scene.table.normal).cwiseAbs().maxCoeff()));
+  };
+  const double deg = 3.14159265358979323846 / 180.0;
+  EXPECT_LT(tilt(*o.best->box()), 3.0 * deg);
+  EXPECT_LT(tilt(*o.distribution.mean(PrimitiveType::kBox).box()), 3.0 * deg);
+}
+
 }  // namespace
 }  // namespace cairn::perception
