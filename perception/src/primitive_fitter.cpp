@@ -186,6 +186,21 @@ void prepare(const ObjectPoints& object, const Table& table, const Eigen::Vector
   }
 }
 
+// Height of a primitive's lowest point above the table, m.
+double lowestHeight(const Primitive& p, const Table& t) {
+  if (const Box* b = p.box()) {
+    const Eigen::Matrix3d R = b->R_CB.toRotationMatrix();
+    // The centre less the half-extent along the table normal.
+    return t.height(b->center) - 0.5 * (R.transpose() * t.normal).cwiseAbs().dot(b->size);
+  }
+  if (const Cylinder* c = p.cylinder()) {
+    const double cos_a = std::min(1.0, std::abs(c->axis.normalized().dot(t.normal)));
+    return t.height(c->center) - 0.5 * c->height * cos_a -
+           c->radius * std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+  }
+  return t.height(p.sphere()->center) - p.sphere()->radius;
+}
+
 void iterate(const Table& table, const FitterOptions& options, Rng& rng, ObjectRun* run) {
   const ScoringPoints points(run->scoring);
   const ExtentOptions eo = extentOptions(options);
@@ -229,6 +244,10 @@ void iterate(const Table& table, const FitterOptions& options, Rng& rng, ObjectR
       for (const Primitive& fit : fits[t]) {
         Hypothesis h;
         h.primitive = detail::touchTable(fit, table, *run->depth, eo);
+        // A solid reaching more than the inlier threshold below the table (a lying cylinder or
+        // a sphere through the top face of a board, a box standing on a corner) cannot be what
+        // the camera saw: the table bounds every object from below.
+        if (lowestHeight(h.primitive, table) < -options.inlier_threshold) continue;
         const detail::Score s =
             detail::scorePrimitive(h.primitive, points, options.inlier_threshold);
         h.inliers = s.inliers;
@@ -239,6 +258,7 @@ void iterate(const Table& table, const FitterOptions& options, Rng& rng, ObjectR
       if (winner < 0 || chosen->sse < best) winner = t, best = chosen->sse;
       run->hypotheses[t].push_back(std::move(*chosen));
     }
+    if (winner < 0) continue;  // every fit of the sample went below the table
     ++run->wins[winner];
     ++run->iterations;
   }

@@ -200,5 +200,55 @@ TEST(OccludedFit, BlockUnderAPlankSeenAsTheStripOfASideStandsUpright) {
   EXPECT_LT(tilt(*o.distribution.mean(PrimitiveType::kBox).box()), 3.0 * deg);
 }
 
+// A plank lying on two blocks, seen from above (its top face and a strip of its sides): three
+// points of its top face also fit the arc of a lying cylinder or a sphere several times its
+// thickness, whose lower part goes through the table (clutter 2 synth002 of the trials: a
+// lying "cylinder" of radius 5.9 cm under a 2 cm board, standing on the table in every sample,
+// was the standing posterior's explanation of the board, so the block under it was not seen to
+// carry it). No hypothesis reaches more than the inlier threshold below the table.
+TEST(OccludedFit, NoHypothesisOfAPlankGoesThroughTheTable) {
+  synthetic::SceneBuilder builder;
+  const Eigen::Vector3d block(0.052, 0.075, 0.052), plank(0.066, 0.176, 0.020);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.0, -0.06, 0.5 * block.z());
+  builder.addBox(block, X);
+  X.translation() = Eigen::Vector3d(0.0, 0.0, block.z() + 0.5 * plank.z());
+  const int board = builder.addBox(plank, X);
+  X.translation() = Eigen::Vector3d(0.0, 0.06, block.z() + plank.z() + 0.5 * 0.136);
+  builder.addBox(Eigen::Vector3d(0.066, 0.048, 0.136), X);
+  const Rendered r =
+      render(builder, Eigen::Vector3d(0.35, -0.1, 0.75), Eigen::Vector3d(0.0, 0.0, 0.05));
+  const ObjectPoints* points = nullptr;
+  for (const ObjectPoints& o : r.scene.objects)
+    if (o.id == board) points = &o;
+  ASSERT_NE(points, nullptr);
+  const DepthImage depth = DepthImage::fromCloud(r.scene.cloud);
+  FitterOptions options;
+  Rng rng(splitSeed(options.seed, static_cast<std::uint64_t>(board)));
+  const auto hypotheses =
+      generateHypotheses(*points, r.scene.table, r.scene.gravity, options, rng, &depth);
+  const Table& t = r.scene.table;
+  int count = 0;
+  for (const auto& of_type : hypotheses)
+    for (const Hypothesis& h : of_type) {
+      ++count;
+      double lowest;
+      if (const Box* b = h.primitive.box()) {
+        lowest = 1e9;
+        for (const Eigen::Vector3d& c : cornersW(*b, Eigen::Isometry3d::Identity()))
+          lowest = std::min(lowest, t.height(c));
+      } else if (const Cylinder* c = h.primitive.cylinder()) {
+        const double cos_a = std::min(1.0, std::abs(c->axis.normalized().dot(t.normal)));
+        lowest = t.height(c->center) - 0.5 * c->height * cos_a -
+                 c->radius * std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+      } else {
+        lowest = t.height(h.primitive.sphere()->center) - h.primitive.sphere()->radius;
+      }
+      EXPECT_GE(lowest, -options.inlier_threshold - 1e-9)
+          << toString(h.primitive.type()) << " hypothesis through the table";
+    }
+  EXPECT_GT(count, 100);
+}
+
 }  // namespace
 }  // namespace cairn::perception
