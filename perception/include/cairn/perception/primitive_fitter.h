@@ -8,7 +8,10 @@
 /// from the sample's normals, extents from the points; cylinder: axis, centre line and radius from
 /// the normals, height from the points; sphere: centre and radius from the normals), and score
 /// each fit on a subsample of the object's points: inliers within τ and the truncated sum of
-/// squared surface distances ε = Σ min(d², τ²). The parameters the sample does not determine
+/// squared surface distances ε = Σ min(d², τ²); a fit reaching more than τ below the table
+/// (after table contact) is left out (no object passes through the table). A box fitted to one
+/// face takes the upright normal nearest to the sample's unless the points show the tilt
+/// beyond τ / 2. The parameters the sample does not determine
 /// (extents, circle, height) come from a fixed random subsample of those points (at most
 /// `completion_points`): the completion's cost does not grow with the scoring points. The
 /// iteration's type is the one with the lowest ε. P(type) = (iterations won by the type) /
