@@ -160,6 +160,7 @@ struct Scratch {
   std::vector<double> axial_t, rho, cap_lo, cap_hi;  // axialRange
   std::vector<double> circle_t, qx, qy, qz;          // fitCircle, refineSphere
   std::vector<double> proj[3], face[3];              // fitBox
+  std::vector<double> along_n, along_u;              // uprightFaceNormal
 };
 
 // Not inlined: a thread_local with a constructor costs a call each time its address is taken.
@@ -545,16 +546,17 @@ Eigen::Vector3d uprightFaceNormal(const Eigen::Vector3d& n, const FitContext& ct
   if ((u - n).norm() < 1e-12) return n;
   const std::vector<Eigen::Vector3d>& pts = *ctx.points;
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / 256);
-  std::vector<double> along_n, along_u;
-  along_n.reserve(pts.size() / stride + 1);
-  along_u.reserve(pts.size() / stride + 1);
-  for (std::size_t i = 0; i < pts.size(); i += stride) {
-    along_n.push_back(pts[i].dot(n));
-    along_u.push_back(pts[i].dot(u));
+  const std::size_t m = (pts.size() + stride - 1) / stride;
+  Scratch& scratch = threadScratch();
+  reserveValues(scratch.along_n, m);
+  reserveValues(scratch.along_u, m);
+  for (std::size_t i = 0, j = 0; i < pts.size(); i += stride, ++j) {
+    scratch.along_n[j] = pts[i].dot(n);
+    scratch.along_u[j] = pts[i].dot(u);
   }
   double lo_n, hi_n, lo_u, hi_u;
-  trimmedRange({along_n.data(), along_n.size()}, ctx.trim, &lo_n, &hi_n);
-  trimmedRange({along_u.data(), along_u.size()}, ctx.trim, &lo_u, &hi_u);
+  trimmedRange({scratch.along_n.data(), m}, ctx.trim, &lo_n, &hi_n);
+  trimmedRange({scratch.along_u.data(), m}, ctx.trim, &lo_u, &hi_u);
   return (hi_u - lo_u) - (hi_n - lo_n) <= 0.5 * ctx.inlier_threshold ? u : n;
 }
 }  // namespace
