@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "cairn/perception/primitive_fitter.h"
 #include "cairn/perception/scene_loader.h"
@@ -36,7 +39,7 @@ const ObjectDistribution& objectWithId(const ProbabilisticScene& s, int id) {
   throw std::logic_error("no object " + std::to_string(id));
 }
 
-// The corners of a box in frame W.
+// The corners of a box (frame C) moved by X_WC: in frame W (identity: in frame C).
 std::vector<Eigen::Vector3d> cornersW(const Box& b, const Eigen::Isometry3d& X_WC) {
   std::vector<Eigen::Vector3d> out;
   const Eigen::Matrix3d R = b.R_CB.toRotationMatrix();
