@@ -188,6 +188,7 @@ class Analysis {
 
   void runStaticEquilibrium() {
     solveFull({}, -1);
+    if (restOnly()) return;  // the verdicts are the full LP's
     std::map<int, std::vector<int>> touching;  // a -> movable bodies it touches
     for (const auto& c : contacts_) {
       if (movable(c.body_b)) touching[c.body_a].push_back(c.body_b);
@@ -308,6 +309,7 @@ class Analysis {
       checked.erase(std::unique(checked.begin(), checked.end()), checked.end());
       solveFull(checked, hood, /*report=*/!options_.report_motionless);
     }
+    if (restOnly()) return;  // the verdicts are known: no removal tests
     std::vector<std::pair<int, int>> falls;  // B motionless, but not once A is removed
     std::vector<int> bs;
     for (size_t i = 0; i < tested.size();) {  // per supporter A, its B in order
@@ -348,7 +350,16 @@ class Analysis {
     }
   }
 
+  // Only the at-rest verdicts are wanted (SupportAnalysisOptions::rest_only).
+  bool restOnly() const { return options_.check_rest && options_.rest_only; }
+
   void finish() {
+    if (restOnly()) {  // no edges, so nothing is reported unsupported
+      edges_.clear();
+      for (auto& s : rel_.objects) decideAtRest(&s);
+      rel_.contacts = std::move(eq_).releaseContacts();
+      return;
+    }
     std::sort(edges_.begin(), edges_.end());
     std::vector<int> supported;
     for (const SupportEdge& e : edges_) supported.push_back(e.supported);

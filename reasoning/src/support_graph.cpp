@@ -33,8 +33,9 @@ struct SampleOutcome {
   std::vector<ObjectRedraw> redraws;  // standing posterior: the objects redrawn, ascending ids
   int rounds = 0;                     // standing posterior: redraw rounds analysed
   std::string problem;
-  // Standing posterior, a draw not at rest as drawn, until its repair: the drawn scene and its
-  // contacts (the repair re-detects only the redrawn objects' pairs).
+  // Standing posterior, until the draw is finished (finishDraw): its scene and contacts (a
+  // repair round re-detects only the redrawn objects' pairs; a draw that stands is analysed
+  // for its edges with them).
   struct Drawn {
     Scene scene;
     std::vector<Contact> contacts;
@@ -293,17 +294,18 @@ std::vector<int> redrawBlock(const Scene& s, const std::vector<int>& failing,
 }
 
 // The standing posterior's repair of draw d (support_graph.h): rounds of redrawing the objects
-// the condition covers that are not at rest and redrawBlock's, each round analysed, until
-// all are at rest or `rounds` are spent. The draw's scene and contacts are out->drawn
-// (released here). Each round changes the redrawn objects only: the scene is
-// standingDraw(scene, seed, d, out->redraws) (`fitted`: the distribution of each sampled
-// object, in scene order), and only the redrawn objects' contacts are detected again.
+// the condition covers that are not at rest and redrawBlock's, each round analysed for the
+// verdicts only (`analysis` has rest_only), until all are at rest or `rounds` are spent. The
+// draw's scene and contacts are *drawn, updated here. Each round changes the redrawn objects
+// only: the scene is standingDraw(scene, seed, d, out->redraws) (`fitted`: the distribution of
+// each sampled object, in scene order), and only the redrawn objects' contacts are detected
+// again.
 void repairDraw(const std::vector<const perception::PrimitiveDistribution*>& fitted,
                 std::uint64_t seed, const SupportAnalysisOptions& analysis,
-                const std::vector<int>& left_out, int rounds, int d, SampleOutcome* out) {
-  const std::unique_ptr<SampleOutcome::Drawn> drawn = std::move(out->drawn);
+                const std::vector<int>& left_out, int rounds, int d, SampleOutcome::Drawn* drawn,
+                SampleOutcome* out) {
   std::vector<int> failing = conditionedNotAtRest(out->not_at_rest, left_out);
-  if (!drawn || out->failed || failing.empty() || rounds <= 0) return;
+  if (out->failed || failing.empty() || rounds <= 0) return;
   Scene& current = drawn->scene;
   std::vector<Contact>& contacts = drawn->contacts;
   std::map<int, int> attempts;  // id -> redraws so far
@@ -319,6 +321,31 @@ void repairDraw(const std::vector<const perception::PrimitiveDistribution*>& fit
     analyseInto(current, analysis, out, &contacts, &block);
     ++out->rounds;
     failing = conditionedNotAtRest(out->not_at_rest, left_out);
+  }
+}
+
+// Finishes draw d of the standing posterior, analysed so far for its verdicts only
+// (`rest_analysis`): its repair (with `rounds` > 0), then, when every object the condition
+// covers is at rest, the full analysis (`analysis`) of its final scene with its contacts, for
+// its edges. The verdicts are the full analysis's (SupportAnalysisOptions::rest_only), so the
+// result is that of analysing every round in full. Releases out->drawn.
+void finishDraw(const std::vector<const perception::PrimitiveDistribution*>& fitted,
+                std::uint64_t seed, const SupportAnalysisOptions& rest_analysis,
+                const SupportAnalysisOptions& analysis, const std::vector<int>& left_out,
+                int rounds, int d, SampleOutcome* out) {
+  const std::unique_ptr<SampleOutcome::Drawn> drawn = std::move(out->drawn);
+  if (!drawn || out->failed) return;
+  repairDraw(fitted, seed, rest_analysis, left_out, rounds, d, drawn.get(), out);
+  out->stands = !out->failed && conditionedNotAtRest(out->not_at_rest, left_out).empty();
+  if (!out->stands) return;
+  try {
+    const SupportRelation r = analyzeSupport(drawn->scene, std::move(drawn->contacts), analysis);
+    out->edges = edgePairs(r);
+    out->lp_failed = r.lp_status != EquilibriumStatus::kOk;
+  } catch (const InputError& e) {
+    out->failed = true;
+    out->stands = false;
+    out->problem = e.what();
   }
 }
 
@@ -349,6 +376,9 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
   // the other's LPs too (test57, m = 1000, 2 threads: CLP ran 1074 times with a cache per
   // thread).
   if (!analysis.equilibrium.basis_cache) analysis.equilibrium.basis_cache = makeLpBasisCache();
+  // The standing posterior's draws and redraw rounds: the verdicts only, until a draw stands.
+  SupportAnalysisOptions rest_analysis = analysis;
+  rest_analysis.rest_only = true;
 
   const int m = options.samples;
   std::vector<const perception::PrimitiveDistribution*>
@@ -368,10 +398,10 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
       Scene s = scene.sample(rng, reach);
       if (!options.standing || !reach) {
         analyseInto(s, analysis, &out);
-      } else {  // a draw not at rest keeps its scene and contacts for its repair
+      } else {  // the verdicts only; the draw keeps its scene and contacts (finishDraw)
         std::vector<Contact> contacts;
-        analyseInto(s, analysis, &out, &contacts);
-        if (!out.failed && !out.not_at_rest.empty() && options.max_redraw_rounds > 0) {
+        analyseInto(s, rest_analysis, &out, &contacts);
+        if (!out.failed) {
           out.drawn.reset(new SampleOutcome::Drawn{std::move(s), std::move(contacts)});
         }
       }
@@ -426,16 +456,12 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
         graph.stood_as_drawn +=
             !out.failed && conditionedNotAtRest(out.not_at_rest, never_at_rest).empty() ? 1 : 0;
       }
-      if (options.max_redraw_rounds > 0) {
-        parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
-          repairDraw(fitted, options.seed, analysis, never_at_rest,
-                     options.max_redraw_rounds, i, &outcomes[static_cast<std::size_t>(i)]);
-        });
-      }
+      parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
+        finishDraw(fitted, options.seed, rest_analysis, analysis, never_at_rest,
+                   options.max_redraw_rounds, i, &outcomes[static_cast<std::size_t>(i)]);
+      });
       for (int i = drawn; i < drawn + round; ++i) {
-        SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
-        out.stands =
-            !out.failed && conditionedNotAtRest(out.not_at_rest, never_at_rest).empty();
+        const SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
         stood += out.stands ? 1 : 0;
         graph.redraws += static_cast<int>(out.redraws.size());
         graph.repair_analyses += out.rounds;

@@ -81,6 +81,12 @@ struct SupportAnalysisOptions {
   /// centre of mass lies outside their support polygon and that have no top-down candidate
   /// (steq knows every object's equilibrium anyway). The standing-scene graph turns this on.
   bool check_rest = false;
+  /// With check_rest: decide only whether each object is at rest and find no edges
+  /// (SupportRelation::edges empty; no removal tests). The at-rest verdicts are those of the
+  /// full analysis (the same equilibrium checks), at a fraction of its cost: the standing-scene
+  /// graph's draws and redraw rounds need only the verdicts until a draw stands. No warnings;
+  /// ObjectSupport::unsupported is not decided (false).
+  bool rest_only = false;
   /// Objects held fixed (braced): treated like the table.
   std::vector<int> fixed;
 
