@@ -12,6 +12,7 @@ cairn_add_library(reasoning SOURCES
   src/sample_edge_sets.cpp
   src/standing.cpp
   src/standing_draw.cpp
+  src/standing_excuse.cpp
   src/support_graph.cpp
   src/support_graph_io.cpp
   src/removal_plan.cpp

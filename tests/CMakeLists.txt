@@ -150,3 +150,5 @@ cairn_add_test(pipeline_load_test SOURCES pipeline/load_progress_test.cpp LIBS c
 cairn_add_test(contact_update_test SOURCES reasoning/contact_update_test.cpp LIBS cairn::reasoning)
 cairn_add_test(dds_standing_graph_test SOURCES dds/standing_graph_conversion_test.cpp LIBS cairn::dds)
 cairn_add_test(dds_standing_config_test SOURCES dds/standing_config_test.cpp LIBS cairn::components LABELS unit)
+cairn_add_test(standing_cost_test SOURCES reasoning/standing_cost_test.cpp LIBS cairn::reasoning cairn_test_support LABELS unit)
+target_include_directories(standing_cost_test PRIVATE ${PROJECT_SOURCE_DIR}/reasoning/src)

@@ -15,6 +15,7 @@
 #include "cairn/core/precondition.h"
 #include "cairn/reasoning/contact_detector.h"
 #include "cairn/reasoning/standing.h"
+#include "standing_excuse.h"
 
 namespace cairn::reasoning {
 namespace {
@@ -31,6 +32,8 @@ struct SampleOutcome {
   bool stands = false;         // standing posterior: every conditioned object at rest
   std::vector<int> not_at_rest;  // standing posterior: the objects not at rest (standing.h)
   std::vector<ObjectRedraw> redraws;  // standing posterior: the objects redrawn, ascending ids
+  std::vector<int> excused;  // standing posterior: objects left out of the condition, ascending
+  bool stood_as_drawn = false;  // standing posterior: at rest before any redraw
   int rounds = 0;                     // standing posterior: redraw rounds analysed
   std::string problem;
   // Standing posterior, until the draw is finished (finishDraw): its scene and contacts (a
@@ -114,9 +117,15 @@ bool SupportGraphOptions::isValid(std::string* why) const {
   if (!(max_draws >= 1.0 && max_draws <= 1000.0)) {
     return fail(why, "support graph max_draws must be in [1, 1000] (a multiple of samples)");
   }
+  if (!(max_analyses == 0.0 || (max_analyses >= 1.0 && max_analyses <= 1000.0))) {
+    return fail(why, "support graph max_analyses must be 0 (no limit) or in [1, 1000]");
+  }
   if (threads < 0) return fail(why, "support graph threads must be >= 0");
   if (max_redraw_rounds < 0 || max_redraw_rounds > 100) {
     return fail(why, "support graph max_redraw_rounds must be in [0, 100]");
+  }
+  if (!(fit_error_prior >= 0.0 && fit_error_prior <= 0.5)) {
+    return fail(why, "support graph fit_error_prior must be in [0, 0.5]");
   }
   if (min_effective_samples < 1) {
     return fail(why, "support graph min_effective_samples must be >= 1");
@@ -413,58 +422,86 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
     });
   };
   // The draws (support_graph.h): prob, m; prob-rest, rounds sized by the acceptance so far
-  // until m stand, the budget is spent or cannot give `enough`. The condition leaves out the
-  // objects at rest in none of the pilot's draws as drawn.
+  // until m stand, the budget is spent or cannot give `enough`. Each draw excuses objects from
+  // the condition by the fit error prior and the objects' rest in the pilot's draws as drawn
+  // (standing_excuse.h).
   const int budget = options.standing
                          ? std::max(m, static_cast<int>(std::min(
                                            std::ceil(options.max_draws * m), 2147483647.0)))
                          : m;
-  std::vector<int> never_at_rest;  // ids, ascending
+  detail::ExcuseProbabilities excuse;  // after the pilot
+  std::vector<std::pair<int, int>> pilot_at_rest;  // (id, pilot draws at rest as drawn)
+  int pilot_analysed = 0;
   const int enough = std::max(1, std::min(options.min_effective_samples, m));
+  // The analysis budget (max_analyses; 0: none): draws are used in index order until their
+  // analyses (1 + redraw rounds each) reach it, so the cut does not depend on the rounds' sizes.
+  const double analysis_budget =
+      options.standing && options.max_analyses > 0.0 ? options.max_analyses * m : 0.0;
   int drawn = 0, stood = 0;
+  double analyses = 0.0;  // of the draws used so far
+  auto spent = [&] { return analysis_budget > 0.0 && analyses >= analysis_budget; };
+  // Draws still to come within both budgets, at the analyses per draw so far.
+  auto drawsLeft = [&] {
+    double left = budget - drawn;
+    if (analysis_budget > 0.0 && drawn > 0) {
+      left = std::min(left, std::ceil((analysis_budget - analyses) / (analyses / drawn)));
+    }
+    return left;
+  };
   auto hopeless = [&] {  // the budget's expected standing draws at the acceptance so far
-    return static_cast<double>(stood) / drawn * budget < enough;
+    if (analysis_budget <= 0.0) return static_cast<double>(stood) / drawn * budget < enough;
+    return stood + static_cast<double>(stood) / drawn * drawsLeft() < enough;
   };
   // The first round: m draws (prob), a pilot of m / 4 (prob-rest) that decides which objects
   // can be at rest and whether `enough` standing draws are within the budget at all.
   const int pilot = options.standing ? std::max(1, (m + 3) / 4) : m;
-  while (drawn < budget &&
+  while (drawn < budget && !spent() &&
          (drawn == 0 || (options.standing && stood < m && !hopeless()))) {
     int round = pilot;
     if (drawn > 0) {  // expected draws for the rest, at the acceptance so far (at least 1 %)
       const double rate = std::max(0.01, static_cast<double>(stood) / drawn);
-      round = static_cast<int>(std::min<double>(std::ceil((m - stood) / rate), budget - drawn));
+      round = static_cast<int>(std::min<double>(std::ceil((m - stood) / rate), drawsLeft()));
     }
     round = std::max(1, std::min(round, budget - drawn));
     outcomes.resize(static_cast<std::size_t>(drawn + round));
     analyseDraws(options.standing, drawn, drawn + round);
     if (options.standing && drawn == 0) {
       std::map<int, int> not_at_rest;  // id -> draws in which it is not at rest
-      int analysed = 0;
       for (const SampleOutcome& out : outcomes) {
         if (out.failed) continue;
-        ++analysed;
+        ++pilot_analysed;
         for (int id : out.not_at_rest) ++not_at_rest[id];
       }
-      for (const auto& [id, count] : not_at_rest) {
-        if (count == analysed) never_at_rest.push_back(id);
+      for (int id : graph.objects) pilot_at_rest.emplace_back(id, pilot_analysed - not_at_rest[id]);
+      if (pilot_analysed > 0) {
+        excuse = detail::excuseProbabilities(pilot_at_rest, pilot_analysed,
+                                             options.fit_error_prior);
       }
     }
     if (options.standing) {
       for (int i = drawn; i < drawn + round; ++i) {
-        const SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
-        graph.stood_as_drawn +=
-            !out.failed && conditionedNotAtRest(out.not_at_rest, never_at_rest).empty() ? 1 : 0;
+        SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+        out.excused = detail::excusedObjects(excuse, options.seed, i);
+        out.stood_as_drawn =
+            !out.failed && conditionedNotAtRest(out.not_at_rest, out.excused).empty();
       }
       parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
-        finishDraw(fitted, options.seed, rest_analysis, analysis, never_at_rest,
-                   options.max_redraw_rounds, i, &outcomes[static_cast<std::size_t>(i)]);
+        SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+        finishDraw(fitted, options.seed, rest_analysis, analysis, out.excused,
+                   options.max_redraw_rounds, i, &out);
       });
       for (int i = drawn; i < drawn + round; ++i) {
+        if (spent()) {  // the draws from i on are not used
+          round = i - drawn;
+          outcomes.resize(static_cast<std::size_t>(i));
+          break;
+        }
         const SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+        graph.stood_as_drawn += out.stood_as_drawn ? 1 : 0;
         stood += out.stands ? 1 : 0;
         graph.redraws += static_cast<int>(out.redraws.size());
         graph.repair_analyses += out.rounds;
+        analyses += 1.0 + out.rounds;
       }
     }
     drawn += round;
@@ -475,8 +512,10 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
   // The samples kept: the first m that stand; without enough standing draws (or for the
   // paper's posterior) the paper's draws 0 .. m-1, the unconditioned answer.
   std::vector<int> kept;
-  // Nothing to condition on when no object can be at rest.
-  const bool some_can_rest = never_at_rest.size() < graph.objects.size();
+  // Nothing to condition on when no object can be at rest (every draw excuses every object).
+  int always_excused = 0;
+  for (const auto& [id, p] : excuse) always_excused += p >= 1.0 ? 1 : 0;
+  const bool some_can_rest = always_excused < static_cast<int>(graph.objects.size());
   graph.conditioned = options.standing && stood >= enough && some_can_rest;
   if (graph.conditioned) {
     bool any_redraw = false;
@@ -535,12 +574,26 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
                              " of " + std::to_string(graph.samples) + " samples");
   }
   if (options.standing && !graph.objects.empty()) {
-    if (!never_at_rest.empty() && graph.conditioned) {
-      std::string ids;
-      for (int id : never_at_rest) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
-      graph.warnings.push_back("object(s) " + ids + " at rest in none of the first " +
+    std::string never, often;  // objects excused in every draw / in at least half of them
+    for (const auto& [id, p] : excuse) {
+      if (p >= 1.0) {
+        never += (never.empty() ? "" : ", ") + std::to_string(id);
+      } else if (p >= 0.5) {
+        int k = 0;
+        for (const auto& [o, at_rest] : pilot_at_rest) k = o == id ? at_rest : k;
+        often += (often.empty() ? "" : ", ") + std::to_string(id) + " (at rest in " +
+                 std::to_string(k) + ", excused in " +
+                 std::to_string(static_cast<int>(std::lround(100.0 * p))) + " % of the draws)";
+      }
+    }
+    if (!never.empty() && graph.conditioned) {
+      graph.warnings.push_back("object(s) " + never + " at rest in none of the first " +
                                std::to_string(pilot) +
                                " draws: left out of the condition that the scene stands");
+    }
+    if (!often.empty() && graph.conditioned) {
+      graph.warnings.push_back("object(s) " + often + " of the first " + std::to_string(pilot) +
+                               " draws: mostly left out of the condition (fit error prior)");
     }
     if (!graph.conditioned) {
       graph.warnings.push_back(

@@ -77,6 +77,12 @@ struct SupportGraphOptions {
   bool standing = true;
   /// Standing posterior: the most scenes drawn, as a multiple of `samples` (>= 1).
   double max_draws = 2.0;
+  /// Standing posterior: the most analyses of the draws (each draw's own and its redraw
+  /// rounds'), as a multiple of `samples`; 0: no limit but max_draws. Draws are used in index
+  /// order until their analyses reach it (the last one used may pass it), so the cost is
+  /// bounded where few draws come to rest (piles) whatever the rounds; the samples are then the
+  /// draws that stood among those used.
+  double max_analyses = 0.0;
   /// Standing posterior: the most rounds of redrawing the objects not at rest in one draw
   /// (0: whole draws are rejected). Each round costs one analysis of the draw.
   int max_redraw_rounds = 8;
@@ -84,6 +90,13 @@ struct SupportGraphOptions {
   /// an estimate (25: a binomial standard error of at most 0.1); the graph then warns and gives
   /// the unconditioned answer.
   int min_effective_samples = 25;
+  /// Standing posterior: the prior probability eps that an object's fit cannot be at rest
+  /// whatever its draw (a wrong primitive or extent), so that its rest says nothing about its
+  /// draw: each draw excuses object o from the condition with probability
+  /// eps / (eps + (1 - eps) r_o), r_o its share of the pilot's draws in which it is at rest as
+  /// drawn (docs/probabilistic-scene.md). In [0, 0.5]; 0 excuses exactly the objects at rest in
+  /// none of the pilot's draws, in every draw (the rule before this option).
+  double fit_error_prior = 0.0;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
   bool isValid(std::string* why) const;
