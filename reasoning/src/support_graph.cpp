@@ -452,10 +452,19 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
     if (analysis_budget <= 0.0) return static_cast<double>(stood) / drawn * budget < enough;
     return stood + static_cast<double>(stood) / drawn * drawsLeft() < enough;
   };
+  // Within a round: even the acceptance's upper bound (Wilson, z = 2: exceeded with
+  // probability ~2 %) cannot bring the rest of the budget to `enough` standing draws.
+  auto surelyHopeless = [&] {
+    const double n = drawn, z2 = 4.0, p = stood / n;
+    const double upper =
+        (p + z2 / (2 * n) + std::sqrt(z2 * (p * (1 - p) / n + z2 / (4 * n * n)))) / (1 + z2 / n);
+    return stood + upper * drawsLeft() < enough;
+  };
+  bool gave_up = false;  // a round stopped by surelyHopeless
   // The first round: m draws (prob), a pilot of m / 4 (prob-rest) that decides which objects
   // can be at rest and whether `enough` standing draws are within the budget at all.
   const int pilot = options.standing ? std::max(1, (m + 3) / 4) : m;
-  while (drawn < budget && !spent() &&
+  while (drawn < budget && !spent() && !gave_up &&
          (drawn == 0 || (options.standing && stood < m && !hopeless()))) {
     int round = pilot;
     if (drawn > 0) {  // expected draws for the rest, at the acceptance so far (at least 1 %)
@@ -463,48 +472,57 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
       round = static_cast<int>(std::min<double>(std::ceil((m - stood) / rate), drawsLeft()));
     }
     round = std::max(1, std::min(round, budget - drawn));
-    outcomes.resize(static_cast<std::size_t>(drawn + round));
-    analyseDraws(options.standing, drawn, drawn + round);
-    if (options.standing && drawn == 0) {
-      std::map<int, int> not_at_rest;  // id -> draws in which it is not at rest
-      for (const SampleOutcome& out : outcomes) {
-        if (out.failed) continue;
-        ++pilot_analysed;
-        for (int id : out.not_at_rest) ++not_at_rest[id];
-      }
-      for (int id : graph.objects) pilot_at_rest.emplace_back(id, pilot_analysed - not_at_rest[id]);
-      if (pilot_analysed > 0) {
-        excuse = detail::excuseProbabilities(pilot_at_rest, pilot_analysed,
-                                             options.fit_error_prior);
-      }
-    }
-    if (options.standing) {
-      for (int i = drawn; i < drawn + round; ++i) {
-        SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
-        out.excused = detail::excusedObjects(excuse, options.seed, i);
-        out.stood_as_drawn =
-            !out.failed && conditionedNotAtRest(out.not_at_rest, out.excused).empty();
-      }
-      parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
-        SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
-        finishDraw(fitted, options.seed, rest_analysis, analysis, out.excused,
-                   options.max_redraw_rounds, i, &out);
-      });
-      for (int i = drawn; i < drawn + round; ++i) {
-        if (spent()) {  // the draws from i on are not used
-          round = i - drawn;
-          outcomes.resize(static_cast<std::size_t>(i));
-          break;
+    // prob-rest draws a round in chunks of at most a pilot, and ends it early once m stand
+    // (the samples are the first m that stand either way) or once surelyHopeless.
+    const int round_end = drawn + round;
+    while (drawn < round_end) {
+      round = options.standing ? std::min(pilot, round_end - drawn) : round_end - drawn;
+      outcomes.resize(static_cast<std::size_t>(drawn + round));
+      analyseDraws(options.standing, drawn, drawn + round);
+      if (options.standing && drawn == 0) {
+        std::map<int, int> not_at_rest;  // id -> draws in which it is not at rest
+        for (const SampleOutcome& out : outcomes) {
+          if (out.failed) continue;
+          ++pilot_analysed;
+          for (int id : out.not_at_rest) ++not_at_rest[id];
         }
-        const SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
-        graph.stood_as_drawn += out.stood_as_drawn ? 1 : 0;
-        stood += out.stands ? 1 : 0;
-        graph.redraws += static_cast<int>(out.redraws.size());
-        graph.repair_analyses += out.rounds;
-        analyses += 1.0 + out.rounds;
+        for (int id : graph.objects) pilot_at_rest.emplace_back(id, pilot_analysed - not_at_rest[id]);
+        if (pilot_analysed > 0) {
+          excuse = detail::excuseProbabilities(pilot_at_rest, pilot_analysed,
+                                               options.fit_error_prior);
+        }
       }
+      if (options.standing) {
+        for (int i = drawn; i < drawn + round; ++i) {
+          SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+          out.excused = detail::excusedObjects(excuse, options.seed, i);
+          out.stood_as_drawn =
+              !out.failed && conditionedNotAtRest(out.not_at_rest, out.excused).empty();
+        }
+        parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
+          SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+          finishDraw(fitted, options.seed, rest_analysis, analysis, out.excused,
+                     options.max_redraw_rounds, i, &out);
+        });
+        for (int i = drawn; i < drawn + round; ++i) {
+          if (spent()) {  // the draws from i on are not used
+            round = i - drawn;
+            outcomes.resize(static_cast<std::size_t>(i));
+            break;
+          }
+          const SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
+          graph.stood_as_drawn += out.stood_as_drawn ? 1 : 0;
+          stood += out.stands ? 1 : 0;
+          graph.redraws += static_cast<int>(out.redraws.size());
+          graph.repair_analyses += out.rounds;
+          analyses += 1.0 + out.rounds;
+        }
+      }
+      drawn += round;
+      if (!options.standing || spent() || stood >= m) break;
+      if (drawn < round_end && surelyHopeless()) gave_up = true;
+      if (gave_up) break;
     }
-    drawn += round;
   }
   graph.drawn = drawn;
   graph.stood = stood;
