@@ -253,11 +253,10 @@ BENCHMARK(BM_MosdEndToEnd)
 /// The support graph stage on mOSD test57 (m = 1000, 2 threads): the paper's posterior (prob,
 /// today's algorithm) and the standing-scene posterior (prob-rest) alternated in each iteration
 /// on the same fitted scene, with their wall and CPU times and the ratio rest / paper (goal
-/// <= 1.5). prob-rest's draws and acceptance are reported too, prob-rest with the settings
-/// before the fit error prior and the analysis budget (fit_error_prior = 0, max_analyses = 0,
-/// "before_"), prob-rest with the analysis budget max_analyses = 2 ("budget_"), and prob-rest
-/// rejecting whole draws (max_redraw_rounds = 0, "whole_"), as it
-/// was before the per-object redraws.
+/// <= 1.5). prob-rest's draws and acceptance are reported too, and prob-rest with other
+/// settings: the fit error prior 0.05 ("robust_"), the analysis budget max_analyses = 2
+/// ("budget_"), and rejecting whole draws (max_redraw_rounds = 0, "whole_"), as it was before
+/// the per-object redraws.
 void BM_MosdGraphPosteriors(benchmark::State& state) {
   const std::string path = std::string(CAIRN_SHARED_DIR) + "/datasets/mosd/test/test57.pcd";
   if (!std::filesystem::exists(path)) {
@@ -278,22 +277,29 @@ void BM_MosdGraphPosteriors(benchmark::State& state) {
   // round), for the before / after comparison in the same run.
   cairn::reasoning::SupportGraphOptions whole = rest;
   whole.max_redraw_rounds = 0;
-  cairn::reasoning::SupportGraphOptions before = rest;
-  before.fit_error_prior = 0.0;
-  before.max_analyses = 0.0;
+  cairn::reasoning::SupportGraphOptions robust = rest;
+  robust.fit_error_prior = 0.05;
   cairn::reasoning::SupportGraphOptions budget = rest;
   budget.max_analyses = 2.0;
   // Untimed first pass of each (as BM_MosdEndToEnd: the process has run the stage before).
   benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, paper).edges.data());
   benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, rest).edges.data());
   benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, whole).edges.data());
-  benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, before).edges.data());
+  benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, robust).edges.data());
   benchmark::DoNotOptimize(cairn::reasoning::estimateSupportGraph(p, budget).edges.data());
   double paper_ms = 0, rest_ms = 0, paper_cpu = 0, rest_cpu = 0, whole_ms = 0, whole_cpu = 0;
-  double before_ms = 0, before_cpu = 0;
-  int before_stood = 0, before_conditioned = 0;
-  double budget_ms = 0, budget_cpu = 0;
-  int budget_stood = 0, budget_conditioned = 0;
+  double robust_ms = 0, robust_cpu = 0, budget_ms = 0, budget_cpu = 0;
+  int robust_stood = 0, robust_conditioned = 0, budget_stood = 0, budget_conditioned = 0;
+  // One timed graph: its wall and CPU milliseconds added to *ms, *cpu.
+  auto timed = [&p](const cairn::reasoning::SupportGraphOptions& o, double* ms, double* cpu) {
+    const auto t = std::chrono::steady_clock::now();
+    const double c = processCpuMs();
+    cairn::reasoning::SupportGraph g = cairn::reasoning::estimateSupportGraph(p, o);
+    *ms += millisecondsSince(t);
+    *cpu += processCpuMs() - c;
+    benchmark::DoNotOptimize(g.edges.data());
+    return g;
+  };
   int drawn = 0, stood = 0, stood_as_drawn = 0, repair_analyses = 0, conditioned = 0,
       whole_conditioned = 0;
   for (auto _ : state) {
@@ -320,22 +326,12 @@ void BM_MosdGraphPosteriors(benchmark::State& state) {
     whole_cpu += processCpuMs() - c0;
     whole_conditioned = w.conditioned ? 1 : 0;
     benchmark::DoNotOptimize(w.edges.data());
-    t0 = std::chrono::steady_clock::now();
-    c0 = processCpuMs();
-    const cairn::reasoning::SupportGraph b = cairn::reasoning::estimateSupportGraph(p, before);
-    before_ms += millisecondsSince(t0);
-    before_cpu += processCpuMs() - c0;
-    before_stood = b.stood;
-    before_conditioned = b.conditioned ? 1 : 0;
-    benchmark::DoNotOptimize(b.edges.data());
-    t0 = std::chrono::steady_clock::now();
-    c0 = processCpuMs();
-    const cairn::reasoning::SupportGraph u = cairn::reasoning::estimateSupportGraph(p, budget);
-    budget_ms += millisecondsSince(t0);
-    budget_cpu += processCpuMs() - c0;
+    const cairn::reasoning::SupportGraph b = timed(robust, &robust_ms, &robust_cpu);
+    robust_stood = b.stood;
+    robust_conditioned = b.conditioned ? 1 : 0;
+    const cairn::reasoning::SupportGraph u = timed(budget, &budget_ms, &budget_cpu);
     budget_stood = u.stood;
     budget_conditioned = u.conditioned ? 1 : 0;
-    benchmark::DoNotOptimize(u.edges.data());
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["paper_ms"] = paper_ms / n;
@@ -353,11 +349,11 @@ void BM_MosdGraphPosteriors(benchmark::State& state) {
   state.counters["whole_ratio_wall"] = whole_ms / paper_ms;
   state.counters["whole_ratio_cpu"] = whole_cpu / paper_cpu;
   state.counters["whole_conditioned"] = whole_conditioned;
-  state.counters["before_ms"] = before_ms / n;
-  state.counters["before_ratio_wall"] = before_ms / paper_ms;
-  state.counters["before_ratio_cpu"] = before_cpu / paper_cpu;
-  state.counters["before_stood"] = before_stood;
-  state.counters["before_conditioned"] = before_conditioned;
+  state.counters["robust_ms"] = robust_ms / n;
+  state.counters["robust_ratio_wall"] = robust_ms / paper_ms;
+  state.counters["robust_ratio_cpu"] = robust_cpu / paper_cpu;
+  state.counters["robust_stood"] = robust_stood;
+  state.counters["robust_conditioned"] = robust_conditioned;
   state.counters["budget_ms"] = budget_ms / n;
   state.counters["budget_ratio_wall"] = budget_ms / paper_ms;
   state.counters["budget_ratio_cpu"] = budget_cpu / paper_cpu;
