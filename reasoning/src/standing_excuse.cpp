@@ -20,8 +20,7 @@ std::vector<int> excusedObjects(const ExcuseProbabilities& p, std::uint64_t seed
   std::vector<int> out;
   for (const auto& [id, probability] : p) {
     // The 53 high bits of the stream's seed (SplitMix64-mixed) as a uniform in [0, 1).
-    const double u =
-        static_cast<double>(objectRedrawSeed(seed, draw, id, 0) >> 11) * 0x1.0p-53;
+    const double u = static_cast<double>(objectRedrawSeed(seed, draw, id, 0) >> 11) * 0x1.0p-53;
     if (probability >= 1.0 || u < probability) out.push_back(id);
   }
   return out;

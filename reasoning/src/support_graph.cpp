@@ -486,7 +486,9 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
           ++pilot_analysed;
           for (int id : out.not_at_rest) ++not_at_rest[id];
         }
-        for (int id : graph.objects) pilot_at_rest.emplace_back(id, pilot_analysed - not_at_rest[id]);
+        for (int id : graph.objects) {
+          pilot_at_rest.emplace_back(id, pilot_analysed - not_at_rest[id]);
+        }
         if (pilot_analysed > 0) {
           excuse = detail::excuseProbabilities(pilot_at_rest, pilot_analysed,
                                                options.fit_error_prior);

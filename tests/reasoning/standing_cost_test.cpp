@@ -77,7 +77,7 @@ TEST(StandingCost, ExcuseProbabilityFallsSmoothlyWithThePilotShareOfRest) {
   EXPECT_DOUBLE_EQ(zero[0].second, 1.0);
   const detail::ExcuseProbabilities p = detail::excuseProbabilities(at_rest, 250, 0.05);
   ASSERT_EQ(p.size(), 5u);
-  EXPECT_DOUBLE_EQ(p[1].second, 1.0);                  // 0 of 250
+  EXPECT_DOUBLE_EQ(p[1].second, 1.0);                           // 0 of 250
   EXPECT_NEAR(p[2].second, 0.05 / (0.05 + 0.95 / 250), 1e-12);  // 1 of 250: 0.93, not 0
   EXPECT_GT(p[2].second, 0.9);
   EXPECT_NEAR(p[0].second, 0.05, 1e-12);  // always at rest: the prior itself

@@ -28,7 +28,9 @@ struct ObjectRedraw {
   }
 };
 
-/// Seed of object `id`'s attempt-th redraw in draw `draw` (see the file comment).
+/// Seed of object `id`'s attempt-th redraw in draw `draw` (see the file comment). Attempt 0,
+/// which no redraw uses, seeds whether the draw excuses the object from the condition
+/// (SupportGraphOptions::fit_error_prior).
 std::uint64_t objectRedrawSeed(std::uint64_t seed, int draw, int id, int attempt);
 
 /// Object `id`'s attempt-th redraw in draw `draw`: `distribution` sampled with the reach

@@ -27,12 +27,18 @@
 ///    by how easily their loads rest (docs/probabilistic-scene.md). With `max_redraw_rounds` = 0
 ///    it is rejection of whole draws. The graph's samples are the first m draws that stand, each
 ///    of weight 1/m; draws are made in rounds (a pilot of m/4 first, then sized by the
-///    acceptance so far) until m stand, `max_draws` are spent, or the acceptance so far says
-///    the budget cannot give `min_effective_samples`. Every draw's outcome depends on its index
-///    alone: the graph is reproducible by seed and independent of the thread count. Objects at rest in none of
-///    the pilot's draws as drawn cannot be at rest under the model at all (a fit that
-///    contradicts the observation by itself): the condition leaves them out, with a warning,
-///    and they are not redrawn. When fewer than m draws stand the graph has fewer samples and
+///    acceptance so far; each in chunks of at most m/4) until m stand, `max_draws` are spent,
+///    the draws' analyses reach `max_analyses` (when set), or the acceptance so far (within a
+///    round: its Wilson upper bound) says the budget cannot give `min_effective_samples`. A
+///    draw and its rounds are analysed for the at-rest verdicts only
+///    (SupportAnalysisOptions::rest_only), a draw that stands once more in full for its edges.
+///    Every draw's outcome depends on its index alone: the graph is reproducible by seed and
+///    independent of the thread count. Objects at rest in none of the pilot's draws as drawn
+///    cannot be at rest under the model at all (a fit that contradicts the observation by
+///    itself): the condition leaves them out, with a warning, and they are not redrawn; with
+///    `fit_error_prior` > 0 each draw leaves out each object with a probability that falls
+///    smoothly with its share of rest in the pilot (docs/probabilistic-scene.md). When fewer
+///    than m draws stand the graph has fewer samples and
 ///    a warning; when fewer than `min_effective_samples` stand (or no object can be at rest) it
 ///    warns and gives the unconditioned answer, the paper's, over draws 0 .. m-1
 ///    (`conditioned` false).
@@ -81,7 +87,8 @@ struct SupportGraphOptions {
   /// rounds'), as a multiple of `samples`; 0: no limit but max_draws. Draws are used in index
   /// order until their analyses reach it (the last one used may pass it), so the cost is
   /// bounded where few draws come to rest (piles) whatever the rounds; the samples are then the
-  /// draws that stood among those used.
+  /// draws that stood among those used. Off by default: it costs the clearing trials on
+  /// clutter (docs/probabilistic-scene.md).
   double max_analyses = 0.0;
   /// Standing posterior: the most rounds of redrawing the objects not at rest in one draw
   /// (0: whole draws are rejected). Each round costs one analysis of the draw.
@@ -95,7 +102,9 @@ struct SupportGraphOptions {
   /// draw: each draw excuses object o from the condition with probability
   /// eps / (eps + (1 - eps) r_o), r_o its share of the pilot's draws in which it is at rest as
   /// drawn (docs/probabilistic-scene.md). In [0, 0.5]; 0 excuses exactly the objects at rest in
-  /// none of the pilot's draws, in every draw (the rule before this option).
+  /// none of the pilot's draws, in every draw: the default, since the share of rest does not
+  /// tell a wrong fit from a right one that rests in a narrow part of its distribution (as
+  /// measured, docs/probabilistic-scene.md).
   double fit_error_prior = 0.0;
 
   /// True if every field is usable; otherwise false with the reason in *why (if not null).
