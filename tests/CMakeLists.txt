@@ -156,3 +156,5 @@ cairn_add_test(dds_standing_config_test SOURCES dds/standing_config_test.cpp LIB
 cairn_add_test(fit_memory_test SOURCES pipeline/fit_memory_test.cpp LIBS cairn::eval cairn_test_support)
 cairn_add_test(reperception_silhouette_test SOURCES pipeline/reperception_silhouette_test.cpp LIBS cairn::pipeline LABELS unit)
 cairn_add_test(perception_occluded_fit_test SOURCES perception/occluded_fit_test.cpp LIBS cairn::perception cairn::synthetic)
+cairn_add_test(standing_cost_test SOURCES reasoning/standing_cost_test.cpp LIBS cairn::reasoning cairn_test_support LABELS unit)
+target_include_directories(standing_cost_test PRIVATE ${PROJECT_SOURCE_DIR}/reasoning/src)
