@@ -1,9 +1,10 @@
 #!/bin/sh
 # mosd_outputs.sh CAIRN OUT [DATASET]: writes the fit, support graph (with every sample's edges)
-# and removal plan of every scene of the mOSD dataset (default ../shared/datasets/mosd: learn/
-# and test/, 62 scenes) as JSON into OUT/NAME.{fit,graph,plan}.json, with run times removed, so
-# that two builds can be compared with `diff -r OUT1 OUT2` (behaviour unchanged by a refactor).
-# NAME.exit holds the three exit codes. Default options, seed 1, 2 threads. Exit 2 when CAIRN
+# of both posteriors and removal plan of every scene of the mOSD dataset (default
+# ../shared/datasets/mosd: learn/ and test/, 62 scenes) as JSON into
+# OUT/NAME.{fit,graph,graph-rest,plan}.json (graph: prob, graph-rest: prob-rest, the default of
+# plan), with run times removed, so that two builds can be compared with `diff -r OUT1 OUT2`
+# (behaviour unchanged by a refactor). NAME.exit holds the four exit codes. Default options, seed 1, 2 threads. Exit 2 when CAIRN
 # or the dataset is missing.
 set -eu
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -43,6 +44,9 @@ for pcd in "$DATASET"/learn/*.pcd "$DATASET"/test/*.pcd; do
   rc=0; "$CAIRN" analyze "$pcd" --method prob --seed 1 --threads 2 --with-samples \
     --json "$OUT/$name.graph.json" >/dev/null 2>&1 || rc=$?
   echo "analyze $rc" >>"$OUT/$name.exit"
+  rc=0; "$CAIRN" analyze "$pcd" --method prob-rest --seed 1 --threads 2 --with-samples \
+    --json "$OUT/$name.graph-rest.json" >/dev/null 2>&1 || rc=$?
+  echo "analyze-rest $rc" >>"$OUT/$name.exit"
   rc=0; "$CAIRN" plan "$pcd" --seed 1 --threads 2 --json "$OUT/$name.plan.json" >/dev/null 2>&1 || rc=$?
   echo "plan $rc" >>"$OUT/$name.exit"
   for f in "$OUT/$name".*.json; do [ -f "$f" ] && strip_times "$f"; done
