@@ -1,5 +1,6 @@
 cairn_add_library(core SOURCES
   src/primitive.cpp
+  src/primitive_extent.cpp
   src/table.cpp
   src/scene.cpp
   src/json.cpp

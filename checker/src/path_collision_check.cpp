@@ -15,6 +15,7 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/limits.h"
+#include "cairn/core/primitive_extent.h"
 #include "cairn/planner/pose_path.h"
 
 namespace cairn::checker {
@@ -94,21 +95,6 @@ bool collide(const Body& a, const Body& b) {
   fcl::CollisionResultd result;
   fcl::collide(a.geometry.get(), a.X, b.geometry.get(), b.X, request, result);
   return result.isCollision();
-}
-
-/// Height of the lowest point of a primitive above the table plane, m.
-double lowestHeight(const Primitive& p, const Table& table) {
-  const Eigen::Vector3d n = table.normal;
-  if (const Box* b = p.box()) {
-    const Eigen::Matrix3d R = b->R_CB.normalized().toRotationMatrix();
-    return table.height(b->center) - 0.5 * (R.transpose() * n).cwiseAbs().dot(b->size);
-  }
-  if (const Cylinder* c = p.cylinder()) {
-    const double ca = std::min(1.0, std::abs(c->axis.normalized().dot(n)));
-    return table.height(c->center) - 0.5 * c->height * ca -
-           c->radius * std::sqrt(std::max(0.0, 1.0 - ca * ca));
-  }
-  return table.height(p.sphere()->center) - p.sphere()->radius;
 }
 
 double lowestHeight(const OrientedBox& box, const Table& table) {
@@ -268,7 +254,7 @@ std::vector<ActionCollision> checkScheduleCollisions(const planner::GraspSchedul
         }
         if (result.free && carried_H) {
           const Primitive carried = carried_H->transformed(X);
-          const double low = lowestHeight(carried, scene.table);
+          const double low = lowestHeightAbove(carried, scene.table);
           if (low < 0.0) {
             report(at + ": the carried object " + std::to_string(a.object_id) +
                    " is below the table (" + fmt(-low * 1000.0, 1) + " mm)");

@@ -17,6 +17,7 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/parallel_for.h"
+#include "cairn/core/primitive_extent.h"
 #include "cairn/perception/fit_memory.h"
 #include "extent_completion.h"
 #include "fit_memory.h"
@@ -194,21 +195,6 @@ void prepare(const ObjectPoints& object, const Table& table, const Eigen::Vector
   }
 }
 
-// Height of a primitive's lowest point above the table, m.
-double lowestHeight(const Primitive& p, const Table& t) {
-  if (const Box* b = p.box()) {
-    const Eigen::Matrix3d R = b->R_CB.toRotationMatrix();
-    // The centre less the half-extent along the table normal.
-    return t.height(b->center) - 0.5 * (R.transpose() * t.normal).cwiseAbs().dot(b->size);
-  }
-  if (const Cylinder* c = p.cylinder()) {
-    const double cos_a = std::min(1.0, std::abs(c->axis.normalized().dot(t.normal)));
-    return t.height(c->center) - 0.5 * c->height * cos_a -
-           c->radius * std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
-  }
-  return t.height(p.sphere()->center) - p.sphere()->radius;
-}
-
 // One iteration's second part: table contact of its fits against the depth image, their
 // scores, the best reading per type (a hypothesis) and the iteration's winner.
 template <typename Fits>
@@ -224,7 +210,7 @@ void scoreIteration(const Fits& fits, const Table& table, const FitterOptions& o
       // A solid reaching more than the inlier threshold below the table (a lying cylinder or
       // a sphere through the top face of a board, a box standing on a corner) cannot be what
       // the camera saw: the table bounds every object from below.
-      if (lowestHeight(h.primitive, table) < -options.inlier_threshold) continue;
+      if (lowestHeightAbove(h.primitive, table) < -options.inlier_threshold) continue;
       const detail::Score s = detail::scorePrimitive(h.primitive, points, options.inlier_threshold);
       h.inliers = s.inliers;
       h.sse = s.sse;

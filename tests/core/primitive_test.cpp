@@ -6,6 +6,7 @@
 #include <random>
 
 #include "cairn/core/error.h"
+#include "cairn/core/primitive_extent.h"
 
 namespace cairn {
 namespace {
@@ -98,6 +99,49 @@ TEST(PrimitiveTest, VolumeAndTransform) {
   const Primitive t = b.transformed(X);
   const Eigen::Vector3d p(0.15, -0.18, 0.81);
   EXPECT_NEAR(t.signedDistance(X * p), b.signedDistance(p), 1e-12);
+}
+
+// The half-width along a direction is the largest |n . (x - c)| over the primitive's surface:
+// checked against dense samples of the surface's extreme candidates (box corners, cylinder rims).
+TEST(PrimitiveExtent, HalfWidthIsTheFarthestPointAlongTheDirection) {
+  const Eigen::Vector3d n = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  Box b;
+  b.center = {0.1, 0.2, 0.3};
+  b.R_CB = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  b.size = {0.1, 0.04, 0.2};
+  double corners = 0.0;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d s((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5);
+    corners = std::max(corners, std::abs(n.dot(b.R_CB * s.cwiseProduct(b.size))));
+  }
+  EXPECT_NEAR(halfWidthAlong(b, 2.0 * n), corners, 1e-12);  // the direction is normalized
+  Cylinder c;
+  c.center = {0.0, 0.0, 0.5};
+  c.axis = Eigen::Vector3d(1.0, 0.2, 0.4).normalized();
+  c.radius = 0.03;
+  c.height = 0.12;
+  const Eigen::Vector3d u = c.axis.unitOrthogonal(), v = c.axis.cross(u);
+  double rims = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = 2.0 * M_PI * k / 20000;
+    for (double side : {-0.5, 0.5}) {
+      const Eigen::Vector3d x = side * c.height * c.axis + c.radius * (std::cos(t) * u + std::sin(t) * v);
+      rims = std::max(rims, std::abs(n.dot(x)));
+    }
+  }
+  EXPECT_NEAR(halfWidthAlong(c, n), rims, 1e-6);
+  Sphere s;
+  s.center = {1.0, 2.0, 3.0};
+  s.radius = 0.07;
+  EXPECT_DOUBLE_EQ(halfWidthAlong(s, n), 0.07);
+  // Above a table: a sphere resting on it touches it, one sunk by 1 cm is 1 cm below.
+  Table table;
+  table.normal = Eigen::Vector3d(0.0, -1.0, 0.0);
+  table.offset = 0.4;  // the plane y = 0.4 (camera frame, y down)
+  s.center = {0.0, 0.4 - 0.07, 1.0};
+  EXPECT_NEAR(lowestHeightAbove(s, table), 0.0, 1e-12);
+  s.center.y() += 0.01;
+  EXPECT_NEAR(lowestHeightAbove(s, table), -0.01, 1e-12);
 }
 
 }  // namespace
