@@ -16,6 +16,7 @@
 #include "cairn/synthetic/camera.h"
 #include "cairn/synthetic/physics.h"
 #include "cairn/synthetic/scene_builder.h"
+#include "pipeline/fresh_agreement.h"
 #include "reasoning/removal_scenes.h"
 
 namespace cairn::eval {
@@ -197,28 +198,7 @@ TEST(ReperceptionTest, KeptFitsGiveTheGraphAndPlanOfAFreshPerception) {
       pipeline::refit(after_cloud, before_cloud, fitted_before, stages, {}, &report);
   EXPECT_EQ(report.kept, std::vector<int>{apart});
   EXPECT_EQ(report.refitted, std::vector<int>{bottom});
-  const reasoning::SupportGraph g_reused = pipeline::graph(reused, stages);
-  const reasoning::SupportGraph g_fresh =
-      pipeline::graph(pipeline::fit(after_cloud, stages), stages);
-  // 4 standard errors of a difference of two estimates at m = 200 and p = 1/2.
-  const double bound = 4.0 * std::sqrt(2.0 * 0.25 / 200);
-  for (const reasoning::SupportGraph* g : {&g_reused, &g_fresh}) {
-    for (const reasoning::SupportGraphEdge& e : g->edges) {
-      EXPECT_LE(std::abs(g_reused.probability(e.supporter, e.supported) -
-                         g_fresh.probability(e.supporter, e.supported)),
-                bound)
-          << e.supporter << " -> " << e.supported;
-    }
-  }
-  const reasoning::RemovalPlan p_reused =
-      pipeline::plan(g_reused, reasoning::RemovalTask::clear(), stages);
-  const reasoning::RemovalPlan p_fresh =
-      pipeline::plan(g_fresh, reasoning::RemovalTask::clear(), stages);
-  ASSERT_EQ(p_reused.steps.size(), p_fresh.steps.size());
-  for (std::size_t k = 0; k < p_fresh.steps.size(); ++k) {
-    EXPECT_EQ(p_reused.steps[k].remove, p_fresh.steps[k].remove);
-    EXPECT_EQ(p_reused.steps[k].brace, p_fresh.steps[k].brace);
-  }
+  testing::expectFreshPerceptionResults(reused, after_cloud, stages);
 }
 
 // The trials use re-perception: after the first step the stack's untouched objects keep their

@@ -16,6 +16,7 @@
 #include "cairn/synthetic/physics.h"
 #include "cairn/synthetic/renderer.h"
 #include "cairn/synthetic/scene_builder.h"
+#include "pipeline/fresh_agreement.h"
 
 namespace cairn::pipeline {
 namespace {
@@ -119,25 +120,7 @@ TEST(FitMemoryTest, ReperceptionCompletesTheNeighbourAndGivesTheGraphOfAFreshPer
   EXPECT_EQ(scratch.refitted, report.refitted);
   EXPECT_TRUE(scratch.recompleted.empty());
 
-  const reasoning::SupportGraph g_reused = graph(reused, stages);
-  const reasoning::SupportGraph g_fresh = graph(fit(after_cloud, stages), stages);
-  // 4 standard errors of a difference of two estimates at m = 200 and p = 1/2.
-  const double bound = 4.0 * std::sqrt(2.0 * 0.25 / 200);
-  for (const reasoning::SupportGraph* g : {&g_reused, &g_fresh}) {
-    for (const reasoning::SupportGraphEdge& e : g->edges) {
-      EXPECT_LE(std::abs(g_reused.probability(e.supporter, e.supported) -
-                         g_fresh.probability(e.supporter, e.supported)),
-                bound)
-          << e.supporter << " -> " << e.supported;
-    }
-  }
-  const reasoning::RemovalPlan p_reused = plan(g_reused, reasoning::RemovalTask::clear(), stages);
-  const reasoning::RemovalPlan p_fresh = plan(g_fresh, reasoning::RemovalTask::clear(), stages);
-  ASSERT_EQ(p_reused.steps.size(), p_fresh.steps.size());
-  for (std::size_t k = 0; k < p_fresh.steps.size(); ++k) {
-    EXPECT_EQ(p_reused.steps[k].remove, p_fresh.steps[k].remove);
-    EXPECT_EQ(p_reused.steps[k].brace, p_fresh.steps[k].brace);
-  }
+  testing::expectFreshPerceptionResults(reused, after_cloud, stages);
 }
 
 }  // namespace
