@@ -102,28 +102,88 @@ class Analysis {
   }
 
   // The steq test for supporter a and candidates bs (all touching a): returns those b that are
-  // motionless in the scene but not once a is removed.
+  // motionless in the scene but not once a is removed. A local check (neighborhood >= 0) of a b
+  // whose load stands with its weights (loadStands) lets what rests on b move in the removal
+  // LP too (appendCarried); the others' removal LP is that of the scene's check, without a.
   std::vector<int> removalTest(int a, const std::vector<int>& bs, int neighborhood = -1) {
-    std::vector<int> wanted;
+    std::vector<int> relaxed, loaded;
     for (int b : bs) {
-      if (full_.motionless(b)) wanted.push_back(b);
+      if (!full_.motionless(b)) continue;
+      (neighborhood >= 0 && loadStands(b) ? loaded : relaxed).push_back(b);
     }
-    dropImpliedMotionless(a, &wanted);
-    if (wanted.empty()) return {};
-    EquilibriumQuery q;
-    q.removed = {a};
-    q.fixed = options_.fixed;
-    q.only = wanted;
-    q.neighborhood = neighborhood;
-    // A fixed supporter that is removed is no longer fixed.
-    q.fixed.erase(std::remove(q.fixed.begin(), q.fixed.end(), a), q.fixed.end());
-    const EquilibriumResult r = eq_.check(q);
-    note(r);
+    // The full solution implies only removal LPs of its own model (carried objects fixed).
+    dropImpliedMotionless(a, &relaxed);
     std::vector<int> out;
-    for (int b : wanted) {
-      if (!r.motionless(b)) out.push_back(b);
+    for (const std::vector<int>* wanted : {&relaxed, &loaded}) {
+      if (wanted->empty()) continue;
+      EquilibriumQuery q;
+      q.removed = {a};
+      q.fixed = options_.fixed;
+      q.only = *wanted;
+      if (wanted == &loaded) appendCarried(a, &q.only);
+      q.neighborhood = neighborhood;
+      // A fixed supporter that is removed is no longer fixed.
+      q.fixed.erase(std::remove(q.fixed.begin(), q.fixed.end(), a), q.fixed.end());
+      const EquilibriumResult r = eq_.check(q);
+      note(r);
+      for (int b : *wanted) {
+        if (!r.motionless(b)) out.push_back(b);
+      }
     }
     return out;
+  }
+
+  // Appends to `ids` the movable objects that rest on them, directly or through others (their
+  // bottom-up contacts, runSupportPolygon's carried_ lists), not through `removed` (kTableId:
+  // none).
+  void appendCarried(int removed, std::vector<int>* ids) const {
+    for (size_t k = 0; k < ids->size(); ++k) {  // grows as the closure is found
+      for (int up : carried_[at((*ids)[k])]) {
+        if (up == removed || !movable(up)) continue;
+        if (std::find(ids->begin(), ids->end(), up) == ids->end()) ids->push_back(up);
+      }
+    }
+  }
+
+  // Whether checked object b carries something and stands with its load moving
+  // (decideLoads).
+  bool loadStands(int b) const {
+    const int i = at(b);
+    return i < static_cast<int>(load_stands_.size()) && load_stands_[i] != 0;
+  }
+
+  // A local check (neighborhood >= 0) holds the objects beyond its hops fixed, and a fixed
+  // object takes any force: one that rests on the checked object b presses on it as hard as
+  // the LP likes and holds it by friction or as a clamp. A block on one end of a board keeps
+  // the board level however little it weighs, and so the removal of its counterweight never
+  // lets the board tip. What rests on b presses with no more than its weight (and what it
+  // carries); but the fitted weights are uncertain (hidden extents), and the relaxed check is
+  // what lets a scene of misjudged weights stand as the camera saw it. So: for each b in `bs`
+  // (motionless in full_) that carries something, one more local check in which what rests on
+  // it moves; where b and its whole load are motionless in it, the load's weights explain that
+  // b stands, and b's removal tests use that model (load_stands_); elsewhere they keep the
+  // relaxed one.
+  void decideLoads(const std::vector<int>& bs, int neighborhood) {
+    load_stands_.assign(rel_.objects.size(), 0);
+    EquilibriumQuery q;
+    q.fixed = options_.fixed;
+    q.neighborhood = neighborhood;
+    for (int b : bs) {
+      if (full_.motionless(b) && !carried_[at(b)].empty()) q.only.push_back(b);
+    }
+    if (q.only.empty()) return;
+    const std::vector<int> loaded = q.only;
+    appendCarried(kTableId, &q.only);
+    const EquilibriumResult r = eq_.check(q);
+    note(r);
+    std::vector<int> load;
+    for (int b : loaded) {
+      load.assign(1, b);
+      appendCarried(kTableId, &load);
+      const bool stands = std::all_of(load.begin(), load.end(),
+                                      [&](int id) { return r.motionless(id); });
+      load_stands_[at(b)] = stands ? 1 : 0;
+    }
   }
 
   // Removes from `wanted` (objects motionless in full_) those whose removal LP is implied to
@@ -204,6 +264,7 @@ class Analysis {
   struct PolygonStep {
     std::vector<detail::Polygon2> bottom_points;
     std::vector<std::vector<int>> bottom_supporters, touching;
+    std::vector<std::vector<int>> carried;  // per object: the ids resting on it (bottom-up)
     detail::PolygonScratch polygon_scratch;
   };
   [[gnu::noinline]] static PolygonStep& polygonStep() {
@@ -228,6 +289,7 @@ class Analysis {
     fresh(&step.bottom_points);
     fresh(&step.bottom_supporters);
     fresh(&step.touching);
+    fresh(&step.carried);
     std::vector<detail::Polygon2>& bottom_points = step.bottom_points;
     std::vector<std::vector<int>>& bottom_supporters = step.bottom_supporters;
     std::vector<std::vector<int>>& touching = step.touching;
@@ -239,6 +301,7 @@ class Analysis {
       auto addBottom = [&](int lower, int upper) {
         const int u = at(upper);
         insert(&bottom_supporters[u], lower);
+        if (lower != kTableId) insert(&step.carried[at(lower)], upper);
         for (const auto& p : c.points) bottom_points[u].emplace_back(t1.dot(p), t2.dot(p));
         addEdge(lower, upper, SupportEdge::Kind::kBottomUp);
       };
@@ -310,6 +373,14 @@ class Analysis {
       solveFull(checked, hood, /*report=*/!options_.report_motionless);
     }
     if (restOnly()) return;  // the verdicts are known: no removal tests
+    if (hood >= 0) {
+      carried_ = step.carried.data();
+      std::vector<int> checked;
+      for (const Tested& t : tested) checked.push_back(t.first.second);
+      std::sort(checked.begin(), checked.end());
+      checked.erase(std::unique(checked.begin(), checked.end()), checked.end());
+      decideLoads(checked, hood);
+    }
     std::vector<std::pair<int, int>> falls;  // B motionless, but not once A is removed
     std::vector<int> bs;
     for (size_t i = 0; i < tested.size();) {  // per supporter A, its B in order
@@ -393,6 +464,10 @@ class Analysis {
   SupportRelation rel_;
   detail::ObjectIndex index_;       // id -> scene index
   std::vector<SupportEdge> edges_;  // one per (supporter, supported)
+  // steq-sp, local checks: per object (scene index), the ids resting on it (runSupportPolygon's
+  // lists), and whether its load stands (decideLoads)
+  const std::vector<int>* carried_ = nullptr;
+  std::vector<char> load_stands_;
 };
 
 }  // namespace
