@@ -107,12 +107,20 @@ class Analysis {
   // LP too (appendCarried); the others' removal LP is that of the scene's check, without a.
   std::vector<int> removalTest(int a, const std::vector<int>& bs, int neighborhood = -1) {
     std::vector<int> relaxed, loaded;
+    std::vector<int> load;
     for (int b : bs) {
       if (!full_.motionless(b)) continue;
-      (neighborhood >= 0 && loadStands(b) ? loaded : relaxed).push_back(b);
+      bool moves = neighborhood >= 0 && loadStands(b);
+      if (moves) {  // a load other than a and what rests on it
+        load.assign(1, b);
+        appendCarried(a, &load);
+        moves = load.size() > 1;
+      }
+      (moves ? loaded : relaxed).push_back(b);
     }
-    // The full solution implies only removal LPs of its own model (carried objects fixed).
-    dropImpliedMotionless(a, &relaxed);
+    // Each solution implies removal LPs of its own model only.
+    dropImpliedMotionless(full_, a, &relaxed);
+    dropImpliedMotionless(loads_, a, &loaded);
     std::vector<int> out;
     for (const std::vector<int>* wanted : {&relaxed, &loaded}) {
       if (wanted->empty()) continue;
@@ -174,36 +182,38 @@ class Analysis {
     if (q.only.empty()) return;
     const std::vector<int> loaded = q.only;
     appendCarried(kTableId, &q.only);
-    const EquilibriumResult r = eq_.check(q);
-    note(r);
+    loads_ = eq_.check(q);
+    note(loads_);
     std::vector<int> load;
     for (int b : loaded) {
       load.assign(1, b);
       appendCarried(kTableId, &load);
       const bool stands = std::all_of(load.begin(), load.end(),
-                                      [&](int id) { return r.motionless(id); });
+                                      [&](int id) { return loads_.motionless(id); });
       load_stands_[at(b)] = stands ? 1 : 0;
     }
   }
 
-  // Removes from `wanted` (objects motionless in full_) those whose removal LP is implied to
-  // find them motionless once `a` is removed, component by component of full_: when in full_
+  // Removes from `wanted` (objects motionless in `ref`, full_ or loads_) those whose removal
+  // LP is implied to find them motionless once `a` is removed, component by component of
+  // `ref`, a check whose movable objects include the removal query's: when in `ref`
   // the contacts of `a` with the component carry no force and the component's total residual
-  // is at most half the tolerance (< 1), the full solution without `a`'s contacts is feasible
+  // is at most half the tolerance (< 1), ref's solution without `a`'s contacts is feasible
   // for the removal LP of every part of the component (the removal query fixes more objects
   // and drops a's rows and columns only), with a total slack <= tolerance / 2; so each part is
   // grounded (an ungrounded part has an object with residual >= 1) and each of its objects
   // has a residual <= tolerance / 2. A component is dropped only when all its wanted objects
   // are implied: the removal LPs of the other components do not change (objects of different
-  // components of full_ are not connected through movable objects in the removal query).
-  void dropImpliedMotionless(int a, std::vector<int>* wanted) const {
+  // components of `ref` are not connected through movable objects in the removal query).
+  void dropImpliedMotionless(const EquilibriumResult& ref, int a,
+                             std::vector<int>* wanted) const {
     const double tolerance = options_.equilibrium.tolerance;
-    if (!(tolerance < 1.0) || full_.contact_force.size() != contacts_.size()) return;
+    if (!(tolerance < 1.0) || ref.contact_force.size() != contacts_.size()) return;
     auto componentOf = [&](int id) {
       if (id == kTableId) return -1;
-      return full_.objects[at(id)].component;
+      return ref.objects[at(id)].component;
     };
-    // (component of full_, all its wanted objects implied); a few components
+    // (component of ref, all its wanted objects implied); a few components
     std::vector<std::pair<int, bool>> implied;
     auto impliedOf = [&](int comp) {
       return std::find_if(implied.begin(), implied.end(),
@@ -211,11 +221,11 @@ class Analysis {
     };
     for (int b : *wanted) {
       const int comp = componentOf(b);
-      if (comp < 0) return;  // not expected: b is motionless in full_
+      if (comp < 0) return;  // not expected: b is motionless in ref
       if (impliedOf(comp) != implied.end()) continue;
       bool ok = true;
       double total = 0.0;
-      for (const auto& o : full_.objects) {
+      for (const auto& o : ref.objects) {
         if (o.component == comp) total += o.residual;
       }
       ok = total <= 0.5 * tolerance;
@@ -224,7 +234,7 @@ class Analysis {
         if (c.body_a != a && c.body_b != a) continue;
         const int other = c.body_a == a ? c.body_b : c.body_a;
         const bool acts = componentOf(a) == comp || componentOf(other) == comp;
-        if (acts && !(full_.contact_force[k] == 0.0)) ok = false;
+        if (acts && !(ref.contact_force[k] == 0.0)) ok = false;
       }
       implied.emplace_back(comp, ok);
     }
@@ -374,9 +384,15 @@ class Analysis {
     }
     if (restOnly()) return;  // the verdicts are known: no removal tests
     if (hood >= 0) {
+      // The B whose removal test of some A would move a load (other than A and what rests on
+      // it): for the others both models give the same removal LPs.
       carried_ = step.carried.data();
-      std::vector<int> checked;
-      for (const Tested& t : tested) checked.push_back(t.first.second);
+      std::vector<int> checked, load;
+      for (const Tested& t : tested) {
+        load.assign(1, t.first.second);
+        appendCarried(t.first.first, &load);
+        if (load.size() > 1) checked.push_back(t.first.second);
+      }
       std::sort(checked.begin(), checked.end());
       checked.erase(std::unique(checked.begin(), checked.end()), checked.end());
       decideLoads(checked, hood);
@@ -468,6 +484,7 @@ class Analysis {
   // lists), and whether its load stands (decideLoads)
   const std::vector<int>* carried_ = nullptr;
   std::vector<char> load_stands_;
+  EquilibriumResult loads_;  // decideLoads' check
 };
 
 }  // namespace

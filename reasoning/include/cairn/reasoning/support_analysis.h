@@ -20,7 +20,12 @@
 ///     top-down candidate;
 ///  3. a top-down candidate A becomes an edge (A, B) iff the steq test holds: B is motionless
 ///     in the scene and not motionless once A is removed (checked locally, see
-///     `neighborhood`).
+///     `neighborhood`). In a local removal test, what rests on B (its load: the bodies above B's
+///     bottom-up contacts, transitively) moves with its weight when B and its load are
+///     motionless in a local check in which the load moves; a load held fixed would hold B like
+///     a clamp (a counterweight's removal would never let its board tip while another box lies
+///     on the board). Where the load's fitted weights cannot explain that B stands, the removal
+///     test holds it fixed, as the scene's check does.
 /// So the LP is solved only for objects whose centre of mass lies outside their support
 /// polygon (and for `report_motionless`).
 ///
@@ -70,8 +75,9 @@ struct SupportAnalysisOptions {
   /// whole components. With 0 only B moves: the bodies touching it push as hard as needed
   /// (like the support polygon test, a top-down supporter counts whatever its weight), and the
   /// LPs stay tiny in large clusters of touching objects; with 1 B's neighbours move too (their
-  /// weights count). On mOSD both give the same F1 within one edge; 0 is 2-3x faster. steq
-  /// always solves whole components.
+  /// weights count). On mOSD both give the same F1 within one edge; 0 is 2-3x faster. The
+  /// removal tests of a B whose load stands with its weights move the load too (step 3 above;
+  /// one more local LP per analysis with such a B). steq always solves whole components.
   int neighborhood = 0;
   /// steq-sp: also solve the full-scene LP for every object so that ObjectSupport::motionless
   /// is known for all (steq always does). The probabilistic graph turns this off.
