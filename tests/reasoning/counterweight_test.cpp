@@ -39,7 +39,7 @@ Counterweight counterweight() {
   return c;
 }
 
-TEST(Counterweight, ItsRemovalTipsTheBoardAndTheEndBoxsDoesNot) {
+TEST(Counterweight, RemovingItTipsTheBoardRemovingTheEndBoxDoesNot) {
   const Counterweight c = counterweight();
   for (SupportMethod method : {SupportMethod::kSupportPolygon, SupportMethod::kStaticEquilibrium}) {
     SCOPED_TRACE(toString(method));
