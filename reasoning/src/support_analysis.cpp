@@ -9,6 +9,7 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/validation.h"
+#include "cairn/reasoning/standing.h"
 #include "convex_body.h"
 #include "object_index.h"
 #include "polygon2d.h"
@@ -45,6 +46,12 @@ class Analysis {
       ++degree[at(c.body_b)];
     }
     for (size_t i = 0; i < rel_.objects.size(); ++i) rel_.objects[i].floating = degree[i] == 0;
+    for (const auto& c : contacts_) {
+      if (!interpenetrates(c, options.contact)) continue;
+      rel_.objects[at(c.body_a)].interpenetrated.push_back(c.body_b);
+      rel_.objects[at(c.body_b)].interpenetrated.push_back(c.body_a);
+    }
+    for (auto& s : rel_.objects) std::sort(s.interpenetrated.begin(), s.interpenetrated.end());
   }
 
   SupportRelation run() {

@@ -30,7 +30,10 @@ struct SampleOutcome {
   bool failed = false;
   bool lp_failed = false;
   bool stands = false;         // standing posterior: every conditioned object at rest
-  std::vector<int> not_at_rest;  // standing posterior: the objects not at rest (standing.h)
+  // Standing posterior, the at-rest verdicts (standing.h): the objects whose own part fails
+  // and the pairs that interpenetrate.
+  std::vector<int> unbalanced;
+  std::vector<std::pair<int, int>> interpenetrating;
   std::vector<ObjectRedraw> redraws;  // standing posterior: the objects redrawn, ascending ids
   std::vector<int> excused;  // standing posterior: objects left out of the condition, ascending
   bool stood_as_drawn = false;  // standing posterior: at rest before any redraw
@@ -123,6 +126,9 @@ bool SupportGraphOptions::isValid(std::string* why) const {
   if (threads < 0) return fail(why, "support graph threads must be >= 0");
   if (max_redraw_rounds < 0 || max_redraw_rounds > 100) {
     return fail(why, "support graph max_redraw_rounds must be in [0, 100]");
+  }
+  if (separation_draws < 1 || separation_draws > 1000) {
+    return fail(why, "support graph separation_draws must be in [1, 1000]");
   }
   if (!(fit_error_prior >= 0.0 && fit_error_prior <= 0.5)) {
     return fail(why, "support graph fit_error_prior must be in [0, 0.5]");
@@ -240,21 +246,27 @@ void parallelDraws(int threads, int from, int to, Fn&& fn) {
 }
 
 // Analyses one sampled scene into *out (an InputError marks it failed). With `contacts`: on
-// return, the scene's contacts (empty when it failed); with `changed` too, on entry the
-// contacts of the scene before the objects `changed` were redrawn (updateContacts).
+// return, the scene's contacts (empty when it failed); on entry, with `changed`, the contacts
+// of the scene before the objects `changed` were redrawn (updateContacts), or with `current`
+// the scene's own contacts.
 void analyseInto(const Scene& sample, const SupportAnalysisOptions& analysis, SampleOutcome* out,
                  std::vector<Contact>* contacts = nullptr,
-                 const std::vector<int>* changed = nullptr) {
+                 const std::vector<int>* changed = nullptr, bool current = false) {
   try {
     SupportRelation r =
-        changed ? analyzeSupport(sample, updateContacts(sample, *contacts, *changed,
-                                                        analysis.contact),
-                                 analysis)
-                : analyzeSupport(sample, analysis);
+        current   ? analyzeSupport(sample, std::move(*contacts), analysis)
+        : changed ? analyzeSupport(sample, updateContacts(sample, *contacts, *changed,
+                                                          analysis.contact),
+                                   analysis)
+                  : analyzeSupport(sample, analysis);
     out->edges = edgePairs(r);
     out->lp_failed = r.lp_status != EquilibriumStatus::kOk;
-    out->not_at_rest.clear();
-    if (analysis.check_rest) out->not_at_rest = objectsNotAtRest(r);
+    out->unbalanced.clear();
+    out->interpenetrating.clear();
+    if (analysis.check_rest) {
+      out->unbalanced = unbalancedObjects(r);
+      out->interpenetrating = interpenetratingPairs(r);
+    }
     if (contacts) *contacts = std::move(r.contacts);
   } catch (const InputError& e) {
     out->failed = true;
@@ -263,13 +275,19 @@ void analyseInto(const Scene& sample, const SupportAnalysisOptions& analysis, Sa
   }
 }
 
-// The objects of `not_at_rest` the condition covers (not in `left_out`; both ascending).
-std::vector<int> conditionedNotAtRest(const std::vector<int>& not_at_rest,
-                                      const std::vector<int>& left_out) {
-  std::vector<int> out;
-  std::set_difference(not_at_rest.begin(), not_at_rest.end(), left_out.begin(), left_out.end(),
-                      std::back_inserter(out));
-  return out;
+// What a draw leaves out of the condition (both ascending): objects whose rest is not
+// conditioned on (their volume is), and pairs that interpenetrate in every pilot draw.
+struct LeftOut {
+  const std::vector<int>& objects;
+  const std::vector<std::pair<int, int>>& pairs;
+};
+
+// The objects of the outcome not at rest that the condition covers (standing.h).
+std::vector<int> conditionedNotAtRest(const SampleOutcome& out, const LeftOut& left_out) {
+  std::vector<std::pair<int, int>> pairs;
+  std::set_difference(out.interpenetrating.begin(), out.interpenetrating.end(),
+                      left_out.pairs.begin(), left_out.pairs.end(), std::back_inserter(pairs));
+  return objectsNotAtRest(out.unbalanced, pairs, left_out.objects);
 }
 
 // The objects redrawn for the failing ones (ascending ids): each failing object and each
@@ -302,34 +320,68 @@ std::vector<int> redrawBlock(const Scene& s, const std::vector<int>& failing,
   return out;
 }
 
+// Whether one of `contacts` is an object of `block` (ascending) interpenetrating another
+// object (standing.h), in a pair not left out.
+bool blockInterpenetrates(const std::vector<Contact>& contacts, const std::vector<int>& block,
+                          const LeftOut& left_out, const ContactOptions& options) {
+  for (const Contact& c : contacts) {
+    if (!interpenetrates(c, options) ||
+        std::binary_search(left_out.pairs.begin(), left_out.pairs.end(),
+                           std::make_pair(c.body_a, c.body_b))) {
+      continue;
+    }
+    if (std::binary_search(block.begin(), block.end(), c.body_a) ||
+        std::binary_search(block.begin(), block.end(), c.body_b)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // The standing posterior's repair of draw d (support_graph.h): rounds of redrawing the objects
 // the condition covers that are not at rest and redrawBlock's, each round analysed for the
-// verdicts only (`analysis` has rest_only), until all are at rest or `rounds` are spent. The
-// draw's scene and contacts are *drawn, updated here. Each round changes the redrawn objects
-// only: the scene is standingDraw(scene, seed, d, out->redraws) (`fitted`: the distribution of
-// each sampled object, in scene order), and only the redrawn objects' contacts are detected
-// again.
+// verdicts only (`analysis` has rest_only), until all are at rest or `rounds` are spent. Within
+// a round the block is drawn again, up to `separation_draws` times in all, while one of its
+// objects interpenetrates another (contacts only, no analysis): rejection of the block's draws
+// on that part of the condition before the round's analysis decides the rest. The draw's scene
+// and contacts are *drawn, updated here. Each round changes the redrawn objects only: the scene
+// is standingDraw(scene, seed, d, out->redraws) (`fitted`: the distribution of each sampled
+// object, in scene order), and only the redrawn objects' contacts are detected again.
 void repairDraw(const std::vector<const perception::PrimitiveDistribution*>& fitted,
                 std::uint64_t seed, const SupportAnalysisOptions& analysis,
-                const std::vector<int>& left_out, int rounds, int d, SampleOutcome::Drawn* drawn,
-                SampleOutcome* out) {
-  std::vector<int> failing = conditionedNotAtRest(out->not_at_rest, left_out);
+                const LeftOut& left_out, int rounds, int separation_draws, int d,
+                SampleOutcome::Drawn* drawn, SampleOutcome* out) {
+  std::vector<int> failing = conditionedNotAtRest(*out, left_out);
   if (out->failed || failing.empty() || rounds <= 0) return;
   Scene& current = drawn->scene;
   std::vector<Contact>& contacts = drawn->contacts;
   std::map<int, int> attempts;  // id -> redraws so far
+  std::vector<Contact> redrawn;  // the contacts of the block's last draw
   while (!out->failed && !failing.empty() && out->rounds < rounds) {
-    const std::vector<int> block = redrawBlock(current, failing, left_out);
-    for (int id : block) {
-      const int a = ++attempts[id];
-      const auto k = static_cast<std::size_t>(current.indexOf(id));
-      current.objects[k].primitive = redrawObject(*fitted[k], seed, d, id, a);
+    const std::vector<int> block = redrawBlock(current, failing, left_out.objects);
+    try {
+      for (int t = 1;; ++t) {
+        for (int id : block) {
+          const int a = ++attempts[id];
+          const auto k = static_cast<std::size_t>(current.indexOf(id));
+          current.objects[k].primitive = redrawObject(*fitted[k], seed, d, id, a);
+        }
+        redrawn = updateContacts(current, contacts, block, analysis.contact);
+        if (t >= separation_draws || !blockInterpenetrates(redrawn, block, left_out, analysis.contact)) {
+          break;
+        }
+      }
+    } catch (const InputError& e) {
+      out->failed = true;
+      out->problem = e.what();
+      break;
     }
     out->redraws.clear();
     for (const auto& [id, a] : attempts) out->redraws.push_back(ObjectRedraw{id, a});
-    analyseInto(current, analysis, out, &contacts, &block);
+    contacts = std::move(redrawn);
+    analyseInto(current, analysis, out, &contacts, nullptr, /*current=*/true);
     ++out->rounds;
-    failing = conditionedNotAtRest(out->not_at_rest, left_out);
+    failing = conditionedNotAtRest(*out, left_out);
   }
 }
 
@@ -340,12 +392,13 @@ void repairDraw(const std::vector<const perception::PrimitiveDistribution*>& fit
 // result is that of analysing every round in full. Releases out->drawn.
 void finishDraw(const std::vector<const perception::PrimitiveDistribution*>& fitted,
                 std::uint64_t seed, const SupportAnalysisOptions& rest_analysis,
-                const SupportAnalysisOptions& analysis, const std::vector<int>& left_out,
-                int rounds, int d, SampleOutcome* out) {
+                const SupportAnalysisOptions& analysis, const LeftOut& left_out, int rounds,
+                int separation_draws, int d, SampleOutcome* out) {
   const std::unique_ptr<SampleOutcome::Drawn> drawn = std::move(out->drawn);
   if (!drawn || out->failed) return;
-  repairDraw(fitted, seed, rest_analysis, left_out, rounds, d, drawn.get(), out);
-  out->stands = !out->failed && conditionedNotAtRest(out->not_at_rest, left_out).empty();
+  repairDraw(fitted, seed, rest_analysis, left_out, rounds, separation_draws, d, drawn.get(),
+             out);
+  out->stands = !out->failed && conditionedNotAtRest(*out, left_out).empty();
   if (!out->stands) return;
   try {
     const SupportRelation r = analyzeSupport(drawn->scene, std::move(drawn->contacts), analysis);
@@ -430,6 +483,7 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
                                            std::ceil(options.max_draws * m), 2147483647.0)))
                          : m;
   detail::ExcuseProbabilities excuse;  // after the pilot
+  std::vector<std::pair<int, int>> inseparable;  // after the pilot, ascending
   std::vector<std::pair<int, int>> pilot_at_rest;  // (id, pilot draws at rest as drawn)
   int pilot_analysed = 0;
   const int enough = std::max(1, std::min(options.min_effective_samples, m));
@@ -480,11 +534,23 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
       outcomes.resize(static_cast<std::size_t>(drawn + round));
       analyseDraws(options.standing, drawn, drawn + round);
       if (options.standing && drawn == 0) {
-        std::map<int, int> not_at_rest;  // id -> draws in which it is not at rest
+        // Pairs that interpenetrate in every pilot draw as drawn cannot be separated under
+        // the fits (one of them is wrong): left out of the condition, as objects at rest in
+        // none are (support_graph.h).
+        std::map<std::pair<int, int>, int> overlapping;  // pair -> draws it interpenetrates
         for (const SampleOutcome& out : outcomes) {
           if (out.failed) continue;
           ++pilot_analysed;
-          for (int id : out.not_at_rest) ++not_at_rest[id];
+          for (const auto& pair : out.interpenetrating) ++overlapping[pair];
+        }
+        for (const auto& [pair, k] : overlapping) {
+          if (k == pilot_analysed) inseparable.push_back(pair);  // ascending: a map's order
+        }
+        std::map<int, int> not_at_rest;  // id -> draws in which it is not at rest
+        const std::vector<int> none;
+        for (const SampleOutcome& out : outcomes) {
+          if (out.failed) continue;
+          for (int id : conditionedNotAtRest(out, {none, inseparable})) ++not_at_rest[id];
         }
         for (int id : graph.objects) {
           pilot_at_rest.emplace_back(id, pilot_analysed - not_at_rest[id]);
@@ -499,12 +565,12 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
           SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
           out.excused = detail::excusedObjects(excuse, options.seed, i);
           out.stood_as_drawn =
-              !out.failed && conditionedNotAtRest(out.not_at_rest, out.excused).empty();
+              !out.failed && conditionedNotAtRest(out, {out.excused, inseparable}).empty();
         }
         parallelDraws(options.threads, drawn, drawn + round, [&](int i) {
           SampleOutcome& out = outcomes[static_cast<std::size_t>(i)];
-          finishDraw(fitted, options.seed, rest_analysis, analysis, out.excused,
-                     options.max_redraw_rounds, i, &out);
+          finishDraw(fitted, options.seed, rest_analysis, analysis, {out.excused, inseparable},
+                     options.max_redraw_rounds, options.separation_draws, i, &out);
         });
         for (int i = drawn; i < drawn + round; ++i) {
           if (spent()) {  // the draws from i on are not used

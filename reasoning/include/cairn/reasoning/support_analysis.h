@@ -123,8 +123,12 @@ struct ObjectSupport {
   double residual = 0.0;  ///< LP residual (fraction of the weight), when known
   /// steq-sp: the centre of mass lies outside the bottom-up support polygon.
   bool outside_support_polygon = false;
-  /// The object can be at rest in the scene as the method sees it (standing.h); known iff
-  /// `at_rest_known` (steq always; steq-sp with check_rest or report_motionless).
+  /// Ids of the objects it interpenetrates deeper than interpenetrationTolerance (ascending;
+  /// standing.h: solid bodies do not, so neither is at rest). Decided in every analysis.
+  std::vector<int> interpenetrated;
+  /// The object's own part of being at rest (standing.h): it touches something and is in
+  /// equilibrium as the method sees it (whether it interpenetrates is `interpenetrated`); known
+  /// iff `at_rest_known` (steq always; steq-sp with check_rest or report_motionless).
   bool at_rest_known = false;
   bool at_rest = false;
 };

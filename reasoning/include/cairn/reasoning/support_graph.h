@@ -93,6 +93,11 @@ struct SupportGraphOptions {
   /// Standing posterior: the most rounds of redrawing the objects not at rest in one draw
   /// (0: whole draws are rejected). Each round costs one analysis of the draw.
   int max_redraw_rounds = 8;
+  /// Standing posterior: within one redraw round, the most draws of the redrawn objects while
+  /// one of them interpenetrates another object (standing.h; each costs the redrawn objects'
+  /// contact detection, not an analysis); 1: one draw per round. It changes how many draws come
+  /// to rest within `max_redraw_rounds`, not what a standing draw is.
+  int separation_draws = 16;
   /// Standing posterior: fewer draws that stand than this (capped at `samples`) are too few for
   /// an estimate (25: a binomial standard error of at most 0.1); the graph then warns and gives
   /// the unconditioned answer.
