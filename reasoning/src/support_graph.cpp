@@ -559,6 +559,63 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
           excuse = detail::excuseProbabilities(pilot_at_rest, pilot_analysed,
                                                options.fit_error_prior);
         }
+        // An object at rest in none of the pilot's draws as drawn may still come to rest once
+        // the objects it touches are redrawn (a board whose hidden underside is drawn through
+        // the posts it lies on): pilot draws are repaired on trial, no object excused, and an
+        // object at rest in one of them is conditioned on after all.
+        std::vector<int> never;  // excused in every draw
+        for (const auto& [id, p] : excuse) {
+          if (p >= 1.0) never.push_back(id);
+        }
+        if (!never.empty() && options.max_redraw_rounds > 0) {
+          // The first 50 of the pilot's draws (all of them at the default m = 200): whether an
+          // object can come to rest at all does not depend on m, the trial's cost would.
+          std::vector<SampleOutcome> trial(std::min<std::size_t>(outcomes.size(), 50));
+          parallelDraws(options.threads, 0, static_cast<int>(trial.size()), [&](int i) {
+            const SampleOutcome& from = outcomes[static_cast<std::size_t>(i)];
+            SampleOutcome& out = trial[static_cast<std::size_t>(i)];
+            out.failed = from.failed || !from.drawn;
+            if (out.failed) return;
+            out.unbalanced = from.unbalanced;
+            out.interpenetrating = from.interpenetrating;
+            SampleOutcome::Drawn copy = *from.drawn;
+            const std::vector<int> none;
+            repairDraw(fitted, options.seed, rest_analysis, {none, inseparable},
+                       options.max_redraw_rounds, options.separation_draws, i, &copy, &out);
+          });
+          std::vector<int> rests;  // of `never`, at rest in some repaired pilot draw
+          for (const SampleOutcome& out : trial) {
+            if (out.failed) continue;
+            const std::vector<int> none;
+            const std::vector<int> failing = conditionedNotAtRest(out, {none, inseparable});
+            for (int id : never) {
+              if (!std::binary_search(failing.begin(), failing.end(), id)) rests.push_back(id);
+            }
+          }
+          std::sort(rests.begin(), rests.end());
+          rests.erase(std::unique(rests.begin(), rests.end()), rests.end());
+          // Unless then too few draws would stand for an estimate (at the trial's acceptance
+          // over the whole budget): the objects stay excused.
+          std::vector<int> still;  // excused in every draw after all
+          std::set_difference(never.begin(), never.end(), rests.begin(), rests.end(),
+                              std::back_inserter(still));
+          int trial_analysed = 0, trial_stood = 0;
+          for (const SampleOutcome& out : trial) {
+            if (out.failed) continue;
+            ++trial_analysed;
+            trial_stood += conditionedNotAtRest(out, {still, inseparable}).empty() ? 1 : 0;
+          }
+          if (trial_analysed == 0 ||
+              static_cast<double>(trial_stood) / trial_analysed * budget < enough) {
+            rests.clear();
+          }
+          excuse.erase(std::remove_if(excuse.begin(), excuse.end(),
+                                      [&](const std::pair<int, double>& e) {
+                                        return std::binary_search(rests.begin(), rests.end(),
+                                                                  e.first);
+                                      }),
+                       excuse.end());
+        }
       }
       if (options.standing) {
         for (int i = drawn; i < drawn + round; ++i) {

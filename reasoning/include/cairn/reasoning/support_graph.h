@@ -10,38 +10,38 @@
 ///    analysed). This is P(SUPP | cloud).
 ///  - "prob-rest", conditioned on the scene standing: P(SUPP | cloud, at rest). The scenes are
 ///    drawn with the objects' reach alternatives (a face hidden up to a surface reaches it with
-///    prior probability PrimitiveDistribution::kReachPrior, standing_draw.h), and a scene in
-///    which some object is not at rest (standing.h) contradicts the observation. The condition
-///    is applied object by object (per-object rejection): in draw d, every object that is not
-///    at rest is redrawn from its own distribution, together with the objects whose footprint
-///    across gravity overlaps it (what may carry it or lean on it), each on a stream of its own
-///    (standing_draw.h); the scene is analysed again, and so on for at most
-///    `max_redraw_rounds` rounds; a draw whose objects all come to rest is a sample, one whose
-///    objects do not is rejected. Where each object's rest is decided by its own draw (an
-///    object floats because its own hidden extent falls short) each object ends as a draw of
-///    P(x_o | o at rest), and the posterior is P(x | at rest) = prod_o P(x_o | o at rest)
-///    (exact but for which neighbours a round redraws, which depends on their draws), at one
-///    analysis per round, where rejecting whole scenes needs 1 / prod_o P(o at rest) draws
-///    (almost none of a 16-object scene's draws stand as drawn). Where one object's rest
-///    depends on another's draw it is an approximation: the redrawn neighbours are not weighted
-///    by how easily their loads rest (docs/probabilistic-scene.md). With `max_redraw_rounds` = 0
-///    it is rejection of whole draws. The graph's samples are the first m draws that stand, each
-///    of weight 1/m; draws are made in rounds (a pilot of m/4 first, then sized by the
-///    acceptance so far; each in chunks of at most m/4) until m stand, `max_draws` are spent,
-///    the draws' analyses reach `max_analyses` (when set), or the acceptance so far (within a
-///    round: its Wilson upper bound) says the budget cannot give `min_effective_samples`. A
-///    draw and its rounds are analysed for the at-rest verdicts only
+///    prior probability PrimitiveDistribution::kReachPrior, standing_draw.h), and a scene in which
+///    some object is not at rest (standing.h) contradicts the observation. The condition is applied
+///    object by object (per-object rejection): in draw d, every object that is not at rest is
+///    redrawn from its own distribution, together with the objects whose footprint across gravity
+///    overlaps it (what may carry it or lean on it), each on a stream of its own (standing_draw.h;
+///    up to `separation_draws` times per round while one of them interpenetrates another,
+///    standing.h); the scene is analysed again, and so on for at most `max_redraw_rounds` rounds; a
+///    draw whose objects all come to rest is a sample, one whose objects do not is rejected. Where
+///    each object's rest is decided by its own draw (an object floats because its own hidden extent
+///    falls short) each object ends as a draw of P(x_o | o at rest), and the posterior is P(x | at
+///    rest) = prod_o P(x_o | o at rest) (exact but for which neighbours a round redraws, which
+///    depends on their draws), at one analysis per round, where rejecting whole scenes needs 1 /
+///    prod_o P(o at rest) draws (almost none of a 16-object scene's draws stand as drawn). Where
+///    one object's rest depends on another's draw it is an approximation: the redrawn neighbours
+///    are not weighted by how easily their loads rest (docs/probabilistic-scene.md). With
+///    `max_redraw_rounds` = 0 it is rejection of whole draws. The graph's samples are the first m
+///    draws that stand, each of weight 1/m; draws are made in rounds (a pilot of m/4 first, then
+///    sized by the acceptance so far; each in chunks of at most m/4) until m stand, `max_draws` are
+///    spent, the draws' analyses reach `max_analyses` (when set), or the acceptance so far (within
+///    a round: its Wilson upper bound) says the budget cannot give `min_effective_samples`. A draw
+///    and its rounds are analysed for the at-rest verdicts only
 ///    (SupportAnalysisOptions::rest_only), a draw that stands once more in full for its edges.
 ///    Every draw's outcome depends on its index alone: the graph is reproducible by seed and
-///    independent of the thread count. Objects at rest in none of the pilot's draws as drawn
-///    cannot be at rest under the model at all (a fit that contradicts the observation by
-///    itself): the condition leaves them out, with a warning, and they are not redrawn; with
-///    `fit_error_prior` > 0 each draw leaves out each object with a probability that falls
-///    smoothly with its share of rest in the pilot (docs/probabilistic-scene.md). When fewer
-///    than m draws stand the graph has fewer samples and
-///    a warning; when fewer than `min_effective_samples` stand (or no object can be at rest) it
-///    warns and gives the unconditioned answer, the paper's, over draws 0 .. m-1
-///    (`conditioned` false).
+///    independent of the thread count. Objects at rest in none of the pilot's draws as drawn cannot
+///    be at rest under the model at all (a fit that contradicts the observation by itself): the
+///    condition leaves out their rest (with a warning; they stay solid) unless the pilot's draws
+///    repaired on trial bring them to rest; pairs that interpenetrate in every pilot draw are left
+///    out; with `fit_error_prior` > 0 each draw leaves out each object with a probability that
+///    falls smoothly with its share of rest in the pilot (docs/probabilistic-scene.md). When fewer
+///    than m draws stand the graph has fewer samples and a warning; when fewer than
+///    `min_effective_samples` stand (or no object can be at rest) it warns and gives the
+///    unconditioned answer, the paper's, over draws 0 .. m-1 (`conditioned` false).
 /// The per-sample edge sets are kept (the removal planner reasons over them), flat, as indices
 /// into the graph's edge list (sample_edge_sets.h).
 
