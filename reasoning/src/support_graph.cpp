@@ -246,19 +246,13 @@ void parallelDraws(int threads, int from, int to, Fn&& fn) {
 }
 
 // Analyses one sampled scene into *out (an InputError marks it failed). With `contacts`: on
-// return, the scene's contacts (empty when it failed); on entry, with `changed`, the contacts
-// of the scene before the objects `changed` were redrawn (updateContacts), or with `current`
-// the scene's own contacts.
+// return, the scene's contacts (empty when it failed); with `given` too, on entry the scene's
+// contacts (findContacts' result, e.g. from updateContacts), which are not detected again.
 void analyseInto(const Scene& sample, const SupportAnalysisOptions& analysis, SampleOutcome* out,
-                 std::vector<Contact>* contacts = nullptr,
-                 const std::vector<int>* changed = nullptr, bool current = false) {
+                 std::vector<Contact>* contacts = nullptr, bool given = false) {
   try {
-    SupportRelation r =
-        current   ? analyzeSupport(sample, std::move(*contacts), analysis)
-        : changed ? analyzeSupport(sample, updateContacts(sample, *contacts, *changed,
-                                                          analysis.contact),
-                                   analysis)
-                  : analyzeSupport(sample, analysis);
+    SupportRelation r = given ? analyzeSupport(sample, std::move(*contacts), analysis)
+                              : analyzeSupport(sample, analysis);
     out->edges = edgePairs(r);
     out->lp_failed = r.lp_status != EquilibriumStatus::kOk;
     out->unbalanced.clear();
@@ -367,7 +361,8 @@ void repairDraw(const std::vector<const perception::PrimitiveDistribution*>& fit
           current.objects[k].primitive = redrawObject(*fitted[k], seed, d, id, a);
         }
         redrawn = updateContacts(current, contacts, block, analysis.contact);
-        if (t >= separation_draws || !blockInterpenetrates(redrawn, block, left_out, analysis.contact)) {
+        if (t >= separation_draws ||
+            !blockInterpenetrates(redrawn, block, left_out, analysis.contact)) {
           break;
         }
       }
@@ -379,7 +374,7 @@ void repairDraw(const std::vector<const perception::PrimitiveDistribution*>& fit
     out->redraws.clear();
     for (const auto& [id, a] : attempts) out->redraws.push_back(ObjectRedraw{id, a});
     contacts = std::move(redrawn);
-    analyseInto(current, analysis, out, &contacts, nullptr, /*current=*/true);
+    analyseInto(current, analysis, out, &contacts, /*given=*/true);
     ++out->rounds;
     failing = conditionedNotAtRest(*out, left_out);
   }
@@ -409,6 +404,65 @@ void finishDraw(const std::vector<const perception::PrimitiveDistribution*>& fit
     out->stands = false;
     out->problem = e.what();
   }
+}
+
+// An object at rest in none of the pilot's draws as drawn (excused in every draw: `excuse`
+// p = 1) may still come to rest once the objects it touches are redrawn (a board whose hidden
+// underside is drawn through the posts it lies on): the first 50 pilot draws (`outcomes`, all
+// of them at the default m = 200: whether an object can come to rest at all does not depend on
+// m, the trial's cost would) are repaired on trial with no object excused, and the objects at
+// rest in one of them are conditioned on after all (removed from *excuse), unless then too few
+// draws would stand for an estimate (`enough`, at the trial's acceptance over the `budget`).
+// Deterministic per draw: reproducible by seed and independent of the thread count.
+void rescueNeverAtRest(const std::vector<const perception::PrimitiveDistribution*>& fitted,
+                       const SupportGraphOptions& options,
+                       const SupportAnalysisOptions& rest_analysis,
+                       const std::vector<SampleOutcome>& outcomes,
+                       const std::vector<std::pair<int, int>>& inseparable, int budget,
+                       int enough, detail::ExcuseProbabilities* excuse) {
+  std::vector<int> never;  // excused in every draw, ascending
+  for (const auto& [id, p] : *excuse) {
+    if (p >= 1.0) never.push_back(id);
+  }
+  if (never.empty() || options.max_redraw_rounds <= 0) return;
+  const std::vector<int> none;
+  std::vector<SampleOutcome> trial(std::min<std::size_t>(outcomes.size(), 50));
+  parallelDraws(options.threads, 0, static_cast<int>(trial.size()), [&](int i) {
+    const SampleOutcome& from = outcomes[static_cast<std::size_t>(i)];
+    SampleOutcome& out = trial[static_cast<std::size_t>(i)];
+    out.failed = from.failed || !from.drawn;
+    if (out.failed) return;
+    out.unbalanced = from.unbalanced;
+    out.interpenetrating = from.interpenetrating;
+    SampleOutcome::Drawn copy = *from.drawn;
+    repairDraw(fitted, options.seed, rest_analysis, {none, inseparable},
+               options.max_redraw_rounds, options.separation_draws, i, &copy, &out);
+  });
+  std::vector<int> rests;  // of `never`, at rest in some repaired trial draw
+  for (const SampleOutcome& out : trial) {
+    if (out.failed) continue;
+    const std::vector<int> failing = conditionedNotAtRest(out, {none, inseparable});
+    for (int id : never) {
+      if (!std::binary_search(failing.begin(), failing.end(), id)) rests.push_back(id);
+    }
+  }
+  std::sort(rests.begin(), rests.end());
+  rests.erase(std::unique(rests.begin(), rests.end()), rests.end());
+  std::vector<int> still;  // excused in every draw after all
+  std::set_difference(never.begin(), never.end(), rests.begin(), rests.end(),
+                      std::back_inserter(still));
+  int analysed = 0, stood = 0;
+  for (const SampleOutcome& out : trial) {
+    if (out.failed) continue;
+    ++analysed;
+    stood += conditionedNotAtRest(out, {still, inseparable}).empty() ? 1 : 0;
+  }
+  if (analysed == 0 || static_cast<double>(stood) / analysed * budget < enough) return;
+  excuse->erase(std::remove_if(excuse->begin(), excuse->end(),
+                               [&](const std::pair<int, double>& e) {
+                                 return std::binary_search(rests.begin(), rests.end(), e.first);
+                               }),
+                excuse->end());
 }
 
 }  // namespace
@@ -558,63 +612,8 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
         if (pilot_analysed > 0) {
           excuse = detail::excuseProbabilities(pilot_at_rest, pilot_analysed,
                                                options.fit_error_prior);
-        }
-        // An object at rest in none of the pilot's draws as drawn may still come to rest once
-        // the objects it touches are redrawn (a board whose hidden underside is drawn through
-        // the posts it lies on): pilot draws are repaired on trial, no object excused, and an
-        // object at rest in one of them is conditioned on after all.
-        std::vector<int> never;  // excused in every draw
-        for (const auto& [id, p] : excuse) {
-          if (p >= 1.0) never.push_back(id);
-        }
-        if (!never.empty() && options.max_redraw_rounds > 0) {
-          // The first 50 of the pilot's draws (all of them at the default m = 200): whether an
-          // object can come to rest at all does not depend on m, the trial's cost would.
-          std::vector<SampleOutcome> trial(std::min<std::size_t>(outcomes.size(), 50));
-          parallelDraws(options.threads, 0, static_cast<int>(trial.size()), [&](int i) {
-            const SampleOutcome& from = outcomes[static_cast<std::size_t>(i)];
-            SampleOutcome& out = trial[static_cast<std::size_t>(i)];
-            out.failed = from.failed || !from.drawn;
-            if (out.failed) return;
-            out.unbalanced = from.unbalanced;
-            out.interpenetrating = from.interpenetrating;
-            SampleOutcome::Drawn copy = *from.drawn;
-            const std::vector<int> none;
-            repairDraw(fitted, options.seed, rest_analysis, {none, inseparable},
-                       options.max_redraw_rounds, options.separation_draws, i, &copy, &out);
-          });
-          std::vector<int> rests;  // of `never`, at rest in some repaired pilot draw
-          for (const SampleOutcome& out : trial) {
-            if (out.failed) continue;
-            const std::vector<int> none;
-            const std::vector<int> failing = conditionedNotAtRest(out, {none, inseparable});
-            for (int id : never) {
-              if (!std::binary_search(failing.begin(), failing.end(), id)) rests.push_back(id);
-            }
-          }
-          std::sort(rests.begin(), rests.end());
-          rests.erase(std::unique(rests.begin(), rests.end()), rests.end());
-          // Unless then too few draws would stand for an estimate (at the trial's acceptance
-          // over the whole budget): the objects stay excused.
-          std::vector<int> still;  // excused in every draw after all
-          std::set_difference(never.begin(), never.end(), rests.begin(), rests.end(),
-                              std::back_inserter(still));
-          int trial_analysed = 0, trial_stood = 0;
-          for (const SampleOutcome& out : trial) {
-            if (out.failed) continue;
-            ++trial_analysed;
-            trial_stood += conditionedNotAtRest(out, {still, inseparable}).empty() ? 1 : 0;
-          }
-          if (trial_analysed == 0 ||
-              static_cast<double>(trial_stood) / trial_analysed * budget < enough) {
-            rests.clear();
-          }
-          excuse.erase(std::remove_if(excuse.begin(), excuse.end(),
-                                      [&](const std::pair<int, double>& e) {
-                                        return std::binary_search(rests.begin(), rests.end(),
-                                                                  e.first);
-                                      }),
-                       excuse.end());
+          rescueNeverAtRest(fitted, options, rest_analysis, outcomes, inseparable, budget,
+                            enough, &excuse);
         }
       }
       if (options.standing) {
@@ -733,6 +732,15 @@ SupportGraph estimateSupportGraph(const perception::ProbabilisticScene& scene,
       graph.warnings.push_back("object(s) " + never + " at rest in none of the first " +
                                std::to_string(pilot) +
                                " draws: left out of the condition that the scene stands");
+    }
+    if (!inseparable.empty() && graph.conditioned) {
+      std::string pairs;
+      for (const auto& [a, b] : inseparable) {
+        pairs += (pairs.empty() ? "" : ", ") + std::to_string(a) + "-" + std::to_string(b);
+      }
+      graph.warnings.push_back("object pair(s) " + pairs + " interpenetrate in all of the first " +
+                               std::to_string(pilot) +
+                               " draws: left out of the condition that the bodies are solid");
     }
     if (!often.empty() && graph.conditioned) {
       graph.warnings.push_back("object(s) " + often + " of the first " + std::to_string(pilot) +
