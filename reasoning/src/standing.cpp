@@ -31,7 +31,9 @@ std::vector<int> unbalancedObjects(const SupportRelation& relation) {
     }
     // A movable object in a fixed (braced) one: a pair whose fixed object is at rest.
     bool in_fixed = false;
-    for (int other : o.interpenetrated) in_fixed = in_fixed || (!o.fixed && isFixed(relation, other));
+    for (int other : o.interpenetrated) {
+      in_fixed = in_fixed || (!o.fixed && isFixed(relation, other));
+    }
     if (!o.at_rest || in_fixed) out.push_back(o.id);
   }
   std::sort(out.begin(), out.end());

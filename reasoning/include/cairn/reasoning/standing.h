@@ -50,14 +50,13 @@ bool interpenetrates(const Contact& c, const ContactOptions& options);
 /// @throws InputError when some object's state is unknown (an analysis without check_rest).
 std::vector<int> unbalancedObjects(const SupportRelation& relation);
 
-/// The pairs (a, b), a < b, of movable objects that interpenetrate deeper than the contact
-/// threshold (ObjectSupport::interpenetrated), ascending.
+/// The pairs (a, b), a < b, of movable objects that interpenetrate deeper than the tolerance
+/// (ObjectSupport::interpenetrated), ascending.
 std::vector<std::pair<int, int>> interpenetratingPairs(const SupportRelation& relation);
 
-/// Ids of the objects not at rest (ascending): the `unbalanced` ones and both objects of each
-/// interpenetrating pair, leaving out the objects in `left_out` (ascending; objects excused
-/// from the condition, support_graph.h) and the pairs with one of them (an object whose fit
-/// cannot represent the observation says nothing by its volume either).
+/// Ids of the objects not at rest (ascending): the `unbalanced` ones not in `left_out`
+/// (ascending; objects whose rest the condition leaves out, support_graph.h) and both objects
+/// of each of `pairs`, left out or not (an object excused from its rest is solid all the same).
 std::vector<int> objectsNotAtRest(const std::vector<int>& unbalanced,
                                   const std::vector<std::pair<int, int>>& pairs,
                                   const std::vector<int>& left_out);
