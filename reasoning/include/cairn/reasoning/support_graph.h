@@ -97,7 +97,7 @@ struct SupportGraphOptions {
   /// one of them interpenetrates another object (standing.h; each costs the redrawn objects'
   /// contact detection, not an analysis); 1: one draw per round. It changes how many draws come
   /// to rest within `max_redraw_rounds`, not what a standing draw is.
-  int separation_draws = 16;
+  int separation_draws = 4;
   /// Standing posterior: fewer draws that stand than this (capped at `samples`) are too few for
   /// an estimate (25: a binomial standard error of at most 0.1); the graph then warns and gives
   /// the unconditioned answer.
