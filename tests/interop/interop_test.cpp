@@ -100,7 +100,15 @@ void expectSameValues(const json& peer, const Observer& observer, const std::str
   ASSERT_TRUE(peer.is_object()) << "the peer wrote no JSON; see " << where;
   for (const char* kind : {"support_graph", "removal_plan", "grasp_schedule"}) {
     ASSERT_TRUE(peer.contains(kind)) << kind << "; see " << where;
-    const json mine = observer.matching(kind, peer[kind]);
+    // The observer's reader may match the writer later than the peer did (discovery, and with
+    // security the handshake, on a loaded machine): wait for its sample, as the peer did.
+    json mine;
+    testing::waitUntil(
+        [&] {
+          mine = observer.matching(kind, peer[kind]);
+          return !mine.is_null();
+        },
+        kLong);
     ASSERT_FALSE(mine.is_null()) << "Fast DDS saw no " << kind << " of the peer's scene "
                                  << peer[kind]["header"].dump() << "; see " << where;
     EXPECT_EQ(peer[kind], mine) << kind << " decoded differently; see " << where;
