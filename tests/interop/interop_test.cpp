@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 
 #include "cairn/dds/participant.h"
@@ -243,10 +244,22 @@ TEST_F(InteropTest, SecureCyclonePeerReadsAndUnauthenticatedPeerReadsNothing) {
   Process reasoning(bin("cairn-reasoning"), {"--config", config("reasoning")},
                     dir_ + "/reasoning.log");
   Process planner(bin("cairn-planner"), {"--config", config("planner")}, dir_ + "/planner.log");
-  Process perception(bin("cairn-perception"), {"--config", config("perception"), "--pcd", scene},
-                     dir_ + "/perception.log");
-  ASSERT_TRUE(testing::waitUntil([&] { return observer.schedules() >= 1; }, kLong))
-      << "no schedule; see " << dir_;
+  // One retry with a new perception participant: the Fast DDS 2.9.1 handshake race (below)
+  // can also leave the components' own secure pair matched but not delivering (seen once in
+  // the ASan suite on a loaded machine: the reasoning received no graph in 240 s).
+  std::unique_ptr<Process> perception;
+  bool scheduled = false;
+  for (int attempt = 1; attempt <= 2 && !scheduled; ++attempt) {
+    perception.reset();  // the first attempt's process is killed before the second starts
+    const std::vector<std::string> perception_args = {"--config", config("perception"), "--pcd",
+                                                      scene};
+    perception = std::make_unique<Process>(
+        bin("cairn-perception"), perception_args,
+        dir_ + "/perception" + (attempt == 1 ? std::string() : std::to_string(attempt)) + ".log");
+    scheduled = testing::waitUntil([&] { return observer.schedules() >= 1; }, kLong / 2);
+    if (!scheduled) std::cout << "perception attempt " << attempt << " gave no schedule\n";
+  }
+  ASSERT_TRUE(scheduled) << "no schedule; see " << dir_;
 
   // One retry with a new participant: Fast DDS 2.9.1 races in security handshakes with
   // several participants at once and can leave a pair matched but not delivering (about one
@@ -270,7 +283,7 @@ TEST_F(InteropTest, SecureCyclonePeerReadsAndUnauthenticatedPeerReadsNothing) {
                    dir_ + "/outsider.log");
   EXPECT_EQ(outsider.wait(kLong), 0) << "the unauthenticated peer read something; see " << dir_;
 
-  for (Process* p : {&perception, &reasoning, &planner}) {
+  for (Process* p : {perception.get(), &reasoning, &planner}) {
     p->signal(SIGTERM);
     EXPECT_EQ(p->wait(30s), 0) << "see " << p->logPath();
   }
