@@ -158,5 +158,5 @@ cairn_add_test(reperception_silhouette_test SOURCES pipeline/reperception_silhou
 cairn_add_test(perception_occluded_fit_test SOURCES perception/occluded_fit_test.cpp LIBS cairn::perception cairn::synthetic)
 cairn_add_test(standing_cost_test SOURCES reasoning/standing_cost_test.cpp LIBS cairn::reasoning cairn_test_support LABELS unit)
 target_include_directories(standing_cost_test PRIVATE ${PROJECT_SOURCE_DIR}/reasoning/src)
-cairn_add_test(counterweight_test SOURCES reasoning/counterweight_test.cpp LIBS cairn::reasoning cairn::perception cairn::synthetic)
+cairn_add_test(counterweight_test SOURCES reasoning/counterweight_test.cpp LIBS cairn::reasoning cairn::perception cairn::synthetic cairn_test_support)
 cairn_add_test(solid_bodies_test SOURCES reasoning/solid_bodies_test.cpp LIBS cairn::reasoning cairn::synthetic cairn_test_support LABELS unit)

@@ -119,8 +119,7 @@ class Analysis {
       if (!full_.motionless(b)) continue;
       bool moves = neighborhood >= 0 && loadStands(b);
       if (moves) {  // a load other than a and what rests on it
-        load.assign(1, b);
-        appendCarried(a, &load);
+        loadOf(b, a, &load);
         moves = load.size() > 1;
       }
       (moves ? loaded : relaxed).push_back(b);
@@ -160,6 +159,13 @@ class Analysis {
     }
   }
 
+  // *load = b and what rests on it, directly or through others, not through `removed`
+  // (appendCarried; kTableId: none).
+  void loadOf(int b, int removed, std::vector<int>* load) const {
+    load->assign(1, b);
+    appendCarried(removed, load);
+  }
+
   // Whether checked object b carries something and stands with its load moving
   // (decideLoads).
   bool loadStands(int b) const {
@@ -193,8 +199,7 @@ class Analysis {
     note(loads_);
     std::vector<int> load;
     for (int b : loaded) {
-      load.assign(1, b);
-      appendCarried(kTableId, &load);
+      loadOf(b, kTableId, &load);
       const bool stands = std::all_of(load.begin(), load.end(),
                                       [&](int id) { return loads_.motionless(id); });
       load_stands_[at(b)] = stands ? 1 : 0;
@@ -396,8 +401,7 @@ class Analysis {
       carried_ = step.carried.data();
       std::vector<int> checked, load;
       for (const Tested& t : tested) {
-        load.assign(1, t.first.second);
-        appendCarried(t.first.first, &load);
+        loadOf(t.first.second, t.first.first, &load);
         if (load.size() > 1) checked.push_back(t.first.second);
       }
       std::sort(checked.begin(), checked.end());

@@ -6,14 +6,11 @@
 // weight, not be held fixed (a fixed box pressing on the board held it level by friction).
 #include <gtest/gtest.h>
 
-#include "cairn/core/random.h"
-#include "cairn/perception/primitive_fitter.h"
-#include "cairn/perception/scene_loader.h"
 #include "cairn/reasoning/support_analysis.h"
 #include "cairn/reasoning/support_graph.h"
 #include "cairn/synthetic/camera.h"
-#include "cairn/synthetic/renderer.h"
 #include "cairn/synthetic/scene_builder.h"
+#include "reasoning/rendered_fit.h"
 
 namespace cairn::reasoning {
 namespace {
@@ -66,14 +63,8 @@ TEST(Counterweight, RenderedTheCounterweightSupportsTheBoard) {
   const Counterweight c = counterweight();
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(0.15, -0.55, 0.45), Eigen::Vector3d(0.04, 0.0, 0.08));
-  Rng rng(7);
-  PointCloud cloud = synthetic::renderScene(c.scene, X_WC, synthetic::CameraIntrinsics{},
-                                            synthetic::RenderOptions{}, rng);
-  const perception::PointCloudScene scene =
-      perception::makeScene(std::move(cloud), "counterweight", perception::SceneLoadOptions{});
-  perception::FitterOptions fit;
-  fit.seed = 3;
-  const perception::ProbabilisticScene fitted = perception::fitScene(scene, fit);
+  const perception::ProbabilisticScene fitted =
+      testing::renderAndFit(c.scene, X_WC, 7, "counterweight");
   ASSERT_EQ(fitted.objects.size(), 4u);
   for (const auto& o : fitted.objects) ASSERT_TRUE(o.fit) << o.id << ": " << o.problem;
   SupportGraphOptions options;

@@ -7,14 +7,11 @@
 #include <algorithm>
 #include <string>
 
-#include "cairn/core/random.h"
-#include "cairn/perception/primitive_fitter.h"
-#include "cairn/perception/scene_loader.h"
 #include "cairn/reasoning/removal_planner.h"
 #include "cairn/reasoning/support_graph.h"
 #include "cairn/synthetic/camera.h"
-#include "cairn/synthetic/renderer.h"
 #include "reasoning/removal_scenes.h"
+#include "reasoning/rendered_fit.h"
 
 namespace cairn::reasoning {
 namespace {
@@ -35,14 +32,7 @@ std::string describe(const RemovalPlan& plan) {
 SupportGraph renderedFig5Graph(const testing::Fig5& f, int m) {
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(0.25, -0.7, 0.6), Eigen::Vector3d(0.05, 0.0, 0.1));
-  Rng rng(11);
-  PointCloud cloud = synthetic::renderScene(f.scene, X_WC, synthetic::CameraIntrinsics{},
-                                            synthetic::RenderOptions{}, rng);
-  const perception::PointCloudScene scene =
-      perception::makeScene(std::move(cloud), "fig5", perception::SceneLoadOptions{});
-  perception::FitterOptions fit;
-  fit.seed = 3;
-  const perception::ProbabilisticScene fitted = perception::fitScene(scene, fit);
+  const perception::ProbabilisticScene fitted = testing::renderAndFit(f.scene, X_WC, 11, "fig5");
   for (const auto& o : fitted.objects) EXPECT_TRUE(o.fit) << "object " << o.id << ": " << o.problem;
   SupportGraphOptions options;
   options.samples = m;

@@ -6,14 +6,10 @@
 
 #include <Eigen/Geometry>
 
-#include "cairn/core/random.h"
-#include "cairn/perception/primitive_fitter.h"
-#include "cairn/perception/scene_loader.h"
 #include "cairn/reasoning/standing.h"
 #include "cairn/reasoning/support_graph.h"
-#include "cairn/synthetic/camera.h"
-#include "cairn/synthetic/renderer.h"
 #include "cairn/synthetic/scene_builder.h"
+#include "reasoning/rendered_fit.h"
 #include "reasoning/scene_builders.h"
 
 namespace cairn::reasoning {
@@ -91,14 +87,7 @@ perception::ProbabilisticScene boardOnPosts(int* left, int* right, int* board) {
       -0.97365;
   X_WC.linear() = Eigen::Quaterniond(X_WC.linear()).normalized().toRotationMatrix();
   X_WC.translation() = Eigen::Vector3d(0.0683, 0.1865, 0.7574);
-  Rng rng(11);
-  PointCloud cloud = synthetic::renderScene(b.scene(), X_WC, synthetic::CameraIntrinsics{},
-                                            synthetic::RenderOptions{}, rng);
-  const perception::PointCloudScene scene =
-      perception::makeScene(std::move(cloud), "board-on-posts", perception::SceneLoadOptions{});
-  perception::FitterOptions fit;
-  fit.seed = 3;
-  return perception::fitScene(scene, fit);
+  return testing::renderAndFit(b.scene(), X_WC, 11, "board-on-posts");
 }
 
 TEST(SolidBodies, BoardOnMostlyHiddenPostsRestsOnThePosts) {

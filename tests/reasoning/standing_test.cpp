@@ -10,16 +10,14 @@
 
 #include "cairn/core/error.h"
 #include "cairn/core/random.h"
-#include "cairn/perception/primitive_fitter.h"
-#include "cairn/perception/scene_loader.h"
 #include "cairn/reasoning/standing.h"
 #include "cairn/reasoning/standing_draw.h"
 #include "cairn/reasoning/support_graph.h"
 #include "cairn/reasoning/support_graph_io.h"
 #include "cairn/synthetic/camera.h"
-#include "cairn/synthetic/renderer.h"
 #include "cairn/synthetic/scene_builder.h"
 #include "reasoning/removal_scenes.h"
+#include "reasoning/rendered_fit.h"
 #include "reasoning/scene_builders.h"
 #include "state_alignment.h"
 
@@ -49,14 +47,8 @@ TEST(StandingPosterior, BoxHiddenBehindAnotherStandsOnTheTable) {
   const int back = b.addBoxOnTable({0.06, 0.06, 0.16}, 0.0, 0.06);
   const Eigen::Isometry3d X_WC =
       synthetic::lookAt(Eigen::Vector3d(0.0, -0.6, 0.35), Eigen::Vector3d(0.0, 0.0, 0.08));
-  Rng rng(7);
-  PointCloud cloud = synthetic::renderScene(b.scene(), X_WC, synthetic::CameraIntrinsics{},
-                                            synthetic::RenderOptions{}, rng);
-  const perception::PointCloudScene scene =
-      perception::makeScene(std::move(cloud), "hidden-behind", perception::SceneLoadOptions{});
-  perception::FitterOptions fit;
-  fit.seed = 3;
-  const perception::ProbabilisticScene fitted = perception::fitScene(scene, fit);
+  const perception::ProbabilisticScene fitted =
+      testing::renderAndFit(b.scene(), X_WC, 7, "hidden-behind");
   ASSERT_EQ(fitted.objects.size(), 2u);
   for (const auto& o : fitted.objects) ASSERT_TRUE(o.fit) << o.id << ": " << o.problem;
   EXPECT_TRUE(fitted.objects[1].distribution.hasReach()) << "the hidden bottom ends at the table";
